@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(tissueq VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_SOURCE_DIR}/build/bin CACHE PATH "where binaries land")
+option(TISSUEQ_WERROR "Treat warnings as errors" OFF)
+option(TISSUEQ_BUILD_TESTS "Build the test suite" ON)
+option(TISSUEQ_FUZZ "Build libFuzzer targets (clang only)" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(TissueqOptions)
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+if(TISSUEQ_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+
+# Dependencies point down only: apps -> control -> learning, hal -> sim, firmware_if.
+foreach(dir learning firmware_if sim hal control apps)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+if(TISSUEQ_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

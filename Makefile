@@ -1,0 +1,58 @@
+# tissueq — the two commands a user needs:
+#   make demo   install what is missing, build, run the main job
+#   make test   install what is missing, build, run every test (HIL included)
+# Other targets: deps, build, tsan, format, clean.
+
+BUILD      ?= build
+JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_ARGS ?=
+
+# The exact Debian 12 packages the project needs to build, test and run.
+DEB_PACKAGES := \
+  build-essential cmake ninja-build pkg-config git clang libclang-rt-14-dev clang-format \
+  libgtest-dev libgmock-dev libbenchmark-dev \
+  libeigen3-dev libopencv-dev libosmesa6-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev \
+  can-utils rt-tests iproute2 qemu-system-x86 busybox-static cpio kmod
+
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: all deps build demo test tsan format clean
+
+all: build
+
+deps:
+	@missing=$$(for p in $(DEB_PACKAGES); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; \
+	  done); \
+	if [ -z "$$missing" ]; then echo "deps: all Debian packages present"; exit 0; fi; \
+	echo "deps: installing:" $$missing; \
+	if [ -n "$(SUDO)" ] && ! command -v sudo >/dev/null; then \
+	  echo "deps: not root and no sudo; run: apt-get update && apt-get install -y" $$missing >&2; exit 1; fi; \
+	( $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing ) \
+	|| { echo "deps: could not install; run: sudo apt-get update && sudo apt-get install -y" $$missing >&2; exit 1; }
+
+$(BUILD)/build.ninja:
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DTISSUEQ_WERROR=ON $(CMAKE_ARGS)
+
+build: deps $(BUILD)/build.ninja
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	@bash scripts/demo.sh $(BUILD)
+
+# Every label: unit, integration, hil, fuzz. Then the lock-free primitives again
+# under ThreadSanitizer.
+test: build tsan
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+tsan: deps
+	cmake --preset tsan >/dev/null
+	cmake --build --preset tsan -j $(JOBS) --target test_control_primitives
+	ctest --preset tsan -R test_control_primitives
+
+format:
+	find hal control learning sim firmware_if apps tests -name '*.[ch]pp' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD) build-*

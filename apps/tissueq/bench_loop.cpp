@@ -1,0 +1,179 @@
+// `tissueq bench loop`: the realtime executor's timing beside cyclictest's,
+// measured in alternating rounds of one invocation so that both see the same
+// machine state. Figures: wake-up latency p50/p99/p99.9/max, compute time,
+// overruns, and the ratio ours/cyclictest of each latency figure.
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "cyclictest.hpp"
+#include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/apps/progress.hpp"
+#include "tissueq/control/realtime_executor.hpp"
+
+namespace tissueq::cli {
+
+namespace {
+
+struct LoopOptions {
+  double hz = 1000;
+  double seconds = 10;
+  int priority = 80;
+  int cpu = -1;
+  int rounds = 5;
+  int load = 1;
+  bool no_mlock = false;
+  bool require_rt = false;
+  std::string json;
+};
+
+// A fixed, representative load: the learner's decision (Q for 25 actions over
+// 17 features, an argmax, one TD step) `reps` times per cycle.
+class LoadTask final : public control::CycleTask {
+ public:
+  explicit LoadTask(int reps) : reps_(reps) {
+    for (int a = 0; a < 25; ++a)
+      for (int i = 0; i < 17; ++i) f_(a, i) = std::sin(0.1 * (a * 17 + i));
+    w_.setConstant(0.01);
+  }
+  control::CycleOutcome cycle(const control::CycleContext& ctx) noexcept override {
+    for (int r = 0; r < reps_; ++r) {
+      const Eigen::Matrix<double, 25, 1> q = f_ * w_;
+      Eigen::Index best = 0;
+      q.maxCoeff(&best);
+      const double td = 0.1 + 0.9 * q(best) - q((best + static_cast<Eigen::Index>(ctx.index)) % 25);
+      w_ += (1e-6 * td) * f_.row(best).transpose();
+    }
+    sink_ = w_.sum();
+    return control::CycleOutcome::kContinue;
+  }
+  double sink() const { return sink_; }
+
+ private:
+  int reps_;
+  Eigen::Matrix<double, 25, 17> f_;
+  Eigen::Matrix<double, 17, 1> w_;
+  volatile double sink_ = 0;
+};
+
+nlohmann::json latency_json(double p50, double p99, double p999, double max) {
+  return {{"p50", p50}, {"p99", p99}, {"p99_9", p999}, {"max", max}};
+}
+
+double us(std::int64_t ns) { return static_cast<double>(ns) / 1000.0; }
+
+int run_loop(const LoopOptions& o) {
+  if (o.hz <= 0 || o.hz > 20000) throw UsageError("--hz: must be in (0, 20000]");
+  if (o.seconds <= 0 || o.seconds > 3600) throw UsageError("--seconds: must be in (0, 3600]");
+  if (o.rounds < 1 || o.rounds > 100) throw UsageError("--rounds: must be in [1, 100]");
+  if (o.priority < 0 || o.priority > 99) throw UsageError("--priority: must be in [0, 99]");
+  if (o.load < 0 || o.load > 1000) throw UsageError("--load: must be in [0, 1000]");
+
+  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / o.hz));
+  const double round_s = o.seconds / o.rounds;
+  control::RealtimeConfig cfg;
+  cfg.period_ns = period_ns;
+  cfg.priority = o.priority;
+  cfg.cpu = o.cpu;
+  cfg.lock_memory = !o.no_mlock;
+  cfg.require_realtime = o.require_rt;
+  cfg.max_cycles = static_cast<std::uint64_t>(std::llround(round_s * o.hz));
+
+  CyclictestOptions ct;
+  ct.interval_us = static_cast<int>(period_ns / 1000);
+  ct.priority = o.priority;
+  ct.cpu = o.cpu;
+  ct.mlock = !o.no_mlock;
+  ct.seconds = round_s;
+
+  control::LatencyHistogram wake;
+  control::LatencyHistogram compute;
+  std::uint64_t cycles = 0;
+  std::uint64_t overruns = 0;
+  std::uint64_t skipped = 0;
+  control::RealtimeGrants grants;
+  CyclictestResult ctr;
+  apps::ProgressBar bar("bench loop", static_cast<std::uint64_t>(2 * o.rounds));
+  for (int r = 0; r < o.rounds; ++r) {
+    LoadTask task(o.load);
+    control::RealtimeExecutor ex(cfg);
+    auto res = std::make_unique<control::RealtimeResult>();
+    const hal::Status st = ex.run(task, *res);
+    grants = res->grants;
+    if (!st.is_ok()) {
+      char buf[512];
+      throw std::runtime_error(std::string("realtime executor: ") + hal::to_string(st.reason) +
+                               ": " + control::describe_grants(cfg, grants, buf, sizeof(buf)));
+    }
+    if (r == 0 && !grants.all_requested_granted(cfg)) {
+      char buf[512];
+      std::fprintf(stderr, "tissueq: warning: %s\n", control::describe_grants(cfg, grants, buf, sizeof(buf)));
+    }
+    wake.merge(res->stats.wakeup);
+    compute.merge(res->stats.compute);
+    cycles += res->stats.cycles;
+    overruns += res->stats.overruns;
+    skipped += res->stats.skipped_periods;
+    bar.update(static_cast<std::uint64_t>(2 * r + 1), "ours");
+    ctr.merge(run_cyclictest(ct));
+    bar.update(static_cast<std::uint64_t>(2 * r + 2), "cyclictest");
+  }
+  bar.finish();
+
+  const double o50 = us(wake.quantile(0.5)), o99 = us(wake.quantile(0.99)),
+               o999 = us(wake.quantile(0.999)), omax = us(wake.max());
+  const double c50 = ctr.quantile_us(0.5), c99 = ctr.quantile_us(0.99),
+               c999 = ctr.quantile_us(0.999), cmax = ctr.max_us;
+  auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+  char grant_line[512];
+  nlohmann::json j = {
+      {"bench", "loop"},
+      {"hz", o.hz},
+      {"seconds_each", o.seconds},
+      {"rounds", o.rounds},
+      {"priority", o.priority},
+      {"cpu", o.cpu},
+      {"load_reps", o.load},
+      {"grants", control::describe_grants(cfg, grants, grant_line, sizeof(grant_line))},
+      {"ours",
+       {{"cycles", cycles},
+        {"wakeup_latency_us", latency_json(o50, o99, o999, omax)},
+        {"compute_us", latency_json(us(compute.quantile(0.5)), us(compute.quantile(0.99)),
+                                    us(compute.quantile(0.999)), us(compute.max()))},
+        {"overruns", overruns},
+        {"skipped_periods", skipped}}},
+      {"cyclictest",
+       {{"samples", ctr.total},
+        {"latency_us", latency_json(c50, c99, c999, cmax)},
+        {"histogram_overflows", ctr.overflows},
+        {"command", ctr.command}}},
+      {"ratio_ours_over_cyclictest",
+       latency_json(ratio(o50, c50), ratio(o99, c99), ratio(o999, c999), ratio(omax, cmax))},
+  };
+  const std::string text = j.dump(2) + "\n";
+  std::cout << text;
+  if (!o.json.empty()) apps::write_file_atomic(o.json, text);
+  return 0;
+}
+
+}  // namespace
+
+void register_bench_loop(CLI::App& bench, Registry& reg) {
+  auto o = std::make_shared<LoopOptions>();
+  CLI::App* sub = bench.add_subcommand("loop", "Realtime executor timing beside cyclictest's");
+  sub->add_option("--hz", o->hz, "servo rate")->capture_default_str();
+  sub->add_option("--seconds", o->seconds, "measuring time of each side")->capture_default_str();
+  sub->add_option("--priority", o->priority, "SCHED_FIFO priority (0: SCHED_OTHER)")->capture_default_str();
+  sub->add_option("--cpu", o->cpu, "pin both loops to this CPU (-1: no pinning)")->capture_default_str();
+  sub->add_option("--rounds", o->rounds, "alternate ours and cyclictest this many times")->capture_default_str();
+  sub->add_option("--load", o->load, "learner decisions computed per cycle")->capture_default_str();
+  sub->add_flag("--no-mlock", o->no_mlock, "do not lock memory");
+  sub->add_flag("--require-rt", o->require_rt, "fail if SCHED_FIFO, pinning or mlockall is refused");
+  sub->add_option("--json", o->json, "also write the figures to this file");
+  reg.add(sub, [o] { return run_loop(*o); });
+}
+
+}  // namespace tissueq::cli

@@ -1,0 +1,35 @@
+#pragma once
+// The `tissueq` command line: each command file registers its subcommand here.
+// A runner returns the process exit code; it may throw std::exception (caught
+// in main and printed as one line) or UsageError (exit code 2).
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace tissueq::cli {
+
+// A bad option value found after parsing: printed as one line, exit code 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+using Runner = std::function<int()>;
+
+class Registry {
+ public:
+  void add(CLI::App* app, Runner run) { entries_.emplace_back(app, std::move(run)); }
+  // The runner of the deepest parsed subcommand, or null.
+  const Runner* selected() const;
+
+ private:
+  std::vector<std::pair<CLI::App*, Runner>> entries_;
+};
+
+// `tissueq bench ...`: the parent of every benchmark.
+CLI::App* register_bench(CLI::App& root, Registry& reg);
+void register_bench_loop(CLI::App& bench, Registry& reg);
+
+}  // namespace tissueq::cli

@@ -1,0 +1,61 @@
+// tissueq: train, test, render, track, run and benchmark the controller.
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+
+namespace tissueq::cli {
+
+const Runner* Registry::selected() const {
+  const Runner* best = nullptr;
+  int best_depth = -1;
+  for (const auto& [app, run] : entries_) {
+    if (!app->parsed()) continue;
+    int depth = 0;
+    for (const CLI::App* p = app; p->get_parent() != nullptr; p = p->get_parent()) ++depth;
+    if (depth > best_depth) {
+      best = &run;
+      best_depth = depth;
+    }
+  }
+  return best;
+}
+
+}  // namespace tissueq::cli
+
+int main(int argc, char** argv) {
+  using namespace tissueq::cli;
+  CLI::App app{"tissueq: model-free learning of deformable tissue manipulation"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "tissueq 0.1.0");
+  Registry reg;
+  CLI::App* bench = register_bench(app, reg);
+  register_bench_loop(*bench, reg);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "tissueq: %s (see --help)\n", e.what());
+    return 2;
+  }
+  const Runner* run = reg.selected();
+  if (run == nullptr) {
+    std::fprintf(stderr, "tissueq: no command given (see --help)\n");
+    return 2;
+  }
+  try {
+    return (*run)();
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "tissueq: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tissueq: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,9 @@
+# tissueq::control — the periodic real-time loop and what runs in it.
+# Core (no exceptions, no RTTI): executors, histograms, mailbox, ring, cycle code.
+tissueq_library(control CORE
+  SOURCES
+    src/latency_histogram.cpp
+    src/lockstep_executor.cpp
+    src/observation.cpp
+    src/realtime_executor.cpp
+  DEPS tissueq::hal Threads::Threads)

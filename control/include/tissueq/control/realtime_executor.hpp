@@ -1,0 +1,86 @@
+#pragma once
+// Runs a CycleTask on the wall clock in a dedicated thread named "tq-rt":
+// clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME) to each period's start,
+// SCHED_FIFO, CPU affinity and mlockall when the OS grants them, and per-cycle
+// measurements into fixed histograms. On an overrun the schedule skips to the
+// next period boundary still ahead instead of bursting to catch up (as
+// cactus-rt does).
+#include <atomic>
+#include <cstdint>
+
+#include "tissueq/control/cycle.hpp"
+#include "tissueq/control/latency_histogram.hpp"
+#include "tissueq/hal/status.hpp"
+
+namespace tissueq::control {
+
+struct RealtimeConfig {
+  std::int64_t period_ns = 1'000'000;
+  int priority = 80;              // SCHED_FIFO priority 1..99; 0 keeps SCHED_OTHER
+  int cpu = -1;                   // pin the loop to this CPU; -1: no pinning
+  bool lock_memory = true;        // mlockall(MCL_CURRENT | MCL_FUTURE)
+  bool require_realtime = false;  // a refused right is an error, not a warning
+  std::uint64_t max_cycles = 0;   // 0: until the task ends or stop is requested
+};
+
+// What the OS granted. errno values are 0 when granted or not asked for.
+struct RealtimeGrants {
+  bool fifo = false;
+  bool affinity = false;
+  bool memory_locked = false;
+  int fifo_errno = 0;
+  int affinity_errno = 0;
+  int mlock_errno = 0;
+  bool all_requested_granted(const RealtimeConfig& cfg) const noexcept {
+    return (cfg.priority == 0 || fifo) && (cfg.cpu < 0 || affinity) &&
+           (!cfg.lock_memory || memory_locked);
+  }
+};
+
+struct RealtimeStats {
+  LatencyHistogram wakeup;   // actual wake-up minus the period's start
+  LatencyHistogram compute;  // time spent in task.cycle()
+  std::uint64_t cycles = 0;
+  std::uint64_t overruns = 0;         // cycles that ended after the next period began
+  std::uint64_t skipped_periods = 0;  // periods dropped to get back on schedule
+};
+
+struct RealtimeResult {
+  hal::Status status;  // error(kPermission) when require_realtime and a right was refused
+  CycleOutcome outcome = CycleOutcome::kContinue;  // kContinue: stopped by max_cycles/stop
+  RealtimeGrants grants;
+  RealtimeStats stats;
+};
+
+class RealtimeExecutor {
+ public:
+  explicit RealtimeExecutor(const RealtimeConfig& cfg) noexcept : cfg_(cfg) {}
+
+  // Starts the "tq-rt" thread, runs the loop and waits for it to end; fills
+  // `out`. Not real-time: creates a thread and may lock memory.
+  // ok: ran and ended (see out.outcome); error(kPermission): require_realtime and a
+  // right was refused (nothing ran); error(kIoError): the thread could not start;
+  // error(kInvalidArgument): period_ns <= 0 or priority outside 0..99.
+  hal::Status run(CycleTask& task, RealtimeResult& out) noexcept;
+
+  // Asks the loop to stop after the current cycle. Async-signal-safe.
+  void request_stop() noexcept { stop_.store(true, std::memory_order_relaxed); }
+
+  const RealtimeConfig& config() const noexcept { return cfg_; }
+
+ private:
+  static void* thread_main(void* self) noexcept;
+  void loop() noexcept;
+
+  RealtimeConfig cfg_;
+  CycleTask* task_ = nullptr;
+  RealtimeResult* out_ = nullptr;
+  std::atomic<bool> stop_{false};
+};
+
+// One line for a person: what was granted and what was not, and why.
+// Writes into buf (always NUL-terminated) and returns it.
+const char* describe_grants(const RealtimeConfig& cfg, const RealtimeGrants& g, char* buf,
+                            int size) noexcept;
+
+}  // namespace tissueq::control

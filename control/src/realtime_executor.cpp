@@ -1,0 +1,178 @@
+#include "tissueq/control/realtime_executor.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+
+namespace tissueq::control {
+
+namespace {
+
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+constexpr std::size_t kPrefaultStackBytes = 256 * 1024;
+
+std::int64_t now_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+}
+
+void sleep_until(std::int64_t t) noexcept {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t / kNsPerS);
+  ts.tv_nsec = static_cast<long>(t % kNsPerS);
+  // Absolute: an EINTR resumes toward the same instant. Bounded retries.
+  for (int i = 0; i < 16; ++i) {
+    if (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != EINTR) return;
+  }
+}
+
+// Touch the stack the loop will use so that no page fault happens in the loop.
+__attribute__((noinline)) void prefault_stack() noexcept {
+  volatile unsigned char buf[kPrefaultStackBytes];
+  for (std::size_t i = 0; i < sizeof(buf); i += 4096) buf[i] = 0;
+}
+
+}  // namespace
+
+hal::Status RealtimeExecutor::run(CycleTask& task, RealtimeResult& out) noexcept {
+  if (cfg_.period_ns <= 0 || cfg_.priority < 0 || cfg_.priority > 99) {
+    return hal::Status::error(hal::Reason::kInvalidArgument);
+  }
+  out = RealtimeResult{};
+  task_ = &task;
+  out_ = &out;
+  stop_.store(false, std::memory_order_relaxed);
+
+  if (cfg_.lock_memory) {
+    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+      out.grants.memory_locked = true;
+    } else {
+      out.grants.mlock_errno = errno;
+    }
+  }
+
+  pthread_attr_t attr;
+  pthread_attr_init(&attr);
+  pthread_attr_setstacksize(&attr, 2 * kPrefaultStackBytes + 256 * 1024);
+  if (cfg_.priority > 0) {
+    // Ask for SCHED_FIFO at creation; if refused, start as SCHED_OTHER.
+    sched_param sp{};
+    sp.sched_priority = cfg_.priority;
+    pthread_attr_setinheritsched(&attr, PTHREAD_EXPLICIT_SCHED);
+    pthread_attr_setschedpolicy(&attr, SCHED_FIFO);
+    pthread_attr_setschedparam(&attr, &sp);
+  }
+  pthread_t th{};
+  int rc = pthread_create(&th, &attr, &RealtimeExecutor::thread_main, this);
+  if (rc == EPERM && cfg_.priority > 0) {
+    out.grants.fifo_errno = EPERM;
+    pthread_attr_setinheritsched(&attr, PTHREAD_INHERIT_SCHED);
+    rc = pthread_create(&th, &attr, &RealtimeExecutor::thread_main, this);
+  } else if (rc == 0 && cfg_.priority > 0) {
+    out.grants.fifo = true;
+  }
+  pthread_attr_destroy(&attr);
+  if (rc != 0) {
+    if (out.grants.memory_locked) munlockall();
+    return hal::Status::error(hal::Reason::kIoError);
+  }
+  pthread_join(th, nullptr);
+  if (out.grants.memory_locked) munlockall();
+  return out.status;
+}
+
+void* RealtimeExecutor::thread_main(void* self) noexcept {
+  static_cast<RealtimeExecutor*>(self)->loop();
+  return nullptr;
+}
+
+void RealtimeExecutor::loop() noexcept {
+  RealtimeResult& out = *out_;
+  pthread_setname_np(pthread_self(), "tq-rt");
+  if (cfg_.cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cfg_.cpu, &set);
+    const int rc = pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+    if (rc == 0) {
+      out.grants.affinity = true;
+    } else {
+      out.grants.affinity_errno = rc;
+    }
+  }
+  if (cfg_.require_realtime && !out.grants.all_requested_granted(cfg_)) {
+    out.status = hal::Status::error(hal::Reason::kPermission);
+    return;
+  }
+  prefault_stack();
+
+  RealtimeStats& st = out.stats;
+  const std::int64_t period = cfg_.period_ns;
+  // Start on a period boundary two periods ahead: room for the first sleep.
+  std::int64_t next = (now_ns() / period + 2) * period;
+  while (!stop_.load(std::memory_order_relaxed) &&
+         (cfg_.max_cycles == 0 || st.cycles < cfg_.max_cycles)) {
+    sleep_until(next);
+    const std::int64_t woke = now_ns();
+    st.wakeup.record(woke - next);
+    const CycleContext ctx{next, period, st.cycles};
+    const CycleOutcome outcome = task_->cycle(ctx);
+    const std::int64_t done = now_ns();
+    st.compute.record(done - woke);
+    ++st.cycles;
+    if (outcome != CycleOutcome::kContinue) {
+      out.outcome = outcome;
+      break;
+    }
+    next += period;
+    if (done >= next) {
+      // Overrun: this cycle ran into the next period. Skip every period whose
+      // start has passed; never run cycles back to back to catch up.
+      ++st.overruns;
+      const std::int64_t behind = (done - next) / period + 1;
+      st.skipped_periods += static_cast<std::uint64_t>(behind);
+      next += behind * period;
+    }
+  }
+}
+
+const char* describe_grants(const RealtimeConfig& cfg, const RealtimeGrants& g, char* buf,
+                            int size) noexcept {
+  char fifo[96];
+  char aff[96];
+  char mem[96];
+  if (cfg.priority == 0) {
+    std::snprintf(fifo, sizeof(fifo), "SCHED_OTHER (not asked)");
+  } else if (g.fifo) {
+    std::snprintf(fifo, sizeof(fifo), "SCHED_FIFO %d granted", cfg.priority);
+  } else {
+    std::snprintf(fifo, sizeof(fifo), "SCHED_FIFO %d refused (%s; need CAP_SYS_NICE or rtprio)",
+                  cfg.priority, std::strerror(g.fifo_errno));
+  }
+  if (cfg.cpu < 0) {
+    std::snprintf(aff, sizeof(aff), "no CPU pinning");
+  } else if (g.affinity) {
+    std::snprintf(aff, sizeof(aff), "pinned to CPU %d", cfg.cpu);
+  } else {
+    std::snprintf(aff, sizeof(aff), "CPU %d pinning refused (%s)", cfg.cpu,
+                  std::strerror(g.affinity_errno));
+  }
+  if (!cfg.lock_memory) {
+    std::snprintf(mem, sizeof(mem), "memory not locked (not asked)");
+  } else if (g.memory_locked) {
+    std::snprintf(mem, sizeof(mem), "memory locked");
+  } else {
+    std::snprintf(mem, sizeof(mem), "mlockall refused (%s; need CAP_IPC_LOCK or memlock limit)",
+                  std::strerror(g.mlock_errno));
+  }
+  std::snprintf(buf, static_cast<std::size_t>(size), "%s, %s, %s", fifo, aff, mem);
+  return buf;
+}
+
+}  // namespace tissueq::control

@@ -1,0 +1,5 @@
+foreach(dir hal control learning sim firmware_if vision)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
