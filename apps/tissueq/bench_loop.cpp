@@ -138,6 +138,7 @@ int run_loop(const LoopOptions& o) {
       {"cpu", o.cpu},
       {"load_reps", o.load},
       {"grants", control::describe_grants(cfg, grants, grant_line, sizeof(grant_line))},
+      {"cpu_dma_latency_held", grants.dma_latency_held},
       {"ours",
        {{"cycles", cycles},
         {"wakeup_latency_us", latency_json(o50, o99, o999, omax)},

@@ -2,7 +2,9 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <fcntl.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -57,6 +59,16 @@ hal::Status RealtimeExecutor::run(CycleTask& task, RealtimeResult& out) noexcept
     }
   }
 
+  // The PM QoS request lasts as long as the file stays open.
+  int dma_fd = -1;
+  if (cfg_.cpu_dma_latency_us >= 0) {
+    dma_fd = open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+    if (dma_fd >= 0) {
+      const std::int32_t v = cfg_.cpu_dma_latency_us;
+      out.grants.dma_latency_held = write(dma_fd, &v, sizeof(v)) == sizeof(v);
+    }
+  }
+
   pthread_attr_t attr;
   pthread_attr_init(&attr);
   pthread_attr_setstacksize(&attr, 2 * kPrefaultStackBytes + 256 * 1024);
@@ -78,13 +90,10 @@ hal::Status RealtimeExecutor::run(CycleTask& task, RealtimeResult& out) noexcept
     out.grants.fifo = true;
   }
   pthread_attr_destroy(&attr);
-  if (rc != 0) {
-    if (out.grants.memory_locked) munlockall();
-    return hal::Status::error(hal::Reason::kIoError);
-  }
-  pthread_join(th, nullptr);
+  if (rc == 0) pthread_join(th, nullptr);
+  if (dma_fd >= 0) close(dma_fd);
   if (out.grants.memory_locked) munlockall();
-  return out.status;
+  return rc == 0 ? out.status : hal::Status::error(hal::Reason::kIoError);
 }
 
 void* RealtimeExecutor::thread_main(void* self) noexcept {

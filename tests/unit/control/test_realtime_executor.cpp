@@ -48,6 +48,7 @@ RealtimeConfig quiet_config() {
   c.period_ns = 1'000'000;
   c.priority = 0;  // tests must not need real-time rights
   c.lock_memory = false;
+  c.cpu_dma_latency_us = -1;
   return c;
 }
 

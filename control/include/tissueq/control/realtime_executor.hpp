@@ -21,6 +21,9 @@ struct RealtimeConfig {
   bool lock_memory = true;        // mlockall(MCL_CURRENT | MCL_FUTURE)
   bool require_realtime = false;  // a refused right is an error, not a warning
   std::uint64_t max_cycles = 0;   // 0: until the task ends or stop is requested
+  // Hold /dev/cpu_dma_latency at this many microseconds while running (keeps
+  // the CPUs out of deep idle states, as cyclictest does); -1 leaves it alone.
+  int cpu_dma_latency_us = 0;
 };
 
 // What the OS granted. errno values are 0 when granted or not asked for.
@@ -28,6 +31,7 @@ struct RealtimeGrants {
   bool fifo = false;
   bool affinity = false;
   bool memory_locked = false;
+  bool dma_latency_held = false;
   int fifo_errno = 0;
   int affinity_errno = 0;
   int mlock_errno = 0;
