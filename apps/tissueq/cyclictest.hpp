@@ -21,8 +21,8 @@ struct CyclictestResult {
   std::vector<std::uint64_t> bins;  // bins[i]: samples with latency in [i, i+1) us
   std::uint64_t overflows = 0;      // samples >= histogram_us
   std::uint64_t total = 0;
-  double max_us = 0;                // cyclictest's own "Max Latencies"
-  std::string command;              // the command line run, for the report
+  double max_us = 0;    // cyclictest's own "Max Latencies"
+  std::string command;  // the command line run, for the report
 
   void merge(const CyclictestResult& o);
   // The q-quantile in microseconds (bin midpoint; overflows count as max_us).

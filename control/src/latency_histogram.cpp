@@ -8,7 +8,7 @@ namespace tissueq::control {
 int LatencyHistogram::bin_of(std::int64_t ns) noexcept {
   if (ns < 0) ns = 0;
   const auto v = static_cast<std::uint64_t>(ns);
-  if (v < 2 * kSub) return static_cast<int>(v);  // exact below 128 ns
+  if (v < 2 * kSub) return static_cast<int>(v);    // exact below 128 ns
   int shift = std::bit_width(v) - (kSubBits + 1);  // v >> shift in [64, 127]
   if (shift > kMaxShift) return kBins - 1;
   return shift * kSub + static_cast<int>(v >> shift);
@@ -30,7 +30,9 @@ void LatencyHistogram::record(std::int64_t ns) noexcept {
   sum_ += static_cast<long double>(ns);
 }
 
-void LatencyHistogram::reset() noexcept { *this = LatencyHistogram{}; }
+void LatencyHistogram::reset() noexcept {
+  *this = LatencyHistogram{};
+}
 
 void LatencyHistogram::merge(const LatencyHistogram& o) noexcept {
   if (o.count_ == 0) return;

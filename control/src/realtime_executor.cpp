@@ -1,8 +1,8 @@
 #include "tissueq/control/realtime_executor.hpp"
 
+#include <fcntl.h>
 #include <pthread.h>
 #include <sched.h>
-#include <fcntl.h>
 #include <sys/mman.h>
 #include <unistd.h>
 

@@ -29,7 +29,9 @@ std::uint64_t alloc_guard_disarm() noexcept {
   g_armed = false;
   return g_count;
 }
-std::uint64_t alloc_guard_count() noexcept { return g_count; }
+std::uint64_t alloc_guard_count() noexcept {
+  return g_count;
+}
 bool alloc_guard_sees_malloc() noexcept {
 #ifdef TQ_SANITIZED
   return false;
@@ -59,7 +61,9 @@ extern "C" void* realloc(void* p, std::size_t n) {
   note();
   return __libc_realloc(p, n);
 }
-extern "C" void free(void* p) { __libc_free(p); }
+extern "C" void free(void* p) {
+  __libc_free(p);
+}
 
 namespace {
 void* raw_new(std::size_t n) {
@@ -122,11 +126,27 @@ void* operator new[](std::size_t n, std::align_val_t al) {
   note();
   return raw_new_aligned(n, al);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}

@@ -17,7 +17,9 @@ ProgressBar::ProgressBar(std::string label, std::uint64_t total)
   start_ = last_ = std::chrono::steady_clock::now();
 }
 
-ProgressBar::~ProgressBar() { finish(); }
+ProgressBar::~ProgressBar() {
+  finish();
+}
 
 void ProgressBar::update(std::uint64_t done, const std::string& note) {
   if (!on_ || finished_) return;
@@ -29,9 +31,11 @@ void ProgressBar::update(std::uint64_t done, const std::string& note) {
 
 void ProgressBar::draw(std::uint64_t done, const std::string& note) {
   constexpr int kWidth = 30;
-  const double frac = static_cast<double>(done > total_ ? total_ : done) / static_cast<double>(total_);
+  const double frac =
+      static_cast<double>(done > total_ ? total_ : done) / static_cast<double>(total_);
   const int fill = static_cast<int>(frac * kWidth);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double eta = frac > 0 ? secs * (1.0 - frac) / frac : 0.0;
   char bar[kWidth + 1];
   for (int i = 0; i < kWidth; ++i) bar[i] = i < fill ? '#' : '.';

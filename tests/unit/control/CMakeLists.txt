@@ -4,3 +4,6 @@ tissueq_test(test_control_primitives
 tissueq_test(test_executors
   SOURCES test_lockstep_executor.cpp test_realtime_executor.cpp test_executor_allocations.cpp
   DEPS tissueq::control tissueq_alloc_guard Threads::Threads)
+tissueq_test(test_motion_safety
+  SOURCES test_action_mapper.cpp test_setpoint_shaper.cpp test_safety.cpp
+  DEPS tissueq::control tissueq_alloc_guard)

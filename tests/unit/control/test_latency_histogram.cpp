@@ -11,7 +11,8 @@ using tissueq::control::LatencyHistogram;
 
 TEST(LatencyHistogram, SmallValuesAreExact) {
   LatencyHistogram h;
-  for (int v = 0; v < 128; ++v) EXPECT_EQ(LatencyHistogram::bin_upper(LatencyHistogram::bin_of(v)), v);
+  for (int v = 0; v < 128; ++v)
+    EXPECT_EQ(LatencyHistogram::bin_upper(LatencyHistogram::bin_of(v)), v);
 }
 
 TEST(LatencyHistogram, BinsAreMonotoneAndWithinOneAndAHalfPercent) {

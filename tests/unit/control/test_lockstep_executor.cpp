@@ -46,7 +46,8 @@ TEST(LockstepExecutor, AdvancesThePlantOnePeriodPerCycle) {
   EXPECT_EQ(plant.elapsed, 10'000'000);
   EXPECT_EQ(clock.now_ns(), 10'000'000);
   ASSERT_EQ(task.times.size(), 10u);
-  for (std::size_t i = 0; i < task.times.size(); ++i) EXPECT_EQ(task.times[i], 1'000'000 * static_cast<std::int64_t>(i));
+  for (std::size_t i = 0; i < task.times.size(); ++i)
+    EXPECT_EQ(task.times[i], 1'000'000 * static_cast<std::int64_t>(i));
 }
 
 TEST(LockstepExecutor, StopsWhenTheTaskFinishes) {

@@ -141,7 +141,8 @@ TEST(RealtimeExecutor, ReportsWhatWasGrantedAndHonoursRequireRealtime) {
   char buf[512];
   const char* line = control::describe_grants(cfg, r.grants, buf, sizeof(buf));
   EXPECT_NE(std::strstr(line, "SCHED_FIFO 50"), nullptr) << line;
-  EXPECT_NE(std::strstr(line, r.grants.memory_locked ? "memory locked" : "mlockall refused"), nullptr);
+  EXPECT_NE(std::strstr(line, r.grants.memory_locked ? "memory locked" : "mlockall refused"),
+            nullptr);
   // Either every right was granted, or require_realtime turns the refusal into
   // an error before any cycle runs.
   cfg.require_realtime = true;

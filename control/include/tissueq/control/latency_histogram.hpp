@@ -10,9 +10,9 @@ namespace tissueq::control {
 
 class LatencyHistogram {
  public:
-  static constexpr int kSubBits = 6;                       // 64 sub-buckets
+  static constexpr int kSubBits = 6;  // 64 sub-buckets
   static constexpr int kSub = 1 << kSubBits;
-  static constexpr int kMaxShift = 36;                     // up to ~2^43 ns (2.4 h)
+  static constexpr int kMaxShift = 36;  // up to ~2^43 ns (2.4 h)
   static constexpr int kBins = (kMaxShift + 2) * kSub;
 
   void record(std::int64_t ns) noexcept;

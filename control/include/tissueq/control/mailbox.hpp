@@ -18,8 +18,8 @@ class LatestMailbox {
   // Writer side. Real-time safe: yes (one copy, one atomic exchange).
   void publish(const T& value) noexcept {
     slots_[back_] = value;
-    const std::uint8_t old = middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh),
-                                              std::memory_order_acq_rel);
+    const std::uint8_t old =
+        middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh), std::memory_order_acq_rel);
     back_ = old & kIndex;
     published_.fetch_add(1, std::memory_order_relaxed);
   }

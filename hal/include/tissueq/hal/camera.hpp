@@ -21,8 +21,8 @@ struct FrameBuffer {
 };
 
 struct FrameInfo {
-  std::int64_t stamp_ns = 0;  // capture time (CLOCK_MONOTONIC or sim time)
-  std::uint64_t sequence = 0; // increments by one per delivered frame
+  std::int64_t stamp_ns = 0;   // capture time (CLOCK_MONOTONIC or sim time)
+  std::uint64_t sequence = 0;  // increments by one per delivered frame
 };
 
 class Camera {

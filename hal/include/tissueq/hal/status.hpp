@@ -16,24 +16,24 @@ enum class StatusCode : std::uint8_t {
 
 enum class Reason : std::uint16_t {
   kNone = 0,
-  kInvalidArgument,   // an argument is out of its documented range
-  kNotConfigured,     // configure() was not called or failed
-  kNotEnabled,        // the device is not in its operational state
-  kWouldBlock,        // nothing to read yet / back-pressure; retry next cycle
-  kTimeout,           // a deadline passed
-  kOutOfRange,        // a value left its limits (workspace, stretch, position window)
-  kStale,             // the newest data is too old
-  kIoError,           // an OS call failed
-  kDeviceFault,       // the device reports a fault (drive fault state, EMCY)
-  kHeartbeatLost,     // a CANopen heartbeat was missed
-  kBusOff,            // the CAN controller went bus-off
-  kFollowingError,    // a drive's following error exceeded its window
-  kMissingFeedback,   // expected feedback (TPDO, frame) did not arrive
-  kProtocol,          // a peer answered outside the protocol
-  kEndOfStream,       // a video/image source has no more frames
-  kUnsupported,       // the backend does not offer this
-  kFaultLatched,      // a safety fault is latched; reset needed
-  kPermission,        // the OS refused a right (SCHED_FIFO, mlockall, affinity, socket)
+  kInvalidArgument,  // an argument is out of its documented range
+  kNotConfigured,    // configure() was not called or failed
+  kNotEnabled,       // the device is not in its operational state
+  kWouldBlock,       // nothing to read yet / back-pressure; retry next cycle
+  kTimeout,          // a deadline passed
+  kOutOfRange,       // a value left its limits (workspace, stretch, position window)
+  kStale,            // the newest data is too old
+  kIoError,          // an OS call failed
+  kDeviceFault,      // the device reports a fault (drive fault state, EMCY)
+  kHeartbeatLost,    // a CANopen heartbeat was missed
+  kBusOff,           // the CAN controller went bus-off
+  kFollowingError,   // a drive's following error exceeded its window
+  kMissingFeedback,  // expected feedback (TPDO, frame) did not arrive
+  kProtocol,         // a peer answered outside the protocol
+  kEndOfStream,      // a video/image source has no more frames
+  kUnsupported,      // the backend does not offer this
+  kFaultLatched,     // a safety fault is latched; reset needed
+  kPermission,       // the OS refused a right (SCHED_FIFO, mlockall, affinity, socket)
   kCount
 };
 

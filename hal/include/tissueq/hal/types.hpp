@@ -6,8 +6,8 @@
 
 namespace tissueq::hal {
 
-inline constexpr int kGraspers = 2;       // TGPs driven by the arm
-inline constexpr int kAxesPerGrasper = 2; // x, y in the robot base frame
+inline constexpr int kGraspers = 2;        // TGPs driven by the arm
+inline constexpr int kAxesPerGrasper = 2;  // x, y in the robot base frame
 inline constexpr int kAxes = kGraspers * kAxesPerGrasper;
 
 // A point or displacement in the robot base frame's motion plane, metres.
@@ -37,7 +37,7 @@ struct AxisState {
 struct ArmState {
   std::array<Vec2, kGraspers> position_m{};  // measured grasper positions
   std::array<AxisState, kAxes> axes{};       // grasper1 x, y, grasper2 x, y
-  std::int64_t stamp_ns = 0;                 // time of the measurement (CLOCK_MONOTONIC or sim time)
+  std::int64_t stamp_ns = 0;  // time of the measurement (CLOCK_MONOTONIC or sim time)
 };
 
 }  // namespace tissueq::hal

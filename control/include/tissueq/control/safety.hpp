@@ -1,0 +1,89 @@
+#pragma once
+// The last word before a command reaches the arm. Every cycle it checks the
+// shaped setpoints and the arm's state and either passes the setpoints (maybe
+// limited), holds, or latches a fault. Every intervention is counted.
+//
+//   workspace   each grasper kept inside its box (setpoint clamped)
+//   stretch     each grasper kept within max_stretch_m of its rest point, a
+//               cap on tissue strain (setpoint pulled back onto the circle)
+//   step        a setpoint may not move more than max_step_m per cycle
+//   watchdog    an Observation older than observation_timeout_ns: hold
+//   fault latch an arm fail-safe or fault bit, or a NaN setpoint: hold the
+//               last safe setpoint until reset() (not real-time)
+#include <array>
+#include <cstdint>
+
+#include "tissueq/hal/status.hpp"
+#include "tissueq/hal/types.hpp"
+
+namespace tissueq::control {
+
+struct Box {
+  hal::Vec2 min;
+  hal::Vec2 max;
+};
+
+struct SafetyLimits {
+  std::array<Box, hal::kGraspers> workspace{};
+  std::array<hal::Vec2, hal::kGraspers> rest{};  // grasp positions at rest
+  double max_stretch_m = 0.02;
+  double max_step_m = 0.0002;  // per cycle
+  std::int64_t observation_timeout_ns = 500'000'000;
+};
+
+// Default limits around the graspers' rest points: a square box of
+// +-half_box_m and a stretch cap of stretch_m.
+SafetyLimits limits_around(const std::array<hal::Vec2, hal::kGraspers>& rest, double half_box_m,
+                           double stretch_m, double max_step_m) noexcept;
+
+struct SafetyCounters {
+  std::uint64_t workspace_clamps = 0;
+  std::uint64_t stretch_clamps = 0;
+  std::uint64_t step_limits = 0;
+  std::uint64_t stale_holds = 0;
+  std::uint64_t faults = 0;
+  std::uint64_t total() const noexcept {
+    return workspace_clamps + stretch_clamps + step_limits + stale_holds + faults;
+  }
+};
+
+class SafetySupervisor {
+ public:
+  // Not real-time. ok, or error(kInvalidArgument) for an empty box, a rest
+  // point outside its box, or non-positive limits.
+  hal::Status configure(const SafetyLimits& limits) noexcept;
+
+  // Starts from a known safe setpoint (normally the measured positions).
+  // Clears the latch and the counters. Not real-time.
+  void reset(const std::array<hal::Vec2, hal::kGraspers>& at) noexcept;
+
+  // One cycle. `wanted`: the shaper's setpoints; `arm`: this cycle's arm read
+  // status and state; `observation_age_ns`: now minus the newest Observation's
+  // frame time (< 0: no observation needed this cycle). Writes the command to
+  // send into `out`. Real-time safe.
+  //   ok                    out = wanted, possibly limited (counters say how)
+  //   error(kStale)         observation too old: out holds the last setpoint
+  //   fail_safe(reason)     fault latched now or earlier: out holds the last safe
+  //                         setpoint; the caller must quick_stop() the arm
+  hal::Status filter(const hal::ArmCommand& wanted, hal::Status arm_status,
+                     const hal::ArmState& arm, std::int64_t observation_age_ns,
+                     hal::ArmCommand& out) noexcept;
+
+  // Latches a fault from outside (e.g. the operator, a plant blow-up). Real-time safe.
+  void latch(hal::Reason why) noexcept;
+
+  bool latched() const noexcept { return latched_; }
+  hal::Reason latched_reason() const noexcept { return latch_reason_; }
+  const SafetyCounters& counters() const noexcept { return counters_; }
+  const hal::ArmCommand& last_command() const noexcept { return last_; }
+  const SafetyLimits& limits() const noexcept { return lim_; }
+
+ private:
+  SafetyLimits lim_;
+  SafetyCounters counters_;
+  hal::ArmCommand last_;
+  bool latched_ = false;
+  hal::Reason latch_reason_ = hal::Reason::kNone;
+};
+
+}  // namespace tissueq::control

@@ -1,0 +1,122 @@
+#include "tissueq/control/safety.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tissueq::control {
+
+namespace {
+
+bool finite(const hal::ArmCommand& c) noexcept {
+  for (const auto& p : c.position_m) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+  }
+  return true;
+}
+
+hal::Reason arm_fault_reason(hal::Status arm_status, const hal::ArmState& arm) noexcept {
+  if (arm_status.is_fail_safe()) return arm_status.reason;
+  for (const auto& ax : arm.axes) {
+    if (ax.fault) return hal::Reason::kDeviceFault;
+    if (ax.following_error) return hal::Reason::kFollowingError;
+  }
+  return hal::Reason::kNone;
+}
+
+}  // namespace
+
+SafetyLimits limits_around(const std::array<hal::Vec2, hal::kGraspers>& rest, double half_box_m,
+                           double stretch_m, double max_step_m) noexcept {
+  SafetyLimits l;
+  for (int k = 0; k < hal::kGraspers; ++k) {
+    l.rest[k] = rest[k];
+    l.workspace[k].min = {rest[k].x - half_box_m, rest[k].y - half_box_m};
+    l.workspace[k].max = {rest[k].x + half_box_m, rest[k].y + half_box_m};
+  }
+  l.max_stretch_m = stretch_m;
+  l.max_step_m = max_step_m;
+  return l;
+}
+
+hal::Status SafetySupervisor::configure(const SafetyLimits& l) noexcept {
+  if (!(l.max_stretch_m > 0.0) || !(l.max_step_m > 0.0) || l.observation_timeout_ns <= 0) {
+    return hal::Status::error(hal::Reason::kInvalidArgument);
+  }
+  for (int k = 0; k < hal::kGraspers; ++k) {
+    const Box& b = l.workspace[k];
+    const hal::Vec2 r = l.rest[k];
+    if (!(b.min.x < b.max.x) || !(b.min.y < b.max.y) || r.x < b.min.x || r.x > b.max.x ||
+        r.y < b.min.y || r.y > b.max.y) {
+      return hal::Status::error(hal::Reason::kInvalidArgument);
+    }
+  }
+  lim_ = l;
+  return hal::Status::ok();
+}
+
+void SafetySupervisor::reset(const std::array<hal::Vec2, hal::kGraspers>& at) noexcept {
+  last_.position_m = at;
+  counters_ = {};
+  latched_ = false;
+  latch_reason_ = hal::Reason::kNone;
+}
+
+void SafetySupervisor::latch(hal::Reason why) noexcept {
+  if (!latched_) {
+    latched_ = true;
+    latch_reason_ = why;
+    ++counters_.faults;
+  }
+}
+
+hal::Status SafetySupervisor::filter(const hal::ArmCommand& wanted, hal::Status arm_status,
+                                     const hal::ArmState& arm, std::int64_t observation_age_ns,
+                                     hal::ArmCommand& out) noexcept {
+  const hal::Reason fault = arm_fault_reason(arm_status, arm);
+  if (fault != hal::Reason::kNone) latch(fault);
+  if (!latched_ && !finite(wanted)) latch(hal::Reason::kInvalidArgument);
+  if (latched_) {
+    out = last_;
+    return hal::Status::fail_safe(latch_reason_);
+  }
+  if (observation_age_ns > lim_.observation_timeout_ns) {
+    ++counters_.stale_holds;
+    out = last_;
+    return hal::Status::error(hal::Reason::kStale);
+  }
+  for (int k = 0; k < hal::kGraspers; ++k) {
+    hal::Vec2 p = wanted.position_m[k];
+    // Stretch: pull back onto the circle around the rest point.
+    const hal::Vec2 r = lim_.rest[k];
+    const double dx = p.x - r.x;
+    const double dy = p.y - r.y;
+    const double dist = std::hypot(dx, dy);
+    if (dist > lim_.max_stretch_m) {
+      const double s = lim_.max_stretch_m / dist;
+      p = {r.x + dx * s, r.y + dy * s};
+      ++counters_.stretch_clamps;
+    }
+    // Workspace box.
+    const Box& b = lim_.workspace[k];
+    const hal::Vec2 boxed{std::clamp(p.x, b.min.x, b.max.x), std::clamp(p.y, b.min.y, b.max.y)};
+    if (boxed.x != p.x || boxed.y != p.y) {
+      p = boxed;
+      ++counters_.workspace_clamps;
+    }
+    // Step: at most max_step_m from the last command, along the same direction.
+    const hal::Vec2 from = last_.position_m[k];
+    const double sx = p.x - from.x;
+    const double sy = p.y - from.y;
+    const double step = std::hypot(sx, sy);
+    if (step > lim_.max_step_m) {
+      const double s = lim_.max_step_m / step;
+      p = {from.x + sx * s, from.y + sy * s};
+      ++counters_.step_limits;
+    }
+    out.position_m[k] = p;
+  }
+  last_ = out;
+  return hal::Status::ok();
+}
+
+}  // namespace tissueq::control
