@@ -12,6 +12,14 @@ target_include_directories(tissueq_appkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/com
 target_link_libraries(tissueq_appkit PUBLIC nlohmann_json::nlohmann_json)
 tissueq_warnings(tissueq_appkit)
 
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+add_library(tissueq_plot STATIC plot/src/plot.cpp)
+add_library(tissueq::plot ALIAS tissueq_plot)
+target_include_directories(tissueq_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plot/include)
+target_include_directories(tissueq_plot SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(tissueq_plot PUBLIC tissueq::appkit ${OpenCV_LIBS})
+tissueq_warnings(tissueq_plot)
+
 add_executable(tissueq
   tissueq/main.cpp
   tissueq/cmd_bench.cpp

@@ -1,4 +1,4 @@
-foreach(dir hal control learning sim firmware_if vision)
+foreach(dir hal control learning sim firmware_if vision apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
