@@ -1,0 +1,16 @@
+# tissueq::learning — the paper's linear approximate Q-learner, its schedules,
+# features, PRNG, the baseline controllers and a toy plant. Core (no exceptions,
+# no RTTI), Eigen only: usable without any HAL, bus, camera or thread.
+tissueq_library(learning CORE
+  SOURCES
+    src/broyden_servo.cpp
+    src/q_learner.cpp
+    src/toy_plant.cpp
+  DEPS Eigen3::Eigen)
+
+# tissueq::learning_io — policy.json reading and writing. Not core: it wraps
+# nlohmann-json (which throws) and the file system.
+find_package(nlohmann_json REQUIRED)
+tissueq_library(learning_io
+  SOURCES src/policy_file.cpp
+  DEPS tissueq::learning nlohmann_json::nlohmann_json)

@@ -1,0 +1,93 @@
+#pragma once
+// The paper's 17 features (section II.B "Features"):
+//   f_i(s, a) = (d_kl - t_kl) * a_pq,  i = 1..16, k, p in {1, 2}, l, q in {x, y}
+//   f_17(s, a) = 1 if R(s) > success_reward and a is "both still", else 0.
+// Order used here (0-based index i - 1): 4 * j + m, with
+//   j = 2 (k - 1) + l  the error component  (d_1x-t_1x, d_1y-t_1y, d_2x-t_2x, d_2y-t_2y)
+//   m = 2 (p - 1) + q  the action component (a_1x, a_1y, a_2x, a_2y)
+// so f_1 = (d_1x - t_1x) a_1x, f_2 = (d_1x - t_1x) a_1y, ..., f_16 = (d_2y - t_2y) a_2y.
+//
+// The pixel errors of f_1..f_16 may be divided by error_scale_px (1 = the paper's
+// raw form). The reward and the f_17 test always use raw pixels.
+#include "tissueq/learning/reward.hpp"
+#include "tissueq/learning/types.hpp"
+
+namespace tissueq::learning {
+
+struct FeatureConfig {
+  // Divides the pixel errors in f_1..f_16. 1.0 is the paper's form; the default
+  // (100 px) keeps |f|^2 of order 1 so that the TD step is stable (docs/learning.md).
+  double error_scale_px = 200.0;
+  // f_17 fires when R(s) exceeds this (0.08: |e| < 12.5 px).
+  double success_reward = kPaperSuccessReward;
+
+  static constexpr FeatureConfig paper() noexcept { return {1.0, kPaperSuccessReward}; }
+  // A usable configuration: finite, positive scale and threshold.
+  bool valid() const noexcept {
+    return error_scale_px > 0.0 && error_scale_px < 1e12 && success_reward > 0.0 &&
+           success_reward < 1e12;
+  }
+};
+
+// What every feature evaluation of one state shares: computed once per state.
+struct StateFeatures {
+  Vec4 scaled_error = Vec4::Zero();  // e / error_scale_px
+  double reward = 0.0;               // R(s), raw pixels
+  bool success = false;              // R(s) > success_reward
+};
+
+// Real-time safe.
+inline StateFeatures state_features(const State& s, const FeatureConfig& cfg) noexcept {
+  const Vec4 e = s.error();
+  StateFeatures sf;
+  sf.reward = reward_of_error(e);
+  sf.success = sf.reward > cfg.success_reward;
+  sf.scaled_error = e / cfg.error_scale_px;
+  return sf;
+}
+
+// f(s, a) for a in [0, 25) (others are treated as the still action). Real-time safe.
+inline FeatureVector features(const StateFeatures& sf, int a) noexcept {
+  const auto c = action_components(a);
+  FeatureVector f;
+  for (int j = 0; j < 4; ++j)
+    for (int m = 0; m < 4; ++m) f(4 * j + m) = sf.scaled_error(j) * c[static_cast<std::size_t>(m)];
+  f(16) = (sf.success && (a <= kStillAction || a >= kActions)) ? 1.0 : 0.0;
+  return f;
+}
+inline FeatureVector features(const State& s, int a, const FeatureConfig& cfg) noexcept {
+  return features(state_features(s, cfg), a);
+}
+
+// Q(s, a) for all 25 actions at once. Q = e_s' W a + w_17 f_17 where W(j, m) = w(4j+m):
+// g = W' e_s is computed once (16 multiply-adds), then each action adds or
+// subtracts at most two entries of g. Equal to w.dot(features(sf, a)) up to rounding.
+// Real-time safe.
+inline void q_all(const Weights& w, const StateFeatures& sf,
+                  std::array<double, kActions>& q) noexcept {
+  double g[4];
+  for (int m = 0; m < 4; ++m) {
+    g[m] = w(m) * sf.scaled_error(0) + w(4 + m) * sf.scaled_error(1) +
+           w(8 + m) * sf.scaled_error(2) + w(12 + m) * sf.scaled_error(3);
+  }
+  // Per grasper, the contribution of each of its 5 moves.
+  const double h1[kMoves] = {0.0, g[0], -g[0], g[1], -g[1]};
+  const double h2[kMoves] = {0.0, g[2], -g[2], g[3], -g[3]};
+  for (int m1 = 0; m1 < kMoves; ++m1)
+    for (int m2 = 0; m2 < kMoves; ++m2)
+      q[static_cast<std::size_t>(kMoves * m1 + m2)] = h1[m1] + h2[m2];
+  if (sf.success) q[kStillAction] += w(16);
+}
+
+// Index of the largest entry; ties go to the lowest index (deterministic).
+// NaN entries never win. Real-time safe.
+inline int argmax_lowest(const std::array<double, kActions>& q) noexcept {
+  int best = 0;
+  for (int a = 1; a < kActions; ++a)
+    if (q[static_cast<std::size_t>(a)] > q[static_cast<std::size_t>(best)] ||
+        (q[static_cast<std::size_t>(best)] != q[static_cast<std::size_t>(best)]))
+      best = a;
+  return best;
+}
+
+}  // namespace tissueq::learning

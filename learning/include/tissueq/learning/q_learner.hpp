@@ -1,0 +1,137 @@
+#pragma once
+// The paper's linear approximate Q-learner (section II.B, Algorithm 1):
+//   Q(s, a; w) = w . f(s, a),  w in R^17 initialised uniformly in [-0.5, 0.5]
+//   TD update (equation 4):  w += alpha * (r + gamma * max_a' Q(s', a') - Q(s, a)) * f(s, a)
+// with epsilon-greedy selection on the paper's epsilon-decreasing schedule and
+// the cyclical learning rate of schedules.hpp.
+//
+// Real-time: every method is noexcept, allocation-free and bounded; the object is
+// fixed-size. Configure once (constructor / reset), then call from the cycle.
+//
+// Call pattern of one training action (Algorithm 1, lines 9-15):
+//   Decision d = learner.select(s);                  // epsilon-greedy at the current point
+//   ... take action d.action, observe s' ...
+//   StepResult r = learner.update(s, d.action, reward(s'), s', s'_valid);
+//   // update() advances the schedule point by one action, valid or not.
+// and of an episode: learner.begin_episode(n) before its first action.
+// Testing (greedy, epsilon = 0, alpha = 0): set_mode(Mode::kGreedyTest); select()
+// is then greedy and update() leaves w alone (it still reports q and td_error).
+#include <array>
+#include <cstdint>
+
+#include "tissueq/learning/features.hpp"
+#include "tissueq/learning/rng.hpp"
+#include "tissueq/learning/schedules.hpp"
+#include "tissueq/learning/types.hpp"
+
+namespace tissueq::learning {
+
+struct LearnerConfig {
+  FeatureConfig features{};
+  EpsilonSchedule epsilon{};
+  LearningRateSchedule learning_rate{};
+  double gamma = 0.9;
+  std::uint64_t seed = 1;  // weights' initialisation and exploration draws
+  // Once some |w_i| exceeds this (or is not finite) after an update, further
+  // updates stop and StepResult::diverged is set: the weights are then
+  // meaningless and the caller should stop training. 0: only the finite check.
+  double divergence_limit = 1e9;
+
+  // The paper's own form: raw pixel features, alpha = K / (K + n), not cyclical.
+  static LearnerConfig paper(double k = 1000.0) noexcept;
+  // nullptr when usable, else a static message naming the field at fault.
+  const char* validate() const noexcept;
+};
+
+enum class Mode : std::uint8_t {
+  kTrain = 0,       // epsilon-greedy selection, TD updates
+  kGreedyTest = 1,  // epsilon = 0, alpha = 0
+};
+
+// What select() chose and why (for logs).
+struct Decision {
+  int action = kStillAction;  // 0..24
+  double q = 0.0;             // Q(s, action)
+  double max_q = 0.0;         // max_a Q(s, a)
+  int greedy_action = kStillAction;
+  double epsilon = 0.0;   // the exploration probability used
+  bool explored = false;  // true: a random action was drawn
+};
+
+// What update() did (for logs).
+struct StepResult {
+  double q = 0.0;         // Q(s, a) before the update
+  double max_q_next = 0;  // max_a' Q(s', a')
+  double reward = 0.0;    // r as given
+  double td_error = 0.0;  // r + gamma * max_q_next - q
+  double alpha = 0.0;     // step size used (0 when not updated)
+  double epsilon = 0.0;   // epsilon at this schedule point
+  bool updated = false;   // false: halted (invalid observation, test mode, non-finite
+                          // td_error, or diverged earlier)
+  bool diverged = false;  // weights not finite or beyond divergence_limit
+};
+
+class QLearner {
+ public:
+  // Configures and initialises w from cfg.seed. A config that fails validate()
+  // is replaced by the default one (check validate() first; configured() tells).
+  explicit QLearner(const LearnerConfig& cfg = LearnerConfig{}) noexcept;
+
+  // Re-initialises w from the seed, the exploration stream and the schedule
+  // point (episode 0, action 0), mode kTrain. Not for the cycle (cheap, but it
+  // forgets what was learned).
+  void reset(const LearnerConfig& cfg) noexcept;
+  bool configured() const noexcept { return configured_; }
+  const LearnerConfig& config() const noexcept { return cfg_; }
+
+  // Starts episode n_episode (0-based): n_action = 0. Real-time safe.
+  void begin_episode(int n_episode) noexcept;
+  SchedulePoint point() const noexcept { return point_; }
+  // Moves to an explicit schedule point (resuming a run). Real-time safe.
+  void set_point(SchedulePoint p) noexcept { point_ = p; }
+
+  void set_mode(Mode m) noexcept { mode_ = m; }
+  Mode mode() const noexcept { return mode_; }
+
+  // Current epsilon and alpha (0 in test mode). Real-time safe.
+  double epsilon() const noexcept;
+  double alpha() const noexcept;
+
+  // Q(s, a) = w . f(s, a). Real-time safe.
+  double q(const State& s, int a) const noexcept;
+  // max_a Q(s, a); *argmax (if given) gets the greedy action, ties to the lowest
+  // index. Real-time safe.
+  double max_q(const State& s, int* argmax = nullptr) const noexcept;
+  // The greedy action of s (deterministic). Real-time safe.
+  int greedy(const State& s) const noexcept;
+
+  // Epsilon-greedy choice at the current schedule point (greedy in test mode).
+  // Draws from the learner's own stream. Real-time safe.
+  Decision select(const State& s) noexcept;
+
+  // One TD step (equation 4) for the transition (s, a, r, s'), then advances the
+  // schedule point by one action (n_action + 1). observation_valid = false (s' occluded or
+  // unreliable) halts the weight change but still advances the point, as the
+  // actions go on. Real-time safe.
+  StepResult update(const State& s, int a, double r, const State& s_next,
+                    bool observation_valid = true) noexcept;
+
+  const Weights& weights() const noexcept { return w_; }
+  // Loads weights (a policy file's); clears the divergence latch.
+  void set_weights(const Weights& w) noexcept {
+    w_ = w;
+    diverged_ = false;
+  }
+  bool diverged() const noexcept { return diverged_; }
+
+ private:
+  LearnerConfig cfg_{};
+  Weights w_ = Weights::Zero();
+  Rng rng_{};
+  SchedulePoint point_{};
+  Mode mode_ = Mode::kTrain;
+  bool configured_ = false;
+  bool diverged_ = false;
+};
+
+}  // namespace tissueq::learning

@@ -1,0 +1,117 @@
+#include "tissueq/learning/q_learner.hpp"
+
+#include <cmath>
+
+namespace tissueq::learning {
+
+LearnerConfig LearnerConfig::paper(double k) noexcept {
+  LearnerConfig c;
+  c.features = FeatureConfig::paper();
+  c.learning_rate = LearningRateSchedule::paper(k, c.epsilon.actions_per_episode);
+  return c;
+}
+
+const char* LearnerConfig::validate() const noexcept {
+  if (!features.valid())
+    return "features: error_scale_px and success_reward must be positive and finite";
+  if (!epsilon.valid())
+    return "epsilon: episodes and actions_per_episode must be > 0, min_epsilon in [0, 1]";
+  if (!learning_rate.valid())
+    return "learning_rate: need k > 0, 0 < gain < 1e6, cycle_actions >= 0, low_ratio in [0, 1]";
+  if (learning_rate.actions_per_episode != epsilon.actions_per_episode)
+    return "learning_rate.actions_per_episode must equal epsilon.actions_per_episode";
+  if (!(gamma >= 0.0 && gamma < 1.0)) return "gamma: must be in [0, 1)";
+  if (!(divergence_limit >= 0.0)) return "divergence_limit: must be >= 0";
+  return nullptr;
+}
+
+QLearner::QLearner(const LearnerConfig& cfg) noexcept {
+  reset(cfg);
+}
+
+void QLearner::reset(const LearnerConfig& cfg) noexcept {
+  configured_ = cfg.validate() == nullptr;
+  cfg_ = configured_ ? cfg : LearnerConfig{};
+  rng_.reseed(cfg_.seed);
+  // Algorithm 1, line 3: w_i ~ U[-0.5, 0.5], drawn first from the seed's stream.
+  for (int i = 0; i < kFeatures; ++i) w_(i) = rng_.uniform() - 0.5;
+  point_ = {};
+  mode_ = Mode::kTrain;
+  diverged_ = false;
+}
+
+void QLearner::begin_episode(int n_episode) noexcept {
+  point_ = {n_episode, 0};
+}
+
+double QLearner::epsilon() const noexcept {
+  return mode_ == Mode::kGreedyTest ? 0.0 : cfg_.epsilon.at(point_);
+}
+
+double QLearner::alpha() const noexcept {
+  return mode_ == Mode::kGreedyTest ? 0.0 : cfg_.learning_rate.at(point_);
+}
+
+double QLearner::q(const State& s, int a) const noexcept {
+  return w_.dot(features(s, a, cfg_.features));
+}
+
+double QLearner::max_q(const State& s, int* argmax) const noexcept {
+  std::array<double, kActions> qs;
+  q_all(w_, state_features(s, cfg_.features), qs);
+  const int best = argmax_lowest(qs);
+  if (argmax != nullptr) *argmax = best;
+  return qs[static_cast<std::size_t>(best)];
+}
+
+int QLearner::greedy(const State& s) const noexcept {
+  int best = kStillAction;
+  max_q(s, &best);
+  return best;
+}
+
+Decision QLearner::select(const State& s) noexcept {
+  std::array<double, kActions> qs;
+  q_all(w_, state_features(s, cfg_.features), qs);
+  Decision d;
+  d.greedy_action = argmax_lowest(qs);
+  d.max_q = qs[static_cast<std::size_t>(d.greedy_action)];
+  d.epsilon = epsilon();
+  d.action = d.greedy_action;
+  // Two draws per decision whatever the outcome, so that the stream (and thus a
+  // run) does not depend on how often exploration happened before.
+  const double u = rng_.uniform();
+  const int random_action = rng_.below(kActions);
+  if (mode_ == Mode::kTrain && u < d.epsilon) {
+    d.action = random_action;
+    d.explored = true;
+  }
+  d.q = qs[static_cast<std::size_t>(d.action)];
+  return d;
+}
+
+StepResult QLearner::update(const State& s, int a, double r, const State& s_next,
+                            bool observation_valid) noexcept {
+  StepResult out;
+  out.epsilon = epsilon();
+  out.reward = r;
+  const StateFeatures sf = state_features(s, cfg_.features);
+  const FeatureVector f = features(sf, a);
+  out.q = w_.dot(f);
+  out.max_q_next = max_q(s_next);
+  out.td_error = r + cfg_.gamma * out.max_q_next - out.q;
+  const bool finite = std::isfinite(out.td_error) && std::isfinite(r);
+  if (mode_ == Mode::kTrain && observation_valid && finite && !diverged_) {
+    out.alpha = alpha();
+    w_ += (out.alpha * out.td_error) * f;
+    out.updated = true;
+    const double w_max = w_.cwiseAbs().maxCoeff();
+    diverged_ =
+        !std::isfinite(w_max) || (cfg_.divergence_limit > 0.0 && w_max > cfg_.divergence_limit);
+  }
+  out.diverged = diverged_;
+  ++point_.n_action;
+  return out;
+}
+
+}  // namespace tissueq::learning

@@ -1,0 +1,184 @@
+// The learner: one TD update by hand, halting, test mode, determinism, no allocation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "alloc_guard.hpp"
+#include "tissueq/learning/q_learner.hpp"
+#include "tissueq/learning/reward.hpp"
+#include "tissueq/learning/toy_plant.hpp"
+
+using namespace tissueq::learning;
+
+namespace {
+
+State make_state(double t1x, double t1y, double t2x, double t2y) {
+  State s;
+  s.t = {Eigen::Vector2d(t1x, t1y), Eigen::Vector2d(t2x, t2y)};
+  s.d = {Eigen::Vector2d(103, 98), Eigen::Vector2d(201, 204)};
+  return s;
+}
+
+Weights ramp() {
+  Weights w;
+  for (int i = 0; i < kFeatures; ++i) w(i) = 0.01 * (i + 1);
+  return w;
+}
+
+}  // namespace
+
+TEST(QLearner, WeightsStartUniformInHalfUnitAndDependOnTheSeed) {
+  LearnerConfig cfg;
+  cfg.seed = 11;
+  const QLearner a(cfg);
+  ASSERT_TRUE(a.configured());
+  EXPECT_LE(a.weights().maxCoeff(), 0.5);
+  EXPECT_GE(a.weights().minCoeff(), -0.5);
+  // The first draw of seed 11's stream, minus 0.5.
+  Rng r(11);
+  EXPECT_DOUBLE_EQ(a.weights()(0), r.uniform() - 0.5);
+  cfg.seed = 12;
+  EXPECT_NE(QLearner(cfg).weights(), a.weights());
+}
+
+TEST(QLearner, InvalidConfigIsReportedAndReplaced) {
+  LearnerConfig cfg;
+  cfg.gamma = 1.5;
+  EXPECT_STREQ(cfg.validate(), "gamma: must be in [0, 1)");
+  EXPECT_FALSE(QLearner(cfg).configured());
+  cfg = LearnerConfig{};
+  cfg.features.error_scale_px = 0;
+  EXPECT_NE(cfg.validate(), nullptr);
+  EXPECT_EQ(LearnerConfig{}.validate(), nullptr);
+  EXPECT_EQ(LearnerConfig::paper().validate(), nullptr);
+}
+
+TEST(QLearner, OneTdUpdateByHand) {
+  QLearner l(LearnerConfig::paper(1000.0));  // raw features, alpha = K / (K + n), gamma 0.9
+  l.set_weights(ramp());
+  l.set_point({2, 100});                               // n = 500: alpha = 1000 / 1500
+  const State s = make_state(100, 100, 200, 200);      // e = (3, -2, 1, 4)
+  const State s_next = make_state(102, 99, 201, 203);  // e' = (1, -1, 0, 1)
+  // Q(s, 8) = 1.26 (test_features). max_a' Q(s', a'): g = W'e' = (.09, .10, .11, .12),
+  // best moves g1 +y (.10) and g2 +y (.12): a' = 5*3 + 3 = 18, Q = .22 > Q(s', 0) = .17.
+  int best = -1;
+  EXPECT_NEAR(l.max_q(s_next, &best), 0.22, 1e-12);
+  EXPECT_EQ(best, 18);
+  const double r = reward(s_next);
+  EXPECT_DOUBLE_EQ(r, 1.0 / std::sqrt(3.0 + 1e-8));
+  const StepResult out = l.update(s, 8, r, s_next, true);
+  const double td = r + 0.9 * 0.22 - 1.26;
+  const double alpha = 1000.0 / 1500.0;
+  EXPECT_TRUE(out.updated);
+  EXPECT_FALSE(out.diverged);
+  EXPECT_NEAR(out.q, 1.26, 1e-12);
+  EXPECT_NEAR(out.max_q_next, 0.22, 1e-12);
+  EXPECT_NEAR(out.td_error, td, 1e-12);
+  EXPECT_DOUBLE_EQ(out.alpha, alpha);
+  EXPECT_DOUBLE_EQ(out.epsilon, 0.75);
+  const double f[kFeatures] = {3, 0, 0, 3, -2, 0, 0, -2, 1, 0, 0, 1, 4, 0, 0, 4, 0};
+  for (int i = 0; i < kFeatures; ++i)
+    EXPECT_NEAR(l.weights()(i), 0.01 * (i + 1) + alpha * td * f[i], 1e-12) << i;
+  EXPECT_EQ(l.point().n_action, 101);  // advanced by one action
+}
+
+TEST(QLearner, InvalidObservationHaltsTheUpdateButNotTheSchedule) {
+  QLearner l(LearnerConfig::paper());
+  l.set_weights(ramp());
+  const State s = make_state(100, 100, 200, 200);
+  const State s_next = make_state(102, 99, 201, 203);
+  const StepResult out = l.update(s, 8, reward(s_next), s_next, false);
+  EXPECT_FALSE(out.updated);
+  EXPECT_EQ(out.alpha, 0.0);
+  EXPECT_EQ(l.weights(), ramp());
+  EXPECT_EQ(l.point().n_action, 1);
+  // Valid again: updates resume.
+  EXPECT_TRUE(l.update(s, 8, reward(s_next), s_next, true).updated);
+  EXPECT_NE(l.weights(), ramp());
+}
+
+TEST(QLearner, NonFiniteRewardIsNotLearned) {
+  QLearner l(LearnerConfig::paper());
+  l.set_weights(ramp());
+  const State s = make_state(100, 100, 200, 200);
+  EXPECT_FALSE(l.update(s, 8, std::nan(""), s, true).updated);
+  EXPECT_EQ(l.weights(), ramp());
+}
+
+TEST(QLearner, GreedyTestModeNeitherExploresNorLearns) {
+  LearnerConfig cfg;
+  QLearner l(cfg);
+  l.set_weights(ramp());
+  l.set_mode(Mode::kGreedyTest);
+  const State s = make_state(100, 100, 200, 200);
+  EXPECT_EQ(l.epsilon(), 0.0);
+  EXPECT_EQ(l.alpha(), 0.0);
+  for (int i = 0; i < 100; ++i) {
+    const Decision d = l.select(s);
+    EXPECT_FALSE(d.explored);
+    EXPECT_EQ(d.action, l.greedy(s));
+  }
+  const StepResult out = l.update(s, 3, 0.5, s, true);
+  EXPECT_FALSE(out.updated);
+  EXPECT_EQ(l.weights(), ramp());
+}
+
+TEST(QLearner, EpsilonOneExploresAlwaysAndDrawsAreReproducible) {
+  QLearner a{LearnerConfig{}}, b{LearnerConfig{}};
+  const State s = make_state(100, 100, 200, 200);
+  int explored = 0;
+  for (int i = 0; i < 50; ++i) {
+    const Decision da = a.select(s), db = b.select(s);
+    EXPECT_EQ(da.action, db.action);
+    EXPECT_DOUBLE_EQ(da.epsilon, 1.0);  // point (0, 0) until update() advances it
+    explored += da.explored;
+  }
+  EXPECT_GE(explored, 49);  // u < 1 except with probability 2^-53 per draw
+}
+
+TEST(QLearner, SameSeedSameRunDifferentSeedDifferentRun) {
+  LearnerConfig cfg;
+  cfg.seed = 77;
+  const ToyTrial a = run_toy_trial(cfg, 5), b = run_toy_trial(cfg, 5);
+  EXPECT_EQ(a.weights, b.weights);  // bit for bit
+  EXPECT_EQ(a.final_error_px, b.final_error_px);
+  cfg.seed = 78;
+  EXPECT_NE(run_toy_trial(cfg, 5).weights, a.weights);
+}
+
+TEST(QLearner, DivergenceLatchStopsUpdates) {
+  LearnerConfig cfg = LearnerConfig::paper(1000.0);
+  cfg.divergence_limit = 10.0;
+  QLearner l(cfg);
+  Weights w = Weights::Constant(9.0);
+  l.set_weights(w);
+  const State s = make_state(100, 100, 200, 200);
+  const State far = make_state(-900, 900, 1200, -800);
+  const StepResult first = l.update(s, 8, 1.0, far, true);  // big td error, alpha 1
+  EXPECT_TRUE(first.updated);
+  EXPECT_TRUE(first.diverged);
+  const Weights after = l.weights();
+  const StepResult second = l.update(s, 8, 1.0, far, true);
+  EXPECT_FALSE(second.updated);
+  EXPECT_TRUE(second.diverged);
+  EXPECT_EQ(l.weights(), after);
+  l.set_weights(w);
+  EXPECT_FALSE(l.diverged());
+}
+
+TEST(QLearner, SelectAndUpdateDoNotAllocate) {
+  QLearner l{LearnerConfig{}};
+  ToyPlant plant(3);
+  State s = plant.state();
+  tissueq::test::AllocGuard guard;
+  for (int i = 0; i < 1000; ++i) {
+    const Decision d = l.select(s);
+    const State& next = plant.step(d.action);
+    const StepResult r = l.update(s, d.action, reward(next), next, (i % 7) != 0);
+    (void)r;
+    s = next;
+    (void)l.q(s, i % kActions);
+    (void)l.max_q(s);
+  }
+  EXPECT_EQ(guard.count(), 0u);
+}
