@@ -3,10 +3,11 @@
 tissueq_library(control CORE
   SOURCES
     src/action_mapper.cpp
+    src/controller.cpp
     src/latency_histogram.cpp
     src/lockstep_executor.cpp
     src/observation.cpp
     src/realtime_executor.cpp
     src/safety.cpp
     src/setpoint_shaper.cpp
-  DEPS tissueq::hal Threads::Threads)
+  DEPS tissueq::hal tissueq::learning Threads::Threads)

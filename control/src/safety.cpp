@@ -69,6 +69,27 @@ void SafetySupervisor::latch(hal::Reason why) noexcept {
   }
 }
 
+hal::Vec2 SafetySupervisor::limit_target(int k, hal::Vec2 p) noexcept {
+  // Stretch: pull back onto the circle around the rest point.
+  const hal::Vec2 r = lim_.rest[k];
+  const double dx = p.x - r.x;
+  const double dy = p.y - r.y;
+  const double dist = std::hypot(dx, dy);
+  if (dist > lim_.max_stretch_m) {
+    const double s = lim_.max_stretch_m / dist;
+    p = {r.x + dx * s, r.y + dy * s};
+    ++counters_.stretch_clamps;
+  }
+  // Workspace box.
+  const Box& b = lim_.workspace[k];
+  const hal::Vec2 boxed{std::clamp(p.x, b.min.x, b.max.x), std::clamp(p.y, b.min.y, b.max.y)};
+  if (boxed.x != p.x || boxed.y != p.y) {
+    p = boxed;
+    ++counters_.workspace_clamps;
+  }
+  return p;
+}
+
 hal::Status SafetySupervisor::filter(const hal::ArmCommand& wanted, hal::Status arm_status,
                                      const hal::ArmState& arm, std::int64_t observation_age_ns,
                                      hal::ArmCommand& out) noexcept {
@@ -85,24 +106,7 @@ hal::Status SafetySupervisor::filter(const hal::ArmCommand& wanted, hal::Status 
     return hal::Status::error(hal::Reason::kStale);
   }
   for (int k = 0; k < hal::kGraspers; ++k) {
-    hal::Vec2 p = wanted.position_m[k];
-    // Stretch: pull back onto the circle around the rest point.
-    const hal::Vec2 r = lim_.rest[k];
-    const double dx = p.x - r.x;
-    const double dy = p.y - r.y;
-    const double dist = std::hypot(dx, dy);
-    if (dist > lim_.max_stretch_m) {
-      const double s = lim_.max_stretch_m / dist;
-      p = {r.x + dx * s, r.y + dy * s};
-      ++counters_.stretch_clamps;
-    }
-    // Workspace box.
-    const Box& b = lim_.workspace[k];
-    const hal::Vec2 boxed{std::clamp(p.x, b.min.x, b.max.x), std::clamp(p.y, b.min.y, b.max.y)};
-    if (boxed.x != p.x || boxed.y != p.y) {
-      p = boxed;
-      ++counters_.workspace_clamps;
-    }
+    hal::Vec2 p = limit_target(k, wanted.position_m[k]);
     // Step: at most max_step_m from the last command, along the same direction.
     const hal::Vec2 from = last_.position_m[k];
     const double sx = p.x - from.x;

@@ -125,3 +125,13 @@ TEST(Safety, RejectsBadLimitsAndDoesNotAllocate) {
   }
   EXPECT_EQ(g.count(), 0u);
 }
+
+TEST(Safety, LimitTargetKeepsMoveTargetsInsideAndCounts) {
+  auto s = make(0.005, 0.02, 1.0);
+  const hal::Vec2 inside = s.limit_target(0, {0.031, 0.051});
+  EXPECT_DOUBLE_EQ(inside.x, 0.031);
+  EXPECT_EQ(s.counters().total(), 0u);
+  const hal::Vec2 out = s.limit_target(1, {0.080, 0.050});
+  EXPECT_DOUBLE_EQ(out.x, 0.066 + 0.005);
+  EXPECT_EQ(s.counters().workspace_clamps, 1u);
+}

@@ -69,6 +69,15 @@ class SafetySupervisor {
                      const hal::ArmState& arm, std::int64_t observation_age_ns,
                      hal::ArmCommand& out) noexcept;
 
+  // Pulls a move's target for grasper k into the allowed set (stretch circle,
+  // then workspace box), counting the intervention, so that the controller never
+  // aims outside what filter() would pass. Real-time safe.
+  hal::Vec2 limit_target(int k, hal::Vec2 p) noexcept;
+
+  // Moves the last safe setpoint to `at` (an episode reset that moved the
+  // graspers) keeping counters and latch. Real-time safe.
+  void rebase(const std::array<hal::Vec2, hal::kGraspers>& at) noexcept { last_.position_m = at; }
+
   // Latches a fault from outside (e.g. the operator, a plant blow-up). Real-time safe.
   void latch(hal::Reason why) noexcept;
 

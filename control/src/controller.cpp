@@ -1,0 +1,223 @@
+#include "tissueq/control/controller.hpp"
+
+#include <cmath>
+
+#include "tissueq/learning/reward.hpp"
+
+namespace tissueq::control {
+
+namespace {
+
+std::int64_t seconds_to_ns(double s) noexcept {
+  return static_cast<std::int64_t>(std::llround(s * 1e9));
+}
+
+ActionMoves moves_of(int action) noexcept {
+  const auto c = learning::action_components(action);
+  ActionMoves m;
+  m[0] = {static_cast<std::int8_t>(c[0]), static_cast<std::int8_t>(c[1])};
+  m[1] = {static_cast<std::int8_t>(c[2]), static_cast<std::int8_t>(c[3])};
+  return m;
+}
+
+}  // namespace
+
+hal::Status Controller::configure(const ControllerConfig& cfg,
+                                  const SafetyLimits& limits) noexcept {
+  const bool counts_ok = cfg.episodes > 0 && cfg.actions_per_episode > 0 && cfg.test_actions > 0;
+  const bool times_ok = cfg.move_s > 0 && cfg.settle_s >= 0 && cfg.observation_timeout_ns > 0;
+  if (!counts_ok || !times_ok) return hal::Status::error(hal::Reason::kInvalidArgument);
+  if (!mapper_.configure(cfg.step_m).is_ok())
+    return hal::Status::error(hal::Reason::kInvalidArgument);
+  if (!shaper_.configure(cfg.shaper).is_ok())
+    return hal::Status::error(hal::Reason::kInvalidArgument);
+  // The supervisor's step limit must let the shaped setpoints through.
+  if (limits.max_step_m < shaper_.max_step_m())
+    return hal::Status::error(hal::Reason::kInvalidArgument);
+  SafetyLimits lim = limits;
+  lim.observation_timeout_ns = cfg.observation_timeout_ns;  // one watchdog, set here
+  if (!safety_.configure(lim).is_ok()) return hal::Status::error(hal::Reason::kInvalidArgument);
+  cfg_ = cfg;
+  safety_.reset(limits.rest);
+  learner_.set_mode(cfg.train ? learning::Mode::kTrain : learning::Mode::kGreedyTest);
+  summary_ = {};
+  phase_ = Phase::kStartEpisode;
+  episode_ = 0;
+  return hal::Status::ok();
+}
+
+learning::State Controller::state_from(const Observation& o) noexcept {
+  learning::State s;
+  for (int k = 0; k < kTtps; ++k) {
+    // An invalid TTP keeps its last known position: the choice of the next
+    // action goes on (the paper: vision is restored by the policy's own
+    // actions); only the weight update is halted.
+    if (o.ttp[k].valid) last_ttp_[k] = {o.ttp[k].u, o.ttp[k].v};
+    s.t[k] = {last_ttp_[k].x, last_ttp_[k].y};
+    s.d[k] = {cfg_.idp_px[k].x, cfg_.idp_px[k].y};
+  }
+  return s;
+}
+
+void Controller::start_episode(std::int64_t now) noexcept {
+  GrasperTargets start{};
+  const hal::Status st = hooks_.begin_episode(episode_, start);
+  if (!st.is_ok()) {
+    summary_.status = st;
+    phase_ = Phase::kFailed;
+    return;
+  }
+  targets_ = start;
+  shaper_.reset(start);
+  safety_.rebase(start);
+  if (cfg_.train) learner_.begin_episode(episode_);
+  n_action_ = 0;
+  have_prev_ = false;
+  prev_valid_ = false;
+  not_before_ns_ = now;
+  wait_since_ns_ = now;
+  hooks_.request_observation(now);
+  phase_ = Phase::kAwaitObservation;
+}
+
+bool Controller::decide(const Observation& o, std::int64_t now) noexcept {
+  const learning::State s = state_from(o);
+  const bool valid = o.all_valid();
+  const double r = learning::reward(s);
+  DecisionRecord rec;
+  rec.t_ns = now;
+  rec.episode = episode_;
+  rec.index = n_action_;
+  rec.reward = r;
+  rec.error_px = learning::error_norm_of_reward(r);
+  rec.occluded = !valid;
+  rec.ttp_px = {s.t[0].x(), s.t[0].y(), s.t[1].x(), s.t[1].y()};
+  rec.grasper_m = shaper_.position();
+  ++summary_.decisions;
+  if (!valid) ++summary_.occluded;
+  summary_.final_error_px = rec.error_px;
+  summary_.final_reward = r;
+  summary_.success = r > learner_.config().features.success_reward;
+
+  if (have_prev_) {
+    const bool update_valid = valid && prev_valid_;
+    const learning::StepResult step = learner_.update(s_prev_, a_prev_, r, s, update_valid);
+    rec.action = a_prev_;
+    rec.q = step.q;
+    rec.td_error = step.td_error;
+    rec.alpha = step.alpha;
+    rec.epsilon = step.epsilon;
+    rec.updated = step.updated;
+    if (cfg_.train && !update_valid) ++summary_.updates_halted;
+    if (step.diverged) summary_.diverged = true;
+  }
+
+  const int budget = cfg_.train ? cfg_.actions_per_episode : cfg_.test_actions;
+  bool episode_over = n_action_ >= budget;
+  learning::Decision d{};
+  if (!episode_over) {
+    d = learner_.select(s);
+    if (!cfg_.train && cfg_.stop_when_done && summary_.success &&
+        d.action == learning::kStillAction) {
+      summary_.actions_to_success = n_action_;
+      episode_over = true;
+    }
+  }
+  if (!episode_over) {
+    rec.next_action = d.action;
+    rec.explored = d.explored;
+    if (rec.action < 0) rec.epsilon = d.epsilon;
+  }
+  if (have_prev_ || !cfg_.train) records_.push(rec);
+  if (episode_over) {
+    ++episode_;
+    if (!cfg_.train || episode_ >= cfg_.episodes || summary_.diverged) {
+      phase_ = Phase::kDone;
+      return false;
+    }
+    phase_ = Phase::kStartEpisode;
+    return true;
+  }
+
+  GrasperTargets next{};
+  (void)mapper_.apply(moves_of(d.action), targets_, next);  // d.action is always a valid index
+  // Aim only where the supervisor lets the graspers go: a target beyond a limit
+  // would make later moves back do nothing (a state the learner cannot see).
+  for (int k = 0; k < hal::kGraspers; ++k) targets_[k] = safety_.limit_target(k, next[k]);
+  shaper_.set_target(targets_);
+  s_prev_ = s;
+  a_prev_ = d.action;
+  prev_valid_ = valid;
+  have_prev_ = true;
+  ++n_action_;
+  phase_end_ns_ = now + seconds_to_ns(cfg_.move_s);
+  phase_ = Phase::kMoving;
+  return true;
+}
+
+CycleOutcome Controller::cycle(const CycleContext& ctx) noexcept {
+  const std::int64_t now = ctx.now_ns;
+  const hal::Status arm_status = arm_.read(arm_state_);
+
+  switch (phase_) {
+    case Phase::kStartEpisode:
+      start_episode(now);
+      break;
+    case Phase::kAwaitObservation: {
+      Observation o;
+      if (obs_.take(o) && o.sequence != last_sequence_ && o.frame_stamp_ns >= not_before_ns_) {
+        last_sequence_ = o.sequence;
+        decide(o, now);
+      }
+      break;
+    }
+    case Phase::kMoving:
+      if (now >= phase_end_ns_) {
+        phase_end_ns_ = now + seconds_to_ns(cfg_.settle_s);
+        phase_ = Phase::kSettling;
+      }
+      break;
+    case Phase::kSettling:
+      if (now >= phase_end_ns_) {
+        not_before_ns_ = now;
+        wait_since_ns_ = now;
+        hooks_.request_observation(now);
+        phase_ = Phase::kAwaitObservation;
+      }
+      break;
+    case Phase::kDone:
+    case Phase::kFailed:
+      break;
+  }
+
+  if (phase_ == Phase::kFailed) {
+    (void)arm_.quick_stop();
+    return CycleOutcome::kDeactivate;
+  }
+  hal::ArmCommand wanted;
+  wanted.position_m = shaper_.step();
+  const std::int64_t age = phase_ == Phase::kAwaitObservation ? now - wait_since_ns_ : -1;
+  hal::ArmCommand cmd;
+  hal::Status st = safety_.filter(wanted, arm_status, arm_state_, age, cmd);
+  if (st.reason == hal::Reason::kStale) {
+    // No fresh observation for the whole timeout: the camera is gone.
+    safety_.latch(hal::Reason::kStale);
+    st = safety_.filter(wanted, arm_status, arm_state_, age, cmd);
+  }
+  if (st.is_fail_safe()) {
+    (void)arm_.quick_stop();
+    summary_.status = st;
+    phase_ = Phase::kFailed;
+    return CycleOutcome::kDeactivate;
+  }
+  const hal::Status wst = arm_.write(cmd);
+  if (wst.is_fail_safe()) {
+    (void)arm_.quick_stop();
+    summary_.status = wst;
+    phase_ = Phase::kFailed;
+    return CycleOutcome::kDeactivate;
+  }
+  return phase_ == Phase::kDone ? CycleOutcome::kFinished : CycleOutcome::kContinue;
+}
+
+}  // namespace tissueq::control

@@ -1,0 +1,284 @@
+// The controller's episode state machine on a fake arm and a linear "camera"
+// (pixels an affine function of the grasper setpoints), run by the lockstep
+// executor exactly as in simulation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "tissueq/control/controller.hpp"
+#include "tissueq/control/lockstep_executor.hpp"
+
+using namespace tissueq;
+using control::Controller;
+using control::CycleOutcome;
+using control::Observation;
+
+namespace {
+
+constexpr double kStep = 0.001;
+const control::GrasperTargets kStart{{{0.030, 0.048}, {0.066, 0.048}}};
+
+// Follows the setpoints exactly; can be told to fail.
+struct FakeArm final : hal::Arm {
+  hal::ArmCommand last{};
+  int writes = 0;
+  int quick_stops = 0;
+  double max_jump = 0.0;
+  bool fail = false;
+  bool skip_next = false;  // the write after an episode reset (the plant was reset)
+  hal::Status enable() noexcept override { return hal::Status::ok(); }
+  hal::Status disable() noexcept override { return hal::Status::ok(); }
+  hal::Status quick_stop() noexcept override {
+    ++quick_stops;
+    return hal::Status::ok();
+  }
+  hal::Status read(hal::ArmState& out) noexcept override {
+    out.position_m = last.position_m;
+    return fail ? hal::Status::fail_safe(hal::Reason::kHeartbeatLost) : hal::Status::ok();
+  }
+  hal::Status write(const hal::ArmCommand& cmd) noexcept override {
+    if (writes > 0 && !skip_next) {
+      for (int k = 0; k < 2; ++k) {
+        max_jump = std::max(max_jump, std::fabs(cmd.position_m[k].x - last.position_m[k].x));
+        max_jump = std::max(max_jump, std::fabs(cmd.position_m[k].y - last.position_m[k].y));
+      }
+    }
+    skip_next = false;
+    last = cmd;
+    ++writes;
+    return hal::Status::ok();
+  }
+};
+
+// Pixels = t0 + J * (g - g_start) / step, J a rotated and mirrored coupling.
+struct LinearCamera final : control::EpisodeHooks, control::SimulatedTime {
+  FakeArm* arm = nullptr;
+  hal::SimClock* clock = nullptr;
+  control::LatestMailbox<Observation>* box = nullptr;
+  int episodes_begun = 0;
+  bool pending = false;
+  bool deliver = true;
+  int occlude_every = 0;  // every n-th observation has TTP 2 invalid
+  std::uint64_t seq = 0;
+  double j[4][4] = {{0, 3.0, 0.8, 0}, {3.0, 0, 0, -0.7}, {0.9, 0, 0, 2.8}, {0, -0.6, 3.1, 0}};
+  double t0[4] = {300, 200, 340, 260};
+
+  hal::Status begin_episode(int, control::GrasperTargets& start) noexcept override {
+    ++episodes_begun;
+    start = kStart;
+    arm->last.position_m = kStart;
+    arm->skip_next = true;
+    return hal::Status::ok();
+  }
+  void request_observation(std::int64_t) noexcept override { pending = true; }
+  std::array<double, 4> pixels() const {
+    const double g[4] = {(arm->last.position_m[0].x - kStart[0].x) / kStep,
+                         (arm->last.position_m[0].y - kStart[0].y) / kStep,
+                         (arm->last.position_m[1].x - kStart[1].x) / kStep,
+                         (arm->last.position_m[1].y - kStart[1].y) / kStep};
+    std::array<double, 4> p{};
+    for (int r = 0; r < 4; ++r) {
+      p[r] = t0[r];
+      for (int c = 0; c < 4; ++c) p[r] += j[r][c] * g[c];
+    }
+    return p;
+  }
+  hal::Status advance(std::int64_t) noexcept override {
+    if (pending && deliver) {
+      pending = false;
+      const auto p = pixels();
+      Observation o;
+      o.sequence = ++seq;
+      o.frame_stamp_ns = clock->now_ns();
+      for (int k = 0; k < 2; ++k) {
+        o.ttp[k] = {p[2 * k], p[2 * k + 1], 50.0, true, control::TtpInvalid::kNone};
+      }
+      if (occlude_every > 0 && seq % occlude_every == 0) {
+        o.ttp[1].valid = false;
+        o.ttp[1].why = control::TtpInvalid::kTooSmall;
+      }
+      box->publish(o);
+    }
+    return hal::Status::ok();
+  }
+};
+
+struct Rig {
+  hal::SimClock clock;
+  FakeArm arm;
+  control::LatestMailbox<Observation> box;
+  LinearCamera cam;
+  learning::QLearner learner;
+  Controller::Records records;
+  std::unique_ptr<Controller> ctl;
+  control::ControllerConfig cfg;
+
+  explicit Rig(std::uint64_t seed, bool train = true, int episodes = 3, int actions = 40) {
+    learning::LearnerConfig lc;
+    lc.seed = seed;
+    lc.epsilon.episodes = episodes;
+    lc.epsilon.actions_per_episode = actions;
+    lc.learning_rate.actions_per_episode = actions;
+    learner.reset(lc);
+    cam.arm = &arm;
+    cam.clock = &clock;
+    cam.box = &box;
+    cfg.train = train;
+    cfg.episodes = episodes;
+    cfg.actions_per_episode = actions;
+    cfg.test_actions = actions;
+    cfg.step_m = kStep;
+    cfg.move_s = 0.02;
+    cfg.settle_s = 0.01;
+    cfg.idp_px = {{{310.0, 215.0}, {330.0, 250.0}}};
+    cfg.shaper = control::limits_for_move(kStep, cfg.move_s, 0.001);
+    cfg.observation_timeout_ns = 100'000'000;
+    ctl = std::make_unique<Controller>(arm, box, learner, cam, records);
+  }
+  control::SafetyLimits limits() const { return control::limits_around(kStart, 0.03, 0.03, 0.001); }
+  control::LockstepResult run(std::uint64_t max_cycles = 10'000'000) {
+    EXPECT_TRUE(ctl->configure(cfg, limits()).is_ok());
+    control::LockstepExecutor ex(clock, &cam, 1'000'000);
+    return ex.run(*ctl, max_cycles);
+  }
+  std::vector<control::DecisionRecord> drain() {
+    std::vector<control::DecisionRecord> out;
+    control::DecisionRecord r;
+    while (records.pop(r)) out.push_back(r);
+    return out;
+  }
+};
+
+}  // namespace
+
+TEST(Controller, TrainingRunsEpisodesTimesActionsDecisions) {
+  Rig rig(1, true, 3, 40);
+  const auto r = rig.run();
+  EXPECT_EQ(r.outcome, CycleOutcome::kFinished);
+  EXPECT_EQ(rig.cam.episodes_begun, 3);
+  const auto rows = rig.drain();
+  ASSERT_EQ(rows.size(), 120u) << "one row per action";
+  EXPECT_EQ(rig.ctl->summary().decisions, 3u * 41u) << "N+1 observations per episode";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].episode, static_cast<int>(i / 40));
+    EXPECT_EQ(rows[i].index, static_cast<int>(i % 40) + 1);
+    EXPECT_GE(rows[i].action, 0);
+    EXPECT_LT(rows[i].action, 25);
+    EXPECT_TRUE(rows[i].updated);
+    EXPECT_GT(rows[i].alpha, 0.0);
+  }
+  // Each decision costs move + settle (30 ms) plus the frame's cycle.
+  EXPECT_NEAR(static_cast<double>(r.end_ns) / 1e9, 3 * 41 * 0.031, 0.5);
+  EXPECT_EQ(rig.arm.quick_stops, 0);
+}
+
+TEST(Controller, SetpointsNeverJumpMoreThanTheShaperAllows) {
+  Rig rig(2, true, 2, 30);
+  rig.run();
+  const double max_step = control::limits_for_move(kStep, 0.02, 0.001).max_speed_m_s * 0.001;
+  EXPECT_LE(rig.arm.max_jump, max_step * (1 + 1e-9));
+  EXPECT_GT(rig.arm.max_jump, 0.5 * max_step) << "it moved";
+  EXPECT_EQ(rig.ctl->safety().counters().step_limits, 0u)
+      << "the shaper stays inside the supervisor";
+}
+
+TEST(Controller, OcclusionHaltsUpdatesButNotActions) {
+  Rig rig(3, true, 2, 30);
+  rig.cam.occlude_every = 4;
+  rig.run();
+  const auto rows = rig.drain();
+  ASSERT_EQ(rows.size(), 60u);
+  int occluded = 0;
+  for (const auto& row : rows) {
+    if (row.occluded) {
+      ++occluded;
+      EXPECT_FALSE(row.updated) << "no update into an occluded observation";
+    }
+  }
+  EXPECT_GT(occluded, 10);
+  EXPECT_GE(rig.ctl->summary().updates_halted, static_cast<std::uint64_t>(occluded));
+  EXPECT_EQ(rig.ctl->summary().occluded, static_cast<std::uint64_t>(rig.cam.seq / 4));
+}
+
+TEST(Controller, TrainedThenGreedyTestReachesTheGoalAndStops) {
+  // Train with the paper's budget on the linear camera, then test greedily.
+  Rig train(7, true, 10, 200);
+  ASSERT_EQ(train.run().outcome, CycleOutcome::kFinished);
+  Rig test(7, false, 1, 200);
+  test.learner.set_weights(train.learner.weights());
+  ASSERT_EQ(test.run().outcome, CycleOutcome::kFinished);
+  const auto& s = test.ctl->summary();
+  EXPECT_TRUE(s.success) << "final error " << s.final_error_px;
+  EXPECT_LT(s.final_error_px, 12.5);
+  ASSERT_GE(s.actions_to_success, 0) << "f17 ended the episode";
+  const auto rows = test.drain();
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows.front().action, -1) << "the first test row is the initial observation";
+  EXPECT_EQ(rows.size(), static_cast<std::size_t>(s.actions_to_success) + 1);
+  EXPECT_DOUBLE_EQ(rows.back().error_px, s.final_error_px);
+}
+
+TEST(Controller, ArmFailSafeQuickStopsWithinOneCycle) {
+  Rig rig(4, true, 2, 20);
+  ASSERT_TRUE(rig.ctl->configure(rig.cfg, rig.limits()).is_ok());
+  control::LockstepExecutor ex(rig.clock, &rig.cam, 1'000'000);
+  ASSERT_EQ(ex.run(*rig.ctl, 100).outcome, CycleOutcome::kContinue);
+  rig.arm.fail = true;
+  const int writes_before = rig.arm.writes;
+  const auto r = ex.run(*rig.ctl, 100);
+  EXPECT_EQ(r.outcome, CycleOutcome::kDeactivate);
+  EXPECT_EQ(r.cycles, 1u);
+  EXPECT_EQ(rig.arm.quick_stops, 1);
+  EXPECT_EQ(rig.arm.writes, writes_before) << "no setpoint after the fault";
+  EXPECT_EQ(rig.ctl->summary().status.reason, hal::Reason::kHeartbeatLost);
+  EXPECT_EQ(rig.ctl->phase(), control::Phase::kFailed);
+}
+
+TEST(Controller, NoObservationForTheTimeoutFailsSafe) {
+  Rig rig(5, true, 2, 20);
+  rig.cam.deliver = false;
+  const auto r = rig.run(10'000);
+  EXPECT_EQ(r.outcome, CycleOutcome::kDeactivate);
+  EXPECT_EQ(rig.ctl->summary().status.reason, hal::Reason::kStale);
+  EXPECT_NEAR(static_cast<double>(r.end_ns), 101e6, 2e6) << "timeout 100 ms";
+  EXPECT_EQ(rig.arm.quick_stops, 1);
+}
+
+TEST(Controller, SameSeedSameRecords) {
+  auto once = [](std::uint64_t seed) {
+    Rig rig(seed, true, 2, 50);
+    rig.run();
+    std::vector<std::pair<int, double>> v;
+    for (const auto& r : rig.drain()) v.emplace_back(r.action, r.reward);
+    return v;
+  };
+  EXPECT_EQ(once(11), once(11));
+  EXPECT_NE(once(11), once(12));
+}
+
+TEST(Controller, AWholeRunDoesNotAllocate) {
+  Rig rig(6, true, 2, 50);
+  ASSERT_TRUE(rig.ctl->configure(rig.cfg, rig.limits()).is_ok());
+  control::LockstepExecutor ex(rig.clock, &rig.cam, 1'000'000);
+  test::AllocGuard g;
+  const auto r = ex.run(*rig.ctl, 10'000'000);
+  const auto n = g.count();
+  EXPECT_EQ(r.outcome, CycleOutcome::kFinished);
+  EXPECT_EQ(n, 0u);
+}
+
+TEST(Controller, RejectsBadConfiguration) {
+  Rig rig(1);
+  auto cfg = rig.cfg;
+  cfg.episodes = 0;
+  EXPECT_FALSE(rig.ctl->configure(cfg, rig.limits()).is_ok());
+  cfg = rig.cfg;
+  cfg.step_m = -1;
+  EXPECT_FALSE(rig.ctl->configure(cfg, rig.limits()).is_ok());
+  auto lim = rig.limits();
+  lim.max_step_m = 1e-7;  // tighter than the shaper: every move would be cut
+  EXPECT_FALSE(rig.ctl->configure(rig.cfg, lim).is_ok());
+}
