@@ -86,8 +86,6 @@ hal::Status RealtimeExecutor::run(CycleTask& task, RealtimeResult& out) noexcept
     out.grants.fifo_errno = EPERM;
     pthread_attr_setinheritsched(&attr, PTHREAD_INHERIT_SCHED);
     rc = pthread_create(&th, &attr, &RealtimeExecutor::thread_main, this);
-  } else if (rc == 0 && cfg_.priority > 0) {
-    out.grants.fifo = true;
   }
   pthread_attr_destroy(&attr);
   if (rc == 0) pthread_join(th, nullptr);
@@ -104,6 +102,13 @@ void* RealtimeExecutor::thread_main(void* self) noexcept {
 void RealtimeExecutor::loop() noexcept {
   RealtimeResult& out = *out_;
   pthread_setname_np(pthread_self(), "tq-rt");
+  // Read the policy the thread really runs with (the creator must not write
+  // the grants while this thread reads them).
+  int policy = SCHED_OTHER;
+  sched_param sp{};
+  if (cfg_.priority > 0 && pthread_getschedparam(pthread_self(), &policy, &sp) == 0) {
+    out.grants.fifo = policy == SCHED_FIFO && sp.sched_priority == cfg_.priority;
+  }
   if (cfg_.cpu >= 0) {
     cpu_set_t set;
     CPU_ZERO(&set);
