@@ -1,0 +1,17 @@
+#include "tissueq/sim/scene.hpp"
+
+namespace tissueq::sim {
+
+Scene default_scene() {
+  Scene s;
+  s.name = "default";
+  s.graspers = {GrasperSpec{{8, 12}, 5.0}, GrasperSpec{{16, 12}, 5.0}};
+  s.targets = {TargetSpec{{10, 6}, 0.002}, TargetSpec{{14, 18}, 0.002}};
+  s.desired.from_offsets = true;
+  s.desired.from_grasper_offsets_m = {{{0.006, -0.004}, {-0.005, 0.006}}};
+  s.workspace.min_m = {0.004, 0.004};
+  s.workspace.max_m = {0.092, 0.092};
+  return s;
+}
+
+}  // namespace tissueq::sim
