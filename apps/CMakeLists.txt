@@ -16,7 +16,11 @@ add_executable(tissueq
   tissueq/main.cpp
   tissueq/cmd_bench.cpp
   tissueq/bench_loop.cpp
-  tissueq/cyclictest.cpp)
-target_link_libraries(tissueq PRIVATE tissueq::control tissueq::appkit CLI11::CLI11 Eigen3::Eigen)
+  tissueq/cyclictest.cpp
+  tissueq/cmd_render.cpp
+  tissueq/bench_sim.cpp)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+target_link_libraries(tissueq PRIVATE tissueq::control tissueq::appkit CLI11::CLI11 Eigen3::Eigen
+  tissueq::sim_io opencv_core opencv_imgproc opencv_imgcodecs)
 tissueq_warnings(tissueq)
 install(TARGETS tissueq RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

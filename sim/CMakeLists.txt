@@ -3,12 +3,18 @@
 # exceptions): the step path allocates nothing. Scene files are read by
 # tissueq::sim_io (yaml-cpp, throws SceneError) outside the core.
 find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 tissueq_library(sim CORE
   SOURCES
     src/tissue.cpp
     src/default_scene.cpp
-  DEPS tissueq::hal)
+    src/pinhole.cpp
+    src/renderer.cpp
+    src/desired.cpp
+  DEPS tissueq::hal
+  PRIVATE_DEPS PkgConfig::OSMESA)
 # sqrt without errno lets the link loops vectorise; results are unchanged.
 target_compile_options(tissueq_sim PRIVATE -fno-math-errno)
 

@@ -31,5 +31,8 @@ class Registry {
 // `tissueq bench ...`: the parent of every benchmark.
 CLI::App* register_bench(CLI::App& root, Registry& reg);
 void register_bench_loop(CLI::App& bench, Registry& reg);
+// `tissueq render` (cmd_render.cpp) and `tissueq bench sim` (bench_sim.cpp).
+void register_render(CLI::App& root, Registry& reg);
+void register_bench_sim(CLI::App& bench, Registry& reg);
 
 }  // namespace tissueq::cli

@@ -134,9 +134,12 @@ Scene Parser::parse(const YAML::Node& root) {
   for (std::size_t g = 0; g < kGraspers; ++g) {
     const std::string f = "graspers[" + std::to_string(g) + "]";
     lines_[f] = gl[g].Mark().line + 1;
-    only_keys(gl[g], f, {"node", "spring_n_per_m"});
+    only_keys(gl[g], f, {"node", "spring_n_per_m", "jaw_radius_nodes"});
     s.graspers[g].node = integers<2>(child(gl[g], "node", f + ".node", true), f + ".node");
     s.graspers[g].spring_n_per_m = req(gl[g], "spring_n_per_m", f + ".spring_n_per_m");
+    if (const YAML::Node n = child(gl[g], "jaw_radius_nodes", f + ".jaw_radius_nodes", false);
+        n.IsDefined())
+      s.graspers[g].jaw_radius_nodes = integer(n, f + ".jaw_radius_nodes");
   }
 
   const YAML::Node tl = child(root, "targets", "targets", true);
@@ -206,11 +209,13 @@ Scene Parser::parse(const YAML::Node& root) {
   s.workspace.min_m = {ts.spacing_m, ts.spacing_m};
   s.workspace.max_m = {ext_x - ts.spacing_m, ext_y - ts.spacing_m};
   if (const YAML::Node w = child(root, "workspace", "workspace", false); w.IsDefined()) {
-    only_keys(w, "workspace", {"min_m", "max_m", "grasper_height_m"});
+    only_keys(w, "workspace", {"min_m", "max_m", "grasper_height_m", "grasper_radius_m"});
     if (const YAML::Node n = child(w, "min_m", "workspace.min_m", false); n.IsDefined())
       s.workspace.min_m = numbers<2>(n, "workspace.min_m");
     if (const YAML::Node n = child(w, "max_m", "workspace.max_m", false); n.IsDefined())
       s.workspace.max_m = numbers<2>(n, "workspace.max_m");
+    s.workspace.grasper_radius_m =
+        opt(w, "grasper_radius_m", "workspace.grasper_radius_m", s.workspace.grasper_radius_m);
     s.workspace.grasper_height_m =
         opt(w, "grasper_height_m", "workspace.grasper_height_m", s.workspace.grasper_height_m);
   }

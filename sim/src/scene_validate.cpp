@@ -1,6 +1,7 @@
 // Range and cross-field checks of a scene (see scene_io.hpp).
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "tissueq/sim/scene_io.hpp"
 #include "tissueq/sim/tissue.hpp"
@@ -82,7 +83,31 @@ void Checker::run() const {
     on_grid(s_.graspers[static_cast<std::size_t>(g)].node, f + ".node");
     positive(s_.graspers[static_cast<std::size_t>(g)].spring_n_per_m, 1e5, f + ".spring_n_per_m",
              "N/m");
+    const auto& gs = s_.graspers[static_cast<std::size_t>(g)];
+    if (gs.jaw_radius_nodes < 0 || gs.jaw_radius_nodes > 1)
+      fail(f + ".jaw_radius_nodes", "must be 0 (the node) or 1 (its 3 x 3 patch)");
+    const int r = gs.jaw_radius_nodes;
+    if (lateral && (gs.node[0] - r <= 0 || gs.node[1] - r <= 0 || gs.node[0] + r >= nx - 1 ||
+                    gs.node[1] + r >= ny - 1))
+      fail(f + ".node", "the jaws would hold a node of a fixed lateral face");
   }
+  {
+    const auto& a = s_.graspers[0];
+    const auto& b = s_.graspers[1];
+    const int reach = a.jaw_radius_nodes + b.jaw_radius_nodes;
+    if (std::abs(a.node[0] - b.node[0]) <= reach && std::abs(a.node[1] - b.node[1]) <= reach &&
+        a.node != b.node)
+      fail("graspers[1].node", "its jaws overlap those of graspers[0]");
+  }
+  for (int g = 0; g < kGraspers; ++g)
+    for (int i = 0; i < kTargets; ++i) {
+      const auto& gs = s_.graspers[static_cast<std::size_t>(g)];
+      const auto& tn = s_.targets[static_cast<std::size_t>(i)].node;
+      if (tn != gs.node && std::abs(tn[0] - gs.node[0]) <= gs.jaw_radius_nodes &&
+          std::abs(tn[1] - gs.node[1]) <= gs.jaw_radius_nodes)
+        fail("targets[" + std::to_string(i) + "].node",
+             "lies inside the jaws of graspers[" + std::to_string(g) + "]");
+    }
   for (int i = 0; i < kTargets; ++i) {
     const std::string f = "targets[" + std::to_string(i) + "]";
     on_grid(s_.targets[static_cast<std::size_t>(i)].node, f + ".node");
@@ -117,6 +142,7 @@ void Checker::run() const {
            "the box must satisfy 0 <= min < max <= the sheet's extent (" + num(ext) + " m)");
   }
   positive(w.grasper_height_m, 0.05, "workspace.grasper_height_m", "m");
+  positive(w.grasper_radius_m, 0.02, "workspace.grasper_radius_m", "m");
   auto inside = [&](double x, double y) {
     return x >= w.min_m[0] && x <= w.max_m[0] && y >= w.min_m[1] && y <= w.max_m[1];
   };

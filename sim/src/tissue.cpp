@@ -82,8 +82,18 @@ Tissue::Tissue(const Scene& scene)
   add_family(0, 0, 2, kb);
   for (int g = 0; g < kGraspers; ++g) {
     const auto& gs = scene.graspers[static_cast<std::size_t>(g)];
-    tgp_node_[static_cast<std::size_t>(g)] = node_index(gs.node[0], gs.node[1], 0);
-    grasp_k_[static_cast<std::size_t>(g)] = static_cast<Real>(gs.spring_n_per_m);
+    const auto ug = static_cast<std::size_t>(g);
+    tgp_node_[ug] = node_index(gs.node[0], gs.node[1], 0);
+    const int r = std::clamp(gs.jaw_radius_nodes, 0, 1);
+    int count = 0;
+    for (int dj = -r; dj <= r; ++dj)
+      for (int di = -r; di <= r; ++di) {
+        const int i = gs.node[0] + di, j = gs.node[1] + dj;
+        if (i < 0 || j < 0 || i >= nx_ || j >= ny_) continue;
+        patch_[ug][static_cast<std::size_t>(count++)] = node_index(i, j, 0);
+      }
+    patch_count_[ug] = count;
+    grasp_k_[ug] = static_cast<Real>(gs.spring_n_per_m / count);
   }
   for (int t = 0; t < kTargets; ++t) {
     const auto& ts = scene.targets[static_cast<std::size_t>(t)];
@@ -206,13 +216,19 @@ void Tissue::substep(Real h) noexcept {
     scatter(len, f.offset, ty_.data(), fy_.data());
     scatter(len, f.offset, tz_.data(), fz_.data());
   }
-  for (int g = 0; g < kGraspers; ++g) {
-    const auto m = static_cast<std::size_t>(tgp_node_[static_cast<std::size_t>(g)]);
-    const Real kg = grasp_k_[static_cast<std::size_t>(g)];
-    const auto& p = grasper_[static_cast<std::size_t>(g)];
-    fx_[m] += kg * static_cast<Real>(p.x - x0_[m] - static_cast<double>(ux_[m]));
-    fy_[m] += kg * static_cast<Real>(p.y - y0_[m] - static_cast<double>(uy_[m]));
-    fz_[m] += kg * (-uz_[m]);
+  for (std::size_t g = 0; g < kGraspers; ++g) {
+    const Real kg = grasp_k_[g];
+    const auto c = static_cast<std::size_t>(tgp_node_[g]);
+    const auto& p = grasper_[g];
+    for (int q = 0; q < patch_count_[g]; ++q) {
+      // Target: the grasper plus this node's rest offset from the TGP.
+      const auto m = static_cast<std::size_t>(patch_[g][static_cast<std::size_t>(q)]);
+      fx_[m] +=
+          kg * static_cast<Real>(p.x + (x0_[m] - x0_[c]) - x0_[m] - static_cast<double>(ux_[m]));
+      fy_[m] +=
+          kg * static_cast<Real>(p.y + (y0_[m] - y0_[c]) - y0_[m] - static_cast<double>(uy_[m]));
+      fz_[m] += kg * (-uz_[m]);
+    }
   }
   const Real inv_m = Real{1} / mass_;
   integrate(n, h, inv_m, damping_, free_.data(), fx_.data(), vx_.data(), ux_.data());
@@ -269,13 +285,15 @@ double Tissue::potential_energy() const noexcept {
       e += 0.5 * f.k[a] * d * d;
     }
   }
-  for (int g = 0; g < kGraspers; ++g) {
-    const Vec3 p = tgp_position(g);
-    const auto& q = grasper_[static_cast<std::size_t>(g)];
-    const double zr = rest_position(tgp_node(g)).z;
-    const double d2 =
-        (q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y) + (zr - p.z) * (zr - p.z);
-    e += 0.5 * grasp_k_[static_cast<std::size_t>(g)] * d2;
+  for (std::size_t g = 0; g < kGraspers; ++g) {
+    const auto c = static_cast<std::size_t>(tgp_node_[g]);
+    for (int q = 0; q < patch_count_[g]; ++q) {
+      const auto m = static_cast<std::size_t>(patch_[g][static_cast<std::size_t>(q)]);
+      const double dx = grasper_[g].x + (x0_[m] - x0_[c]) - (x0_[m] + ux_[m]);
+      const double dy = grasper_[g].y + (y0_[m] - y0_[c]) - (y0_[m] + uy_[m]);
+      const double dz = uz_[m];
+      e += 0.5 * grasp_k_[g] * (dx * dx + dy * dy + dz * dz);
+    }
   }
   return e;
 }

@@ -65,8 +65,8 @@ TEST(TissuePhysics, EquilibriumMatchesHandCalculation) {
   sc.tissue.shear_stiffness_n_per_m = ks;
   sc.tissue.bending_stiffness_n_per_m = 50;  // only links fixed to fixed nodes on 3 x 3
   sc.tissue.damping = 20;
-  sc.graspers[0] = {{1, 1}, kg};
-  sc.graspers[1] = {{2, 2}, kg};  // on a fixed corner: pulls nothing
+  sc.graspers[0] = {{1, 1}, kg, 0};  // jaws on node (1, 1) alone
+  sc.graspers[1] = {{2, 2}, kg, 0};  // on a fixed corner: pulls nothing
   sc.targets[0] = {{1, 0}, 0.001};
   sc.targets[1] = {{0, 1}, 0.001};
   Tissue t(sc);

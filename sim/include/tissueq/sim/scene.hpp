@@ -36,6 +36,9 @@ struct TissueSpec {
 struct GrasperSpec {
   std::array<int, 2> node{0, 0};  // grasped node (i, j) on the top layer (TGP)
   double spring_n_per_m = 5.0;    // spring from the grasper to the grasped node
+  // added: the jaws hold the TGP (0) or the 3 x 3 nodes around it (1), the
+  // spring shared equally among them (see tissue.hpp).
+  int jaw_radius_nodes = 1;
 };
 
 struct TargetSpec {
@@ -76,7 +79,8 @@ struct TrainingSpec {
 struct WorkspaceSpec {
   std::array<double, 2> min_m{0.0, 0.0};
   std::array<double, 2> max_m{0.0, 0.0};
-  double grasper_height_m = 0.002;  // added: height of the grasper plane above the tissue
+  double grasper_height_m = 0.002;   // added: height of the grasper plane above the tissue
+  double grasper_radius_m = 0.0025;  // added: radius of the drawn instrument (jaw head, shaft)
 };
 
 struct Scene {

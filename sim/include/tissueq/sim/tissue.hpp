@@ -10,6 +10,10 @@
 // grasped node with a low-stiffness spring toward the grasper's (x, y) and the
 // node's rest height: the grasper plane lies above the tissue, its jaws reach
 // down to the surface; the spring is why small gaps show under large strain.
+// The jaws hold a patch (graspers[].jaw_radius_nodes: 0 = the TGP alone, 1 =
+// the 3 x 3 nodes around it): a single-node pull on a membrane deforms only a
+// spike around that node (the point-load singularity), a jaw-sized patch
+// spreads the deformation to the TTPs nearby as real tissue does.
 //
 // Integration: symplectic (semi-implicit) Euler, v += h*a; u += h*v, with a
 // fixed step dt split in `substeps` equal substeps h = dt/substeps.
@@ -146,7 +150,12 @@ class Tissue {
   Real mass_, damping_, gravity_;
   StabilityReport stability_;
   std::array<int, kGraspers> tgp_node_{};
-  std::array<Real, kGraspers> grasp_k_{};
+  // The jaw's patch: up to 3 x 3 top-layer nodes around the TGP, each held by
+  // spring/patch_count toward the grasper plus its rest offset from the TGP.
+  static constexpr int kMaxPatch = 9;
+  std::array<std::array<int, kMaxPatch>, kGraspers> patch_{};
+  std::array<int, kGraspers> patch_count_{};
+  std::array<Real, kGraspers> grasp_k_{};  // per patch node
   std::array<hal::Vec2, kGraspers> grasper_{};
   std::array<int, kTargets> ttp_node_{};
   std::vector<Family> families_;

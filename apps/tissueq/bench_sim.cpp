@@ -1,0 +1,161 @@
+// `tissueq bench sim`: the plant's cost. For 25x25x1, 50x50x1 and 100x100x1
+// sheets: microseconds per 1 ms step and the real-time factor (1 ms / step
+// time), and milliseconds per 640x480 OSMesa frame; each figure the median of
+// --rounds timed runs on one thread.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <vector>
+
+#include "commands.hpp"
+#include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/apps/progress.hpp"
+#include "tissueq/sim/camera.hpp"
+#include "tissueq/sim/scene_io.hpp"
+
+namespace tissueq::cli {
+
+namespace {
+
+struct BenchSimOptions {
+  int rounds = 7;
+  double step_seconds = 0.3;  // wall time of each timed run of steps (about)
+  int frames = 60;            // frames per timed run of renders
+  std::string scene;          // optional: tissue/camera parameters from this scene
+  std::string json;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// Graspers circling 3 mm around home: the sheet is always deforming.
+void move_graspers(sim::Tissue& t, int step) {
+  const double a = 2 * M_PI * step / 2000.0;
+  t.set_grasper_positions(
+      {{{t.grasper_home(0).x + 0.003 * std::cos(a), t.grasper_home(0).y + 0.003 * std::sin(a)},
+        {t.grasper_home(1).x - 0.003 * std::cos(a), t.grasper_home(1).y + 0.003 * std::sin(a)}}});
+}
+
+nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& o) {
+  sim::Scene s = base;
+  s.tissue.nodes = {n, n, 1};
+  // Same sheet layout scaled to the grid: grasped and marked nodes at the same
+  // fractions of the sheet, camera unchanged (spacing shrinks with n).
+  const double scale = (base.tissue.nodes[0] - 1.0) / (n - 1.0);
+  s.tissue.spacing_m = base.tissue.spacing_m * scale;
+  auto at = [&](int i) { return static_cast<int>(std::lround(i / scale)); };
+  for (auto& g : s.graspers) g.node = {at(g.node[0]), at(g.node[1])};
+  for (auto& t : s.targets) t.node = {at(t.node[0]), at(t.node[1])};
+  sim::Tissue tissue(s);
+  // Calibrate the run length to about step_seconds.
+  int steps = 200;
+  for (;;) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < steps; ++i) {
+      move_graspers(tissue, i);
+      tissue.step();
+    }
+    if (seconds_since(t0) > 0.05 || steps > (1 << 24)) {
+      steps = std::max(
+          200, static_cast<int>(steps * o.step_seconds / std::max(1e-6, seconds_since(t0))));
+      break;
+    }
+    steps *= 4;
+  }
+  std::vector<double> us;
+  for (int r = 0; r < o.rounds; ++r) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < steps; ++i) {
+      move_graspers(tissue, i);
+      tissue.step();
+    }
+    us.push_back(seconds_since(t0) * 1e6 / steps);
+  }
+  if (!tissue.finite()) throw std::runtime_error("bench sim: the plant blew up (NaN)");
+  sim::Renderer renderer(s);
+  if (!renderer.ok()) throw std::runtime_error("bench sim: cannot create an OSMesa context");
+  std::vector<std::uint8_t> px(
+      static_cast<std::size_t>(s.camera.resolution[0] * s.camera.resolution[1] * 3));
+  hal::FrameBuffer frame{px.data(), 0, 0, px.size()};
+  (void)renderer.render(tissue, frame);  // first frame: Mesa's set-up
+  std::vector<double> ms;
+  for (int r = 0; r < o.rounds; ++r) {
+    const auto t0 = Clock::now();
+    for (int f = 0; f < o.frames; ++f) {
+      tissue.step();
+      if (!renderer.render(tissue, frame).is_ok())
+        throw std::runtime_error("bench sim: render failed");
+    }
+    ms.push_back(seconds_since(t0) * 1e3 / o.frames);
+  }
+  const double step_us = median(us);
+  return {{"nodes", {n, n, 1}},
+          {"links", tissue.link_count()},
+          {"steps_per_run", steps},
+          {"step_us", step_us},
+          {"step_us_min", *std::min_element(us.begin(), us.end())},
+          {"realtime_factor", 1e3 * s.tissue.time_step_s / step_us},
+          {"ns_per_node_step", 1e3 * step_us / (n * n)},
+          {"render_ms", median(ms)},
+          {"resolution", {s.camera.resolution[0], s.camera.resolution[1]}}};
+}
+
+int run_bench_sim(const BenchSimOptions& o) {
+  if (o.rounds < 1 || o.rounds > 100) throw UsageError("--rounds: must be in [1, 100]");
+  if (o.step_seconds <= 0 || o.step_seconds > 60)
+    throw UsageError("--step-seconds: must be in (0, 60]");
+  if (o.frames < 1 || o.frames > 10000) throw UsageError("--frames: must be in [1, 10000]");
+  sim::Scene base = o.scene.empty() ? sim::default_scene() : sim::load_scene(o.scene);
+  if (o.scene.empty()) {  // the c1 material: soft sheet, stiffer grasper springs
+    base.tissue.stiffness_n_per_m = 10;
+    base.tissue.shear_stiffness_n_per_m = 10;
+    base.tissue.bending_stiffness_n_per_m = 2;
+    base.tissue.damping = 20;
+  }
+  nlohmann::json grids = nlohmann::json::array();
+  apps::ProgressBar bar("bench sim", 3);
+  int done = 0;
+  for (int n : {25, 50, 100}) {
+    grids.push_back(bench_grid(base, n, o));
+    bar.update(static_cast<std::uint64_t>(++done), std::to_string(n) + "x" + std::to_string(n));
+  }
+  bar.finish();
+  nlohmann::json j = {{"bench", "sim"},
+                      {"rounds", o.rounds},
+                      {"time_step_s", base.tissue.time_step_s},
+                      {"substeps", base.tissue.substeps},
+                      {"threads", 1},
+                      {"grids", grids}};
+  const std::string text = j.dump(2) + "\n";
+  std::cout << text;
+  if (!o.json.empty()) apps::write_file_atomic(o.json, text);
+  return 0;
+}
+
+}  // namespace
+
+void register_bench_sim(CLI::App& bench, Registry& reg) {
+  auto o = std::make_shared<BenchSimOptions>();
+  CLI::App* sub =
+      bench.add_subcommand("sim", "Plant step time, real-time factor and render time per frame");
+  sub->add_option("--rounds", o->rounds, "timed runs per figure (median reported)")
+      ->capture_default_str();
+  sub->add_option("--step-seconds", o->step_seconds, "wall time of each run of steps")
+      ->capture_default_str();
+  sub->add_option("--frames", o->frames, "frames per run of renders")->capture_default_str();
+  sub->add_option("--scene", o->scene, "take the tissue, graspers and camera from this scene");
+  sub->add_option("--json", o->json, "also write the figures to this file");
+  reg.add(sub, [o] { return run_bench_sim(*o); });
+}
+
+}  // namespace tissueq::cli

@@ -1,0 +1,119 @@
+#pragma once
+// The scene camera (unknown to the learner): a pinhole model for true TTP pixel
+// positions, and the OSMesa off-screen renderer for the frames the tracker sees.
+//
+// Pixel coordinates (u, v): u to the right, v down, row 0 at the top; pixel
+// centres at integers (OpenCV's convention), so the centroid of a blob's pixel
+// indices is directly comparable with project().
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "tissueq/hal/camera.hpp"
+#include "tissueq/hal/status.hpp"
+#include "tissueq/sim/scene.hpp"
+#include "tissueq/sim/tissue.hpp"
+
+namespace tissueq::sim {
+
+struct Pixel {
+  double u = 0.0;
+  double v = 0.0;
+};
+
+class PinholeCamera {
+ public:
+  // Precondition: a validated CameraSpec (up not parallel to the view direction).
+  explicit PinholeCamera(const CameraSpec& spec) noexcept;
+
+  int width() const noexcept { return width_; }
+  int height() const noexcept { return height_; }
+  double focal_px() const noexcept { return focal_px_; }
+
+  // World point -> pixel. Real-time safe: yes. A point behind the camera gives
+  // a pixel far outside the image (check in_image()).
+  Pixel project(const Vec3& world) const noexcept;
+  // Distance of a world point along the viewing axis (m); <= 0 behind the camera.
+  double depth(const Vec3& world) const noexcept;
+  bool in_image(const Pixel& p) const noexcept {
+    return p.u >= -0.5 && p.v >= -0.5 && p.u < width_ - 0.5 && p.v < height_ - 0.5;
+  }
+
+  // Column-major OpenGL matrices matching project() exactly.
+  std::array<double, 16> gl_view() const noexcept;
+  std::array<double, 16> gl_projection(double near_m, double far_m) const noexcept;
+
+ private:
+  int width_, height_;
+  double focal_px_;
+  Vec3 eye_, right_, up_, forward_;
+};
+
+// Colours of the rendered scene (RGB). The marker colour is flat (unlit), so a
+// pixel is "marker" iff it equals kMarkerRgb.
+inline constexpr std::array<std::uint8_t, 3> kMarkerRgb{0, 220, 0};
+inline constexpr std::array<std::uint8_t, 3> kIdpRgb{255, 40, 40};
+
+struct RenderOptions {
+  bool draw_grid = true;  // darker lines every 2 nodes, to show the deformation
+  // IDPs drawn as red rings: for frames shown to people only, never for the tracker.
+  bool draw_idps = false;
+  std::array<Pixel, kTargets> idps{};
+};
+
+// The off-screen renderer. OSMesa (Mesa's software GL, no display, no GPU)
+// draws into the caller's RGB buffer: the shaded tissue surface (normals from
+// the deformed mesh), the TTP markers as green discs that deform with the
+// tissue, and the graspers as grey instruments (a jaw head of
+// workspace.grasper_radius_m from just above the surface to the grasper plane,
+// then a shaft leaning out to -x for grasper 0 and +x for grasper 1) that
+// occlude what lies under them.
+//
+// Threads: an OSMesa context is current on one thread at a time; render()
+// makes it current on the calling thread, so a Renderer may move between
+// threads but must not be used by two at once. Not real-time: Mesa may
+// allocate on first use; steady-state frames allocate nothing on our side.
+class Renderer {
+ public:
+  explicit Renderer(const Scene& scene);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // False when the OSMesa context could not be created (render() then fails).
+  bool ok() const noexcept;
+  const PinholeCamera& camera() const noexcept { return camera_; }
+
+  // Draws the tissue's current state into `out` (width/height set by the call).
+  // ok: a frame is in out. error(kInvalidArgument): out.capacity is too small,
+  // or the tissue is not the scene's grid. error(kNotConfigured): no context.
+  // error(kIoError): OSMesa refused the buffer.
+  hal::Status render(const Tissue& tissue, hal::FrameBuffer& out,
+                     const RenderOptions& opt = {}) noexcept;
+
+  // After a render() of `tissue` into `frame`: TTP t is visible when its
+  // centre and four points at 0.7 of its radius project inside the image onto
+  // marker-coloured pixels (so a grasper or the border hiding part of it, or a
+  // TTP off-screen, makes it not visible).
+  bool ttp_visible(const Tissue& tissue, const hal::FrameBuffer& frame, int t) const noexcept;
+
+  // The true pixel position of TTP t: the projection of the marker's centre.
+  Pixel ttp_pixel(const Tissue& tissue, int t) const noexcept;
+
+ private:
+  struct Gl;
+  void draw_tissue(const Tissue& tissue, const RenderOptions& opt) noexcept;
+  void draw_markers(const Tissue& tissue) noexcept;
+  void draw_graspers(const Tissue& tissue) noexcept;
+  void draw_idps(const RenderOptions& opt) noexcept;
+
+  Scene scene_;
+  PinholeCamera camera_;
+  std::unique_ptr<Gl> gl_;
+  std::vector<float> vertex_, normal_;
+  std::vector<std::uint32_t> triangles_, grid_lines_;
+  std::vector<std::uint8_t> rgba_;  // OSMesa's colour buffer
+};
+
+}  // namespace tissueq::sim

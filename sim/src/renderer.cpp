@@ -1,0 +1,293 @@
+// OSMesa off-screen rendering of the tissue, the TTP markers and the graspers.
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "tissueq/sim/camera.hpp"
+
+namespace tissueq::sim {
+
+struct Renderer::Gl {
+  OSMesaContext ctx = nullptr;
+};
+
+namespace {
+
+constexpr int kFanSegments = 32;
+constexpr int kCylinderSegments = 24;
+constexpr double kMarkerLift_m = 3e-5;  // above the surface, against z-fighting
+constexpr double kJawBottom_m = 3e-4;   // jaw head's lowest point above the surface
+constexpr double kShaftLength_m = 0.12;
+constexpr double kShaftLean_rad = 0.5;  // ~29 degrees from vertical
+
+// Unit top-surface normal at node (i, j) from central differences of the
+// deformed mesh (one-sided at the border).
+Vec3 surface_normal(const Tissue& t, int i, int j) {
+  const int i0 = i > 0 ? i - 1 : i, i1 = i < t.nx() - 1 ? i + 1 : i;
+  const int j0 = j > 0 ? j - 1 : j, j1 = j < t.ny() - 1 ? j + 1 : j;
+  const Vec3 a = t.position(t.node_index(i0, j)), b = t.position(t.node_index(i1, j));
+  const Vec3 c = t.position(t.node_index(i, j0)), d = t.position(t.node_index(i, j1));
+  const Vec3 dx{b.x - a.x, b.y - a.y, b.z - a.z}, dy{d.x - c.x, d.y - c.y, d.z - c.z};
+  Vec3 n{dx.y * dy.z - dx.z * dy.y, dx.z * dy.x - dx.x * dy.z, dx.x * dy.y - dx.y * dy.x};
+  const double l = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+  if (l < 1e-30) return {0, 0, 1};
+  return {n.x / l, n.y / l, n.z / l};
+}
+
+// A capped cylinder of radius r from a to b (immediate mode; ~100 vertices).
+void cylinder(Vec3 a, Vec3 b, double r) {
+  Vec3 ax{b.x - a.x, b.y - a.y, b.z - a.z};
+  const double len = std::sqrt(ax.x * ax.x + ax.y * ax.y + ax.z * ax.z);
+  ax = {ax.x / len, ax.y / len, ax.z / len};
+  // Two unit vectors perpendicular to the axis.
+  Vec3 p = std::fabs(ax.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+  Vec3 e1{ax.y * p.z - ax.z * p.y, ax.z * p.x - ax.x * p.z, ax.x * p.y - ax.y * p.x};
+  const double l1 = std::sqrt(e1.x * e1.x + e1.y * e1.y + e1.z * e1.z);
+  e1 = {e1.x / l1, e1.y / l1, e1.z / l1};
+  const Vec3 e2{ax.y * e1.z - ax.z * e1.y, ax.z * e1.x - ax.x * e1.z, ax.x * e1.y - ax.y * e1.x};
+  glBegin(GL_QUAD_STRIP);
+  for (int s = 0; s <= kCylinderSegments; ++s) {
+    const double th = 2 * M_PI * s / kCylinderSegments, c = std::cos(th), sn = std::sin(th);
+    const Vec3 n{c * e1.x + sn * e2.x, c * e1.y + sn * e2.y, c * e1.z + sn * e2.z};
+    glNormal3d(n.x, n.y, n.z);
+    glVertex3d(a.x + r * n.x, a.y + r * n.y, a.z + r * n.z);
+    glVertex3d(b.x + r * n.x, b.y + r * n.y, b.z + r * n.z);
+  }
+  glEnd();
+  for (int end = 0; end < 2; ++end) {
+    const Vec3 o = end == 0 ? a : b;
+    const double sgn = end == 0 ? -1.0 : 1.0;
+    glBegin(GL_TRIANGLE_FAN);
+    glNormal3d(sgn * ax.x, sgn * ax.y, sgn * ax.z);
+    glVertex3d(o.x, o.y, o.z);
+    for (int s = 0; s <= kCylinderSegments; ++s) {
+      const double th = 2 * M_PI * s / kCylinderSegments, c = std::cos(th), sn = std::sin(th);
+      glVertex3d(o.x + r * (c * e1.x + sn * e2.x), o.y + r * (c * e1.y + sn * e2.y),
+                 o.z + r * (c * e1.z + sn * e2.z));
+    }
+    glEnd();
+  }
+}
+
+}  // namespace
+
+Renderer::Renderer(const Scene& scene)
+    : scene_(scene), camera_(scene.camera), gl_(std::make_unique<Gl>()) {
+  // RGBA: Mesa's gallium OSMesa does not pack 3-byte RGB correctly; frames are
+  // drawn into rgba_ and packed into the caller's RGB buffer.
+  gl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  rgba_.assign(static_cast<std::size_t>(scene.camera.resolution[0]) *
+                   static_cast<std::size_t>(scene.camera.resolution[1]) * 4U,
+               0);
+  const int nx = scene.tissue.nodes[0], ny = scene.tissue.nodes[1];
+  vertex_.assign(static_cast<std::size_t>(3 * nx * ny), 0.0F);
+  normal_.assign(static_cast<std::size_t>(3 * nx * ny), 0.0F);
+  auto idx = [nx](int i, int j) { return static_cast<std::uint32_t>(i + nx * j); };
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const std::uint32_t q[6] = {idx(i, j), idx(i + 1, j),     idx(i + 1, j + 1),
+                                  idx(i, j), idx(i + 1, j + 1), idx(i, j + 1)};
+      triangles_.insert(triangles_.end(), q, q + 6);
+    }
+  for (int j = 0; j < ny; j += 2)
+    for (int i = 0; i + 1 < nx; ++i)
+      grid_lines_.insert(grid_lines_.end(), {idx(i, j), idx(i + 1, j)});
+  for (int i = 0; i < nx; i += 2)
+    for (int j = 0; j + 1 < ny; ++j)
+      grid_lines_.insert(grid_lines_.end(), {idx(i, j), idx(i, j + 1)});
+}
+
+Renderer::~Renderer() {
+  if (gl_ && gl_->ctx != nullptr) OSMesaDestroyContext(gl_->ctx);
+}
+
+bool Renderer::ok() const noexcept {
+  return gl_ && gl_->ctx != nullptr;
+}
+
+hal::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
+                             const RenderOptions& opt) noexcept {
+  if (!ok()) return hal::Status::error(hal::Reason::kNotConfigured);
+  const int w = camera_.width(), h = camera_.height();
+  if (out.data == nullptr ||
+      out.capacity < static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3U)
+    return hal::Status::error(hal::Reason::kInvalidArgument);
+  if (tissue.nx() != scene_.tissue.nodes[0] || tissue.ny() != scene_.tissue.nodes[1])
+    return hal::Status::error(hal::Reason::kInvalidArgument);
+  if (!OSMesaMakeCurrent(gl_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, w, h))
+    return hal::Status::error(hal::Reason::kIoError);
+  OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as hal::FrameBuffer
+  out.width = w;
+  out.height = h;
+
+  glViewport(0, 0, w, h);
+  glClearColor(0.12F, 0.10F, 0.10F, 1.0F);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glMatrixMode(GL_PROJECTION);
+  const auto proj = camera_.gl_projection(0.01, 2.0);
+  glLoadMatrixd(proj.data());
+  glMatrixMode(GL_MODELVIEW);
+  const auto view = camera_.gl_view();
+  glLoadMatrixd(view.data());
+  // A light above and in front of the tissue, fixed in the world.
+  const GLfloat light_pos[4] = {0.3F, -0.4F, 1.0F, 0.0F};
+  const GLfloat ambient[4] = {0.35F, 0.35F, 0.35F, 1.0F};
+  const GLfloat diffuse[4] = {0.75F, 0.75F, 0.75F, 1.0F};
+  glLightfv(GL_LIGHT0, GL_POSITION, light_pos);
+  glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+  glEnable(GL_LIGHT0);
+  glEnable(GL_NORMALIZE);
+  glEnable(GL_COLOR_MATERIAL);
+  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  glShadeModel(GL_SMOOTH);
+
+  draw_tissue(tissue, opt);
+  draw_markers(tissue);
+  draw_graspers(tissue);
+  if (opt.draw_idps) draw_idps(opt);
+  glFinish();
+  const std::size_t npx = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  const std::uint8_t* __restrict src = rgba_.data();
+  std::uint8_t* __restrict dst = out.data;
+  for (std::size_t i = 0; i < npx; ++i) {
+    dst[3 * i] = src[4 * i];
+    dst[3 * i + 1] = src[4 * i + 1];
+    dst[3 * i + 2] = src[4 * i + 2];
+  }
+  return hal::Status::ok();
+}
+
+void Renderer::draw_tissue(const Tissue& t, const RenderOptions& opt) noexcept {
+  const int nx = t.nx(), ny = t.ny();
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const auto m = static_cast<std::size_t>(3 * (i + nx * j));
+      const Vec3 p = t.position(t.node_index(i, j));
+      const Vec3 n = surface_normal(t, i, j);
+      vertex_[m] = static_cast<float>(p.x);
+      vertex_[m + 1] = static_cast<float>(p.y);
+      vertex_[m + 2] = static_cast<float>(p.z);
+      normal_[m] = static_cast<float>(n.x);
+      normal_[m + 1] = static_cast<float>(n.y);
+      normal_[m + 2] = static_cast<float>(n.z);
+    }
+  glEnable(GL_LIGHTING);
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_NORMAL_ARRAY);
+  glVertexPointer(3, GL_FLOAT, 0, vertex_.data());
+  glNormalPointer(GL_FLOAT, 0, normal_.data());
+  glColor3f(0.86F, 0.52F, 0.50F);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0F, 1.0F);  // grid lines and markers win depth ties
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(triangles_.size()), GL_UNSIGNED_INT,
+                 triangles_.data());
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  if (opt.draw_grid) {
+    // Lines test depth (hidden behind folds) but do not write it: the markers
+    // drawn next always cover them.
+    glColor3f(0.66F, 0.38F, 0.38F);
+    glDepthMask(GL_FALSE);
+    glDrawElements(GL_LINES, static_cast<GLsizei>(grid_lines_.size()), GL_UNSIGNED_INT,
+                   grid_lines_.data());
+    glDepthMask(GL_TRUE);
+  }
+  glDisableClientState(GL_NORMAL_ARRAY);
+  glDisableClientState(GL_VERTEX_ARRAY);
+}
+
+void Renderer::draw_markers(const Tissue& t) noexcept {
+  glDisable(GL_LIGHTING);
+  glColor3ub(kMarkerRgb[0], kMarkerRgb[1], kMarkerRgb[2]);
+  for (int k = 0; k < kTargets; ++k) {
+    const double r = scene_.targets[static_cast<std::size_t>(k)].radius_m;
+    const Vec3 c0 = t.rest_position(t.ttp_node(k));
+    const Vec3 c = t.ttp_position(k);
+    const Vec3 n = surface_normal(t, t.ttp_node(k) % t.nx(), t.ttp_node(k) / t.nx() % t.ny());
+    glBegin(GL_TRIANGLE_FAN);
+    glVertex3d(c.x + kMarkerLift_m * n.x, c.y + kMarkerLift_m * n.y, c.z + kMarkerLift_m * n.z);
+    for (int s = 0; s <= kFanSegments; ++s) {
+      const double th = 2 * M_PI * s / kFanSegments;
+      // The disc's rim is drawn in rest coordinates and carried by the surface.
+      const Vec3 p = t.surface_point(c0.x + r * std::cos(th), c0.y + r * std::sin(th));
+      glVertex3d(p.x + kMarkerLift_m * n.x, p.y + kMarkerLift_m * n.y, p.z + kMarkerLift_m * n.z);
+    }
+    glEnd();
+  }
+}
+
+void Renderer::draw_graspers(const Tissue& t) noexcept {
+  glEnable(GL_LIGHTING);
+  glColor3f(0.62F, 0.63F, 0.66F);
+  const double r = scene_.workspace.grasper_radius_m;
+  const double hgt = scene_.workspace.grasper_height_m;
+  for (int g = 0; g < kGraspers; ++g) {
+    const hal::Vec2 p = t.grasper_positions()[static_cast<std::size_t>(g)];
+    const double top = t.rest_position(t.tgp_node(g)).z;  // the surface's rest height
+    const Vec3 a{p.x, p.y, top + kJawBottom_m}, b{p.x, p.y, top + hgt};
+    cylinder(a, b, r);  // the jaw head, down to just above the tissue
+    const double lean = g == 0 ? -1.0 : 1.0;
+    const Vec3 c{b.x + lean * kShaftLength_m * std::sin(kShaftLean_rad), b.y,
+                 b.z + kShaftLength_m * std::cos(kShaftLean_rad)};
+    glColor3f(0.50F, 0.51F, 0.54F);
+    cylinder(b, c, 0.7 * r);
+  }
+}
+
+void Renderer::draw_idps(const RenderOptions& opt) noexcept {
+  const int w = camera_.width(), h = camera_.height();
+  glDisable(GL_LIGHTING);
+  glDisable(GL_DEPTH_TEST);
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glOrtho(0, w, h, 0, -1, 1);  // window coordinates, y down
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  glColor3ub(kIdpRgb[0], kIdpRgb[1], kIdpRgb[2]);
+  glLineWidth(2.0F);
+  for (const Pixel& p : opt.idps) {
+    const double x = p.u + 0.5, y = p.v + 0.5;
+    glBegin(GL_LINE_LOOP);
+    for (int s = 0; s < kFanSegments; ++s) {
+      const double th = 2 * M_PI * s / kFanSegments;
+      glVertex2d(x + 8 * std::cos(th), y + 8 * std::sin(th));
+    }
+    glEnd();
+    glBegin(GL_LINES);
+    glVertex2d(x - 4, y);
+    glVertex2d(x + 4, y);
+    glVertex2d(x, y - 4);
+    glVertex2d(x, y + 4);
+    glEnd();
+  }
+  glLineWidth(1.0F);
+  glEnable(GL_DEPTH_TEST);
+}
+
+Pixel Renderer::ttp_pixel(const Tissue& t, int k) const noexcept {
+  return camera_.project(t.ttp_position(k));
+}
+
+bool Renderer::ttp_visible(const Tissue& t, const hal::FrameBuffer& f, int k) const noexcept {
+  if (f.data == nullptr || f.width != camera_.width() || f.height != camera_.height()) return false;
+  const double r = 0.7 * scene_.targets[static_cast<std::size_t>(k)].radius_m;
+  const Vec3 c0 = t.rest_position(t.ttp_node(k));
+  const double du[5] = {0, r, -r, 0, 0}, dv[5] = {0, 0, 0, r, -r};
+  for (int s = 0; s < 5; ++s) {
+    const Vec3 p = s == 0 ? t.ttp_position(k) : t.surface_point(c0.x + du[s], c0.y + dv[s]);
+    if (camera_.depth(p) <= 0) return false;
+    const Pixel px = camera_.project(p);
+    if (!camera_.in_image(px)) return false;
+    const auto col = static_cast<std::size_t>(std::lround(px.u)),
+               row = static_cast<std::size_t>(std::lround(px.v));
+    const std::uint8_t* q = f.data + 3 * (row * static_cast<std::size_t>(f.width) + col);
+    if (std::memcmp(q, kMarkerRgb.data(), 3) != 0) return false;
+  }
+  return true;
+}
+
+}  // namespace tissueq::sim
