@@ -1,5 +1,5 @@
-# C4 (paper Fig. 4, CASE II): a C1-like setup seen by a camera moved to the
-# far (+y) side and off-centre: image axes are turned ~160 degrees from the robot axes.
+# C4 (paper Fig. 4, CASE II): the C1 setup seen by a camera moved to the
+# -x side: the robot x axis now points up the image, y to the right.
 name: c4
 tissue:
   nodes: [25, 25, 1]          # the paper's 25 x 25 x 1 GEL sheet
@@ -15,11 +15,11 @@ graspers:                     # jaws hold 3 x 3 nodes; the TGP follows ~78 %
   - { node: [15, 12], spring_n_per_m: 60 }
 targets:
   - { node: [9, 9],   radius_m: 0.002 }
-  - { node: [12, 16], radius_m: 0.002 }
+  - { node: [13, 15], radius_m: 0.002 }
 desired:
-  from_grasper_offsets_m: [[0.009, 0.006], [-0.008, -0.008]]
+  from_grasper_offsets_m: [[0.008, -0.006], [-0.004, 0.008]]
 camera:
-  position_m: [0.075, 0.125, 0.11]
+  position_m: [-0.03, 0.03, 0.11]
   look_at_m: [0.048, 0.048, 0.0]
   up: [0, 0, 1]
   fov_y_deg: 32

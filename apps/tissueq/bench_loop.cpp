@@ -63,7 +63,9 @@ nlohmann::json latency_json(double p50, double p99, double p999, double max) {
   return {{"p50", p50}, {"p99", p99}, {"p99_9", p999}, {"max", max}};
 }
 
-double us(std::int64_t ns) { return static_cast<double>(ns) / 1000.0; }
+double us(std::int64_t ns) {
+  return static_cast<double>(ns) / 1000.0;
+}
 
 int run_loop(const LoopOptions& o) {
   if (o.hz <= 0 || o.hz > 20000) throw UsageError("--hz: must be in (0, 20000]");
@@ -110,7 +112,8 @@ int run_loop(const LoopOptions& o) {
     }
     if (r == 0 && !grants.all_requested_granted(cfg)) {
       char buf[512];
-      std::fprintf(stderr, "tissueq: warning: %s\n", control::describe_grants(cfg, grants, buf, sizeof(buf)));
+      std::fprintf(stderr, "tissueq: warning: %s\n",
+                   control::describe_grants(cfg, grants, buf, sizeof(buf)));
     }
     wake.merge(res->stats.wakeup);
     compute.merge(res->stats.compute);
@@ -166,12 +169,16 @@ void register_bench_loop(CLI::App& bench, Registry& reg) {
   CLI::App* sub = bench.add_subcommand("loop", "Realtime executor timing beside cyclictest's");
   sub->add_option("--hz", o->hz, "servo rate")->capture_default_str();
   sub->add_option("--seconds", o->seconds, "measuring time of each side")->capture_default_str();
-  sub->add_option("--priority", o->priority, "SCHED_FIFO priority (0: SCHED_OTHER)")->capture_default_str();
-  sub->add_option("--cpu", o->cpu, "pin both loops to this CPU (-1: no pinning)")->capture_default_str();
-  sub->add_option("--rounds", o->rounds, "alternate ours and cyclictest this many times")->capture_default_str();
+  sub->add_option("--priority", o->priority, "SCHED_FIFO priority (0: SCHED_OTHER)")
+      ->capture_default_str();
+  sub->add_option("--cpu", o->cpu, "pin both loops to this CPU (-1: no pinning)")
+      ->capture_default_str();
+  sub->add_option("--rounds", o->rounds, "alternate ours and cyclictest this many times")
+      ->capture_default_str();
   sub->add_option("--load", o->load, "learner decisions computed per cycle")->capture_default_str();
   sub->add_flag("--no-mlock", o->no_mlock, "do not lock memory");
-  sub->add_flag("--require-rt", o->require_rt, "fail if SCHED_FIFO, pinning or mlockall is refused");
+  sub->add_flag("--require-rt", o->require_rt,
+                "fail if SCHED_FIFO, pinning or mlockall is refused");
   sub->add_option("--json", o->json, "also write the figures to this file");
   reg.add(sub, [o] { return run_loop(*o); });
 }

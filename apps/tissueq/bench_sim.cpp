@@ -104,7 +104,7 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
           {"steps_per_run", steps},
           {"step_us", step_us},
           {"step_us_min", *std::min_element(us.begin(), us.end())},
-          {"realtime_factor", 1e3 * s.tissue.time_step_s / step_us},
+          {"realtime_factor", 1e6 * s.tissue.time_step_s / step_us},
           {"ns_per_node_step", 1e3 * step_us / (n * n)},
           {"render_ms", median(ms)},
           {"resolution", {s.camera.resolution[0], s.camera.resolution[1]}}};

@@ -48,20 +48,20 @@ CyclictestResult run_cyclictest(const CyclictestOptions& opt) {
   const std::string exe = find_cyclictest();
   const auto hist = std::filesystem::temp_directory_path() /
                     ("tissueq-cyclictest-" + std::to_string(getpid()) + ".hist");
-  std::vector<std::string> args = {exe,
-                                   "-q",
-                                   "-t",
-                                   "1",
-                                   "-p",
-                                   std::to_string(opt.priority),
-                                   "-i",
-                                   std::to_string(opt.interval_us),
-                                   "-l",
-                                   std::to_string(static_cast<long>(
-                                       std::llround(opt.seconds * 1e6 / opt.interval_us))),
-                                   "-h",
-                                   std::to_string(opt.histogram_us),
-                                   "--histfile=" + hist.string()};
+  std::vector<std::string> args = {
+      exe,
+      "-q",
+      "-t",
+      "1",
+      "-p",
+      std::to_string(opt.priority),
+      "-i",
+      std::to_string(opt.interval_us),
+      "-l",
+      std::to_string(static_cast<long>(std::llround(opt.seconds * 1e6 / opt.interval_us))),
+      "-h",
+      std::to_string(opt.histogram_us),
+      "--histfile=" + hist.string()};
   if (opt.mlock) args.emplace_back("-m");
   if (opt.cpu >= 0) args.push_back("-a" + std::to_string(opt.cpu));
   CyclictestResult res;
@@ -93,7 +93,8 @@ CyclictestResult run_cyclictest(const CyclictestOptions& opt) {
     if (line[0] == '#') {
       unsigned long long v = 0;
       if (std::sscanf(line.c_str(), "# Histogram Overflows: %llu", &v) == 1) res.overflows = v;
-      if (std::sscanf(line.c_str(), "# Max Latencies: %llu", &v) == 1) res.max_us = static_cast<double>(v);
+      if (std::sscanf(line.c_str(), "# Max Latencies: %llu", &v) == 1)
+        res.max_us = static_cast<double>(v);
       continue;
     }
     unsigned long long bin = 0;

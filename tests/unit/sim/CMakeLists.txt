@@ -5,3 +5,11 @@ tissueq_test(test_sim_scene
   SOURCES test_scene_io.cpp
   DEPS tissueq::sim_io)
 target_compile_definitions(test_sim_scene PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+tissueq_test(test_sim_render
+  SOURCES test_render.cpp
+  DEPS tissueq::sim_io)
+target_compile_definitions(test_sim_render PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+tissueq_test(test_hal_sim
+  SOURCES test_hal_sim.cpp
+  DEPS tissueq::hal_sim tissueq::sim_io tissueq_alloc_guard)
+target_compile_definitions(test_hal_sim PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -1,0 +1,39 @@
+#pragma once
+// hal::Camera over the simulated plant: each grab() renders the plant's
+// current state with OSMesa (sim::Renderer) from the scene's camera. Tracker
+// frames never show the IDPs. Not real-time (a few ms per frame); see
+// sim_plant.hpp for which thread may call grab().
+#include <cstdint>
+
+#include "tissueq/hal/camera.hpp"
+#include "tissueq/hal/clock.hpp"
+#include "tissueq/hal_sim/sim_plant.hpp"
+#include "tissueq/sim/camera.hpp"
+
+namespace tissueq::hal_sim {
+
+class SimCamera final : public hal::Camera {
+ public:
+  // Creates the OSMesa context (not real-time). `plant` and `clock` must
+  // outlive the camera.
+  SimCamera(const SimPlant& plant, const hal::Clock& clock);
+
+  int width() const noexcept override { return renderer_.camera().width(); }
+  int height() const noexcept override { return renderer_.camera().height(); }
+
+  // ok: the plant's current view is in buf, info.stamp_ns = clock.now_ns(),
+  // info.sequence counts from 1. error(kInvalidArgument): buf too small.
+  // error(kNotConfigured): no OSMesa context. error(kIoError): OSMesa failed.
+  hal::Status grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept override;
+
+  // The ground truth the learner never sees (for tests, logs and plots).
+  const sim::Renderer& renderer() const noexcept { return renderer_; }
+
+ private:
+  const SimPlant& plant_;
+  const hal::Clock& clock_;
+  sim::Renderer renderer_;
+  std::uint64_t sequence_ = 0;
+};
+
+}  // namespace tissueq::hal_sim

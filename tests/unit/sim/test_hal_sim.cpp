@@ -1,0 +1,158 @@
+// The sim backend under the lockstep executor: the arm moves the graspers, the
+// plant advances by the executor's period, the camera renders, errors as values.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "tissueq/control/lockstep_executor.hpp"
+#include "tissueq/hal_sim/sim_arm.hpp"
+#include "tissueq/hal_sim/sim_camera.hpp"
+#include "tissueq/sim/scene_io.hpp"
+
+namespace tissueq::hal_sim {
+namespace {
+
+sim::Scene c1() {
+  return sim::load_scene(std::string(TISSUEQ_SCENES_DIR) + "/c1.yaml");
+}
+
+// Moves grasper 0 by +dx in x at cycle 10 and holds.
+class PullTask final : public control::CycleTask {
+ public:
+  PullTask(SimArm& arm, double dx) : arm_(arm), dx_(dx) {}
+  control::CycleOutcome cycle(const control::CycleContext& ctx) noexcept override {
+    hal::ArmState s;
+    if (!arm_.read(s).is_ok()) return control::CycleOutcome::kDeactivate;
+    if (ctx.index == 0) home_ = s.position_m;
+    hal::ArmCommand c;
+    c.position_m = home_;
+    if (ctx.index >= 10) c.position_m[0].x += dx_;
+    last_ = arm_.write(c);
+    return last_.is_ok() ? control::CycleOutcome::kContinue : control::CycleOutcome::kDeactivate;
+  }
+  hal::Status last_;
+
+ private:
+  SimArm& arm_;
+  double dx_;
+  std::array<hal::Vec2, 2> home_{};
+};
+
+TEST(HalSim, LockstepPullMovesTheTissue) {
+  SimPlant plant(c1());
+  hal::SimClock clock;
+  SimArm arm(plant, clock);
+  ASSERT_TRUE(arm.enable().is_ok());
+  PullTask task(arm, 0.002);
+  control::LockstepExecutor ex(clock, &plant, 1'000'000);
+  const auto r = ex.run(task, 1000);
+  EXPECT_TRUE(r.status.is_ok());
+  EXPECT_EQ(r.cycles, 1000u);
+  EXPECT_EQ(plant.tissue().steps(), 1000u);
+  EXPECT_EQ(plant.sim_time_ns(), 1'000'000'000);
+  const double moved =
+      plant.tissue().tgp_position(0).x - plant.tissue().rest_position(plant.tissue().tgp_node(0)).x;
+  EXPECT_GT(moved, 0.001);  // follows the grasper ...
+  EXPECT_LT(moved, 0.002);  // ... short of it (the grasper spring)
+  hal::ArmState s;
+  ASSERT_TRUE(arm.read(s).is_ok());
+  EXPECT_NEAR(s.position_m[0].x, plant.tissue().grasper_home(0).x + 0.002, 1e-12);
+  EXPECT_EQ(s.stamp_ns, clock.now_ns());
+  EXPECT_TRUE(s.axes[0].enabled && s.axes[0].feedback_fresh);
+}
+
+TEST(HalSim, PeriodsThatAreNotAStepCarryTheRemainder) {
+  SimPlant plant(c1());
+  ASSERT_TRUE(plant.advance(2'500'000).is_ok());  // 2 steps, 0.5 ms carried
+  EXPECT_EQ(plant.tissue().steps(), 2u);
+  ASSERT_TRUE(plant.advance(500'000).is_ok());  // completes the third
+  EXPECT_EQ(plant.tissue().steps(), 3u);
+  EXPECT_EQ(plant.advance(-1), hal::Status::error(hal::Reason::kInvalidArgument));
+}
+
+TEST(HalSim, ArmErrors) {
+  SimPlant plant(c1());
+  hal::SimClock clock;
+  SimArm arm(plant, clock);
+  hal::ArmCommand c;
+  c.position_m = plant.tissue().grasper_positions();
+  EXPECT_EQ(arm.write(c), hal::Status::error(hal::Reason::kNotEnabled));
+  ASSERT_TRUE(arm.enable().is_ok());
+  EXPECT_TRUE(arm.write(c).is_ok());
+  hal::ArmCommand out = c;
+  out.position_m[1].x = 0.2;  // outside the 96 mm sheet's workspace
+  EXPECT_EQ(arm.write(out), hal::Status::error(hal::Reason::kOutOfRange));
+  EXPECT_EQ(plant.tissue().grasper_positions()[1].x, c.position_m[1].x);  // nothing done
+  hal::ArmCommand nan = c;
+  nan.position_m[0].y = std::nan("");
+  EXPECT_EQ(arm.write(nan), hal::Status::error(hal::Reason::kInvalidArgument));
+  EXPECT_TRUE(arm.quick_stop().is_ok());
+  EXPECT_TRUE(arm.disable().is_ok());
+  EXPECT_EQ(arm.write(c), hal::Status::error(hal::Reason::kNotEnabled));
+}
+
+TEST(HalSim, ABlownUpPlantFailsSafe) {
+  sim::Scene s = c1();
+  s.tissue.stiffness_n_per_m = 5000;  // far past the stability bound (not validated here)
+  SimPlant plant(s);
+  hal::SimClock clock;
+  SimArm arm(plant, clock);
+  ASSERT_TRUE(arm.enable().is_ok());
+  hal::ArmCommand c;
+  c.position_m = plant.tissue().grasper_positions();
+  c.position_m[0].x += 0.005;
+  ASSERT_TRUE(arm.write(c).is_ok());
+  hal::Status st;
+  for (int i = 0; i < 5000 && st.is_ok(); ++i) st = plant.advance(1'000'000);
+  EXPECT_EQ(st, hal::Status::fail_safe(hal::Reason::kOutOfRange));
+  hal::ArmState a;
+  EXPECT_TRUE(arm.read(a).is_fail_safe());
+  EXPECT_TRUE(a.axes[0].fault);
+  plant.reset();
+  EXPECT_TRUE(plant.advance(1'000'000).is_ok());
+}
+
+TEST(HalSim, CameraRendersThePlant) {
+  SimPlant plant(c1());
+  hal::SimClock clock;
+  clock.set(42);
+  SimCamera cam(plant, clock);
+  EXPECT_EQ(cam.width(), 640);
+  EXPECT_EQ(cam.height(), 480);
+  std::vector<std::uint8_t> px(640 * 480 * 3);
+  hal::FrameBuffer fb{px.data(), 0, 0, px.size()};
+  hal::FrameInfo info;
+  ASSERT_TRUE(cam.grab(fb, info).is_ok());
+  EXPECT_EQ(fb.width, 640);
+  EXPECT_EQ(info.sequence, 1u);
+  EXPECT_EQ(info.stamp_ns, 42);
+  EXPECT_TRUE(cam.renderer().ttp_visible(plant.tissue(), fb, 0));
+  ASSERT_TRUE(cam.grab(fb, info).is_ok());
+  EXPECT_EQ(info.sequence, 2u);
+  hal::FrameBuffer small{px.data(), 0, 0, 10};
+  EXPECT_EQ(cam.grab(small, info), hal::Status::error(hal::Reason::kInvalidArgument));
+}
+
+TEST(HalSim, CyclePathDoesNotAllocate) {
+  SimPlant plant(c1());
+  hal::SimClock clock;
+  SimArm arm(plant, clock);
+  ASSERT_TRUE(arm.enable().is_ok());
+  hal::ArmCommand c;
+  c.position_m = plant.tissue().grasper_positions();
+  (void)plant.advance(1'000'000);
+  test::AllocGuard g;
+  for (int i = 0; i < 500; ++i) {
+    hal::ArmState s;
+    (void)arm.read(s);
+    c.position_m[0].x += 1e-6;
+    (void)arm.write(c);
+    (void)plant.advance(1'000'000);
+  }
+  EXPECT_EQ(g.count(), 0u);
+}
+
+}  // namespace
+}  // namespace tissueq::hal_sim
