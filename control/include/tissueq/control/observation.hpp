@@ -3,6 +3,8 @@
 #include <array>
 #include <cstdint>
 
+#include "tissueq/hal/status.hpp"
+
 namespace tissueq::control {
 
 inline constexpr int kTtps = 2;
@@ -31,7 +33,18 @@ struct Observation {
   std::array<TtpObservation, kTtps> ttp{};
   std::int64_t frame_stamp_ns = 0;  // capture time of the frame it came from
   std::uint64_t sequence = 0;       // frame sequence number (0: none yet)
+  // Why the newest attempt gave no frame (kNone when this Observation comes from
+  // a frame). On a camera error the vision thread republishes the last good
+  // frame's stamp and sequence with this set, so age checks still see the
+  // staleness and the cycle can log why (kTimeout, kIoError, kEndOfStream,
+  // kInvalidArgument for an unusable frame).
+  hal::Reason frame_error = hal::Reason::kNone;
   bool all_valid() const noexcept { return ttp[0].valid && ttp[1].valid; }
+  // True when a frame has been seen and it is at most max_age_ns old at now_ns
+  // (both on the same clock: CLOCK_MONOTONIC, or simulated time). Real-time safe.
+  bool fresh(std::int64_t now_ns, std::int64_t max_age_ns) const noexcept {
+    return sequence != 0 && now_ns - frame_stamp_ns <= max_age_ns;
+  }
 };
 
 }  // namespace tissueq::control

@@ -1,0 +1,77 @@
+#pragma once
+// Configuration of the TTP tracker (paper section III.A, "Vision Algorithm"):
+// Gaussian blur, an HSV colour threshold, blobs, and the centre of the smallest
+// circle holding each TTP's pixels. Plain values; defaults suit the simulated
+// plant (green TTP discs on pink tissue, grey graspers) at 640x480.
+#include <array>
+#include <cstdint>
+
+namespace tissueq::control::vision {
+
+// OpenCV's 8-bit HSV: H in [0, 180), S and V in [0, 255]. Inclusive bounds.
+struct HsvRange {
+  std::array<int, 3> low{35, 80, 40};
+  std::array<int, 3> high{85, 255, 255};
+};
+
+// How a blob's pixels become one position.
+enum class CentreMethod : std::uint8_t {
+  kMinEnclosingCircle = 0,  // the paper's: centre of the smallest enclosing circle
+  kCentroid,                // area centroid of the blob's outline (moments)
+};
+
+// Where blobs are looked for each frame.
+enum class SearchMode : std::uint8_t {
+  kGated = 0,  // only inside each TTP's gate window (whole frame until both are tracked)
+  kFullFrame,  // the whole frame every time (the paper's literal pipeline)
+};
+
+struct AssignmentConfig {
+  // A blob is a TTP candidate only within this distance of the TTP's predicted
+  // position. Grows by gate_growth_px per frame the TTP is not valid, up to
+  // max_gate_px, so a TTP that moved while hidden is found again.
+  double gate_px = 25.0;
+  double gate_growth_px = 5.0;
+  double max_gate_px = 80.0;
+  // Gate used on the first frame when initial positions are given.
+  double initial_gate_px = 60.0;
+  // Blobs smaller than this are noise and are ignored.
+  double min_blob_area_px = 6.0;
+  // Valid only if area >= min_area_fraction * usual area (below: kTooSmall).
+  // 0.65 sits between "more than half covered" (< 0.5) and the area noise of a
+  // fully visible disc (a few percent); see docs/vision.md for the measurement.
+  double min_area_fraction = 0.65;
+  // A blob in both TTPs' gates with area >= merge_area_fraction * (sum of both
+  // usual areas) holds both TTPs: both are kMerged.
+  double merge_area_fraction = 0.75;
+  // Usual area: running mean over valid frames, this weight per frame.
+  double area_smoothing = 0.02;
+  // Expected area of one TTP blob in pixels; 0 learns it from the first frame.
+  double expected_area_px = 0.0;
+  // Velocity estimate weight (prediction = last position + velocity * frames).
+  double velocity_smoothing = 0.5;
+  // A TTP invalid for longer than this stops coasting on its velocity.
+  int max_coast_frames = 15;
+  // Initial image positions of TTP 1 and 2; used when has_initial is true, else
+  // the first frame with two blobs sets them (the larger two, left to right).
+  bool has_initial = false;
+  std::array<std::array<double, 2>, 2> initial_px{};
+};
+
+struct TrackerConfig {
+  HsvRange hsv{};
+  int blur_kernel = 5;       // odd, >= 1 (1: no blur)
+  double blur_sigma = 1.0;   // pixels
+  CentreMethod centre = CentreMethod::kMinEnclosingCircle;
+  SearchMode search = SearchMode::kGated;
+  // Resolution the tracker accepts; 0 x 0: the first frame's (then fixed until
+  // reset()). A frame of another size is refused (kNoFrame, kInvalidArgument).
+  int width = 0;
+  int height = 0;
+  AssignmentConfig assign{};
+};
+
+// Null when cfg is usable; else a static message naming the field at fault.
+const char* validate(const TrackerConfig& cfg) noexcept;
+
+}  // namespace tissueq::control::vision
