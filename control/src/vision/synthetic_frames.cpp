@@ -37,18 +37,23 @@ bool in_bar(const SyntheticBar& b, double u, double v) {
 }  // namespace
 
 void draw_synthetic(const SyntheticFrame& f, cv::Mat& rgb) {
-  rgb.create(f.height, f.width, CV_8UC3);
   // Tissue: pink with a slow shading and a faint texture, so the background is
-  // neither uniform nor anywhere near the TTPs' green.
-  for (int y = 0; y < f.height; ++y) {
-    auto* row = rgb.ptr<cv::Vec3b>(y);
-    for (int x = 0; x < f.width; ++x) {
-      const double shade = 0.85 + 0.15 * std::sin(x * 0.011) * std::cos(y * 0.013) +
-                           0.04 * std::sin(x * 0.31 + y * 0.17);
-      row[x] = cv::Vec3b(cv::saturate_cast<uchar>(205 * shade), cv::saturate_cast<uchar>(120 * shade),
-                         cv::saturate_cast<uchar>(130 * shade));
+  // neither uniform nor anywhere near the TTPs' green. Computed once per size.
+  static thread_local cv::Mat tissue;
+  if (tissue.cols != f.width || tissue.rows != f.height) {
+    tissue.create(f.height, f.width, CV_8UC3);
+    for (int y = 0; y < f.height; ++y) {
+      auto* row = tissue.ptr<cv::Vec3b>(y);
+      for (int x = 0; x < f.width; ++x) {
+        const double shade = 0.85 + 0.15 * std::sin(x * 0.011) * std::cos(y * 0.013) +
+                             0.04 * std::sin(x * 0.31 + y * 0.17);
+        row[x] = cv::Vec3b(cv::saturate_cast<uchar>(205 * shade),
+                           cv::saturate_cast<uchar>(120 * shade),
+                           cv::saturate_cast<uchar>(130 * shade));
+      }
     }
   }
+  tissue.copyTo(rgb);
   for (const SyntheticDisc& d : f.ttp) {
     cv::circle(rgb, cv::Point(fixed(d.u), fixed(d.v)), fixed(d.radius), cv::Scalar(40, 180, 60),
                cv::FILLED, cv::LINE_AA, kShift);
@@ -62,11 +67,12 @@ void draw_synthetic(const SyntheticFrame& f, cv::Mat& rgb) {
   }
   if (f.optics_blur_sigma > 0) cv::GaussianBlur(rgb, rgb, cv::Size(0, 0), f.optics_blur_sigma);
   if (f.brightness != 1.0 || f.noise_sigma > 0) {
-    cv::Mat work;
+    static thread_local cv::Mat work;
+    static thread_local cv::Mat noise;
     rgb.convertTo(work, CV_32FC3, f.brightness);
     if (f.noise_sigma > 0) {
       cv::RNG rng(f.seed);
-      cv::Mat noise(work.size(), CV_32FC3);
+      noise.create(work.size(), CV_32FC3);
       rng.fill(noise, cv::RNG::NORMAL, 0.0, f.noise_sigma);
       work += noise;
     }

@@ -114,12 +114,16 @@ void TtpAssigner::update(const Blob* blobs, int n, int width, int height,
     }
   }
 
-  // One blob in both gates and as large as both TTPs together: merged.
+  // One blob in both gates that is as large as both TTPs together, or that
+  // covers both predicted positions (the discs lie on top of each other): merged.
   const double both_area = track_[0].usual_area_px + track_[1].usual_area_px;
   for (int j = 0; j < n; ++j) {
     const auto uj = static_cast<unsigned>(j);
-    if (d[0][uj] >= 0.0 && d[1][uj] >= 0.0 && both_area > 0.0 &&
-        blobs[j].area_px >= cfg_.merge_area_fraction * both_area) {
+    if (d[0][uj] < 0.0 || d[1][uj] < 0.0) continue;
+    const double r2 = blobs[j].radius_px * blobs[j].radius_px;
+    const bool covers_both = d[0][uj] <= r2 && d[1][uj] <= r2;
+    const bool large = both_area > 0.0 && blobs[j].area_px >= cfg_.merge_area_fraction * both_area;
+    if (covers_both || large) {
       for (int i = 0; i < 2; ++i) finish(i, &blobs[j], TtpInvalid::kMerged,
                                          out.ttp[static_cast<unsigned>(i)]);
       return;
@@ -157,8 +161,9 @@ void TtpAssigner::update(const Blob* blobs, int n, int width, int height,
     TtpInvalid why = TtpInvalid::kNone;
     if (b.touches_border) {
       why = TtpInvalid::kOutsideImage;
-    } else if (track_[ui].usual_area_px > 0.0 &&
-               b.area_px < cfg_.min_area_fraction * track_[ui].usual_area_px) {
+    } else if (b.fill < cfg_.min_fill_ratio ||
+               (track_[ui].usual_area_px > 0.0 &&
+                b.area_px < cfg_.min_area_fraction * track_[ui].usual_area_px)) {
       why = TtpInvalid::kTooSmall;
     }
     finish(i, &b, why, o);
@@ -215,6 +220,8 @@ const char* validate(const TrackerConfig& c) noexcept {
   if (!(a.min_blob_area_px >= 0.0)) return "min_blob_area_px: must be >= 0";
   if (!(a.min_area_fraction >= 0.0 && a.min_area_fraction <= 1.0))
     return "min_area_fraction: must be in [0, 1]";
+  if (!(a.min_fill_ratio >= 0.0 && a.min_fill_ratio <= 1.0))
+    return "min_fill_ratio: must be in [0, 1]";
   if (!(a.merge_area_fraction > 0.0)) return "merge_area_fraction: must be > 0";
   if (!(a.area_smoothing >= 0.0 && a.area_smoothing <= 1.0) ||
       !(a.velocity_smoothing >= 0.0 && a.velocity_smoothing <= 1.0))

@@ -94,6 +94,8 @@ struct TtpTracker::Impl {
       Blob& b = blobs[static_cast<unsigned>(nblobs++)];
       b.area_px = area;
       b.radius_px = radius;
+      const double r_px = radius + 0.5;  // outline through pixel centres: half a pixel in
+      b.fill = area / (CV_PI * r_px * r_px);
       if (cfg.centre == CentreMethod::kCentroid && m.m00 > 0.0) {
         b.u = m.m10 / m.m00;
         b.v = m.m01 / m.m00;

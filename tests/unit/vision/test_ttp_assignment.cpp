@@ -10,12 +10,12 @@ using namespace tissueq::control::vision;
 
 namespace {
 
-Blob blob(double u, double v, double area = 200.0, bool border = false) {
+Blob blob(double u, double v, double area = 200.0, bool border = false, double radius = 8.0) {
   Blob b;
   b.u = u;
   b.v = v;
   b.area_px = area;
-  b.radius_px = 8.0;
+  b.radius_px = radius;
   b.touches_border = border;
   return b;
 }
@@ -61,14 +61,15 @@ TEST(TtpAssigner, InitialPositionsDecideIdentities) {
 
 TEST(TtpAssigner, CrossingTtpsKeepTheirIdentities) {
   TtpAssigner a;
-  // TTP 1 moves right, TTP 2 left, 4 px apart vertically at the crossing: at
-  // frame 20 both are at u = 200 and the nearest-blob rule alone would swap.
+  // TTP 1 moves right, TTP 2 left, 4 px apart vertically (small blobs that do
+  // not touch); at frame 20 both are at u = 200, one frame later each blob is
+  // almost as near to the other TTP's last position as to its own.
   for (int k = 0; k <= 40; ++k) {
     const double u1 = 100 + 5.0 * k;
     const double u2 = 300 - 5.0 * k;
     // Blob order alternates so that index order cannot carry the identity.
-    const Observation o = k % 2 ? run(a, {blob(u2, 104), blob(u1, 100)})
-                                : run(a, {blob(u1, 100), blob(u2, 104)});
+    const Observation o = k % 2 ? run(a, {blob(u2, 104, 20, false, 1), blob(u1, 100, 20, false, 1)})
+                                : run(a, {blob(u1, 100, 20, false, 1), blob(u2, 104, 20, false, 1)});
     ASSERT_TRUE(o.all_valid()) << k;
     EXPECT_DOUBLE_EQ(o.ttp[0].u, u1) << k;
     EXPECT_DOUBLE_EQ(o.ttp[1].u, u2) << k;

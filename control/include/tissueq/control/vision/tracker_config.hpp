@@ -37,10 +37,14 @@ struct AssignmentConfig {
   double initial_gate_px = 60.0;
   // Blobs smaller than this are noise and are ignored.
   double min_blob_area_px = 6.0;
-  // Valid only if area >= min_area_fraction * usual area (below: kTooSmall).
-  // 0.65 sits between "more than half covered" (< 0.5) and the area noise of a
-  // fully visible disc (a few percent); see docs/vision.md for the measurement.
-  double min_area_fraction = 0.65;
+  // Valid only if area >= min_area_fraction * usual area and the blob fills at
+  // least min_fill_ratio of its smallest enclosing circle (else kTooSmall). The
+  // first catches a TTP hidden in part, the second one whose visible part is
+  // still large but no longer round (its centre would be biased). Both sit well
+  // above "half covered" and below the noise of a fully visible disc; see
+  // docs/vision.md for the measurement.
+  double min_area_fraction = 0.75;
+  double min_fill_ratio = 0.8;
   // A blob in both TTPs' gates with area >= merge_area_fraction * (sum of both
   // usual areas) holds both TTPs: both are kMerged.
   double merge_area_fraction = 0.75;
