@@ -16,7 +16,11 @@ add_executable(tissueq
   tissueq/main.cpp
   tissueq/cmd_bench.cpp
   tissueq/bench_loop.cpp
-  tissueq/cyclictest.cpp)
-target_link_libraries(tissueq PRIVATE tissueq::control tissueq::appkit CLI11::CLI11 Eigen3::Eigen)
+  tissueq/cyclictest.cpp
+  tissueq/cmd_track.cpp
+  tissueq/bench_vision.cpp)
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
+  tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp opencv_imgcodecs)
 tissueq_warnings(tissueq)
 install(TARGETS tissueq RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

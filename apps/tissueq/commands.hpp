@@ -31,5 +31,8 @@ class Registry {
 // `tissueq bench ...`: the parent of every benchmark.
 CLI::App* register_bench(CLI::App& root, Registry& reg);
 void register_bench_loop(CLI::App& bench, Registry& reg);
+void register_bench_vision(CLI::App& bench, Registry& reg);
+// `tissueq track ...`: the TTP tracker over video (apps/tissueq/cmd_track.cpp).
+void register_track(CLI::App& root, Registry& reg);
 
 }  // namespace tissueq::cli

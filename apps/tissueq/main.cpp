@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   Registry reg;
   CLI::App* bench = register_bench(app, reg);
   register_bench_loop(*bench, reg);
+  register_bench_vision(*bench, reg);
+  register_track(app, reg);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,244 @@
+// `tissueq track --input (DIR|FILE|/dev/videoN) [--scene F] --out DIR`: runs the
+// TTP tracker over recorded or live video and writes DIR/track.csv (one row per
+// frame), DIR/overlay/frame_NNNNNN.png (circles, ids, invalid reasons) and
+// DIR/summary.json. The scene file, when given, supplies camera.resolution and
+// an optional `vision:` block (docs/vision.md) with the tracker's settings.
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <vector>
+
+#include "commands.hpp"
+#include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/apps/progress.hpp"
+#include "tissueq/control/vision/ttp_tracker.hpp"
+#include "tissueq/hal/video/image_sequence_camera.hpp"
+#include "tissueq/hal/video/open_video_source.hpp"
+
+namespace tissueq::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using control::vision::TrackerConfig;
+
+struct TrackOptions {
+  std::string input;
+  std::string scene;
+  std::string out;
+  long max_frames = 0;
+  int max_failures = 100;
+  bool no_overlay = false;
+};
+
+template <typename T>
+T field(const YAML::Node& n, const std::string& file, const char* name) {
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    throw std::runtime_error(file + ":" + std::to_string(n.Mark().line + 1) + ": " + name +
+                             ": wrong type or value");
+  }
+}
+
+std::array<int, 3> triple(const YAML::Node& n, const std::string& file, const char* name) {
+  if (!n.IsSequence() || n.size() != 3)
+    throw std::runtime_error(file + ":" + std::to_string(n.Mark().line + 1) + ": " + name +
+                             ": expected [h, s, v]");
+  return {field<int>(n[0], file, name), field<int>(n[1], file, name), field<int>(n[2], file, name)};
+}
+
+// The tracker's settings from a scene file (camera.resolution, vision.*).
+TrackerConfig load_scene(const std::string& file) {
+  TrackerConfig cfg;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error(file + ": cannot read the scene file");
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (const YAML::Node res = root["camera"]["resolution"]) {
+    if (!res.IsSequence() || res.size() != 2)
+      throw std::runtime_error(file + ": camera.resolution: expected [width, height]");
+    cfg.width = field<int>(res[0], file, "camera.resolution");
+    cfg.height = field<int>(res[1], file, "camera.resolution");
+  }
+  const YAML::Node v = root["vision"];
+  if (v) {
+    if (v["hsv_low"]) cfg.hsv.low = triple(v["hsv_low"], file, "vision.hsv_low");
+    if (v["hsv_high"]) cfg.hsv.high = triple(v["hsv_high"], file, "vision.hsv_high");
+    if (v["blur_kernel"]) cfg.blur_kernel = field<int>(v["blur_kernel"], file, "vision.blur_kernel");
+    if (v["blur_sigma"]) cfg.blur_sigma = field<double>(v["blur_sigma"], file, "vision.blur_sigma");
+    if (v["gate_px"]) cfg.assign.gate_px = field<double>(v["gate_px"], file, "vision.gate_px");
+    if (v["expected_area_px"])
+      cfg.assign.expected_area_px = field<double>(v["expected_area_px"], file, "vision.expected_area_px");
+    if (v["centre"]) {
+      const auto c = field<std::string>(v["centre"], file, "vision.centre");
+      if (c == "min_enclosing_circle") {
+        cfg.centre = control::vision::CentreMethod::kMinEnclosingCircle;
+      } else if (c == "centroid") {
+        cfg.centre = control::vision::CentreMethod::kCentroid;
+      } else {
+        throw std::runtime_error(file + ": vision.centre: min_enclosing_circle or centroid");
+      }
+    }
+    if (const YAML::Node p = v["initial_px"]) {
+      if (!p.IsSequence() || p.size() != 2 || p[0].size() != 2 || p[1].size() != 2)
+        throw std::runtime_error(file + ": vision.initial_px: expected [[u1, v1], [u2, v2]]");
+      cfg.assign.has_initial = true;
+      for (std::size_t i = 0; i < 2; ++i)
+        for (std::size_t k = 0; k < 2; ++k)
+          cfg.assign.initial_px[i][k] = field<double>(p[i][k], file, "vision.initial_px");
+    }
+  }
+  if (const char* bad = control::vision::validate(cfg))
+    throw std::runtime_error(file + ": vision: " + bad);
+  return cfg;
+}
+
+void draw_overlay(const hal::FrameBuffer& fb, const control::Observation& o,
+                  const control::vision::TtpTracker& t, cv::Mat& bgr) {
+  const cv::Mat rgb(fb.height, fb.width, CV_8UC3, fb.data);
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  for (int r = 0; r < t.search_rect_count(); ++r) {
+    const auto& s = t.search_rects()[r];
+    cv::rectangle(bgr, cv::Rect(s.x, s.y, s.width, s.height), cv::Scalar(255, 200, 0), 1);
+  }
+  for (unsigned i = 0; i < 2; ++i) {
+    const control::TtpObservation& p = o.ttp[i];
+    const cv::Scalar colour = p.valid ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255);
+    const double radius = p.area_px > 0 ? std::sqrt(p.area_px / CV_PI) : 8.0;
+    const cv::Point c(static_cast<int>(std::lround(p.u * 16)), static_cast<int>(std::lround(p.v * 16)));
+    cv::circle(bgr, c, static_cast<int>(std::lround((radius + 3) * 16)), colour, 1, cv::LINE_AA, 4);
+    cv::drawMarker(bgr, cv::Point(static_cast<int>(std::lround(p.u)), static_cast<int>(std::lround(p.v))),
+                   colour, cv::MARKER_CROSS, 6, 1);
+    std::string label = std::to_string(i + 1);
+    if (!p.valid) label += std::string(" ") + control::to_string(p.why);
+    cv::putText(bgr, label, cv::Point(static_cast<int>(p.u + radius + 5), static_cast<int>(p.v - radius)),
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
+  }
+}
+
+int run_track(const TrackOptions& o) {
+  if (o.out.empty()) throw UsageError("--out: required");
+  if (o.max_frames < 0) throw UsageError("--max-frames: must be >= 0");
+  if (o.max_failures < 1) throw UsageError("--max-failures: must be >= 1");
+  const TrackerConfig cfg = o.scene.empty() ? TrackerConfig{} : load_scene(o.scene);
+  hal::video::OpenedSource src = hal::video::open_video_source(o.input);
+  if (!src.camera) throw std::runtime_error(src.error);
+  hal::Camera& cam = *src.camera;
+  if (cfg.width > 0 && (cam.width() != cfg.width || cam.height() != cfg.height)) {
+    throw std::runtime_error(o.input + ": frames are " + std::to_string(cam.width()) + "x" +
+                             std::to_string(cam.height()) + ", the scene's camera.resolution is " +
+                             std::to_string(cfg.width) + "x" + std::to_string(cfg.height));
+  }
+  const fs::path out = o.out;
+  apps::ensure_dir(out);
+  if (!o.no_overlay) apps::ensure_dir(out / "overlay");
+
+  control::vision::TtpTracker tracker(cfg);
+  std::vector<std::uint8_t> pixels(static_cast<std::size_t>(cam.width()) *
+                                   static_cast<std::size_t>(cam.height()) * 3U);
+  std::ostringstream csv;
+  csv << "frame,ttp1_u,ttp1_v,ttp1_valid,ttp1_why,ttp2_u,ttp2_v,ttp2_valid,ttp2_why,stamp_ns,"
+         "frame_error\n";
+  std::uint64_t total = 0;
+  if (auto* seq = dynamic_cast<hal::video::ImageSequenceCamera*>(&cam)) total = seq->size();
+  apps::ProgressBar bar("track", total);
+  long frames = 0, refused = 0, camera_failures = 0, consecutive = 0;
+  long valid[2] = {0, 0};
+  std::string end_reason = "end of stream";
+  cv::Mat overlay;
+  std::vector<std::uint8_t> png;
+  while (o.max_frames == 0 || frames < o.max_frames) {
+    hal::FrameBuffer fb;
+    fb.data = pixels.data();
+    fb.capacity = pixels.size();
+    hal::FrameInfo info;
+    const hal::Status g = cam.grab(fb, info);
+    if (g.reason == hal::Reason::kEndOfStream) break;
+    if (!g.is_ok()) {
+      ++camera_failures;
+      std::fprintf(stderr, "tissueq: warning: %s: frame %ld: %s\n", o.input.c_str(), frames + 1,
+                   hal::to_string(g.reason));
+      if (++consecutive >= o.max_failures) {
+        end_reason = "camera stopped delivering (" + std::to_string(consecutive) + " failures)";
+        break;
+      }
+      continue;
+    }
+    consecutive = 0;
+    control::Observation obs;
+    const hal::Status t = tracker.track(fb, info, obs);
+    if (!t.is_ok()) {
+      ++refused;
+      std::fprintf(stderr, "tissueq: warning: %s: %s\n", o.input.c_str(), tracker.last_error());
+    }
+    ++frames;
+    csv << frames;
+    for (unsigned i = 0; i < 2; ++i) {
+      const auto& p = obs.ttp[i];
+      char row[128];
+      std::snprintf(row, sizeof row, ",%.3f,%.3f,%d,%s", p.u, p.v, p.valid ? 1 : 0,
+                    control::to_string(p.why));
+      csv << row;
+      if (p.valid) ++valid[i];
+    }
+    csv << ',' << obs.frame_stamp_ns << ',' << hal::to_string(obs.frame_error) << '\n';
+    if (!o.no_overlay && t.is_ok()) {
+      draw_overlay(fb, obs, tracker, overlay);
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%06ld.png", frames);
+      if (!cv::imencode(".png", overlay, png))
+        throw std::runtime_error(std::string("overlay: cannot encode ") + name);
+      apps::write_file_atomic(out / "overlay" / name,
+                              std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+    }
+    bar.update(static_cast<std::uint64_t>(frames));
+  }
+  bar.finish();
+  apps::write_file_atomic(out / "track.csv", csv.str());
+  const nlohmann::json j = {
+      {"input", o.input},
+      {"kind", src.kind},
+      {"width", cam.width()},
+      {"height", cam.height()},
+      {"frames", frames},
+      {"frames_refused", refused},
+      {"camera_failures", camera_failures},
+      {"ttp1_valid_fraction", frames ? static_cast<double>(valid[0]) / frames : 0.0},
+      {"ttp2_valid_fraction", frames ? static_cast<double>(valid[1]) / frames : 0.0},
+      {"ended", end_reason},
+  };
+  const std::string text = j.dump(2) + "\n";
+  apps::write_file_atomic(out / "summary.json", text);
+  std::cout << text;
+  return frames > 0 ? 0 : 1;
+}
+
+}  // namespace
+
+void register_track(CLI::App& root, Registry& reg) {
+  auto o = std::make_shared<TrackOptions>();
+  CLI::App* sub = root.add_subcommand("track", "Track the TTPs in a video, a PNG folder or a camera");
+  sub->add_option("--input", o->input, "folder of PNGs, video file or /dev/videoN")->required();
+  sub->add_option("--scene", o->scene, "scene YAML (camera.resolution, vision: settings)");
+  sub->add_option("--out", o->out, "output folder (track.csv, overlay/, summary.json)")->required();
+  sub->add_option("--max-frames", o->max_frames, "stop after this many frames (0: all)")
+      ->capture_default_str();
+  sub->add_option("--max-failures", o->max_failures, "give up after this many failed grabs in a row")
+      ->capture_default_str();
+  sub->add_flag("--no-overlay", o->no_overlay, "do not write overlay frames");
+  reg.add(sub, [o] { return run_track(*o); });
+}
+
+}  // namespace tissueq::cli

@@ -1,0 +1,45 @@
+#pragma once
+// hal::Camera over OpenCV VideoCapture: a V4L2 device (/dev/videoN, an
+// endoscope's frame grabber) or a video file. Frames are converted to RGB into
+// the caller's buffer. Stamps: CLOCK_MONOTONIC when the frame arrived for a
+// device; media time (frame index / fps, 30 fps if the file does not say) for a
+// file, so a replay is deterministic. Not real-time; never throws.
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "tissueq/hal/camera.hpp"
+
+namespace tissueq::hal::video {
+
+class VideoCaptureCamera final : public Camera {
+ public:
+  VideoCaptureCamera();
+  ~VideoCaptureCamera() override;
+
+  // Opens `source`: "/dev/videoN" (V4L2) or a video file path.
+  // ok; error(kIoError) when it cannot be opened or delivers no first frame
+  // (message in last_error()). The first frame fixes width()/height().
+  Status open(const std::string& source) noexcept;
+
+  int width() const noexcept override { return width_; }
+  int height() const noexcept override { return height_; }
+  // ok / error(kInvalidArgument: buffer too small, or the stream changed size) /
+  // error(kEndOfStream: a file ended) / error(kIoError: a device stopped
+  // delivering; retry may help) / error(kNotConfigured: not open).
+  Status grab(FrameBuffer& buf, FrameInfo& info) noexcept override;
+
+  const std::string& last_error() const noexcept { return error_; }
+  bool is_device() const noexcept { return device_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int width_ = 0;
+  int height_ = 0;
+  bool device_ = false;
+  std::uint64_t sequence_ = 0;
+  std::string error_;
+};
+
+}  // namespace tissueq::hal::video
