@@ -1,5 +1,6 @@
 // `tissueq bench vision`: time per 640x480 frame of our TTP tracker and, on the
-// same frames in the same run (interleaved, frame by frame), of
+// same frames in the same run (interleaved frame by frame, alternating which
+// goes first), of
 // the bare OpenCV calls it is made of (vision::BarePipeline on the very rects the
 // tracker searched). Both search modes: gated (default) and full frame (the
 // paper's literal pipeline). Frames are synthetic (moving TTPs, noise sigma 4);
@@ -83,6 +84,7 @@ nlohmann::json run_mode(SearchMode mode, int frames, apps::ProgressBar& bar, int
       ours_us.push_back(std::chrono::duration<double, std::micro>(b - a).count());
       nrects = tracker.search_rect_count();
       std::copy_n(tracker.search_rects(), nrects, rects.begin());
+      if (nrects <= 0) throw std::runtime_error("bench vision: the tracker searched nothing");
     };
     auto time_bare = [&] {
       const auto a = clock::now();
@@ -90,11 +92,16 @@ nlohmann::json run_mode(SearchMode mode, int frames, apps::ProgressBar& bar, int
       const auto b = clock::now();
       bare_us.push_back(std::chrono::duration<double, std::micro>(b - a).count());
     };
-    // Ours first (it decides the rects), then the bare calls on the same rects:
-    // the frame is then warm in the cache for the bare calls, which favours the
-    // baseline and makes the ratio conservative.
-    time_ours();
-    time_bare();
+    // The bare calls run on the rects the tracker searches in this frame; which
+    // of the two runs first alternates, so neither always gets the warm cache.
+    if (k % 2 == 0 || k == 0) {
+      time_ours();
+      time_bare();
+    } else {
+      nrects = tracker.plan_search(rects);
+      time_bare();
+      time_ours();
+    }
     valid += (obs.ttp[0].valid ? 1 : 0) + (obs.ttp[1].valid ? 1 : 0);
     bar.update(static_cast<std::uint64_t>(++done));
   }

@@ -43,12 +43,13 @@ struct TtpTracker::Impl {
 
   // Gate windows around both predictions, merged into one when they overlap;
   // the whole frame while a TTP has no track yet or in kFullFrame mode.
-  void plan_search() {
-    nrects = 0;
+  void plan_search() { nrects = plan(rects); }
+
+  int plan(std::array<SearchRect, 2>& out) const {
+    int count = 0;
     if (cfg.search == SearchMode::kFullFrame || !assigner.tracking()) {
-      rects[0] = {0, 0, width, height};
-      nrects = 1;
-      return;
+      out[0] = {0, 0, width, height};
+      return 1;
     }
     cv::Rect r[2];
     for (int i = 0; i < 2; ++i) {
@@ -70,8 +71,9 @@ struct TtpTracker::Impl {
       r[1] = cv::Rect();
     }
     for (const cv::Rect& x : r) {
-      if (x.area() > 0) rects[static_cast<unsigned>(nrects++)] = {x.x, x.y, x.width, x.height};
+      if (x.area() > 0) out[static_cast<unsigned>(count++)] = {x.x, x.y, x.width, x.height};
     }
+    return count;
   }
 
   // Contours of one search rect -> blobs. A blob cut by the edge of a search
@@ -234,6 +236,10 @@ void TtpTracker::reset() noexcept {
 
 const char* TtpTracker::last_error() const noexcept { return impl_->error; }
 const TtpAssigner& TtpTracker::assigner() const noexcept { return impl_->assigner; }
+int TtpTracker::plan_search(std::array<SearchRect, 2>& rects) const noexcept {
+  if (impl_->width == 0) return 0;
+  return impl_->plan(rects);
+}
 const TrackerConfig& TtpTracker::config() const noexcept { return impl_->cfg; }
 int TtpTracker::blob_count() const noexcept { return impl_->nblobs; }
 const Blob* TtpTracker::blobs() const noexcept { return impl_->blobs.data(); }

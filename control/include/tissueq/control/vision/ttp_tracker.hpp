@@ -10,6 +10,7 @@
 // OpenCV's own calls still allocate small internal scratch (measured and listed
 // in docs/vision.md). Never throws: a cv::Exception becomes an error Status and a
 // message in last_error().
+#include <array>
 #include <cstdint>
 #include <memory>
 
@@ -78,6 +79,8 @@ class TtpTracker {
   int blob_count() const noexcept;
   const Blob* blobs() const noexcept;
   int search_rect_count() const noexcept;
+  // The rects the next track() will search (0 before the resolution is known).
+  int plan_search(std::array<SearchRect, 2>& rects) const noexcept;
   const SearchRect* search_rects() const noexcept;
   // The blurred and thresholded image of the last frame (CV_8UC1, full size;
   // only the search rects are current). Null before the first frame.
