@@ -8,3 +8,7 @@ tissueq_test(test_vision_loop SOURCES test_vision_loop.cpp DEPS tissueq::vision 
 find_package(OpenCV REQUIRED COMPONENTS imgcodecs videoio)
 tissueq_test(test_hal_video SOURCES test_video_backends.cpp
   DEPS tissueq::hal_video opencv_core opencv_imgcodecs opencv_videoio)
+tissueq_test(test_track_command SOURCES test_track_command.cpp
+  DEPS tissueq::vision opencv_imgcodecs)
+target_compile_definitions(test_track_command PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>")
+add_dependencies(test_track_command tissueq)
