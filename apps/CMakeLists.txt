@@ -26,9 +26,12 @@ add_executable(tissueq
   tissueq/bench_loop.cpp
   tissueq/cyclictest.cpp
   tissueq/cmd_render.cpp
-  tissueq/bench_sim.cpp)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-target_link_libraries(tissueq PRIVATE tissueq::control tissueq::appkit CLI11::CLI11 Eigen3::Eigen
-  tissueq::sim_io opencv_core opencv_imgproc opencv_imgcodecs)
+  tissueq/bench_sim.cpp
+  tissueq/cmd_track.cpp
+  tissueq/bench_vision.cpp)
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
+  tissueq::sim_io tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
+  opencv_core opencv_imgproc opencv_imgcodecs)
 tissueq_warnings(tissueq)
 install(TARGETS tissueq RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -34,5 +34,8 @@ void register_bench_loop(CLI::App& bench, Registry& reg);
 // `tissueq render` (cmd_render.cpp) and `tissueq bench sim` (bench_sim.cpp).
 void register_render(CLI::App& root, Registry& reg);
 void register_bench_sim(CLI::App& bench, Registry& reg);
+void register_bench_vision(CLI::App& bench, Registry& reg);
+// `tissueq track ...`: the TTP tracker over video (apps/tissueq/cmd_track.cpp).
+void register_track(CLI::App& root, Registry& reg);
 
 }  // namespace tissueq::cli
