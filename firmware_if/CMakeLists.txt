@@ -1,0 +1,10 @@
+# firmware_if: the CANopen CiA 301/402 wire contract with the grasper arm.
+# tissueq::firmware_if is pure (no sockets, clocks or allocation) and real-time
+# core; tissueq::firmware_if_socketcan is the small Linux SocketCAN transport the
+# drive emulator and the HIL tests use (not core: it does system calls).
+tissueq_library(firmware_if CORE
+  SOURCES
+    src/codec.cpp
+    src/sdo.cpp
+    src/cia402.cpp
+    src/bus_load.cpp)
