@@ -7,4 +7,8 @@ tissueq_library(firmware_if CORE
     src/codec.cpp
     src/sdo.cpp
     src/cia402.cpp
-    src/bus_load.cpp)
+    src/bus_load.cpp
+    src/object_dictionary.cpp
+    src/drive.cpp
+    src/drive_pdo.cpp
+    src/master.cpp)

@@ -1,3 +1,6 @@
 tissueq_test(test_firmware_if_codec
   SOURCES test_codec.cpp test_sdo.cpp test_cia402.cpp test_bus_load.cpp
   DEPS tissueq::firmware_if)
+tissueq_test(test_firmware_if_drive
+  SOURCES test_drive.cpp test_master.cpp
+  DEPS tissueq::firmware_if tissueq_alloc_guard)
