@@ -20,3 +20,9 @@ add_executable(tissueq
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::appkit CLI11::CLI11 Eigen3::Eigen)
 tissueq_warnings(tissueq)
 install(TARGETS tissueq RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The drive emulator: CiA 402 drives on SocketCAN (firmware_if drive side).
+add_executable(tissueq-drive-emu drive_emu/main.cpp drive_emu/options.cpp)
+target_link_libraries(tissueq-drive-emu PRIVATE tissueq::firmware_if_socketcan CLI11::CLI11)
+tissueq_warnings(tissueq-drive-emu)
+install(TARGETS tissueq-drive-emu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

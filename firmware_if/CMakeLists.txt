@@ -12,3 +12,7 @@ tissueq_library(firmware_if CORE
     src/drive.cpp
     src/drive_pdo.cpp
     src/master.cpp)
+
+tissueq_library(firmware_if_socketcan
+  SOURCES src/socketcan.cpp
+  DEPS tissueq::firmware_if)

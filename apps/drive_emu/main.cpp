@@ -1,0 +1,121 @@
+// tissueq-drive-emu: CiA 402 servo drives (the drive side of the firmware_if
+// contract) on a SocketCAN interface. A thin I/O loop around firmware_if::Drive:
+// receive a frame (kernel SO_TIMESTAMP), hand it to every drive, send what they
+// answer, run their timers. Stops on SIGINT/SIGTERM or after --seconds.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../tissueq/commands.hpp"
+#include "options.hpp"
+#include "tissueq/firmware_if/drive.hpp"
+#include "tissueq/firmware_if/socketcan.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) {
+  g_stop = 1;
+}
+
+namespace fi = tissueq::firmware_if;
+
+int run(const std::string& iface, const std::vector<std::uint8_t>& nodes,
+        const std::map<std::uint8_t, fi::FaultPlan>& plans, const fi::DriveConfig& base,
+        double seconds) {
+  fi::SocketCan bus;
+  if (!bus.open(iface.c_str())) throw std::runtime_error("--iface " + iface + ": " + bus.error());
+  std::vector<fi::Drive> drives;
+  drives.reserve(nodes.size());
+  for (std::uint8_t n : nodes) {
+    fi::DriveConfig c = base;
+    c.node = n;
+    drives.emplace_back(c);
+    drives.back().set_faults(plans.at(n));
+  }
+  fi::Outbox out;
+  auto flush = [&]() {
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      if (!bus.send(out[i])) throw std::runtime_error(std::string("send: ") + bus.error());
+    }
+    out.clear();
+  };
+  const std::uint64_t start = fi::realtime_us();
+  for (fi::Drive& d : drives) d.power_on(start, out);
+  flush();
+  std::fprintf(stderr, "tissueq-drive-emu: %zu drive(s) on %s ready\n", drives.size(),
+               iface.c_str());
+  const std::uint64_t end = seconds > 0 ? start + static_cast<std::uint64_t>(seconds * 1e6) : 0;
+  while (g_stop == 0) {
+    std::uint64_t now = fi::realtime_us();
+    if (end != 0 && now >= end) break;
+    std::uint64_t next = now + 100000;  // wake at least every 100 ms for signals
+    for (const fi::Drive& d : drives) next = std::min(next, d.next_deadline_us());
+    const int wait = next > now ? static_cast<int>(next - now) : 0;
+    fi::CanFrame f;
+    std::uint64_t stamp = 0;
+    const int r = bus.receive(f, stamp, wait);
+    if (r < 0) throw std::runtime_error(std::string("receive: ") + bus.error());
+    if (r == 1) {
+      for (fi::Drive& d : drives) d.on_frame(f, stamp, out);
+      flush();
+    }
+    now = fi::realtime_us();
+    for (fi::Drive& d : drives) d.on_tick(now, out);
+    flush();
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using tissueq::cli::UsageError;
+  CLI::App app{"tissueq-drive-emu: CiA 402 CSP servo drives on a SocketCAN bus"};
+  std::string iface;
+  std::string nodes_text = "1-4";
+  std::vector<std::string> faults;
+  fi::DriveConfig base;
+  base.heartbeat_ms = 100;
+  double seconds = 0;
+  app.add_option("--iface", iface, "SocketCAN interface (e.g. vcan0)")->required();
+  app.add_option("--nodes", nodes_text, "node ids: 1-4, 1,3 ...")->capture_default_str();
+  app.add_option("--fault", faults,
+                 "inject a fault (repeatable): heartbeat-stop:N, emcy:N:CODE[:SYNCS], "
+                 "sdo-abort:N[:INDEX[:CODE]], drop-tpdo:N:K, delay-tpdo:N:US, malformed:N");
+  app.add_option("--heartbeat-ms", base.heartbeat_ms, "power-on heartbeat period 0x1017 (0 = off)")
+      ->capture_default_str();
+  app.add_option("--position", base.initial_position, "initial position, counts")
+      ->capture_default_str();
+  app.add_option("--max-speed", base.max_speed, "0x6080 counts/s")->capture_default_str();
+  app.add_option("--max-accel", base.max_acceleration, "0x60C5 counts/s^2")->capture_default_str();
+  app.add_option("--seconds", seconds, "exit after this long (0 = until SIGTERM)")
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    const std::vector<std::uint8_t> nodes = tissueq::drive_emu::parse_nodes(nodes_text);
+    std::map<std::uint8_t, fi::FaultPlan> plans;
+    for (std::uint8_t n : nodes) plans[n] = fi::FaultPlan{};
+    for (const std::string& s : faults) tissueq::drive_emu::apply_fault(s, plans);
+    if (base.max_speed == 0 || base.max_acceleration == 0) {
+      throw UsageError("--max-speed/--max-accel: must be > 0");
+    }
+    return run(iface, nodes, plans, base, seconds);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "tissueq-drive-emu: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tissueq-drive-emu: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,27 @@
+#pragma once
+// Command-line parsing for tissueq-drive-emu: node lists and --fault specs.
+// Bad values throw tissueq::cli::UsageError naming the option and the value.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tissueq/firmware_if/drive.hpp"
+
+namespace tissueq::drive_emu {
+
+// "1-4", "1,3,5", "2" -> sorted unique node ids in 1..127.
+std::vector<std::uint8_t> parse_nodes(const std::string& text);
+
+// One --fault spec applied to the plan of `node`:
+//   heartbeat-stop:N            node N stops producing heartbeats
+//   emcy:N:CODE[:SYNCS]         after SYNCS (default 0) SYNCs in operation enabled,
+//                               send EMCY CODE (hex, e.g. 0x5530) and enter fault
+//   sdo-abort:N[:INDEX[:CODE]]  abort SDOs to INDEX (hex, default all) with CODE
+//                               (hex, default 0x08000000)
+//   drop-tpdo:N:K               drop every K-th TPDO (1 = all)
+//   delay-tpdo:N:US             send each TPDO US microseconds late
+//   malformed:N                 TPDO1 cut to 3 bytes, heartbeats 2 bytes long
+void apply_fault(const std::string& spec, std::map<std::uint8_t, firmware_if::FaultPlan>& plans);
+
+}  // namespace tissueq::drive_emu

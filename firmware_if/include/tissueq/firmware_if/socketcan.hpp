@@ -1,0 +1,44 @@
+#pragma once
+// A raw SocketCAN socket carrying CanFrame, with kernel receive timestamps
+// (SO_TIMESTAMP). Linux only; not part of the pure codec (it makes system calls)
+// and not real-time core: use it from I/O threads (the drive emulator, HIL
+// tests, the CAN HAL backend's I/O side). No allocation after open().
+#include <cstdint>
+
+#include "tissueq/firmware_if/frame.hpp"
+
+namespace tissueq::firmware_if {
+
+class SocketCan {
+ public:
+  SocketCan() = default;
+  SocketCan(const SocketCan&) = delete;
+  SocketCan& operator=(const SocketCan&) = delete;
+  ~SocketCan();
+
+  // Opens and binds a CAN_RAW socket on `iface` (e.g. "vcan0") with SO_TIMESTAMP.
+  // false on failure; error() then names the call and errno text.
+  bool open(const char* iface) noexcept;
+  void close() noexcept;
+  bool is_open() const noexcept { return fd_ >= 0; }
+  int fd() const noexcept { return fd_; }
+
+  // Sends one frame (blocking socket write; vcan never blocks). false + error().
+  bool send(const CanFrame& f) noexcept;
+  // Waits up to `timeout_us` (< 0: forever) for one frame. 1: `f` and
+  // `stamp_us` (kernel receive time, CLOCK_REALTIME microseconds) are filled;
+  // 0: timeout or EINTR; -1: error().
+  int receive(CanFrame& f, std::uint64_t& stamp_us, int timeout_us) noexcept;
+
+  const char* error() const noexcept { return error_; }
+
+ private:
+  void set_error(const char* what) noexcept;
+  int fd_ = -1;
+  char error_[160] = {};
+};
+
+// CLOCK_REALTIME in microseconds: the clock SO_TIMESTAMP stamps are on.
+std::uint64_t realtime_us() noexcept;
+
+}  // namespace tissueq::firmware_if
