@@ -31,6 +31,8 @@ deps:
 	( $(SUDO) apt-get update -qq && \
 	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing ) \
 	|| { echo "deps: could not install; run: sudo apt-get update && sudo apt-get install -y" $$missing >&2; exit 1; }
+	@# The HIL VM: kernel + busybox fetched by apt-get download into a user cache.
+	@bash tests/hil/run-in-vm.sh --prepare
 
 $(BUILD)/build.ninja:
 	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DTISSUEQ_WERROR=ON $(CMAKE_ARGS)

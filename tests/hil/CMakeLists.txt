@@ -1,0 +1,15 @@
+# HIL tests on a real SocketCAN bus (vcan0). ctest runs the suite through
+# run-in-vm.sh: natively where the kernel has vcan, otherwise in a qemu VM.
+# A missing VM prerequisite fails the test (TISSUEQ_HIL_OPT_OUT=1 skips it).
+add_executable(test_hil_canopen
+  hil_support.cpp test_hil_codec.cpp test_hil_emulator.cpp test_hil_faults.cpp)
+set_target_properties(test_hil_canopen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_link_libraries(test_hil_canopen PRIVATE tissueq::firmware_if_socketcan GTest::gtest
+                                               GTest::gtest_main)
+target_compile_definitions(test_hil_canopen PRIVATE
+  TISSUEQ_DRIVE_EMU="$<TARGET_FILE:tissueq-drive-emu>")
+add_dependencies(test_hil_canopen tissueq-drive-emu)
+tissueq_warnings(test_hil_canopen)
+add_test(NAME hil_canopen
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm.sh $<TARGET_FILE:test_hil_canopen>)
+set_tests_properties(hil_canopen PROPERTIES LABELS hil TIMEOUT 1200 SKIP_RETURN_CODE 77)
