@@ -1,0 +1,40 @@
+// libFuzzer: the master side (SDO client, start-up sequencer, heartbeat
+// monitor, CiA 402 enable sequencer) fed arbitrary frames and statuswords.
+#include <array>
+#include <cstdlib>
+
+#include "fuzz_frame.hpp"
+#include "tissueq/firmware_if/master.hpp"
+
+namespace fi = tissueq::firmware_if;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  std::array<fi::SdoStep, fi::kCspSetupSteps> plan{};
+  if (fi::build_csp_setup(1, fi::CspSetup{}, plan.data(), plan.size()) != fi::kCspSetupSteps) {
+    std::abort();
+  }
+  fi::SdoSequencer seq(1000);
+  seq.start(1, plan.data(), plan.size());
+  fi::HeartbeatMonitor hb;
+  hb.configure(1, 5000);
+  fi::EnableSequencer en;
+  std::uint64_t now = 0;
+  fi::CanFrame tx;
+  bool send = false;
+  (void)seq.step(nullptr, now, tx, send);
+  for (std::size_t off = 0; off + tissueq::fuzz::kFrameBytes <= size && off < 12 * 256;
+       off += tissueq::fuzz::kFrameBytes) {
+    fi::CanFrame f = tissueq::fuzz::frame_from(data + off);
+    if ((data[off] & 0x03) == 0) f.id = 0x581;  // mostly answers from node 1
+    now += data[off + 1] * 20u;
+    const auto st = seq.step(&f, now, tx, send);
+    if (send && tx.id != 0x601) std::abort();  // requests only ever go to node 1
+    if (st == fi::SdoSequencer::State::kFailed && seq.failed_step() >= plan.size()) std::abort();
+    (void)hb.on_frame(f, now);
+    (void)hb.lost(now);
+    const std::uint16_t sw = static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8));
+    const std::uint16_t cw = en.next(sw, (f.data[2] & 1) != 0);
+    if ((cw & 0xFF70) != 0) std::abort();  // only bits 0..3 and 7 are ever commanded
+  }
+  return 0;
+}
