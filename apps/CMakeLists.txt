@@ -22,7 +22,12 @@ tissueq_warnings(tissueq)
 install(TARGETS tissueq RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The drive emulator: CiA 402 drives on SocketCAN (firmware_if drive side).
-add_executable(tissueq-drive-emu drive_emu/main.cpp drive_emu/options.cpp)
-target_link_libraries(tissueq-drive-emu PRIVATE tissueq::firmware_if_socketcan CLI11::CLI11)
+add_library(tissueq_drive_emu_options STATIC drive_emu/options.cpp)
+target_include_directories(tissueq_drive_emu_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/drive_emu)
+target_link_libraries(tissueq_drive_emu_options PUBLIC tissueq::firmware_if CLI11::CLI11)
+tissueq_warnings(tissueq_drive_emu_options)
+add_executable(tissueq-drive-emu drive_emu/main.cpp)
+target_link_libraries(tissueq-drive-emu PRIVATE tissueq_drive_emu_options
+                                                tissueq::firmware_if_socketcan CLI11::CLI11)
 tissueq_warnings(tissueq-drive-emu)
 install(TARGETS tissueq-drive-emu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

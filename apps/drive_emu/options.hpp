@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "../tissueq/commands.hpp"  // tissueq::cli::UsageError
 #include "tissueq/firmware_if/drive.hpp"
 
 namespace tissueq::drive_emu {

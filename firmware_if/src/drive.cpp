@@ -80,6 +80,7 @@ void Drive::power_on(std::uint64_t now_us, Outbox& out) noexcept {
   last_cw_ = 0;
   following_error_ = limit_active_ = false;
   consumer_seen_ = consumer_lost_ = false;
+  error_reset_pending_ = false;
   syncs_enabled_ = tpdo_count_ = 0;
   tpdo_sync_count_ = {};
   rpdo_pending_ = {};
@@ -126,6 +127,14 @@ void Drive::raise_fault(std::uint16_t code, Outbox& out) noexcept {
 
 void Drive::on_frame(const CanFrame& f, std::uint64_t now_us, Outbox& out) noexcept {
   now_us_ = now_us;
+  dispatch(f, now_us, out);
+  if (error_reset_pending_) {
+    error_reset_pending_ = false;
+    send_emcy(emcy_code::kNoError, out);
+  }
+}
+
+void Drive::dispatch(const CanFrame& f, std::uint64_t now_us, Outbox& out) noexcept {
   const FrameClass c = classify(f);
   if (c.kind == FrameKind::kNmt) return on_nmt(f, now_us, out);
   if (c.kind == FrameKind::kHeartbeat) {

@@ -104,6 +104,7 @@ void Drive::apply_controlword(std::uint16_t cw) noexcept {
   if (c == DriveCommand::kFaultReset && state_ == DriveState::kFault) {
     od_.set(od::kErrorRegister, 0, 0);
     following_error_ = false;
+    error_reset_pending_ = true;  // CiA 301 §7.2.7: EMCY 0x0000 when errors clear
   }
   state_ = next_state(state_, c, std::fabs(vel_) < 1e-9);
   if (state_ == DriveState::kOperationEnabled && before != DriveState::kOperationEnabled) {

@@ -90,10 +90,12 @@ TEST(HilFaults, EmcyThenFaultThenReset) {
   Proc emu(tissueq::hil::emulator("1", {"--fault", "emcy:1:0x5530:5"}));
   boot(m, {1});
   const BusRun r = cycle(m, {1}, 20);
-  ASSERT_EQ(r.emcy.size(), 1u);
+  ASSERT_EQ(r.emcy.size(), 2u);  // the fault, then "error reset" after the fault reset
   EXPECT_EQ(r.emcy[0].node, 1);
   EXPECT_EQ(r.emcy[0].code, 0x5530);
   EXPECT_EQ(r.emcy[0].error_register & 0x01, 0x01);
+  EXPECT_EQ(r.emcy[1].code, fi::emcy_code::kNoError);
+  EXPECT_EQ(r.emcy[1].error_register, 0);
   // The enable sequencer saw the fault and reset it (edge on bit 7): enabled again.
   EXPECT_EQ(fi::decode_state(r.sw.at(1)), fi::DriveState::kOperationEnabled);
 }

@@ -4,3 +4,7 @@ tissueq_test(test_firmware_if_codec
 tissueq_test(test_firmware_if_drive
   SOURCES test_drive.cpp test_master.cpp
   DEPS tissueq::firmware_if tissueq_alloc_guard)
+if(TARGET tissueq_drive_emu_options)
+  tissueq_test(test_drive_emu_options SOURCES test_drive_emu_options.cpp
+    DEPS tissueq_drive_emu_options)
+endif()

@@ -185,9 +185,43 @@ TEST_F(Fixture, CspMotionWithSpeedLimitAndFollowingError) {
       emcy = true;
   }
   EXPECT_TRUE(emcy);
-  // Fault reset on the rising edge of bit 7.
+  // Fault reset on the rising edge of bit 7, announced by EMCY 0x0000.
+  bus.rx.clear();
   ASSERT_TRUE(cycle(0x80, 0, fb));
   EXPECT_EQ(fi::decode_state(fb.statusword), fi::DriveState::kSwitchOnDisabled);
+  EXPECT_EQ(fb.statusword & fi::statusword::kFollowingError, 0);
+  bool reset = false;
+  for (const CanFrame& r : bus.rx) {
+    fi::Emcy e;
+    reset |= fi::decode_emcy(r, e) == Result::kOk && e.code == 0 && e.error_register == 0;
+  }
+  EXPECT_TRUE(reset);
+  EXPECT_EQ(sdo(SdoCommand::kUploadRequest, 0x1001, 0).value, 0u);
+}
+
+TEST_F(Fixture, ConsumerHeartbeatLossFaultsTheDrive) {
+  // Watch node 0x7F (the master) with a 50 ms timeout.
+  ASSERT_EQ(write(0x1016, 1, 4, (0x7Fu << 16) | 50u), 0u);
+  nmt(fi::NmtCommand::kStart);
+  fi::CspFeedback fb;
+  cycle(0x06, 0, fb);
+  cycle(0x07, 0, fb);
+  cycle(0x0F, 0, fb);
+  CanFrame hb;
+  ASSERT_EQ(fi::encode_heartbeat({0x7F, fi::NmtState::kOperational}, hb), Result::kOk);
+  for (int i = 0; i < 5; ++i) {  // heartbeats every 40 ms keep it alive
+    bus.send(hb);
+    bus.tick(40000);
+  }
+  EXPECT_EQ(drive.state(), fi::DriveState::kOperationEnabled);
+  bus.rx.clear();
+  bus.tick(40000);  // 80 ms of silence
+  EXPECT_EQ(drive.state(), fi::DriveState::kFault);
+  fi::Emcy e;
+  ASSERT_FALSE(bus.rx.empty());
+  ASSERT_EQ(fi::decode_emcy(bus.rx.back(), e), Result::kOk);
+  EXPECT_EQ(e.code, fi::emcy_code::kHeartbeatError);
+  EXPECT_EQ(e.error_register, 0x11);
 }
 
 TEST_F(Fixture, SoftwareLimitsClampTheTarget) {

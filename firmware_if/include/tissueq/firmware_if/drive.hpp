@@ -98,6 +98,7 @@ class Drive {
  private:
   void build_dictionary() noexcept;
   void send_heartbeat(Outbox& out, std::uint8_t state) noexcept;
+  void dispatch(const CanFrame& f, std::uint64_t now_us, Outbox& out) noexcept;
   void on_nmt(const CanFrame& f, std::uint64_t now_us, Outbox& out) noexcept;
   void on_sync(std::uint64_t now_us, Outbox& out) noexcept;
   void on_sdo(const CanFrame& f, Outbox& out) noexcept;
@@ -128,6 +129,7 @@ class Drive {
   std::uint64_t consumer_last_us_ = 0;
   bool consumer_seen_ = false;
   bool consumer_lost_ = false;
+  bool error_reset_pending_ = false;
   std::uint32_t syncs_enabled_ = 0;
   std::uint32_t tpdo_count_ = 0;
   std::uint32_t tpdos_sent_ = 0;

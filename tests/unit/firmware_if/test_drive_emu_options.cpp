@@ -1,0 +1,55 @@
+#include <gtest/gtest.h>
+
+#include <map>
+#include <string>
+
+#include "options.hpp"
+
+namespace fi = tissueq::firmware_if;
+using tissueq::cli::UsageError;
+using tissueq::drive_emu::apply_fault;
+using tissueq::drive_emu::parse_nodes;
+
+TEST(DriveEmuOptions, NodeLists) {
+  EXPECT_EQ(parse_nodes("1-4"), (std::vector<std::uint8_t>{1, 2, 3, 4}));
+  EXPECT_EQ(parse_nodes("5,1,3-4,1"), (std::vector<std::uint8_t>{1, 3, 4, 5}));
+  EXPECT_EQ(parse_nodes("127"), (std::vector<std::uint8_t>{127}));
+  EXPECT_THROW(parse_nodes("0"), UsageError);
+  EXPECT_THROW(parse_nodes("128"), UsageError);
+  EXPECT_THROW(parse_nodes("4-1"), UsageError);
+  EXPECT_THROW(parse_nodes("a"), UsageError);
+  EXPECT_THROW(parse_nodes(""), UsageError);
+  EXPECT_THROW(parse_nodes("1,"), UsageError);
+}
+
+TEST(DriveEmuOptions, FaultSpecs) {
+  std::map<std::uint8_t, fi::FaultPlan> p{{1, {}}, {2, {}}};
+  apply_fault("heartbeat-stop:2", p);
+  EXPECT_TRUE(p[2].stop_heartbeat);
+  EXPECT_FALSE(p[1].stop_heartbeat);
+  apply_fault("emcy:1:0x8611:7", p);
+  EXPECT_EQ(p[1].emcy_code, 0x8611);
+  EXPECT_EQ(p[1].emcy_after_syncs, 7u);
+  apply_fault("sdo-abort:1:0x6060:0x08000022", p);
+  EXPECT_TRUE(p[1].abort_sdo);
+  EXPECT_EQ(p[1].abort_index, 0x6060);
+  EXPECT_EQ(p[1].abort_code, 0x08000022u);
+  apply_fault("drop-tpdo:2:3", p);
+  EXPECT_EQ(p[2].drop_tpdo_every, 3u);
+  apply_fault("delay-tpdo:2:1500", p);
+  EXPECT_EQ(p[2].delay_tpdo_us, 1500u);
+  apply_fault("malformed:1", p);
+  EXPECT_TRUE(p[1].malformed);
+  EXPECT_THROW(apply_fault("malformed:3", p), UsageError);  // not in --nodes
+  EXPECT_THROW(apply_fault("emcy:1:0", p), UsageError);
+  EXPECT_THROW(apply_fault("emcy:1", p), UsageError);
+  EXPECT_THROW(apply_fault("drop-tpdo:1:0", p), UsageError);
+  EXPECT_THROW(apply_fault("explode:1", p), UsageError);
+  EXPECT_THROW(apply_fault("heartbeat-stop:1:2", p), UsageError);
+  try {
+    apply_fault("emcy:1:zz", p);
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("'zz'"), std::string::npos) << e.what();
+  }
+}
