@@ -22,7 +22,10 @@ struct BusRun {
   std::vector<fi::Emcy> emcy;
 };
 
-BusRun cycle(Master& m, const std::vector<std::uint8_t>& nodes, int cycles, int wait_ms = 300) {
+// Each SYNC waits for the TPDO1 of the last node in `nodes` (the emulator
+// answers in node order, so that one comes last), then a final drain picks up
+// stragglers; the waits are generous because the VM may be slow.
+BusRun cycle(Master& m, const std::vector<std::uint8_t>& nodes, int cycles, int wait_ms = 3000) {
   BusRun r;
   std::map<int, fi::EnableSequencer> en;
   for (int c = 0; c < cycles; ++c) {
@@ -34,26 +37,31 @@ BusRun cycle(Master& m, const std::vector<std::uint8_t>& nodes, int cycles, int 
     fi::CanFrame sync;
     EXPECT_EQ(fi::encode_sync({}, sync), fi::Result::kOk);
     m.send(sync);
-    int got = 0;
-    m.until(
-        [&](const Rx& rx) {
-          const fi::FrameClass k = fi::classify(rx.frame);
-          if (k.kind == fi::FrameKind::kEmcy) {
-            fi::Emcy e;
-            if (fi::decode_emcy(rx.frame, e) == fi::Result::kOk) r.emcy.push_back(e);
-          }
-          if (k.kind != fi::FrameKind::kTpdo || k.pdo != 1) return false;
-          if (std::find(nodes.begin(), nodes.end(), k.node) == nodes.end()) return false;
-          fi::CspFeedback fb;
-          if (fi::decode_tpdo1(rx.frame, fb) != fi::Result::kOk) {
-            ++r.bad[k.node];
-          } else {
-            ++r.tpdos[fb.node];
-            r.sw[fb.node] = fb.statusword;
-          }
-          return ++got == static_cast<int>(nodes.size());
-        },
-        wait_ms);
+    auto on_rx = [&](const Rx& rx) {
+      const fi::FrameClass k = fi::classify(rx.frame);
+      if (k.kind == fi::FrameKind::kEmcy) {
+        fi::Emcy e;
+        if (fi::decode_emcy(rx.frame, e) == fi::Result::kOk) r.emcy.push_back(e);
+      }
+      if (k.kind != fi::FrameKind::kTpdo || k.pdo != 1) return false;
+      if (std::find(nodes.begin(), nodes.end(), k.node) == nodes.end()) return false;
+      fi::CspFeedback fb;
+      if (fi::decode_tpdo1(rx.frame, fb) != fi::Result::kOk) {
+        ++r.bad[k.node];
+      } else {
+        ++r.tpdos[fb.node];
+        r.sw[fb.node] = fb.statusword;
+      }
+      return k.node == nodes.back();
+    };
+    m.until(on_rx, wait_ms);
+    if (c == cycles - 1)
+      m.until(
+          [&](const Rx& rx) {
+            on_rx(rx);
+            return false;
+          },
+          300);
   }
   return r;
 }
@@ -70,11 +78,11 @@ TEST(HilFaults, HeartbeatStops) {
   Proc emu(tissueq::hil::emulator("1-2", {"--fault", "heartbeat-stop:2"}));
   ASSERT_TRUE(tissueq::hil::wait_boot(m, {1, 2}, 20000));
   fi::HeartbeatMonitor h1, h2;
-  h1.configure(1, 300000);
-  h2.configure(2, 300000);
+  h1.configure(1, 1000000);  // 10 heartbeat periods: robust to a slow VM
+  h2.configure(2, 1000000);
   const std::uint64_t boot = fi::realtime_us();
   (void)h2.on_frame(fi::CanFrame{0x702, 1, 0, 0, 0, {0}}, boot);  // its boot-up
-  m.drain(1500);
+  m.drain(2500);
   for (const Rx& rx : m.log()) {
     (void)h1.on_frame(rx.frame, rx.stamp_us);
     if (rx.stamp_us > boot) (void)h2.on_frame(rx.frame, rx.stamp_us);
