@@ -42,7 +42,7 @@ if [[ $force_vm == 0 ]] && native_vcan; then
 fi
 
 # ---- VM ----
-cache="${XDG_CACHE_HOME:-$HOME/.cache}/tissueq-vm"
+cache="${XDG_CACHE_HOME:-${HOME:-/tmp}/.cache}/tissueq-vm"
 mkdir -p "$cache/debs" "$cache/root"
 command -v qemu-system-x86_64 >/dev/null || fail "qemu-system-x86_64 missing (make deps installs qemu-system-x86)"
 command -v cpio >/dev/null || fail "cpio missing (make deps)"
