@@ -11,7 +11,8 @@ tissueq_library(firmware_if CORE
     src/object_dictionary.cpp
     src/drive.cpp
     src/drive_pdo.cpp
-    src/master.cpp)
+    src/master.cpp
+    src/axis_supervisor.cpp)
 
 tissueq_library(firmware_if_socketcan
   SOURCES src/socketcan.cpp

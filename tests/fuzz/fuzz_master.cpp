@@ -1,9 +1,10 @@
 // libFuzzer: the master side (SDO client, start-up sequencer, heartbeat
-// monitor, CiA 402 enable sequencer) fed arbitrary frames and statuswords.
+// monitor, CiA 402 enable sequencer, axis supervisor) fed arbitrary frames and statuswords.
 #include <array>
 #include <cstdlib>
 
 #include "fuzz_frame.hpp"
+#include "tissueq/firmware_if/axis_supervisor.hpp"
 #include "tissueq/firmware_if/master.hpp"
 
 namespace fi = tissueq::firmware_if;
@@ -18,6 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fi::HeartbeatMonitor hb;
   hb.configure(1, 5000);
   fi::EnableSequencer en;
+  fi::AxisSupervisor axis;
+  axis.configure(1, 5000, 1);
   std::uint64_t now = 0;
   fi::CanFrame tx;
   bool send = false;
@@ -32,6 +35,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (st == fi::SdoSequencer::State::kFailed && seq.failed_step() >= plan.size()) std::abort();
     (void)hb.on_frame(f, now);
     (void)hb.lost(now);
+    axis.on_frame(f, now);
+    if ((data[off + 2] & 0x0F) == 0) {
+      const fi::AxisHealth h = axis.end_cycle(now);
+      if (static_cast<int>(h) > static_cast<int>(fi::AxisHealth::kDriveFault)) std::abort();
+    }
     const std::uint16_t sw = static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8));
     const std::uint16_t cw = en.next(sw, (f.data[2] & 1) != 0);
     if ((cw & 0xFF70) != 0) std::abort();  // only bits 0..3 and 7 are ever commanded

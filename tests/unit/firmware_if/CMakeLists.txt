@@ -1,5 +1,5 @@
 tissueq_test(test_firmware_if_codec
-  SOURCES test_codec.cpp test_sdo.cpp test_cia402.cpp test_bus_load.cpp
+  SOURCES test_codec.cpp test_sdo.cpp test_cia402.cpp test_bus_load.cpp test_axis_supervisor.cpp
   DEPS tissueq::firmware_if)
 tissueq_test(test_firmware_if_drive
   SOURCES test_drive.cpp test_master.cpp
