@@ -73,7 +73,8 @@ class Drive {
   explicit Drive(const DriveConfig& cfg) noexcept;
 
   // Power-up: builds the dictionary, sends the boot-up frame, enters
-  // pre-operational. Also what NMT reset node / reset communication do.
+  // pre-operational. Also what NMT reset node / reset communication do. Call it
+  // first: before it the dictionary is empty and SDOs abort with 0x06020000.
   void power_on(std::uint64_t now_us, Outbox& out) noexcept;
   // Handles one received frame (frames for other nodes are ignored).
   void on_frame(const CanFrame& f, std::uint64_t now_us, Outbox& out) noexcept;
