@@ -3,6 +3,7 @@
 // receive a frame (kernel SO_TIMESTAMP), hand it to every drive, send what they
 // answer, run their timers. Stops on SIGINT/SIGTERM or after --seconds.
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <map>
@@ -38,9 +39,14 @@ int run(const std::string& iface, const std::vector<std::uint8_t>& nodes,
     drives.back().set_faults(plans.at(n));
   }
   fi::Outbox out;
+  std::uint64_t dropped = 0;
   auto flush = [&]() {
     for (std::size_t i = 0; i < out.size(); ++i) {
-      if (!bus.send(out[i])) throw std::runtime_error(std::string("send: ") + bus.error());
+      if (bus.send(out[i])) continue;
+      // A full transmit queue is what a saturated bus looks like: drop, count.
+      if (bus.last_errno() != ENOBUFS)
+        throw std::runtime_error(std::string("send: ") + bus.error());
+      ++dropped;
     }
     out.clear();
   };
@@ -67,6 +73,10 @@ int run(const std::string& iface, const std::vector<std::uint8_t>& nodes,
     now = fi::realtime_us();
     for (fi::Drive& d : drives) d.on_tick(now, out);
     flush();
+  }
+  if (dropped != 0) {
+    std::fprintf(stderr, "tissueq-drive-emu: %llu frame(s) dropped, transmit queue full\n",
+                 static_cast<unsigned long long>(dropped));
   }
   return 0;
 }

@@ -32,6 +32,7 @@ SocketCan::~SocketCan() {
 }
 
 void SocketCan::set_error(const char* what) noexcept {
+  errno_ = errno;
   std::snprintf(error_, sizeof error_, "%s: %s", what, std::strerror(errno));
 }
 

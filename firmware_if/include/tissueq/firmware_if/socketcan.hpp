@@ -31,10 +31,13 @@ class SocketCan {
   int receive(CanFrame& f, std::uint64_t& stamp_us, int timeout_us) noexcept;
 
   const char* error() const noexcept { return error_; }
+  // errno of the last failed call (ENOBUFS: the interface queue is full).
+  int last_errno() const noexcept { return errno_; }
 
  private:
   void set_error(const char* what) noexcept;
   int fd_ = -1;
+  int errno_ = 0;
   char error_[160] = {};
 };
 
