@@ -46,6 +46,88 @@ void move_graspers(sim::Tissue& t, int step) {
         {t.grasper_home(1).x - 0.003 * std::cos(a), t.grasper_home(1).y + 0.003 * std::sin(a)}}});
 }
 
+// The reference the SoA kernels are measured against: the textbook
+// array-of-structs loop over an explicit link list (double precision, index
+// pairs), same links, same integrator, same jaws (TGP node only).
+class AosReference {
+ public:
+  explicit AosReference(const sim::Scene& s) : nx_(s.tissue.nodes[0]), ny_(s.tissue.nodes[1]) {
+    const double h = s.tissue.spacing_m;
+    nodes_.resize(static_cast<std::size_t>(nx_ * ny_));
+    for (int j = 0; j < ny_; ++j)
+      for (int i = 0; i < nx_; ++i) {
+        Node& n = nodes_[static_cast<std::size_t>(i + nx_ * j)];
+        n.x = i * h;
+        n.y = j * h;
+        n.fixed = i == 0 || j == 0 || i == nx_ - 1 || j == ny_ - 1;
+      }
+    const struct {
+      int di, dj;
+      double k;
+    } fam[] = {
+        {1, 0, s.tissue.stiffness_n_per_m},         {0, 1, s.tissue.stiffness_n_per_m},
+        {1, 1, s.tissue.shear_stiffness_n_per_m},   {1, -1, s.tissue.shear_stiffness_n_per_m},
+        {2, 0, s.tissue.bending_stiffness_n_per_m}, {0, 2, s.tissue.bending_stiffness_n_per_m}};
+    for (const auto& f : fam)
+      for (int j = 0; j < ny_; ++j)
+        for (int i = 0; i < nx_; ++i) {
+          const int i2 = i + f.di, j2 = j + f.dj;
+          if (i2 < 0 || j2 < 0 || i2 >= nx_ || j2 >= ny_) continue;
+          links_.push_back({i + nx_ * j, i2 + nx_ * j2, f.k, h * std::hypot(f.di, f.dj)});
+        }
+    for (int g = 0; g < 2; ++g) {
+      grasp_[g] = s.graspers[static_cast<std::size_t>(g)].node[0] +
+                  nx_ * s.graspers[static_cast<std::size_t>(g)].node[1];
+      kg_[g] = s.graspers[static_cast<std::size_t>(g)].spring_n_per_m;
+    }
+    m_ = s.tissue.node_mass_kg;
+    c_ = s.tissue.damping;
+    dt_ = s.tissue.time_step_s;
+  }
+  void step(const std::array<hal::Vec2, 2>& g) {
+    for (Node& n : nodes_) n.fx = n.fy = n.fz = 0;
+    for (const Link& l : links_) {
+      Node& a = nodes_[static_cast<std::size_t>(l.a)];
+      Node& b = nodes_[static_cast<std::size_t>(l.b)];
+      const double ex = b.x - a.x, ey = b.y - a.y, ez = b.z - a.z;
+      const double len = std::sqrt(ex * ex + ey * ey + ez * ez);
+      const double f = l.k * (len - l.rest) / len;
+      a.fx += f * ex, a.fy += f * ey, a.fz += f * ez;
+      b.fx -= f * ex, b.fy -= f * ey, b.fz -= f * ez;
+    }
+    for (int i = 0; i < 2; ++i) {
+      Node& n = nodes_[static_cast<std::size_t>(grasp_[i])];
+      n.fx += kg_[i] * (g[static_cast<std::size_t>(i)].x - n.x);
+      n.fy += kg_[i] * (g[static_cast<std::size_t>(i)].y - n.y);
+      n.fz += kg_[i] * (-n.z);
+    }
+    for (Node& n : nodes_) {
+      if (n.fixed) continue;
+      n.vx += dt_ * (n.fx / m_ - c_ * n.vx);
+      n.vy += dt_ * (n.fy / m_ - c_ * n.vy);
+      n.vz += dt_ * (n.fz / m_ - c_ * n.vz);
+      n.x += dt_ * n.vx, n.y += dt_ * n.vy, n.z += dt_ * n.vz;
+    }
+  }
+  double sink() const { return nodes_[nodes_.size() / 2].x; }
+
+ private:
+  struct Node {
+    double x = 0, y = 0, z = 0, vx = 0, vy = 0, vz = 0, fx = 0, fy = 0, fz = 0;
+    bool fixed = false;
+  };
+  struct Link {
+    int a, b;
+    double k, rest;
+  };
+  int nx_, ny_;
+  std::vector<Node> nodes_;
+  std::vector<Link> links_;
+  int grasp_[2] = {0, 0};
+  double kg_[2] = {0, 0};
+  double m_ = 0, c_ = 0, dt_ = 0;
+};
+
 nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& o) {
   sim::Scene s = base;
   s.tissue.nodes = {n, n, 1};
@@ -82,6 +164,17 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
     us.push_back(seconds_since(t0) * 1e6 / steps);
   }
   if (!tissue.finite()) throw std::runtime_error("bench sim: the plant blew up (NaN)");
+  AosReference ref(s);
+  std::vector<double> ref_us;
+  for (int r = 0; r < o.rounds; ++r) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < steps; ++i) {
+      move_graspers(tissue, i);  // the same grasper path, read back from the plant
+      ref.step(tissue.grasper_positions());
+    }
+    ref_us.push_back(seconds_since(t0) * 1e6 / steps);
+  }
+  if (!std::isfinite(ref.sink())) throw std::runtime_error("bench sim: the reference blew up");
   sim::Renderer renderer(s);
   if (!renderer.ok()) throw std::runtime_error("bench sim: cannot create an OSMesa context");
   std::vector<std::uint8_t> px(
@@ -105,6 +198,8 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
           {"step_us", step_us},
           {"step_us_min", *std::min_element(us.begin(), us.end())},
           {"realtime_factor", 1e6 * s.tissue.time_step_s / step_us},
+          {"aos_reference_step_us", median(ref_us)},
+          {"speedup_over_aos", median(ref_us) / step_us},
           {"ns_per_node_step", 1e3 * step_us / (n * n)},
           {"render_ms", median(ms)},
           {"resolution", {s.camera.resolution[0], s.camera.resolution[1]}}};
