@@ -161,7 +161,8 @@ using Real = Tissue::Real;
 [[gnu::target_clones("avx2", "default")]] void link_forces(
     int len, int o, const Real* __restrict ux, const Real* __restrict uy, const Real* __restrict uz,
     const Real* __restrict k, Real dx, Real dy, Real dz, Real rest, Real* __restrict tx,
-    Real* __restrict ty, Real* __restrict tz) noexcept {
+    Real* __restrict ty, Real* __restrict tz, Real* __restrict fx, Real* __restrict fy,
+    Real* __restrict fz) noexcept {
   for (int m = 0; m < len; ++m) {
     const Real ex = dx + (ux[m + o] - ux[m]);
     const Real ey = dy + (uy[m + o] - uy[m]);
@@ -171,16 +172,28 @@ using Real = Tissue::Real;
     tx[m] = s * ex;
     ty[m] = s * ey;
     tz[m] = s * ez;
+    fx[m] += tx[m];
+    fy[m] += ty[m];
+    fz[m] += tz[m];
   }
 }
 
-// f[m] += t[m]; f[m + o] -= t[m], as two passes so that neither has a
+// The reaction on the other end: f[m + o] -= t[m]. A pass of its own (the
+// action f[m] += t[m] is added in link_forces) so that neither loop has a
 // loop-carried dependence (o may be 1).
-[[gnu::target_clones("avx2", "default")]] void scatter(int len, int o, const Real* __restrict t,
-                                                       Real* __restrict f) noexcept {
-  for (int m = 0; m < len; ++m) f[m] += t[m];
-  Real* __restrict g = f + o;
-  for (int m = 0; m < len; ++m) g[m] -= t[m];
+[[gnu::target_clones("avx2", "default")]] void react(int len, int o, const Real* __restrict tx,
+                                                     const Real* __restrict ty,
+                                                     const Real* __restrict tz, Real* __restrict fx,
+                                                     Real* __restrict fy,
+                                                     Real* __restrict fz) noexcept {
+  Real* __restrict gx = fx + o;
+  Real* __restrict gy = fy + o;
+  Real* __restrict gz = fz + o;
+  for (int m = 0; m < len; ++m) {
+    gx[m] -= tx[m];
+    gy[m] -= ty[m];
+    gz[m] -= tz[m];
+  }
 }
 
 // Symplectic Euler with GEL's damping -k_dpos*m*v: a = f/m - k_dpos*v;
@@ -211,10 +224,8 @@ void Tissue::substep(Real h) noexcept {
   for (const Family& f : families_) {
     const int len = n - f.offset;
     link_forces(len, f.offset, ux_.data(), uy_.data(), uz_.data(), f.k.data(), f.dx, f.dy, f.dz,
-                f.rest, tx_.data(), ty_.data(), tz_.data());
-    scatter(len, f.offset, tx_.data(), fx_.data());
-    scatter(len, f.offset, ty_.data(), fy_.data());
-    scatter(len, f.offset, tz_.data(), fz_.data());
+                f.rest, tx_.data(), ty_.data(), tz_.data(), fx_.data(), fy_.data(), fz_.data());
+    react(len, f.offset, tx_.data(), ty_.data(), tz_.data(), fx_.data(), fy_.data(), fz_.data());
   }
   for (std::size_t g = 0; g < kGraspers; ++g) {
     const Real kg = grasp_k_[g];
