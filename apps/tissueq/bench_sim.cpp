@@ -2,6 +2,8 @@
 // sheets: microseconds per 1 ms step and the real-time factor (1 ms / step
 // time), and milliseconds per 640x480 OSMesa frame; each figure the median of
 // --rounds timed runs on one thread.
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -34,6 +36,15 @@ double median(std::vector<double> v) {
 }
 
 using Clock = std::chrono::steady_clock;
+// CPU time of this thread / of the whole process (llvmpipe renders on worker
+// threads): beside the wall time, it shows the cost on a machine shared with
+// other jobs, where the wall time includes waiting for a core.
+double cpu_s(clockid_t id) {
+  timespec ts{};
+  clock_gettime(id, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
@@ -154,25 +165,29 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
     }
     steps *= 4;
   }
-  std::vector<double> us;
+  std::vector<double> us, cpu_us;
   for (int r = 0; r < o.rounds; ++r) {
     const auto t0 = Clock::now();
+    const double c0 = cpu_s(CLOCK_THREAD_CPUTIME_ID);
     for (int i = 0; i < steps; ++i) {
       move_graspers(tissue, i);
       tissue.step();
     }
     us.push_back(seconds_since(t0) * 1e6 / steps);
+    cpu_us.push_back((cpu_s(CLOCK_THREAD_CPUTIME_ID) - c0) * 1e6 / steps);
   }
   if (!tissue.finite()) throw std::runtime_error("bench sim: the plant blew up (NaN)");
   AosReference ref(s);
-  std::vector<double> ref_us;
+  std::vector<double> ref_us, ref_cpu_us;
   for (int r = 0; r < o.rounds; ++r) {
     const auto t0 = Clock::now();
+    const double c0 = cpu_s(CLOCK_THREAD_CPUTIME_ID);
     for (int i = 0; i < steps; ++i) {
       move_graspers(tissue, i);  // the same grasper path, read back from the plant
       ref.step(tissue.grasper_positions());
     }
     ref_us.push_back(seconds_since(t0) * 1e6 / steps);
+    ref_cpu_us.push_back((cpu_s(CLOCK_THREAD_CPUTIME_ID) - c0) * 1e6 / steps);
   }
   if (!std::isfinite(ref.sink())) throw std::runtime_error("bench sim: the reference blew up");
   sim::Renderer renderer(s);
@@ -181,15 +196,17 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
       static_cast<std::size_t>(s.camera.resolution[0] * s.camera.resolution[1] * 3));
   hal::FrameBuffer frame{px.data(), 0, 0, px.size()};
   (void)renderer.render(tissue, frame);  // first frame: Mesa's set-up
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   for (int r = 0; r < o.rounds; ++r) {
     const auto t0 = Clock::now();
+    const double c0 = cpu_s(CLOCK_PROCESS_CPUTIME_ID);
     for (int f = 0; f < o.frames; ++f) {
       tissue.step();
       if (!renderer.render(tissue, frame).is_ok())
         throw std::runtime_error("bench sim: render failed");
     }
     ms.push_back(seconds_since(t0) * 1e3 / o.frames);
+    cpu_ms.push_back((cpu_s(CLOCK_PROCESS_CPUTIME_ID) - c0) * 1e3 / o.frames);
   }
   const double step_us = median(us);
   return {{"nodes", {n, n, 1}},
@@ -198,10 +215,14 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
           {"step_us", step_us},
           {"step_us_min", *std::min_element(us.begin(), us.end())},
           {"realtime_factor", 1e6 * s.tissue.time_step_s / step_us},
+          {"step_cpu_us", median(cpu_us)},
+          {"realtime_factor_cpu", 1e6 * s.tissue.time_step_s / median(cpu_us)},
           {"aos_reference_step_us", median(ref_us)},
+          {"aos_reference_step_cpu_us", median(ref_cpu_us)},
           {"speedup_over_aos", median(ref_us) / step_us},
           {"ns_per_node_step", 1e3 * step_us / (n * n)},
           {"render_ms", median(ms)},
+          {"render_cpu_ms", median(cpu_ms)},
           {"resolution", {s.camera.resolution[0], s.camera.resolution[1]}}};
 }
 
@@ -212,10 +233,11 @@ int run_bench_sim(const BenchSimOptions& o) {
   if (o.frames < 1 || o.frames > 10000) throw UsageError("--frames: must be in [1, 10000]");
   sim::Scene base = o.scene.empty() ? sim::default_scene() : sim::load_scene(o.scene);
   if (o.scene.empty()) {  // the c1 material: soft sheet, stiffer grasper springs
-    base.tissue.stiffness_n_per_m = 10;
-    base.tissue.shear_stiffness_n_per_m = 10;
-    base.tissue.bending_stiffness_n_per_m = 2;
+    base.tissue.stiffness_n_per_m = 5;
+    base.tissue.shear_stiffness_n_per_m = 5;
+    base.tissue.bending_stiffness_n_per_m = 1;
     base.tissue.damping = 20;
+    for (auto& g : base.graspers) g.spring_n_per_m = 60;
   }
   nlohmann::json grids = nlohmann::json::array();
   apps::ProgressBar bar("bench sim", 3);
