@@ -1,5 +1,5 @@
 # C1 (paper Fig. 4, CASE I): short moves. Each TTP lies three or four nodes
-# from a grasper; the goal needs about 7 mm of grasper travel.
+# from a grasper; the goal needs about 9-10 mm of grasper travel.
 name: c1
 tissue:
   nodes: [25, 25, 1]          # the paper's 25 x 25 x 1 GEL sheet

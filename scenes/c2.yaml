@@ -1,5 +1,5 @@
 # C2 (paper Fig. 4, CASE I): large strain. The graspers must pull the sheet
-# apart by about 10 mm each; small gaps open at the grasper springs.
+# apart by about 15 mm each; small gaps open at the grasper springs.
 name: c2
 tissue:
   nodes: [25, 25, 1]          # the paper's 25 x 25 x 1 GEL sheet

@@ -1,5 +1,5 @@
 # C3 (paper Fig. 4, CASE I): large strain, shear. The graspers move in
-# opposite directions along y, shearing the sheet between them.
+# opposite directions, mostly along y (15 mm each), shearing the sheet between them.
 name: c3
 tissue:
   nodes: [25, 25, 1]          # the paper's 25 x 25 x 1 GEL sheet
