@@ -1,5 +1,5 @@
 # C4 (paper Fig. 4, CASE II): the C1 setup seen by a camera moved to the
-# -x side: the robot x axis now points up the image, y to the right.
+# -x side: the robot x axis now points up the image, y to the left.
 name: c4
 tissue:
   nodes: [25, 25, 1]          # the paper's 25 x 25 x 1 GEL sheet
