@@ -2,6 +2,7 @@
 // plant advances by the executor's period, the camera renders, errors as values.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "tissueq/control/lockstep_executor.hpp"
 #include "tissueq/hal_sim/sim_arm.hpp"
 #include "tissueq/hal_sim/sim_camera.hpp"
+#include "tissueq/sim/desired.hpp"
 #include "tissueq/sim/scene_io.hpp"
 
 namespace tissueq::hal_sim {
@@ -152,6 +154,67 @@ TEST(HalSim, CyclePathDoesNotAllocate) {
     (void)plant.advance(1'000'000);
   }
   EXPECT_EQ(g.count(), 0u);
+}
+
+}  // namespace
+}  // namespace tissueq::hal_sim
+
+namespace tissueq::hal_sim {
+namespace {
+
+// Driving the plant through the arm with the desired offsets (ramp, hold, as
+// drive_to_goal does) under the lockstep executor lands the TTPs on the IDPs.
+class GoalTask final : public control::CycleTask {
+ public:
+  GoalTask(SimArm& arm, const sim::Scene& s) : arm_(arm), s_(s) {}
+  control::CycleOutcome cycle(const control::CycleContext& ctx) noexcept override {
+    hal::ArmState st;
+    if (!arm_.read(st).is_ok()) return control::CycleOutcome::kDeactivate;
+    if (ctx.index == 0) home_ = st.position_m;
+    const double ramp = sim::kIdpRamp_s / s_.tissue.time_step_s;
+    // drive_to_goal's step s (1-based) sees fraction min(1, s/ramp); cycle i runs before step i+1.
+    const double a = std::min(1.0, static_cast<double>(ctx.index + 1) / ramp);
+    hal::ArmCommand c;
+    for (std::size_t g = 0; g < 2; ++g)
+      c.position_m[g] = {home_[g].x + a * s_.desired.from_grasper_offsets_m[g][0],
+                         home_[g].y + a * s_.desired.from_grasper_offsets_m[g][1]};
+    return arm_.write(c).is_ok() ? control::CycleOutcome::kContinue
+                                 : control::CycleOutcome::kDeactivate;
+  }
+
+ private:
+  SimArm& arm_;
+  const sim::Scene& s_;
+  std::array<hal::Vec2, 2> home_{};
+};
+
+TEST(HalSim, DrivingTheArmToTheOffsetsReachesTheIdps) {
+  const sim::Scene s = c1();
+  SimPlant plant(s);
+  hal::SimClock clock;
+  SimArm arm(plant, clock);
+  ASSERT_TRUE(arm.enable().is_ok());
+  GoalTask task(arm, s);
+  control::LockstepExecutor ex(clock, &plant, 1'000'000);
+  const auto steps =
+      static_cast<std::uint64_t>(std::lround((sim::kIdpRamp_s + s.desired.settle_s) / 0.001));
+  ASSERT_TRUE(ex.run(task, steps).status.is_ok());
+  const auto idp = sim::desired_pixels(s);
+  const sim::PinholeCamera cam(s.camera);
+  for (int t = 0; t < 2; ++t) {
+    const sim::Pixel p = cam.project(plant.tissue().ttp_position(t));
+    EXPECT_NEAR(p.u, idp[static_cast<std::size_t>(t)].u, 1e-3);
+    EXPECT_NEAR(p.v, idp[static_cast<std::size_t>(t)].v, 1e-3);
+  }
+}
+
+TEST(HalSim, DesiredPixelsAsGiven) {
+  sim::Scene s = c1();
+  s.desired.from_offsets = false;
+  s.desired.pixels = {{{300, 200}, {340, 260}}};
+  const auto idp = sim::desired_pixels(s);
+  EXPECT_EQ(idp[1].u, 340);
+  EXPECT_EQ(idp[1].v, 260);
 }
 
 }  // namespace
