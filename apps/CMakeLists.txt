@@ -16,7 +16,8 @@ add_executable(tissueq
   tissueq/main.cpp
   tissueq/cmd_bench.cpp
   tissueq/bench_loop.cpp
+  tissueq/bench_learner.cpp
   tissueq/cyclictest.cpp)
-target_link_libraries(tissueq PRIVATE tissueq::control tissueq::appkit CLI11::CLI11 Eigen3::Eigen)
+target_link_libraries(tissueq PRIVATE tissueq::control tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen)
 tissueq_warnings(tissueq)
 install(TARGETS tissueq RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

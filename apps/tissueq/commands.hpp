@@ -31,5 +31,6 @@ class Registry {
 // `tissueq bench ...`: the parent of every benchmark.
 CLI::App* register_bench(CLI::App& root, Registry& reg);
 void register_bench_loop(CLI::App& bench, Registry& reg);
+void register_bench_learner(CLI::App& bench, Registry& reg);
 
 }  // namespace tissueq::cli

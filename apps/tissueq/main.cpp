@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   Registry reg;
   CLI::App* bench = register_bench(app, reg);
   register_bench_loop(*bench, reg);
+  register_bench_learner(*bench, reg);
 
   try {
     app.parse(argc, argv);

@@ -57,11 +57,9 @@ double QLearner::q(const State& s, int a) const noexcept {
 }
 
 double QLearner::max_q(const State& s, int* argmax) const noexcept {
-  std::array<double, kActions> qs;
-  q_all(w_, state_features(s, cfg_.features), qs);
-  const int best = argmax_lowest(qs);
-  if (argmax != nullptr) *argmax = best;
-  return qs[static_cast<std::size_t>(best)];
+  const BestAction best = best_action(w_, state_features(s, cfg_.features));
+  if (argmax != nullptr) *argmax = best.action;
+  return best.q;
 }
 
 int QLearner::greedy(const State& s) const noexcept {
@@ -71,11 +69,11 @@ int QLearner::greedy(const State& s) const noexcept {
 }
 
 Decision QLearner::select(const State& s) noexcept {
-  std::array<double, kActions> qs;
-  q_all(w_, state_features(s, cfg_.features), qs);
+  const StateFeatures sf = state_features(s, cfg_.features);
+  const BestAction best = best_action(w_, sf);
   Decision d;
-  d.greedy_action = argmax_lowest(qs);
-  d.max_q = qs[static_cast<std::size_t>(d.greedy_action)];
+  d.greedy_action = best.action;
+  d.max_q = best.q;
   d.epsilon = epsilon();
   d.action = d.greedy_action;
   // Two draws per decision whatever the outcome, so that the stream (and thus a
@@ -86,7 +84,7 @@ Decision QLearner::select(const State& s) noexcept {
     d.action = random_action;
     d.explored = true;
   }
-  d.q = qs[static_cast<std::size_t>(d.action)];
+  d.q = d.explored ? w_.dot(features(sf, d.action)) : d.max_q;
   return d;
 }
 

@@ -5,6 +5,7 @@
 
 #include "tissueq/learning/features.hpp"
 #include "tissueq/learning/reward.hpp"
+#include "tissueq/learning/rng.hpp"
 #include "tissueq/learning/types.hpp"
 
 using namespace tissueq::learning;
@@ -100,4 +101,37 @@ TEST(Features, ArgmaxBreaksTiesToTheLowestIndexAndSkipsNaN) {
   EXPECT_EQ(argmax_lowest(q), 3);
   q[0] = std::nan("");
   EXPECT_EQ(argmax_lowest(q), 3);
+}
+
+TEST(Features, BestActionEqualsTheFullArgmax) {
+  tissueq::learning::Rng rng(99);
+  for (int trial = 0; trial < 20000; ++trial) {
+    Weights w;
+    for (int i = 0; i < kFeatures; ++i) w(i) = rng.uniform(-1, 1);
+    State s;
+    const double spread = trial % 3 == 0 ? 6.0 : 80.0;  // some trials in success (R > 0.08)
+    s.t = {Eigen::Vector2d(rng.uniform(0, 640), rng.uniform(0, 480)),
+           Eigen::Vector2d(rng.uniform(0, 640), rng.uniform(0, 480))};
+    s.d = {s.t[0] + Eigen::Vector2d(rng.uniform(-spread, spread), rng.uniform(-spread, spread)),
+           s.t[1] + Eigen::Vector2d(rng.uniform(-spread, spread), rng.uniform(-spread, spread))};
+    const StateFeatures sf = state_features(s, FeatureConfig{});
+    std::array<double, kActions> q{};
+    q_all(w, sf, q);
+    const BestAction b = best_action(w, sf);
+    ASSERT_EQ(b.action, argmax_lowest(q)) << trial;
+    ASSERT_DOUBLE_EQ(b.q, q[static_cast<std::size_t>(b.action)]);
+  }
+}
+
+TEST(Features, BestActionEdgeCasesTiesAndNaN) {
+  State s;  // e = 0: success, g = 0
+  Weights w = Weights::Zero();
+  EXPECT_EQ(best_action(w, state_features(s, FeatureConfig{})).action, kStillAction);
+  w(16) = -1.0;  // still is worse than any (zero-valued) move: the lowest such is a = 1
+  const BestAction b = best_action(w, state_features(s, FeatureConfig{}));
+  EXPECT_EQ(b.action, 1);
+  EXPECT_EQ(b.q, 0.0);
+  w.setConstant(std::nan(""));
+  s.d[0] = Eigen::Vector2d(50, 50);
+  EXPECT_EQ(best_action(w, state_features(s, FeatureConfig{})).action, kStillAction);
 }

@@ -59,20 +59,23 @@ inline FeatureVector features(const State& s, int a, const FeatureConfig& cfg) n
   return features(state_features(s, cfg), a);
 }
 
-// Q(s, a) for all 25 actions at once. Q = e_s' W a + w_17 f_17 where W(j, m) = w(4j+m):
-// g = W' e_s is computed once (16 multiply-adds), then each action adds or
-// subtracts at most two entries of g. Equal to w.dot(features(sf, a)) up to rounding.
-// Real-time safe.
+// g = W' e_s with W(j, m) = w(4j + m): Q(s, a) = g . (a_1x, a_1y, a_2x, a_2y)
+// + w_17 f_17 (16 multiply-adds, shared by all 25 actions).
+inline Vec4 coupling_gains(const Weights& w, const StateFeatures& sf) noexcept {
+  Vec4 g;
+  for (int m = 0; m < 4; ++m)
+    g(m) = w(m) * sf.scaled_error(0) + w(4 + m) * sf.scaled_error(1) +
+           w(8 + m) * sf.scaled_error(2) + w(12 + m) * sf.scaled_error(3);
+  return g;
+}
+
+// Q(s, a) for all 25 actions at once: each action adds or subtracts at most two
+// entries of g. Equal to w.dot(features(sf, a)) up to rounding. Real-time safe.
 inline void q_all(const Weights& w, const StateFeatures& sf,
                   std::array<double, kActions>& q) noexcept {
-  double g[4];
-  for (int m = 0; m < 4; ++m) {
-    g[m] = w(m) * sf.scaled_error(0) + w(4 + m) * sf.scaled_error(1) +
-           w(8 + m) * sf.scaled_error(2) + w(12 + m) * sf.scaled_error(3);
-  }
-  // Per grasper, the contribution of each of its 5 moves.
-  const double h1[kMoves] = {0.0, g[0], -g[0], g[1], -g[1]};
-  const double h2[kMoves] = {0.0, g[2], -g[2], g[3], -g[3]};
+  const Vec4 g = coupling_gains(w, sf);
+  const double h1[kMoves] = {0.0, g(0), -g(0), g(1), -g(1)};
+  const double h2[kMoves] = {0.0, g(2), -g(2), g(3), -g(3)};
   for (int m1 = 0; m1 < kMoves; ++m1)
     for (int m2 = 0; m2 < kMoves; ++m2)
       q[static_cast<std::size_t>(kMoves * m1 + m2)] = h1[m1] + h2[m2];
@@ -87,6 +90,40 @@ inline int argmax_lowest(const std::array<double, kActions>& q) noexcept {
     if (q[static_cast<std::size_t>(a)] > q[static_cast<std::size_t>(best)] ||
         (q[static_cast<std::size_t>(best)] != q[static_cast<std::size_t>(best)]))
       best = a;
+  return best;
+}
+
+struct BestAction {
+  int action = kStillAction;
+  double q = 0.0;
+};
+
+// The greedy action without forming all 25 Q values: Q(5 m1 + m2) = h1(m1) +
+// h2(m2) (+ w_17 for a = 0 in success), so the best move of each grasper is
+// found apart (4 + 4 comparisons). Ties: each grasper's lowest-index move, and
+// "both still" wins a tie with the best move pair; in exact arithmetic this is
+// the lowest-index maximiser of all 25. NaN never wins: all-NaN weights give the
+// still action. Real-time safe.
+inline BestAction best_action(const Weights& w, const StateFeatures& sf) noexcept {
+  const Vec4 g = coupling_gains(w, sf);
+  const double h1[kMoves] = {0.0, g(0), -g(0), g(1), -g(1)};
+  const double h2[kMoves] = {0.0, g(2), -g(2), g(3), -g(3)};
+  int m1 = 0, m2 = 0;
+  for (int m = 1; m < kMoves; ++m) {
+    if (h1[m] > h1[m1]) m1 = m;
+    if (h2[m] > h2[m2]) m2 = m;
+  }
+  BestAction best{kMoves * m1 + m2, h1[m1] + h2[m2]};
+  if (!sf.success) return best;
+  // In success Q(0) = w_17: it wins ties (lowest index).
+  if (w(16) >= best.q) return {kStillAction, w(16)};
+  if (best.action != kStillAction) return best;
+  // Both graspers' best move is "still" (g = 0 on both) but w_17 < 0: the best
+  // is another action; rare enough to take the full 25 (still bounded).
+  std::array<double, kActions> q;
+  q_all(w, sf, q);
+  best.action = argmax_lowest(q);
+  best.q = q[static_cast<std::size_t>(best.action)];
   return best;
 }
 
