@@ -82,13 +82,13 @@ struct Rate {
   double median_final_px = 0;
 };
 
-Rate learner_rate(const LearnerConfig& base, int seeds) {
+Rate learner_rate(const LearnerConfig& base, int seeds, const ToyPlantConfig& plant = {}) {
   Rate r;
   std::vector<double> finals;
   for (int s = 0; s < seeds; ++s) {
     LearnerConfig cfg = base;
     cfg.seed = 1000 + static_cast<std::uint64_t>(s);
-    const ToyTrial t = run_toy_trial(cfg, static_cast<std::uint64_t>(s + 1));
+    const ToyTrial t = run_toy_trial(cfg, static_cast<std::uint64_t>(s + 1), plant);
     r.solved += t.success;
     r.diverged += t.diverged;
     finals.push_back(t.final_error_px);
@@ -130,7 +130,7 @@ int run_learner_bench(const LearnerBenchOptions& o) {
   if (o.batches < 1 || o.batches > 10001) throw UsageError("--batches: must be in [1, 10001]");
   if (o.seeds < 1 || o.seeds > 100000) throw UsageError("--seeds: must be in [1, 100000]");
 
-  apps::ProgressBar bar("bench learner", 9);
+  apps::ProgressBar bar("bench learner", 10);
   const std::vector<State> ring = state_ring(4096);
   const std::size_t mask = ring.size() - 1;
   volatile double sink = 0;
@@ -194,14 +194,38 @@ int run_learner_bench(const LearnerBenchOptions& o) {
   bar.update(7, "variants");
   rates.push_back(rate_json(learner_rate(LearnerConfig::paper(1000.0), n), n,
                             "paper raw form: scale 1, alpha = K/(K+n), K 1000"));
-  rates.push_back(rate_json(learner_rate(LearnerConfig::paper(10.0), n), n,
-                            "paper raw form: scale 1, alpha = K/(K+n), K 10"));
+  LearnerConfig raw_small = LearnerConfig::paper(3000.0);  // raw features, the default's step
+  raw_small.learning_rate.gain = 0.7 / (200.0 * 200.0);    // on f1..f16 (but f17's is tiny)
+  rates.push_back(
+      rate_json(learner_rate(raw_small, n), n,
+                "raw features, alpha = 1.75e-5 K/(K+n), K 3000 (default step on f1..f16)"));
   bar.update(8, "paper");
   rates.push_back(rate_json(baseline_rate(n, 200, [](std::uint64_t) { return BroydenServo{}; }), n,
                             "baseline: Broyden visual servoing, 200 actions"));
   rates.push_back(rate_json(baseline_rate(n, 200, [](std::uint64_t s) { return RandomPolicy{s}; }),
                             n, "baseline: random actions, 200 actions"));
   bar.update(9, "baselines");
+  // The default configuration on harder or easier toy plants than the test's.
+  nlohmann::json variants = nlohmann::json::array();
+  struct Variant {
+    const char* what;
+    ToyPlantConfig plant;
+  };
+  ToyPlantConfig fine, coarse, far, coupled;
+  fine.min_px_per_step = 1.0;
+  fine.max_px_per_step = 3.0;
+  coarse.min_px_per_step = 3.0;
+  coarse.max_px_per_step = 8.0;
+  far.max_goal_steps = 12;
+  coupled.cross_coupling = 0.35;
+  ToyPlantConfig noisy;
+  noisy.pixel_noise = 1.0;
+  for (const Variant& v :
+       {Variant{"1-3 px per step", fine}, Variant{"3-8 px per step", coarse},
+        Variant{"goals up to 12 steps away", far}, Variant{"cross coupling 0.35", coupled},
+        Variant{"observed TTPs +-1 px uniform noise", noisy}})
+    variants.push_back(rate_json(learner_rate(LearnerConfig{}, n, v.plant), n, v.what));
+  bar.update(10, "variants");
   bar.finish();
 
   nlohmann::json j = {
@@ -218,9 +242,11 @@ int run_learner_bench(const LearnerBenchOptions& o) {
       {"toy_plant",
        {{"budget", "10 episodes x 200 actions, then one greedy episode"},
         {"success", "final |e| < 12.5 px"},
-        {"results", rates}}},
+        {"results", rates},
+        {"default_config_on_other_plants", variants}}},
       {"sink", static_cast<double>(sink) == 0.123456789 ? 1 : 0},
   };
+  j.erase("sink");  // only there so that the timed loops are not optimised away
   const std::string text = j.dump(2) + "\n";
   std::cout << text;
   if (!o.json.empty()) apps::write_file_atomic(o.json, text);
