@@ -85,6 +85,21 @@ json body_of(const Policy& p) {
 
 }  // namespace
 
+Policy policy_of(const QLearner& learner, const PolicyTraining& training) {
+  Policy p;
+  p.weights = learner.weights();
+  p.features = learner.config().features;
+  p.gamma = learner.config().gamma;
+  p.training = training;
+  return p;
+}
+
+LearnerConfig config_for(const Policy& p, LearnerConfig base) {
+  base.features = p.features;
+  base.gamma = p.gamma;
+  return base;
+}
+
 std::string fnv1a64_hex(std::string_view bytes) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (const char c : bytes) {

@@ -173,3 +173,24 @@ TEST(PolicyFile, RefusesToWriteNonFiniteWeightsAndReportsMissingFiles) {
   }
   EXPECT_THROW(save_policy("/nonexistent/dir/policy.json", sample()), PolicyError);
 }
+
+TEST(PolicyFile, ATrainedLearnerSurvivesTheRoundTripAndActsTheSame) {
+  LearnerConfig cfg;
+  cfg.features.error_scale_px = 150;
+  cfg.seed = 5;
+  QLearner trained(cfg);
+  State s;
+  s.t = {Eigen::Vector2d(100, 120), Eigen::Vector2d(300, 200)};
+  s.d = {Eigen::Vector2d(130, 100), Eigen::Vector2d(280, 230)};
+  for (int i = 0; i < 50; ++i) trained.update(s, i % kActions, 0.05, s, true);
+  const Policy p =
+      policy_from_json(policy_to_json(policy_of(trained, {"toy", 5, 10, 200, "x"})), "p");
+  EXPECT_EQ(p.features.error_scale_px, 150.0);
+  QLearner loaded(config_for(p));
+  ASSERT_TRUE(loaded.configured());
+  loaded.set_weights(p.weights);
+  loaded.set_mode(Mode::kGreedyTest);
+  EXPECT_EQ(loaded.weights(), trained.weights());
+  for (int a = 0; a < kActions; ++a) EXPECT_EQ(loaded.q(s, a), trained.q(s, a));
+  EXPECT_EQ(loaded.greedy(s), trained.greedy(s));
+}

@@ -50,6 +50,12 @@ TEST(QLearner, InvalidConfigIsReportedAndReplaced) {
   cfg.features.error_scale_px = 0;
   EXPECT_NE(cfg.validate(), nullptr);
   EXPECT_EQ(LearnerConfig{}.validate(), nullptr);
+  cfg = LearnerConfig{};
+  cfg.epsilon.actions_per_episode = 100;  // schedules disagree on N_action
+  EXPECT_STREQ(cfg.validate(),
+               "learning_rate.actions_per_episode must equal epsilon.actions_per_episode");
+  cfg.set_budget(5, 100);
+  EXPECT_EQ(cfg.validate(), nullptr);
   EXPECT_EQ(LearnerConfig::paper().validate(), nullptr);
 }
 

@@ -25,6 +25,7 @@
 #include <string_view>
 
 #include "tissueq/learning/features.hpp"
+#include "tissueq/learning/q_learner.hpp"
 #include "tissueq/learning/types.hpp"
 
 namespace tissueq::learning {
@@ -69,6 +70,13 @@ void save_policy(const std::filesystem::path& path, const Policy& p);
 
 // Reads and checks path (policy_from_json). Throws PolicyError.
 Policy load_policy(const std::filesystem::path& path);
+
+// The policy of a trained learner: its weights, feature configuration and gamma.
+Policy policy_of(const QLearner& learner, const PolicyTraining& training);
+
+// A learner configuration that evaluates `p` as it was trained (features and
+// gamma from p, the rest from base); load p.weights with QLearner::set_weights.
+LearnerConfig config_for(const Policy& p, LearnerConfig base = LearnerConfig{});
 
 // FNV-1a 64 of bytes, as "fnv1a64:" + 16 lower-case hex digits.
 std::string fnv1a64_hex(std::string_view bytes);

@@ -39,6 +39,12 @@ struct LearnerConfig {
 
   // The paper's own form: raw pixel features, alpha = K / (K + n), not cyclical.
   static LearnerConfig paper(double k = 1000.0) noexcept;
+  // Sets N_episode and N_action in both schedules (they must agree).
+  void set_budget(int episodes, int actions_per_episode) noexcept {
+    epsilon.episodes = episodes;
+    epsilon.actions_per_episode = actions_per_episode;
+    learning_rate.actions_per_episode = actions_per_episode;
+  }
   // nullptr when usable, else a static message naming the field at fault.
   const char* validate() const noexcept;
 };
