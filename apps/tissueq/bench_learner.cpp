@@ -36,6 +36,13 @@ struct LearnerBenchOptions {
   int batches = 31;
   int seeds = 100;
   std::string json;
+  // A custom configuration to rate beside the fixed ones (any flag set adds it).
+  double scale = LearnerConfig{}.features.error_scale_px;
+  double gain = LearnerConfig{}.learning_rate.gain;
+  double k = LearnerConfig{}.learning_rate.k;
+  int cycle = LearnerConfig{}.learning_rate.cycle_actions;
+  double low = LearnerConfig{}.learning_rate.low_ratio;
+  bool custom = false;
 };
 
 struct Timing {
@@ -188,6 +195,20 @@ int run_learner_bench(const LearnerBenchOptions& o) {
       rate_json(learner_rate(LearnerConfig{}, n), n,
                 "default: scale 200 px, alpha = 0.7 K/(K+n) cyclical (200, 0.5), K 3000"));
   bar.update(6, "default");
+  if (o.custom) {
+    LearnerConfig c;
+    c.features.error_scale_px = o.scale;
+    c.learning_rate.gain = o.gain;
+    c.learning_rate.k = o.k;
+    c.learning_rate.cycle_actions = o.cycle;
+    c.learning_rate.low_ratio = o.low;
+    if (const char* why = c.validate()) throw UsageError(std::string("custom config: ") + why);
+    const std::string what = "custom: scale " + nlohmann::json(o.scale).dump() + " px, gain " +
+                             nlohmann::json(o.gain).dump() + ", K " + nlohmann::json(o.k).dump() +
+                             ", cycle " + std::to_string(o.cycle) + ", low " +
+                             nlohmann::json(o.low).dump();
+    rates.push_back(rate_json(learner_rate(c, n), n, what.c_str()));
+  }
   rates.push_back(rate_json(learner_rate(flat, n), n, "default without the cycle"));
   rates.push_back(rate_json(learner_rate(design, n), n,
                             "DESIGN.md start: scale 100 px, alpha = 0.3 K/(K+n), K 1000"));
@@ -263,6 +284,17 @@ void register_bench_learner(CLI::App& bench, Registry& reg) {
   sub->add_option("--batches", o->batches, "timed batches (median reported)")
       ->capture_default_str();
   sub->add_option("--seeds", o->seeds, "toy plants per success rate")->capture_default_str();
+  sub->add_option("--scale", o->scale, "custom config: error_scale_px")
+      ->each([o](const std::string&) { o->custom = true; });
+  sub->add_option("--gain", o->gain, "custom config: learning-rate gain")
+      ->each([o](const std::string&) { o->custom = true; });
+  sub->add_option("--k", o->k, "custom config: K")->each([o](const std::string&) {
+    o->custom = true;
+  });
+  sub->add_option("--cycle", o->cycle, "custom config: cycle length in actions (0: flat)")
+      ->each([o](const std::string&) { o->custom = true; });
+  sub->add_option("--low", o->low, "custom config: low / upper bound within a cycle")
+      ->each([o](const std::string&) { o->custom = true; });
   sub->add_option("--json", o->json, "also write the figures to this file");
   reg.add(sub, [o] { return run_learner_bench(*o); });
 }
