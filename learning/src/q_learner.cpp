@@ -99,7 +99,8 @@ StepResult QLearner::update(const State& s, int a, double r, const State& s_next
   out.max_q_next = max_q(s_next);
   out.td_error = r + cfg_.gamma * out.max_q_next - out.q;
   const bool finite = std::isfinite(out.td_error) && std::isfinite(r);
-  if (mode_ == Mode::kTrain && observation_valid && finite && !diverged_) {
+  const bool action_ok = a >= 0 && a < kActions;
+  if (mode_ == Mode::kTrain && observation_valid && action_ok && finite && !diverged_) {
     out.alpha = alpha();
     w_ += (out.alpha * out.td_error) * f;
     out.updated = true;

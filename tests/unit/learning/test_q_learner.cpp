@@ -109,6 +109,9 @@ TEST(QLearner, NonFiniteRewardIsNotLearned) {
   const State s = make_state(100, 100, 200, 200);
   EXPECT_FALSE(l.update(s, 8, std::nan(""), s, true).updated);
   EXPECT_EQ(l.weights(), ramp());
+  EXPECT_FALSE(l.update(s, 25, 0.1, s, true).updated);
+  EXPECT_FALSE(l.update(s, -1, 0.1, s, true).updated);
+  EXPECT_EQ(l.weights(), ramp());
 }
 
 TEST(QLearner, GreedyTestModeNeitherExploresNorLearns) {

@@ -61,8 +61,8 @@ TEST(ToyPlantLearning, PaperRawFormDivergesAsDesignSays) {
 }
 
 TEST(ToyPlantLearning, UntrainedWeightsRarelySolveIt) {
-  // The test can fail: with no training (0 episodes is invalid, so alpha ~ 0) the
-  // random initial weights solve few plants.
+  // The success test above can fail: with (almost) no learning, alpha ~ 1e-12,
+  // the random initial weights solve few plants.
   int solved = 0;
   for (int s = 0; s < 50; ++s) {
     LearnerConfig cfg;

@@ -72,8 +72,8 @@ struct StepResult {
   double td_error = 0.0;  // r + gamma * max_q_next - q
   double alpha = 0.0;     // step size used (0 when not updated)
   double epsilon = 0.0;   // epsilon at this schedule point
-  bool updated = false;   // false: halted (invalid observation, test mode, non-finite
-                          // td_error, or diverged earlier)
+  bool updated = false;   // false: halted (invalid observation or action, test mode,
+                          // non-finite r or td_error, or diverged earlier)
   bool diverged = false;  // weights not finite or beyond divergence_limit
 };
 
@@ -103,7 +103,8 @@ class QLearner {
   double epsilon() const noexcept;
   double alpha() const noexcept;
 
-  // Q(s, a) = w . f(s, a). Real-time safe.
+  // Q(s, a) = w . f(s, a) (a outside [0, 25) is read as the still action).
+  // Real-time safe.
   double q(const State& s, int a) const noexcept;
   // max_a Q(s, a); *argmax (if given) gets the greedy action, ties to the lowest
   // index. Real-time safe.
@@ -116,9 +117,10 @@ class QLearner {
   Decision select(const State& s) noexcept;
 
   // One TD step (equation 4) for the transition (s, a, r, s'), then advances the
-  // schedule point by one action (n_action + 1). observation_valid = false (s' occluded or
-  // unreliable) halts the weight change but still advances the point, as the
-  // actions go on. Real-time safe.
+  // schedule point by one action (n_action + 1). observation_valid = false halts
+  // the weight change but still advances the point, as the actions go on: pass
+  // false unless both s and s' came from valid observations (no occlusion, both
+  // TTPs found). An action outside [0, 25) is not learned either. Real-time safe.
   StepResult update(const State& s, int a, double r, const State& s_next,
                     bool observation_valid = true) noexcept;
 
