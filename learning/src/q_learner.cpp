@@ -53,7 +53,7 @@ double QLearner::alpha() const noexcept {
 }
 
 double QLearner::q(const State& s, int a) const noexcept {
-  return w_.dot(features(s, a, cfg_.features));
+  return dot_in_order(w_, features(s, a, cfg_.features));
 }
 
 double QLearner::max_q(const State& s, int* argmax) const noexcept {
@@ -84,7 +84,7 @@ Decision QLearner::select(const State& s) noexcept {
     d.action = random_action;
     d.explored = true;
   }
-  d.q = d.explored ? w_.dot(features(sf, d.action)) : d.max_q;
+  d.q = d.explored ? dot_in_order(w_, features(sf, d.action)) : d.max_q;
   return d;
 }
 
@@ -95,7 +95,7 @@ StepResult QLearner::update(const State& s, int a, double r, const State& s_next
   out.reward = r;
   const StateFeatures sf = state_features(s, cfg_.features);
   const FeatureVector f = features(sf, a);
-  out.q = w_.dot(f);
+  out.q = dot_in_order(w_, f);
   out.max_q_next = max_q(s_next);
   out.td_error = r + cfg_.gamma * out.max_q_next - out.q;
   const bool finite = std::isfinite(out.td_error) && std::isfinite(r);

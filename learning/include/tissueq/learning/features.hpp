@@ -59,6 +59,15 @@ inline FeatureVector features(const State& s, int a, const FeatureConfig& cfg) n
   return features(state_features(s, cfg), a);
 }
 
+// w . f summed in index order 1..17. Not Eigen's dot(), whose vectorised
+// reduction order depends on the SIMD width the build targets: one seed must
+// give the same run on every x86-64 or ARM build. Real-time safe.
+inline double dot_in_order(const Weights& w, const FeatureVector& f) noexcept {
+  double sum = 0.0;
+  for (int i = 0; i < kFeatures; ++i) sum += w(i) * f(i);
+  return sum;
+}
+
 // g = W' e_s with W(j, m) = w(4j + m): Q(s, a) = g . (a_1x, a_1y, a_2x, a_2y)
 // + w_17 f_17 (16 multiply-adds, shared by all 25 actions).
 inline Vec4 coupling_gains(const Weights& w, const StateFeatures& sf) noexcept {

@@ -12,9 +12,11 @@ namespace tissueq::learning {
 inline constexpr double kRewardEpsilon = 1e-8;
 inline constexpr double kPaperSuccessReward = 0.08;  // R > 0.08  <=>  |e| < 12.5 px
 
-// Real-time safe. Returns a value in (0, 1e4].
+// Real-time safe. Returns a value in (0, 1e4]. e'e is summed in index order
+// (not Eigen's SIMD-width-dependent reduction) so that runs match across builds.
 inline double reward_of_error(const Vec4& e) noexcept {
-  return 1.0 / std::sqrt(e.squaredNorm() + kRewardEpsilon);
+  const double ee = e(0) * e(0) + e(1) * e(1) + e(2) * e(2) + e(3) * e(3);
+  return 1.0 / std::sqrt(ee + kRewardEpsilon);
 }
 inline double reward(const State& s) noexcept {
   return reward_of_error(s.error());
