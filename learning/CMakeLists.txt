@@ -14,3 +14,9 @@ find_package(nlohmann_json REQUIRED)
 tissueq_library(learning_io
   SOURCES src/policy_file.cpp
   DEPS tissueq::learning nlohmann_json::nlohmann_json)
+
+# One seed, one run, on every machine: no fused multiply-adds in the learner's
+# sums (GCC contracts a*b+c into an FMA by default in C++ wherever the target has
+# FMA, e.g. AArch64 or -march=native). PUBLIC because features.hpp and
+# reward.hpp are inline and compile in the caller's translation units.
+target_compile_options(tissueq_learning PUBLIC -ffp-contract=off)
