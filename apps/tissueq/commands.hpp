@@ -37,5 +37,6 @@ void register_bench_sim(CLI::App& bench, Registry& reg);
 void register_bench_vision(CLI::App& bench, Registry& reg);
 // `tissueq track ...`: the TTP tracker over video (apps/tissueq/cmd_track.cpp).
 void register_track(CLI::App& root, Registry& reg);
+void register_bench_learner(CLI::App& bench, Registry& reg);
 
 }  // namespace tissueq::cli

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   register_render(app, reg);
   register_bench_vision(*bench, reg);
   register_track(app, reg);
+  register_bench_learner(*bench, reg);
 
   try {
     app.parse(argc, argv);
