@@ -51,7 +51,8 @@ SyntheticFrame bench_frame(int k) {
 }
 
 nlohmann::json stats(const std::vector<double>& us) {
-  return {{"median_us", quantile(us, 0.5)}, {"p99_us", quantile(us, 0.99)},
+  return {{"median_us", quantile(us, 0.5)},
+          {"p99_us", quantile(us, 0.99)},
           {"max_us", quantile(us, 1.0)}};
 }
 
@@ -80,7 +81,8 @@ nlohmann::json run_mode(SearchMode mode, int frames, apps::ProgressBar& bar, int
       const auto a = clock::now();
       const hal::Status st = tracker.track(fb, info, obs);
       const auto b = clock::now();
-      if (!st.is_ok()) throw std::runtime_error(std::string("bench vision: ") + tracker.last_error());
+      if (!st.is_ok())
+        throw std::runtime_error(std::string("bench vision: ") + tracker.last_error());
       ours_us.push_back(std::chrono::duration<double, std::micro>(b - a).count());
       nrects = tracker.search_rect_count();
       std::copy_n(tracker.search_rects(), nrects, rects.begin());
@@ -146,9 +148,11 @@ int run_vision(const VisionBenchOptions& o) {
 
 void register_bench_vision(CLI::App& bench, Registry& reg) {
   auto o = std::make_shared<VisionBenchOptions>();
-  CLI::App* sub = bench.add_subcommand("vision", "TTP tracker time per 640x480 frame beside the bare OpenCV calls");
+  CLI::App* sub = bench.add_subcommand(
+      "vision", "TTP tracker time per 640x480 frame beside the bare OpenCV calls");
   sub->add_option("--frames", o->frames, "frames per search mode")->capture_default_str();
-  sub->add_option("--threads", o->threads, "OpenCV worker threads (cv::setNumThreads)")->capture_default_str();
+  sub->add_option("--threads", o->threads, "OpenCV worker threads (cv::setNumThreads)")
+      ->capture_default_str();
   sub->add_option("--json", o->json, "also write the figures to this file");
   reg.add(sub, [o] { return run_vision(*o); });
 }

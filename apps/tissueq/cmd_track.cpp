@@ -76,11 +76,13 @@ TrackerConfig load_scene(const std::string& file) {
   if (v) {
     if (v["hsv_low"]) cfg.hsv.low = triple(v["hsv_low"], file, "vision.hsv_low");
     if (v["hsv_high"]) cfg.hsv.high = triple(v["hsv_high"], file, "vision.hsv_high");
-    if (v["blur_kernel"]) cfg.blur_kernel = field<int>(v["blur_kernel"], file, "vision.blur_kernel");
+    if (v["blur_kernel"])
+      cfg.blur_kernel = field<int>(v["blur_kernel"], file, "vision.blur_kernel");
     if (v["blur_sigma"]) cfg.blur_sigma = field<double>(v["blur_sigma"], file, "vision.blur_sigma");
     if (v["gate_px"]) cfg.assign.gate_px = field<double>(v["gate_px"], file, "vision.gate_px");
     if (v["expected_area_px"])
-      cfg.assign.expected_area_px = field<double>(v["expected_area_px"], file, "vision.expected_area_px");
+      cfg.assign.expected_area_px =
+          field<double>(v["expected_area_px"], file, "vision.expected_area_px");
     if (v["centre"]) {
       const auto c = field<std::string>(v["centre"], file, "vision.centre");
       if (c == "min_enclosing_circle") {
@@ -117,13 +119,16 @@ void draw_overlay(const hal::FrameBuffer& fb, const control::Observation& o,
     const control::TtpObservation& p = o.ttp[i];
     const cv::Scalar colour = p.valid ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255);
     const double radius = p.area_px > 0 ? std::sqrt(p.area_px / CV_PI) : 8.0;
-    const cv::Point c(static_cast<int>(std::lround(p.u * 16)), static_cast<int>(std::lround(p.v * 16)));
+    const cv::Point c(static_cast<int>(std::lround(p.u * 16)),
+                      static_cast<int>(std::lround(p.v * 16)));
     cv::circle(bgr, c, static_cast<int>(std::lround((radius + 3) * 16)), colour, 1, cv::LINE_AA, 4);
-    cv::drawMarker(bgr, cv::Point(static_cast<int>(std::lround(p.u)), static_cast<int>(std::lround(p.v))),
-                   colour, cv::MARKER_CROSS, 6, 1);
+    cv::drawMarker(
+        bgr, cv::Point(static_cast<int>(std::lround(p.u)), static_cast<int>(std::lround(p.v))),
+        colour, cv::MARKER_CROSS, 6, 1);
     std::string label = std::to_string(i + 1);
     if (!p.valid) label += std::string(" ") + control::to_string(p.why);
-    cv::putText(bgr, label, cv::Point(static_cast<int>(p.u + radius + 5), static_cast<int>(p.v - radius)),
+    cv::putText(bgr, label,
+                cv::Point(static_cast<int>(p.u + radius + 5), static_cast<int>(p.v - radius)),
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
   }
 }
@@ -200,8 +205,9 @@ int run_track(const TrackOptions& o) {
       std::snprintf(name, sizeof name, "frame_%06ld.png", frames);
       if (!cv::imencode(".png", overlay, png))
         throw std::runtime_error(std::string("overlay: cannot encode ") + name);
-      apps::write_file_atomic(out / "overlay" / name,
-                              std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+      apps::write_file_atomic(
+          out / "overlay" / name,
+          std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
     }
     bar.update(static_cast<std::uint64_t>(frames));
   }
@@ -229,13 +235,15 @@ int run_track(const TrackOptions& o) {
 
 void register_track(CLI::App& root, Registry& reg) {
   auto o = std::make_shared<TrackOptions>();
-  CLI::App* sub = root.add_subcommand("track", "Track the TTPs in a video, a PNG folder or a camera");
+  CLI::App* sub =
+      root.add_subcommand("track", "Track the TTPs in a video, a PNG folder or a camera");
   sub->add_option("--input", o->input, "folder of PNGs, video file or /dev/videoN")->required();
   sub->add_option("--scene", o->scene, "scene YAML (camera.resolution, vision: settings)");
   sub->add_option("--out", o->out, "output folder (track.csv, overlay/, summary.json)")->required();
   sub->add_option("--max-frames", o->max_frames, "stop after this many frames (0: all)")
       ->capture_default_str();
-  sub->add_option("--max-failures", o->max_failures, "give up after this many failed grabs in a row")
+  sub->add_option("--max-failures", o->max_failures,
+                  "give up after this many failed grabs in a row")
       ->capture_default_str();
   sub->add_flag("--no-overlay", o->no_overlay, "do not write overlay frames");
   reg.add(sub, [o] { return run_track(*o); });

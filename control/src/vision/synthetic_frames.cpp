@@ -11,7 +11,9 @@ constexpr int kShift = 8;  // sub-pixel bits of cv::circle / cv::fillConvexPoly
 constexpr double kScale = 1 << kShift;
 
 // OpenCV's anti-aliased drawing puts integer coordinates at pixel centres.
-int fixed(double x) { return static_cast<int>(std::lround(x * kScale)); }
+int fixed(double x) {
+  return static_cast<int>(std::lround(x * kScale));
+}
 
 std::array<cv::Point2d, 4> bar_corners(const SyntheticBar& b) {
   const double a = b.angle_deg * CV_PI / 180.0;
@@ -47,9 +49,9 @@ void draw_synthetic(const SyntheticFrame& f, cv::Mat& rgb) {
       for (int x = 0; x < f.width; ++x) {
         const double shade = 0.85 + 0.15 * std::sin(x * 0.011) * std::cos(y * 0.013) +
                              0.04 * std::sin(x * 0.31 + y * 0.17);
-        row[x] = cv::Vec3b(cv::saturate_cast<uchar>(205 * shade),
-                           cv::saturate_cast<uchar>(120 * shade),
-                           cv::saturate_cast<uchar>(130 * shade));
+        row[x] =
+            cv::Vec3b(cv::saturate_cast<uchar>(205 * shade), cv::saturate_cast<uchar>(120 * shade),
+                      cv::saturate_cast<uchar>(130 * shade));
       }
     }
   }
@@ -62,7 +64,8 @@ void draw_synthetic(const SyntheticFrame& f, cv::Mat& rgb) {
     const auto c = bar_corners(b);
     cv::Point pts[4];
     for (int k = 0; k < 4; ++k)
-      pts[k] = cv::Point(fixed(c[static_cast<unsigned>(k)].x), fixed(c[static_cast<unsigned>(k)].y));
+      pts[k] =
+          cv::Point(fixed(c[static_cast<unsigned>(k)].x), fixed(c[static_cast<unsigned>(k)].y));
     cv::fillConvexPoly(rgb, pts, 4, cv::Scalar(128, 128, 128), cv::LINE_AA, kShift);
   }
   if (f.optics_blur_sigma > 0) cv::GaussianBlur(rgb, rgb, cv::Size(0, 0), f.optics_blur_sigma);

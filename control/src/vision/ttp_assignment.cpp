@@ -19,7 +19,9 @@ bool outside(double u, double v, int width, int height) noexcept {
 
 }  // namespace
 
-TtpAssigner::TtpAssigner(const AssignmentConfig& cfg) noexcept : cfg_(cfg) { reset(); }
+TtpAssigner::TtpAssigner(const AssignmentConfig& cfg) noexcept : cfg_(cfg) {
+  reset();
+}
 
 void TtpAssigner::reset() noexcept {
   track_ = {};
@@ -124,8 +126,8 @@ void TtpAssigner::update(const Blob* blobs, int n, int width, int height,
     const bool covers_both = d[0][uj] <= r2 && d[1][uj] <= r2;
     const bool large = both_area > 0.0 && blobs[j].area_px >= cfg_.merge_area_fraction * both_area;
     if (covers_both || large) {
-      for (int i = 0; i < 2; ++i) finish(i, &blobs[j], TtpInvalid::kMerged,
-                                         out.ttp[static_cast<unsigned>(i)]);
+      for (int i = 0; i < 2; ++i)
+        finish(i, &blobs[j], TtpInvalid::kMerged, out.ttp[static_cast<unsigned>(i)]);
       return;
     }
   }

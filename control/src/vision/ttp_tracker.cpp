@@ -55,7 +55,7 @@ struct TtpTracker::Impl {
     for (int i = 0; i < 2; ++i) {
       const auto p = assigner.predicted(i);
       const TtpTrack& t = assigner.track(i);
-      const double radius = t.radius_px > 0.0 ? t.radius_px
+      const double radius = t.radius_px > 0.0       ? t.radius_px
                             : t.usual_area_px > 0.0 ? std::sqrt(t.usual_area_px / CV_PI)
                                                     : 10.0;
       // Room for a whole blob whose centre is at the gate's edge, plus the blur.
@@ -105,8 +105,8 @@ struct TtpTracker::Impl {
         b.u = centre.x;
         b.v = centre.y;
       }
-      b.touches_border = box.x == 0 || box.y == 0 || box.x + box.width == width ||
-                         box.y + box.height == height;
+      b.touches_border =
+          box.x == 0 || box.y == 0 || box.x + box.width == width || box.y + box.height == height;
     }
   }
 
@@ -150,8 +150,8 @@ struct TtpTracker::Impl {
       if (width == 0) allocate(frame.cols, frame.rows);  // once per resolution
       if (frame.cols != width || frame.rows != height) {
         std::snprintf(error, sizeof error, "frame %llu: %dx%d, the tracker runs at %dx%d",
-                      static_cast<unsigned long long>(info.sequence), frame.cols, frame.rows,
-                      width, height);
+                      static_cast<unsigned long long>(info.sequence), frame.cols, frame.rows, width,
+                      height);
         return refuse(hal::Reason::kInvalidArgument, out);
       }
       process(frame, code, out);
@@ -210,8 +210,8 @@ hal::Status TtpTracker::track(const hal::FrameBuffer& frame, const hal::FrameInf
   return m.run(view, cv::COLOR_RGB2HSV, info, out);
 }
 
-hal::Status TtpTracker::track(const cv::Mat& frame, ChannelOrder order,
-                              const hal::FrameInfo& info, Observation& out) noexcept {
+hal::Status TtpTracker::track(const cv::Mat& frame, ChannelOrder order, const hal::FrameInfo& info,
+                              Observation& out) noexcept {
   Impl& m = *impl_;
   out.frame_stamp_ns = info.stamp_ns;
   out.sequence = info.sequence;
@@ -234,17 +234,31 @@ void TtpTracker::reset() noexcept {
   impl_->error[0] = '\0';
 }
 
-const char* TtpTracker::last_error() const noexcept { return impl_->error; }
-const TtpAssigner& TtpTracker::assigner() const noexcept { return impl_->assigner; }
+const char* TtpTracker::last_error() const noexcept {
+  return impl_->error;
+}
+const TtpAssigner& TtpTracker::assigner() const noexcept {
+  return impl_->assigner;
+}
 int TtpTracker::plan_search(std::array<SearchRect, 2>& rects) const noexcept {
   if (impl_->width == 0) return 0;
   return impl_->plan(rects);
 }
-const TrackerConfig& TtpTracker::config() const noexcept { return impl_->cfg; }
-int TtpTracker::blob_count() const noexcept { return impl_->nblobs; }
-const Blob* TtpTracker::blobs() const noexcept { return impl_->blobs.data(); }
-int TtpTracker::search_rect_count() const noexcept { return impl_->nrects; }
-const SearchRect* TtpTracker::search_rects() const noexcept { return impl_->rects.data(); }
+const TrackerConfig& TtpTracker::config() const noexcept {
+  return impl_->cfg;
+}
+int TtpTracker::blob_count() const noexcept {
+  return impl_->nblobs;
+}
+const Blob* TtpTracker::blobs() const noexcept {
+  return impl_->blobs.data();
+}
+int TtpTracker::search_rect_count() const noexcept {
+  return impl_->nrects;
+}
+const SearchRect* TtpTracker::search_rects() const noexcept {
+  return impl_->rects.data();
+}
 const cv::Mat* TtpTracker::mask() const noexcept {
   return impl_->mask.empty() ? nullptr : &impl_->mask;
 }

@@ -10,7 +10,9 @@ VisionLoop::VisionLoop(hal::Camera& camera, TtpTracker& tracker,
                        LatestMailbox<Observation>& mailbox, const VisionLoopConfig& cfg)
     : camera_(camera), tracker_(tracker), mailbox_(mailbox), cfg_(cfg) {}
 
-VisionLoop::~VisionLoop() { stop(); }
+VisionLoop::~VisionLoop() {
+  stop();
+}
 
 void VisionLoop::publish_error(hal::Reason why) {
   Observation o{};
@@ -34,8 +36,8 @@ void VisionLoop::publish_error(hal::Reason why) {
 }
 
 hal::Status VisionLoop::step() {
-  const std::size_t need = static_cast<std::size_t>(camera_.width()) *
-                           static_cast<std::size_t>(camera_.height()) * 3U;
+  const std::size_t need =
+      static_cast<std::size_t>(camera_.width()) * static_cast<std::size_t>(camera_.height()) * 3U;
   if (pixels_.size() < need) pixels_.resize(need);  // once per camera resolution
   hal::FrameBuffer buf;
   buf.data = pixels_.data();

@@ -77,9 +77,9 @@ Status VideoCaptureCamera::grab(FrameBuffer& buf, FrameInfo& info) noexcept {
     cv::cvtColor(f, out, cv::COLOR_BGR2RGB);
     ++sequence_;
     info.sequence = sequence_;
-    info.stamp_ns = device_ ? impl_->clock.now_ns()
-                            : static_cast<std::int64_t>(
-                                  static_cast<double>(sequence_ - 1) / impl_->fps * 1e9);
+    info.stamp_ns =
+        device_ ? impl_->clock.now_ns()
+                : static_cast<std::int64_t>(static_cast<double>(sequence_ - 1) / impl_->fps * 1e9);
     return Status::ok();
   } catch (const std::exception& e) {
     error_ = e.what();

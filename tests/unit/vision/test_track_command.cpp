@@ -2,6 +2,7 @@
 // occluded frames flagged, and its errors (exit codes and one-line messages).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -11,7 +12,6 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "tissueq/control/vision/synthetic_frames.hpp"
@@ -28,8 +28,7 @@ struct CommandResult {
 
 CommandResult run_tissueq(const std::string& args, const fs::path& dir) {
   const fs::path err = dir / "stderr.txt";
-  const std::string cmd =
-      std::string(TISSUEQ_BIN) + " " + args + " >/dev/null 2>" + err.string();
+  const std::string cmd = std::string(TISSUEQ_BIN) + " " + args + " >/dev/null 2>" + err.string();
   const int rc = std::system(cmd.c_str());
   CommandResult r;
   r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -58,6 +57,7 @@ struct Workdir {
   fs::path path = fs::temp_directory_path() / ("tq_track_" + std::to_string(getpid()));
   Workdir() { fs::create_directories(path / "frames"); }
   ~Workdir() {
+    if (std::getenv("TQ_KEEP")) return;
     std::error_code ec;
     fs::remove_all(path, ec);
   }
@@ -79,14 +79,15 @@ TEST(TrackCommand, WritesCsvOverlaysAndFlagsTheOccludedFrames) {
     std::snprintf(name, sizeof name, "img_%d.png", k);
     ASSERT_TRUE(cv::imwrite((w.path / "frames" / name).string(), bgr));
   }
-  const CommandResult r = run_tissueq("track --input " + (w.path / "frames").string() + " --out " +
-                            (w.path / "out").string(),
-                        w.path);
+  const CommandResult r = run_tissueq(
+      "track --input " + (w.path / "frames").string() + " --out " + (w.path / "out").string(),
+      w.path);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto csv = lines(w.path / "out" / "track.csv");
   ASSERT_EQ(csv.size(), 31u);
-  EXPECT_EQ(csv[0].rfind("frame,ttp1_u,ttp1_v,ttp1_valid,ttp1_why,ttp2_u,ttp2_v,ttp2_valid,ttp2_why", 0),
-            0u);
+  EXPECT_EQ(
+      csv[0].rfind("frame,ttp1_u,ttp1_v,ttp1_valid,ttp1_why,ttp2_u,ttp2_v,ttp2_valid,ttp2_why", 0),
+      0u);
   for (int k = 0; k < 30; ++k) {
     const auto f = fields(csv[static_cast<std::size_t>(k) + 1]);
     ASSERT_EQ(f.size(), 11u);
@@ -102,14 +103,16 @@ TEST(TrackCommand, WritesCsvOverlaysAndFlagsTheOccludedFrames) {
     }
   }
   int overlays = 0;
-  for (const auto& e : fs::directory_iterator(w.path / "out" / "overlay")) overlays += e.path().extension() == ".png";
+  for (const auto& e : fs::directory_iterator(w.path / "out" / "overlay"))
+    overlays += e.path().extension() == ".png";
   EXPECT_EQ(overlays, 30);
   EXPECT_TRUE(fs::exists(w.path / "out" / "summary.json"));
 }
 
 TEST(TrackCommand, ErrorsAreOneLineWithTheRightExitCode) {
   Workdir w;
-  CommandResult r = run_tissueq("track --input /no/such/folder --out " + (w.path / "o").string(), w.path);
+  CommandResult r =
+      run_tissueq("track --input /no/such/folder --out " + (w.path / "o").string(), w.path);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("/no/such/folder"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -117,18 +120,20 @@ TEST(TrackCommand, ErrorsAreOneLineWithTheRightExitCode) {
   r = run_tissueq("track --input " + w.path.string() + " --out x --max-frames -3", w.path);
   EXPECT_EQ(r.code, 2) << r.err;
 
-  cv::imwrite((w.path / "frames" / "a.png").string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(0, 0, 0)));
-  std::ofstream(w.path / "scene.yaml") << "camera:\n  resolution: [64, 48]\nvision:\n  blur_kernel: 4\n";
+  cv::imwrite((w.path / "frames" / "a.png").string(),
+              cv::Mat(48, 64, CV_8UC3, cv::Scalar(0, 0, 0)));
+  std::ofstream(w.path / "scene.yaml")
+      << "camera:\n  resolution: [64, 48]\nvision:\n  blur_kernel: 4\n";
   r = run_tissueq("track --input " + (w.path / "frames").string() + " --scene " +
-                  (w.path / "scene.yaml").string() + " --out " + (w.path / "o").string(),
-              w.path);
+                      (w.path / "scene.yaml").string() + " --out " + (w.path / "o").string(),
+                  w.path);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("blur_kernel"), std::string::npos) << r.err;
 
   std::ofstream(w.path / "scene2.yaml") << "camera:\n  resolution: [640, 480]\n";
   r = run_tissueq("track --input " + (w.path / "frames").string() + " --scene " +
-                  (w.path / "scene2.yaml").string() + " --out " + (w.path / "o").string(),
-              w.path);
+                      (w.path / "scene2.yaml").string() + " --out " + (w.path / "o").string(),
+                  w.path);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("64x48"), std::string::npos) << r.err;
 }

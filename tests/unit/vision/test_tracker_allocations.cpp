@@ -88,10 +88,11 @@ TEST(TtpTrackerAllocations, SteadyStateAllocatesNoMoreThanTheBareOpenCvCalls) {
       base.heap += b.heap;
       base.aligned += b.aligned;
     }
-    std::printf("[figures] %s: allocations per frame over 59 frames: ours %.2f (+%.2f aligned), "
-                "bare OpenCV calls %.2f (+%.2f aligned)\n",
-                mode == SearchMode::kGated ? "gated" : "full frame", ours.heap / 59.0,
-                ours.aligned / 59.0, base.heap / 59.0, base.aligned / 59.0);
+    std::printf(
+        "[figures] %s: allocations per frame over 59 frames: ours %.2f (+%.2f aligned), "
+        "bare OpenCV calls %.2f (+%.2f aligned)\n",
+        mode == SearchMode::kGated ? "gated" : "full frame", ours.heap / 59.0, ours.aligned / 59.0,
+        base.heap / 59.0, base.aligned / 59.0);
     // findContours' output vectors (one std::vector<cv::Point> per contour) grow
     // on slightly different frames in the two runs, so single frames differ by
     // one either way; one allocation of our own per frame would add 59.

@@ -68,8 +68,9 @@ TEST(TtpAssigner, CrossingTtpsKeepTheirIdentities) {
     const double u1 = 100 + 5.0 * k;
     const double u2 = 300 - 5.0 * k;
     // Blob order alternates so that index order cannot carry the identity.
-    const Observation o = k % 2 ? run(a, {blob(u2, 104, 20, false, 1), blob(u1, 100, 20, false, 1)})
-                                : run(a, {blob(u1, 100, 20, false, 1), blob(u2, 104, 20, false, 1)});
+    const Observation o = k % 2
+                              ? run(a, {blob(u2, 104, 20, false, 1), blob(u1, 100, 20, false, 1)})
+                              : run(a, {blob(u1, 100, 20, false, 1), blob(u2, 104, 20, false, 1)});
     ASSERT_TRUE(o.all_valid()) << k;
     EXPECT_DOUBLE_EQ(o.ttp[0].u, u1) << k;
     EXPECT_DOUBLE_EQ(o.ttp[1].u, u2) << k;

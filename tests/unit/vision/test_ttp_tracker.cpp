@@ -101,8 +101,8 @@ TEST(TtpTrackerOcclusion, MoreThanHalfCoveredIsInvalidFullyVisibleIsValid) {
       SyntheticFrame f;
       f.ttp[0] = {250.3 + 0.11 * pass, 200.6, 8.0 + 0.5 * pass};
       f.ttp[1] = {420.7, 300.2, 9.0};
-      f.bars.push_back({250.3 + 0.6 * k + 0.07 * pass, 200.0, 300.0, 14.0 + 2 * pass,
-                        90.0 + 7.0 * pass});
+      f.bars.push_back(
+          {250.3 + 0.6 * k + 0.07 * pass, 200.0, 300.0, 14.0 + 2 * pass, 90.0 + 7.0 * pass});
       draw_synthetic(f, rgb);
       const control::Observation o = track_mat(tracker, rgb, ++seq);
       const double c = covered_fraction(f.ttp[0], f.bars);
@@ -113,8 +113,8 @@ TEST(TtpTrackerOcclusion, MoreThanHalfCoveredIsInvalidFullyVisibleIsValid) {
       } else if (c == 0.0) {
         ++visible_frames;
         if (o.ttp[0].valid) ++visible_valid;
-        EXPECT_TRUE(o.ttp[0].valid) << "pass " << pass << " k " << k << " "
-                                    << control::to_string(o.ttp[0].why);
+        EXPECT_TRUE(o.ttp[0].valid)
+            << "pass " << pass << " k " << k << " " << control::to_string(o.ttp[0].why);
       }
       EXPECT_TRUE(o.ttp[1].valid) << k;
       if (o.ttp[0].valid) {
@@ -125,10 +125,12 @@ TEST(TtpTrackerOcclusion, MoreThanHalfCoveredIsInvalidFullyVisibleIsValid) {
       }
     }
   }
-  std::printf("[figures] occlusion: >half covered flagged invalid %d/%d, fully visible valid %d/%d\n",
-              covered_invalid, covered_frames, visible_valid, visible_frames);
-  std::printf("[figures] occlusion: error of frames accepted as valid: median %.3f p99 %.3f max %.3f px\n",
-              quantile(partial_err, 0.5), quantile(partial_err, 0.99), quantile(partial_err, 1.0));
+  std::printf(
+      "[figures] occlusion: >half covered flagged invalid %d/%d, fully visible valid %d/%d\n",
+      covered_invalid, covered_frames, visible_valid, visible_frames);
+  std::printf(
+      "[figures] occlusion: error of frames accepted as valid: median %.3f p99 %.3f max %.3f px\n",
+      quantile(partial_err, 0.5), quantile(partial_err, 0.99), quantile(partial_err, 1.0));
   EXPECT_LT(quantile(partial_err, 1.0), 1.5) << "a partly covered TTP accepted as valid";
   EXPECT_GT(covered_frames, 50);
   EXPECT_GT(visible_frames, 50);
@@ -149,7 +151,8 @@ TEST(TtpTrackerCrossing, IdentitiesSurviveACrossing) {
       const control::Observation o = track_mat(tracker, rgb, static_cast<std::uint64_t>(k) + 1);
       for (unsigned i = 0; i < 2; ++i) {
         if (o.ttp[i].valid) {
-          EXPECT_LT(error_px(o.ttp[i], f.ttp[i]), 1.5) << "gap " << gap << " k " << k << " ttp " << i;
+          EXPECT_LT(error_px(o.ttp[i], f.ttp[i]), 1.5)
+              << "gap " << gap << " k " << k << " ttp " << i;
         } else {
           EXPECT_EQ(o.ttp[i].why, control::TtpInvalid::kMerged) << "gap " << gap << " k " << k;
           ++merged;
@@ -181,7 +184,8 @@ TEST(TtpTrackerSearch, GatedAndFullFrameGiveTheSameObservations) {
     const control::Observation ob = track_mat(b, rgb, static_cast<std::uint64_t>(k) + 1);
     for (unsigned i = 0; i < 2; ++i) {
       EXPECT_EQ(oa.ttp[i].valid, ob.ttp[i].valid) << k;
-      max_diff = std::max(max_diff, std::hypot(oa.ttp[i].u - ob.ttp[i].u, oa.ttp[i].v - ob.ttp[i].v));
+      max_diff =
+          std::max(max_diff, std::hypot(oa.ttp[i].u - ob.ttp[i].u, oa.ttp[i].v - ob.ttp[i].v));
     }
     if (k > 0) {
       int searched = 0;

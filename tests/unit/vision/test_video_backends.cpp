@@ -2,12 +2,12 @@
 // end of stream and every way of failing to open.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "tissueq/hal/video/image_sequence_camera.hpp"
@@ -23,8 +23,8 @@ namespace {
 struct TempDir {
   fs::path path;
   TempDir() {
-    path = fs::temp_directory_path() / ("tq_video_" + std::to_string(getpid()) + "_" +
-                                        std::to_string(counter()++));
+    path = fs::temp_directory_path() /
+           ("tq_video_" + std::to_string(getpid()) + "_" + std::to_string(counter()++));
     fs::create_directories(path);
   }
   ~TempDir() {
@@ -57,7 +57,8 @@ TEST(NaturalOrder, DigitRunsCompareByValue) {
 
 TEST(ImageSequenceCamera, DeliversInNaturalOrderAsRgbThenEnds) {
   TempDir d;
-  for (int id : {10, 2, 1}) cv::imwrite((d.path / ("frame_" + std::to_string(id) + ".png")).string(), tagged(id));
+  for (int id : {10, 2, 1})
+    cv::imwrite((d.path / ("frame_" + std::to_string(id) + ".png")).string(), tagged(id));
   std::ofstream(d.path / "notes.txt") << "not an image";
   ImageSequenceCamera cam;
   ASSERT_TRUE(cam.open(d.path.string(), 20.0).is_ok()) << cam.last_error();

@@ -19,9 +19,9 @@ namespace {
 // A camera playing a script: synthetic frames, with failures at chosen grabs.
 class ScriptedCamera final : public hal::Camera {
  public:
-  int frames = 5;               // frames before kEndOfStream
-  int fail_from = -1;           // grabs from this index on fail with kIoError...
-  int fail_count = 0;           // ...this many times
+  int frames = 5;      // frames before kEndOfStream
+  int fail_from = -1;  // grabs from this index on fail with kIoError...
+  int fail_count = 0;  // ...this many times
   int width() const noexcept override { return 640; }
   int height() const noexcept override { return 480; }
   hal::Status grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept override {

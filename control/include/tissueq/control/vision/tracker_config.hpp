@@ -64,8 +64,8 @@ struct AssignmentConfig {
 
 struct TrackerConfig {
   HsvRange hsv{};
-  int blur_kernel = 5;       // odd, >= 1 (1: no blur)
-  double blur_sigma = 1.0;   // pixels
+  int blur_kernel = 5;      // odd, >= 1 (1: no blur)
+  double blur_sigma = 1.0;  // pixels
   CentreMethod centre = CentreMethod::kMinEnclosingCircle;
   SearchMode search = SearchMode::kGated;
   // Resolution the tracker accepts; 0 x 0: the first frame's (then fixed until

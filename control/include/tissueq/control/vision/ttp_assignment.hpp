@@ -23,7 +23,7 @@ struct Blob {
   double u = 0.0;  // centre (by the configured CentreMethod), pixels
   double v = 0.0;
   double area_px = 0.0;
-  double radius_px = 0.0;       // radius of the smallest enclosing circle
+  double radius_px = 0.0;  // radius of the smallest enclosing circle
   // area / area of the smallest enclosing circle (radius + 0.5 px): about 1 for
   // a whole disc, lower for a disc with a part cut away by a grasper.
   double fill = 1.0;

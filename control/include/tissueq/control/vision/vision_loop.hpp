@@ -29,9 +29,9 @@ struct VisionLoopConfig {
 };
 
 struct VisionStats {
-  std::uint64_t frames = 0;         // frames grabbed
-  std::uint64_t tracker_errors = 0; // frames the tracker refused
-  std::uint64_t camera_errors = 0;  // grabs that gave no frame
+  std::uint64_t frames = 0;          // frames grabbed
+  std::uint64_t tracker_errors = 0;  // frames the tracker refused
+  std::uint64_t camera_errors = 0;   // grabs that gave no frame
   hal::Reason last_error = hal::Reason::kNone;
   bool ended = false;  // the stream reported kEndOfStream
 };
