@@ -2,11 +2,15 @@
 # Core (no exceptions, no RTTI): executors, histograms, mailbox, ring, cycle code.
 tissueq_library(control CORE
   SOURCES
+    src/action_mapper.cpp
+    src/controller.cpp
     src/latency_histogram.cpp
     src/lockstep_executor.cpp
     src/observation.cpp
     src/realtime_executor.cpp
-  DEPS tissueq::hal Threads::Threads)
+    src/safety.cpp
+    src/setpoint_shaper.cpp
+  DEPS tissueq::hal tissueq::learning Threads::Threads)
 
 # tissueq::vision — the OpenCV TTP tracker and the vision loop (camera -> tracker
 # -> mailbox). Not core: OpenCV throws, so it lives outside the -fno-exceptions

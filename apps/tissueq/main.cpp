@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   register_bench_loop(*bench, reg);
   register_bench_vision(*bench, reg);
   register_track(app, reg);
+  register_bench_sim(*bench, reg);
+  register_render(app, reg);
 
   try {
     app.parse(argc, argv);

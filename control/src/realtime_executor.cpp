@@ -1,8 +1,10 @@
 #include "tissueq/control/realtime_executor.hpp"
 
+#include <fcntl.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -57,6 +59,16 @@ hal::Status RealtimeExecutor::run(CycleTask& task, RealtimeResult& out) noexcept
     }
   }
 
+  // The PM QoS request lasts as long as the file stays open.
+  int dma_fd = -1;
+  if (cfg_.cpu_dma_latency_us >= 0) {
+    dma_fd = open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+    if (dma_fd >= 0) {
+      const std::int32_t v = cfg_.cpu_dma_latency_us;
+      out.grants.dma_latency_held = write(dma_fd, &v, sizeof(v)) == sizeof(v);
+    }
+  }
+
   pthread_attr_t attr;
   pthread_attr_init(&attr);
   pthread_attr_setstacksize(&attr, 2 * kPrefaultStackBytes + 256 * 1024);
@@ -74,17 +86,12 @@ hal::Status RealtimeExecutor::run(CycleTask& task, RealtimeResult& out) noexcept
     out.grants.fifo_errno = EPERM;
     pthread_attr_setinheritsched(&attr, PTHREAD_INHERIT_SCHED);
     rc = pthread_create(&th, &attr, &RealtimeExecutor::thread_main, this);
-  } else if (rc == 0 && cfg_.priority > 0) {
-    out.grants.fifo = true;
   }
   pthread_attr_destroy(&attr);
-  if (rc != 0) {
-    if (out.grants.memory_locked) munlockall();
-    return hal::Status::error(hal::Reason::kIoError);
-  }
-  pthread_join(th, nullptr);
+  if (rc == 0) pthread_join(th, nullptr);
+  if (dma_fd >= 0) close(dma_fd);
   if (out.grants.memory_locked) munlockall();
-  return out.status;
+  return rc == 0 ? out.status : hal::Status::error(hal::Reason::kIoError);
 }
 
 void* RealtimeExecutor::thread_main(void* self) noexcept {
@@ -95,6 +102,13 @@ void* RealtimeExecutor::thread_main(void* self) noexcept {
 void RealtimeExecutor::loop() noexcept {
   RealtimeResult& out = *out_;
   pthread_setname_np(pthread_self(), "tq-rt");
+  // Read the policy the thread really runs with (the creator must not write
+  // the grants while this thread reads them).
+  int policy = SCHED_OTHER;
+  sched_param sp{};
+  if (cfg_.priority > 0 && pthread_getschedparam(pthread_self(), &policy, &sp) == 0) {
+    out.grants.fifo = policy == SCHED_FIFO && sp.sched_priority == cfg_.priority;
+  }
   if (cfg_.cpu >= 0) {
     cpu_set_t set;
     CPU_ZERO(&set);

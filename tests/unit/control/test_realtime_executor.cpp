@@ -48,6 +48,7 @@ RealtimeConfig quiet_config() {
   c.period_ns = 1'000'000;
   c.priority = 0;  // tests must not need real-time rights
   c.lock_memory = false;
+  c.cpu_dma_latency_us = -1;
   return c;
 }
 
@@ -140,7 +141,8 @@ TEST(RealtimeExecutor, ReportsWhatWasGrantedAndHonoursRequireRealtime) {
   char buf[512];
   const char* line = control::describe_grants(cfg, r.grants, buf, sizeof(buf));
   EXPECT_NE(std::strstr(line, "SCHED_FIFO 50"), nullptr) << line;
-  EXPECT_NE(std::strstr(line, r.grants.memory_locked ? "memory locked" : "mlockall refused"), nullptr);
+  EXPECT_NE(std::strstr(line, r.grants.memory_locked ? "memory locked" : "mlockall refused"),
+            nullptr);
   // Either every right was granted, or require_realtime turns the refusal into
   // an error before any cycle runs.
   cfg.require_realtime = true;
