@@ -1,8 +1,9 @@
 // `tissueq track --input (DIR|FILE|/dev/videoN) [--scene F] --out DIR`: runs the
 // TTP tracker over recorded or live video and writes DIR/track.csv (one row per
 // frame), DIR/overlay/frame_NNNNNN.png (circles, ids, invalid reasons) and
-// DIR/summary.json. The scene file, when given, supplies camera.resolution and
-// an optional `vision:` block (docs/vision.md) with the tracker's settings.
+// DIR/summary.json. The scene file, when given, supplies camera.resolution, the
+// TTPs' initial positions (their projections at rest) and an optional `vision:`
+// block (docs/vision.md) with the tracker's settings.
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -21,6 +22,9 @@
 #include "tissueq/control/vision/ttp_tracker.hpp"
 #include "tissueq/hal/video/image_sequence_camera.hpp"
 #include "tissueq/hal/video/open_video_source.hpp"
+#include "tissueq/sim/camera.hpp"
+#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/sim/tissue.hpp"
 
 namespace tissueq::cli {
 
@@ -55,9 +59,24 @@ std::array<int, 3> triple(const YAML::Node& n, const std::string& file, const ch
   return {field<int>(n[0], file, name), field<int>(n[1], file, name), field<int>(n[2], file, name)};
 }
 
-// The tracker's settings from a scene file (camera.resolution, vision.*).
+// The tracker's settings from a scene file: the sim's loader checks the scene
+// (file:line: field errors); camera.resolution fixes the frame size; the TTPs'
+// projections at rest are the initial positions (video recorded from the scene
+// starts at rest) unless vision.initial_px says otherwise; vision.* tunes the rest.
 TrackerConfig load_scene(const std::string& file) {
   TrackerConfig cfg;
+  const sim::Scene scene = sim::load_scene(file);
+  cfg.width = scene.camera.resolution[0];
+  cfg.height = scene.camera.resolution[1];
+  {
+    const sim::Tissue rest(scene);
+    const sim::PinholeCamera camera(scene.camera);
+    cfg.assign.has_initial = true;
+    for (int t = 0; t < 2; ++t) {
+      const sim::Pixel p = camera.project(rest.ttp_position(t));
+      cfg.assign.initial_px[static_cast<std::size_t>(t)] = {p.u, p.v};
+    }
+  }
   YAML::Node root;
   try {
     root = YAML::LoadFile(file);
@@ -65,12 +84,6 @@ TrackerConfig load_scene(const std::string& file) {
     throw std::runtime_error(file + ": cannot read the scene file");
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  if (const YAML::Node res = root["camera"]["resolution"]) {
-    if (!res.IsSequence() || res.size() != 2)
-      throw std::runtime_error(file + ": camera.resolution: expected [width, height]");
-    cfg.width = field<int>(res[0], file, "camera.resolution");
-    cfg.height = field<int>(res[1], file, "camera.resolution");
   }
   const YAML::Node v = root["vision"];
   if (v) {

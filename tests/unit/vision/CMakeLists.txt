@@ -10,5 +10,6 @@ tissueq_test(test_hal_video SOURCES test_video_backends.cpp
   DEPS tissueq::hal_video opencv_core opencv_imgcodecs opencv_videoio)
 tissueq_test(test_track_command SOURCES test_track_command.cpp
   DEPS tissueq::vision opencv_imgcodecs)
-target_compile_definitions(test_track_command PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>")
+target_compile_definitions(test_track_command PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 add_dependencies(test_track_command tissueq)

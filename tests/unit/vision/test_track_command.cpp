@@ -39,6 +39,13 @@ CommandResult run_tissueq(const std::string& args, const fs::path& dir) {
   return r;
 }
 
+std::string scene_text() {
+  std::ifstream f(std::string(TISSUEQ_SCENES_DIR) + "/c1.yaml");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
 std::vector<std::string> fields(const std::string& row) {
   std::vector<std::string> out;
   std::stringstream ss(row);
@@ -122,18 +129,31 @@ TEST(TrackCommand, ErrorsAreOneLineWithTheRightExitCode) {
 
   cv::imwrite((w.path / "frames" / "a.png").string(),
               cv::Mat(48, 64, CV_8UC3, cv::Scalar(0, 0, 0)));
-  std::ofstream(w.path / "scene.yaml")
-      << "camera:\n  resolution: [64, 48]\nvision:\n  blur_kernel: 4\n";
+  std::ofstream(w.path / "scene.yaml") << scene_text() << "vision:\n  blur_kernel: 4\n";
   r = run_tissueq("track --input " + (w.path / "frames").string() + " --scene " +
                       (w.path / "scene.yaml").string() + " --out " + (w.path / "o").string(),
                   w.path);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("blur_kernel"), std::string::npos) << r.err;
 
-  std::ofstream(w.path / "scene2.yaml") << "camera:\n  resolution: [640, 480]\n";
+  std::ofstream(w.path / "scene2.yaml") << scene_text();
   r = run_tissueq("track --input " + (w.path / "frames").string() + " --scene " +
                       (w.path / "scene2.yaml").string() + " --out " + (w.path / "o").string(),
                   w.path);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("64x48"), std::string::npos) << r.err;
+
+  std::ofstream(w.path / "scene3.yaml") << scene_text() << "vision:\n  centre: middle\n";
+  r = run_tissueq("track --input " + (w.path / "frames").string() + " --scene " +
+                      (w.path / "scene3.yaml").string() + " --out " + (w.path / "o").string(),
+                  w.path);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("vision.centre"), std::string::npos) << r.err;
+
+  std::ofstream(w.path / "scene4.yaml") << "name: broken\ntissue: 3\n";
+  r = run_tissueq("track --input " + (w.path / "frames").string() + " --scene " +
+                      (w.path / "scene4.yaml").string() + " --out " + (w.path / "o").string(),
+                  w.path);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("scene4.yaml"), std::string::npos) << r.err;
 }
