@@ -1,8 +1,9 @@
 // `tissueq track --input (DIR|FILE|/dev/videoN) [--scene F] --out DIR`: runs the
 // TTP tracker over recorded or live video and writes DIR/track.csv (one row per
 // frame), DIR/overlay/frame_NNNNNN.png (circles, ids, invalid reasons) and
-// DIR/summary.json. The scene file, when given, supplies camera.resolution and
-// an optional `vision:` block (docs/vision.md) with the tracker's settings.
+// DIR/summary.json. The scene file, when given, supplies camera.resolution, the
+// TTPs' initial positions (their projections at rest) and an optional `vision:`
+// block (docs/vision.md) with the tracker's settings.
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -21,6 +22,9 @@
 #include "tissueq/control/vision/ttp_tracker.hpp"
 #include "tissueq/hal/video/image_sequence_camera.hpp"
 #include "tissueq/hal/video/open_video_source.hpp"
+#include "tissueq/sim/camera.hpp"
+#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/sim/tissue.hpp"
 
 namespace tissueq::cli {
 
@@ -55,9 +59,24 @@ std::array<int, 3> triple(const YAML::Node& n, const std::string& file, const ch
   return {field<int>(n[0], file, name), field<int>(n[1], file, name), field<int>(n[2], file, name)};
 }
 
-// The tracker's settings from a scene file (camera.resolution, vision.*).
+// The tracker's settings from a scene file: the sim's loader checks the scene
+// (file:line: field errors); camera.resolution fixes the frame size; the TTPs'
+// projections at rest are the initial positions (video recorded from the scene
+// starts at rest) unless vision.initial_px says otherwise; vision.* tunes the rest.
 TrackerConfig load_scene(const std::string& file) {
   TrackerConfig cfg;
+  const sim::Scene scene = sim::load_scene(file);
+  cfg.width = scene.camera.resolution[0];
+  cfg.height = scene.camera.resolution[1];
+  {
+    const sim::Tissue rest(scene);
+    const sim::PinholeCamera camera(scene.camera);
+    cfg.assign.has_initial = true;
+    for (int t = 0; t < 2; ++t) {
+      const sim::Pixel p = camera.project(rest.ttp_position(t));
+      cfg.assign.initial_px[static_cast<std::size_t>(t)] = {p.u, p.v};
+    }
+  }
   YAML::Node root;
   try {
     root = YAML::LoadFile(file);
@@ -66,21 +85,17 @@ TrackerConfig load_scene(const std::string& file) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  if (const YAML::Node res = root["camera"]["resolution"]) {
-    if (!res.IsSequence() || res.size() != 2)
-      throw std::runtime_error(file + ": camera.resolution: expected [width, height]");
-    cfg.width = field<int>(res[0], file, "camera.resolution");
-    cfg.height = field<int>(res[1], file, "camera.resolution");
-  }
   const YAML::Node v = root["vision"];
   if (v) {
     if (v["hsv_low"]) cfg.hsv.low = triple(v["hsv_low"], file, "vision.hsv_low");
     if (v["hsv_high"]) cfg.hsv.high = triple(v["hsv_high"], file, "vision.hsv_high");
-    if (v["blur_kernel"]) cfg.blur_kernel = field<int>(v["blur_kernel"], file, "vision.blur_kernel");
+    if (v["blur_kernel"])
+      cfg.blur_kernel = field<int>(v["blur_kernel"], file, "vision.blur_kernel");
     if (v["blur_sigma"]) cfg.blur_sigma = field<double>(v["blur_sigma"], file, "vision.blur_sigma");
     if (v["gate_px"]) cfg.assign.gate_px = field<double>(v["gate_px"], file, "vision.gate_px");
     if (v["expected_area_px"])
-      cfg.assign.expected_area_px = field<double>(v["expected_area_px"], file, "vision.expected_area_px");
+      cfg.assign.expected_area_px =
+          field<double>(v["expected_area_px"], file, "vision.expected_area_px");
     if (v["centre"]) {
       const auto c = field<std::string>(v["centre"], file, "vision.centre");
       if (c == "min_enclosing_circle") {
@@ -117,13 +132,16 @@ void draw_overlay(const hal::FrameBuffer& fb, const control::Observation& o,
     const control::TtpObservation& p = o.ttp[i];
     const cv::Scalar colour = p.valid ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255);
     const double radius = p.area_px > 0 ? std::sqrt(p.area_px / CV_PI) : 8.0;
-    const cv::Point c(static_cast<int>(std::lround(p.u * 16)), static_cast<int>(std::lround(p.v * 16)));
+    const cv::Point c(static_cast<int>(std::lround(p.u * 16)),
+                      static_cast<int>(std::lround(p.v * 16)));
     cv::circle(bgr, c, static_cast<int>(std::lround((radius + 3) * 16)), colour, 1, cv::LINE_AA, 4);
-    cv::drawMarker(bgr, cv::Point(static_cast<int>(std::lround(p.u)), static_cast<int>(std::lround(p.v))),
-                   colour, cv::MARKER_CROSS, 6, 1);
+    cv::drawMarker(
+        bgr, cv::Point(static_cast<int>(std::lround(p.u)), static_cast<int>(std::lround(p.v))),
+        colour, cv::MARKER_CROSS, 6, 1);
     std::string label = std::to_string(i + 1);
     if (!p.valid) label += std::string(" ") + control::to_string(p.why);
-    cv::putText(bgr, label, cv::Point(static_cast<int>(p.u + radius + 5), static_cast<int>(p.v - radius)),
+    cv::putText(bgr, label,
+                cv::Point(static_cast<int>(p.u + radius + 5), static_cast<int>(p.v - radius)),
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
   }
 }
@@ -200,8 +218,9 @@ int run_track(const TrackOptions& o) {
       std::snprintf(name, sizeof name, "frame_%06ld.png", frames);
       if (!cv::imencode(".png", overlay, png))
         throw std::runtime_error(std::string("overlay: cannot encode ") + name);
-      apps::write_file_atomic(out / "overlay" / name,
-                              std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+      apps::write_file_atomic(
+          out / "overlay" / name,
+          std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
     }
     bar.update(static_cast<std::uint64_t>(frames));
   }
@@ -229,13 +248,15 @@ int run_track(const TrackOptions& o) {
 
 void register_track(CLI::App& root, Registry& reg) {
   auto o = std::make_shared<TrackOptions>();
-  CLI::App* sub = root.add_subcommand("track", "Track the TTPs in a video, a PNG folder or a camera");
+  CLI::App* sub =
+      root.add_subcommand("track", "Track the TTPs in a video, a PNG folder or a camera");
   sub->add_option("--input", o->input, "folder of PNGs, video file or /dev/videoN")->required();
   sub->add_option("--scene", o->scene, "scene YAML (camera.resolution, vision: settings)");
   sub->add_option("--out", o->out, "output folder (track.csv, overlay/, summary.json)")->required();
   sub->add_option("--max-frames", o->max_frames, "stop after this many frames (0: all)")
       ->capture_default_str();
-  sub->add_option("--max-failures", o->max_failures, "give up after this many failed grabs in a row")
+  sub->add_option("--max-failures", o->max_failures,
+                  "give up after this many failed grabs in a row")
       ->capture_default_str();
   sub->add_flag("--no-overlay", o->no_overlay, "do not write overlay frames");
   reg.add(sub, [o] { return run_track(*o); });
