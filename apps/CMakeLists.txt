@@ -29,11 +29,24 @@ add_executable(tissueq
   tissueq/bench_sim.cpp
   tissueq/cmd_track.cpp
   tissueq/bench_vision.cpp
-  tissueq/bench_learner.cpp)
+  tissueq/bench_learner.cpp
+  tissueq/sim_session.cpp
+  tissueq/run_output.cpp
+  tissueq/episode_frames.cpp
+  tissueq/cmd_train.cpp
+  tissueq/cmd_test.cpp)
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
   tissueq::sim_io tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
-  opencv_core opencv_imgproc opencv_imgcodecs)
+  tissueq::learning_io tissueq::hal_sim tissueq::plot
+  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE TISSUEQ_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT TISSUEQ_GIT_REVISION)
+  set(TISSUEQ_GIT_REVISION unknown)
+endif()
+set_source_files_properties(tissueq/run_output.cpp PROPERTIES
+  COMPILE_DEFINITIONS TISSUEQ_GIT_REVISION="${TISSUEQ_GIT_REVISION}")
 tissueq_warnings(tissueq)
 install(TARGETS tissueq RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

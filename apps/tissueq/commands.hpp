@@ -38,5 +38,8 @@ void register_bench_vision(CLI::App& bench, Registry& reg);
 // `tissueq track ...`: the TTP tracker over video (apps/tissueq/cmd_track.cpp).
 void register_track(CLI::App& root, Registry& reg);
 void register_bench_learner(CLI::App& bench, Registry& reg);
+// `tissueq train` / `tissueq test`: the closed loop on the simulated plant.
+void register_train(CLI::App& root, Registry& reg);
+void register_test(CLI::App& root, Registry& reg);
 
 }  // namespace tissueq::cli

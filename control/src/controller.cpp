@@ -92,6 +92,7 @@ bool Controller::decide(const Observation& o, std::int64_t now) noexcept {
   rec.error_px = learning::error_norm_of_reward(r);
   rec.occluded = !valid;
   rec.ttp_px = {s.t[0].x(), s.t[0].y(), s.t[1].x(), s.t[1].y()};
+  rec.ttp_why = {static_cast<std::uint8_t>(o.ttp[0].why), static_cast<std::uint8_t>(o.ttp[1].why)};
   rec.grasper_m = shaper_.position();
   ++summary_.decisions;
   if (!valid) ++summary_.occluded;

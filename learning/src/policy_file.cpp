@@ -79,7 +79,9 @@ json body_of(const Policy& p) {
         {"seed", p.training.seed},
         {"episodes", p.training.episodes},
         {"actions_per_episode", p.training.actions_per_episode},
-        {"git_revision", p.training.git_revision}}},
+        {"git_revision", p.training.git_revision},
+        {"image_width", p.training.image_width},
+        {"image_height", p.training.image_height}}},
   };
 }
 
@@ -170,6 +172,13 @@ Policy policy_from_json(std::string_view text, const std::string& source) {
   p.training.episodes = int_of(t, ts, "episodes");
   p.training.actions_per_episode = int_of(t, ts, "actions_per_episode");
   p.training.git_revision = text_of(t, ts, "git_revision");
+  // Added later, optional: the camera resolution the TTP pixels came from.
+  if (t.contains("image_width") || t.contains("image_height")) {
+    p.training.image_width = int_of(t, ts, "image_width");
+    p.training.image_height = int_of(t, ts, "image_height");
+    if (p.training.image_width < 0 || p.training.image_height < 0)
+      fail(source, "training.image_width/height", "must be >= 0");
+  }
 
   const std::string stated = text_of(j, source, "checksum");
   json body = j;

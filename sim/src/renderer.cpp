@@ -205,16 +205,25 @@ void Renderer::draw_markers(const Tissue& t) noexcept {
   glColor3ub(kMarkerRgb[0], kMarkerRgb[1], kMarkerRgb[2]);
   for (int k = 0; k < kTargets; ++k) {
     const double r = scene_.targets[static_cast<std::size_t>(k)].radius_m;
-    const Vec3 c0 = t.rest_position(t.ttp_node(k));
     const Vec3 c = t.ttp_position(k);
     const Vec3 n = surface_normal(t, t.ttp_node(k) % t.nx(), t.ttp_node(k) / t.nx() % t.ny());
+    // A rigid disc (the paper's highlighted TTP node: a bead on the tissue,
+    // not paint), lying in the surface's tangent plane at the TTP. Its image
+    // changes with the view, not with the strain around it, so the tracker's
+    // area check answers "is it covered?" rather than "is the tissue stretched?".
+    Vec3 e1{1.0 - n.x * n.x, -n.x * n.y, -n.x * n.z};  // x projected on the tangent plane
+    const double l1 = std::sqrt(e1.x * e1.x + e1.y * e1.y + e1.z * e1.z);
+    e1 = {e1.x / l1, e1.y / l1, e1.z / l1};
+    const Vec3 e2{n.y * e1.z - n.z * e1.y, n.z * e1.x - n.x * e1.z, n.x * e1.y - n.y * e1.x};
     glBegin(GL_TRIANGLE_FAN);
     glVertex3d(c.x + kMarkerLift_m * n.x, c.y + kMarkerLift_m * n.y, c.z + kMarkerLift_m * n.z);
     for (int s = 0; s <= kFanSegments; ++s) {
       const double th = 2 * M_PI * s / kFanSegments;
-      // The disc's rim is drawn in rest coordinates and carried by the surface.
-      const Vec3 p = t.surface_point(c0.x + r * std::cos(th), c0.y + r * std::sin(th));
-      glVertex3d(p.x + kMarkerLift_m * n.x, p.y + kMarkerLift_m * n.y, p.z + kMarkerLift_m * n.z);
+      const double a = r * std::cos(th);
+      const double b = r * std::sin(th);
+      glVertex3d(c.x + a * e1.x + b * e2.x + kMarkerLift_m * n.x,
+                 c.y + a * e1.y + b * e2.y + kMarkerLift_m * n.y,
+                 c.z + a * e1.z + b * e2.z + kMarkerLift_m * n.z);
     }
     glEnd();
   }

@@ -24,6 +24,7 @@ struct DecisionRecord {
   bool updated = false;                               // the weights changed
   bool explored = false;                              // next_action was a random draw
   std::array<double, 4> ttp_px{};                     // t1u, t1v, t2u, t2v as used
+  std::array<std::uint8_t, 2> ttp_why{};              // TtpInvalid of each TTP (0: valid)
   std::array<hal::Vec2, hal::kGraspers> grasper_m{};  // setpoints at the observation
 };
 

@@ -12,7 +12,8 @@
 //     "weights": [17 numbers],
 //     "success_reward": 0.08, "error_scale_px": 200, "gamma": 0.9,
 //     "training": {"scene": "c1", "seed": 1, "episodes": 10,
-//                  "actions_per_episode": 200, "git_revision": "abc123"},
+//                  "actions_per_episode": 200, "git_revision": "abc123",
+//                  "image_width": 640, "image_height": 480},  // image_*: optional
 //     "checksum": "fnv1a64:0123456789abcdef"
 //   }
 // The checksum is FNV-1a (64 bit) of the compact, key-sorted JSON text of the
@@ -41,6 +42,8 @@ struct PolicyTraining {
   int episodes = 0;
   int actions_per_episode = 0;
   std::string git_revision;
+  int image_width = 0;   // camera resolution of the training frames; 0: unknown
+  int image_height = 0;
 };
 
 struct Policy {

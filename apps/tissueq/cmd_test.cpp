@@ -1,0 +1,156 @@
+// `tissueq test --scene F --policy P --out DIR`: one greedy test episode
+// (epsilon = 0, alpha = 0) of a trained policy on the simulated plant, ending
+// when the paper's stop feature holds. Writes summary.json (final_error_px,
+// success, actions, actions_to_success), test.csv, error.png, frames.png and
+// episode.avi.
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "episode_frames.hpp"
+#include "run_output.hpp"
+#include "sim_session.hpp"
+#include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/apps/progress.hpp"
+#include "tissueq/control/lockstep_executor.hpp"
+#include "tissueq/learning/policy_file.hpp"
+#include "tissueq/learning/reward.hpp"
+#include "tissueq/sim/scene_io.hpp"
+
+namespace tissueq::cli {
+
+namespace {
+
+struct TestOptions {
+  std::string scene;
+  std::string policy;
+  std::string out;
+  int actions = 0;  // 0: the scene's N_action
+  bool no_video = false;
+  bool quiet = false;
+};
+
+int run_test(const TestOptions& o) {
+  const sim::Scene scene = sim::load_scene(o.scene);
+  const learning::Policy policy = learning::load_policy(o.policy);
+  const auto& res = scene.camera.resolution;
+  if (policy.training.image_width != 0 &&
+      (policy.training.image_width != res[0] || policy.training.image_height != res[1])) {
+    throw std::runtime_error(
+        o.policy + ": training.image: trained for " + std::to_string(policy.training.image_width) +
+        "x" + std::to_string(policy.training.image_height) + " images, scene " + o.scene +
+        " renders " + std::to_string(res[0]) + "x" + std::to_string(res[1]));
+  }
+  if (o.actions < 0) throw UsageError("--actions: must be >= 1");
+  apps::ensure_dir(o.out);
+  const std::filesystem::path out(o.out);
+  install_interrupt_handler();
+
+  SimSession session(scene);
+  // Test with the features it was trained with.
+  const learning::LearnerConfig lc =
+      learning::config_for(policy, learner_config_for(scene, policy.training.seed));
+  learning::QLearner learner(lc);
+  learner.set_weights(policy.weights);
+  auto records = std::make_unique<control::Controller::Records>();
+  control::Controller ctl(session.arm(), session.mailbox(), learner, session, *records);
+  control::ControllerConfig cc = session.controller_config(false);
+  if (o.actions > 0) cc.test_actions = o.actions;
+  if (!ctl.configure(cc, session.safety_limits()).is_ok()) {
+    throw std::runtime_error(o.scene + ": actions: the controller refused the scene's settings");
+  }
+
+  std::unique_ptr<EpisodeFrames> frames;
+  const std::array<std::array<double, 2>, 2> idp{
+      {{session.idps()[0].u, session.idps()[0].v}, {session.idps()[1].u, session.idps()[1].v}}};
+  if (!o.no_video) {
+    frames = std::make_unique<EpisodeFrames>(out / "episode.avi", res[0], res[1], idp);
+    session.set_frame_sink(
+        [&, n = 0](const hal::FrameBuffer& f, const control::Observation& obs) mutable {
+          learning::State s;
+          for (int k = 0; k < 2; ++k) {
+            s.t[k] = {obs.ttp[k].u, obs.ttp[k].v};
+            s.d[k] = {idp[k][0], idp[k][1]};
+          }
+          char cap[96];
+          std::snprintf(cap, sizeof(cap), "%s test: action %d  |e| = %.1f px", scene.name.c_str(),
+                        n++, s.error().norm());
+          frames->add(f, obs, cap);
+        });
+  }
+
+  control::LockstepExecutor ex(session.clock(), &session, session.plant().step_ns());
+  apps::ProgressBar bar("test " + scene.name, static_cast<std::uint64_t>(cc.test_actions));
+  std::vector<control::DecisionRecord> rows;
+  control::LockstepResult r;
+  bool partial = false;
+  for (;;) {
+    r = ex.run(ctl, 2000);
+    control::DecisionRecord rec;
+    while (records->pop(rec)) rows.push_back(rec);
+    bar.update(rows.empty() ? 0 : static_cast<std::uint64_t>(rows.back().index));
+    if (r.outcome != control::CycleOutcome::kContinue) break;
+    if (interrupted()) {
+      partial = true;
+      break;
+    }
+  }
+  bar.finish();
+  const bool failed = r.outcome == control::CycleOutcome::kDeactivate;
+  partial = partial || failed;
+  const auto& sum = ctl.summary();
+  const double success_error_px = learning::error_norm_of_reward(lc.features.success_reward);
+
+  apps::write_file_atomic(out / "test.csv", decisions_csv(rows));
+  if (!rows.empty()) write_error_plot(rows, scene.name, success_error_px, out / "error.png");
+  if (frames) frames->finish(out / "frames.png");
+
+  nlohmann::json j = {
+      {"scene", scene.name},
+      {"scene_file", o.scene},
+      {"policy", o.policy},
+      {"final_error_px", sum.final_error_px},
+      {"initial_error_px", rows.empty() ? 0.0 : rows.front().error_px},
+      {"success", sum.success && !partial},
+      {"actions", rows.empty() ? 0 : rows.back().index},
+      {"actions_to_success", sum.actions_to_success >= 0 ? nlohmann::json(sum.actions_to_success)
+                                                         : nlohmann::json(nullptr)},
+      {"stopped_by_f17", sum.actions_to_success >= 0},
+      {"occluded", sum.occluded},
+      {"success_error_px", success_error_px},
+      {"partial", partial},
+      {"git_revision", git_revision()},
+  };
+  if (failed) j["fail_safe_reason"] = hal::to_string(sum.status.reason);
+  apps::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
+  if (!o.quiet) {
+    std::printf("test %s: final error %.1f px, %s after %d actions; results in %s\n",
+                scene.name.c_str(), sum.final_error_px, sum.success ? "success" : "no success",
+                rows.empty() ? 0 : rows.back().index, o.out.c_str());
+  }
+  if (failed) {
+    throw std::runtime_error(o.scene + ": test stopped by a safe stop (" +
+                             hal::to_string(sum.status.reason) + ")");
+  }
+  return partial ? 130 : 0;
+}
+
+}  // namespace
+
+void register_test(CLI::App& root, Registry& reg) {
+  auto o = std::make_shared<TestOptions>();
+  CLI::App* sub = root.add_subcommand("test", "Run a trained policy greedily on a simulated scene");
+  sub->add_option("--scene", o->scene, "scene file (YAML)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--policy", o->policy, "policy.json from tissueq train")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--out", o->out, "output folder")->required();
+  sub->add_option("--actions", o->actions,
+                  "most actions of the test episode (default: the scene's N_action)");
+  sub->add_flag("--no-video", o->no_video, "skip episode.avi and frames.png");
+  sub->add_flag("--quiet", o->quiet, "no closing line");
+  reg.add(sub, [o] { return run_test(*o); });
+}
+
+}  // namespace tissueq::cli

@@ -1,0 +1,152 @@
+// `tissueq train --scene F --seed N --out DIR`: Algorithm 1 on the simulated
+// plant under the lockstep executor. Writes summary.json, train.csv,
+// policy.json and reward.png (each atomically); an interrupted run writes what
+// it has with "partial": true and no policy.json.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "run_output.hpp"
+#include "sim_session.hpp"
+#include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/apps/progress.hpp"
+#include "tissueq/control/lockstep_executor.hpp"
+#include "tissueq/learning/policy_file.hpp"
+#include "tissueq/sim/scene_io.hpp"
+
+namespace tissueq::cli {
+
+namespace {
+
+struct TrainOptions {
+  std::string scene;
+  std::uint64_t seed = 1;
+  std::string out;
+  int episodes = 0;  // 0: the scene's
+  int actions = 0;   // 0: the scene's
+  bool quiet = false;
+};
+
+constexpr std::uint64_t kChunkCycles = 2000;
+
+int run_train(const TrainOptions& o) {
+  sim::Scene scene = sim::load_scene(o.scene);
+  if (o.episodes < 0) throw UsageError("--episodes: must be >= 1");
+  if (o.actions < 0) throw UsageError("--actions: must be >= 1");
+  if (o.episodes > 0) scene.training.episodes = o.episodes;
+  if (o.actions > 0) scene.training.actions_per_episode = o.actions;
+  apps::ensure_dir(o.out);
+  const std::filesystem::path out(o.out);
+  install_interrupt_handler();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  SimSession session(scene);
+  learning::QLearner learner(learner_config_for(scene, o.seed));
+  auto records = std::make_unique<control::Controller::Records>();
+  control::Controller ctl(session.arm(), session.mailbox(), learner, session, *records);
+  if (!ctl.configure(session.controller_config(true), session.safety_limits()).is_ok()) {
+    throw std::runtime_error(o.scene +
+                             ": actions/training: the controller refused the scene's settings");
+  }
+  control::LockstepExecutor ex(session.clock(), &session, session.plant().step_ns());
+
+  const auto total = static_cast<std::uint64_t>(scene.training.episodes) *
+                     static_cast<std::uint64_t>(scene.training.actions_per_episode);
+  apps::ProgressBar bar("train " + scene.name, total);
+  std::vector<control::DecisionRecord> rows;
+  rows.reserve(total);
+  control::LockstepResult r;
+  bool partial = false;
+  for (;;) {
+    r = ex.run(ctl, kChunkCycles);
+    control::DecisionRecord rec;
+    while (records->pop(rec)) rows.push_back(rec);
+    char note[64];
+    std::snprintf(note, sizeof(note), "ep %d R %.3f", ctl.episode() + 1,
+                  rows.empty() ? 0.0 : rows.back().reward);
+    bar.update(rows.size(), note);
+    if (r.outcome != control::CycleOutcome::kContinue) break;
+    if (interrupted()) {
+      partial = true;
+      break;
+    }
+  }
+  bar.finish();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto& sum = ctl.summary();
+  const bool failed = r.outcome == control::CycleOutcome::kDeactivate;
+  partial = partial || failed || records->dropped() > 0;
+
+  apps::write_file_atomic(out / "train.csv", decisions_csv(rows));
+  if (!rows.empty())
+    write_reward_plot(rows, scene.name, scene.training.success_reward, out / "reward.png");
+
+  const learning::Policy policy = learning::policy_of(
+      learner, {scene.name, o.seed, scene.training.episodes, scene.training.actions_per_episode,
+                git_revision(), scene.camera.resolution[0], scene.camera.resolution[1]});
+  const bool usable = !partial && !sum.diverged;
+  if (usable) learning::save_policy(out / "policy.json", policy);
+
+  const auto& sc = ctl.safety().counters();
+  nlohmann::json j = {
+      {"scene", scene.name},
+      {"scene_file", o.scene},
+      {"seed", o.seed},
+      {"episodes", scene.training.episodes},
+      {"actions_per_episode", scene.training.actions_per_episode},
+      {"actions", rows.size()},
+      {"wall_s", wall_s},
+      {"sim_s", static_cast<double>(r.end_ns) * 1e-9},
+      {"frames", session.frames()},
+      {"final_weights_norm", learner.weights().norm()},
+      {"weights", std::vector<double>(learner.weights().data(), learner.weights().data() + 17)},
+      {"occluded", sum.occluded},
+      {"updates_halted", sum.updates_halted},
+      {"diverged", sum.diverged},
+      {"idp_px",
+       {{session.idps()[0].u, session.idps()[0].v}, {session.idps()[1].u, session.idps()[1].v}}},
+      {"safety",
+       {{"workspace_clamps", sc.workspace_clamps},
+        {"stretch_clamps", sc.stretch_clamps},
+        {"step_limits", sc.step_limits},
+        {"stale_holds", sc.stale_holds},
+        {"faults", sc.faults}}},
+      {"records_dropped", records->dropped()},
+      {"partial", partial},
+      {"policy", usable ? (out / "policy.json").string() : std::string()},
+      {"git_revision", git_revision()},
+  };
+  if (failed) j["fail_safe_reason"] = hal::to_string(sum.status.reason);
+  apps::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
+  if (!o.quiet) {
+    std::printf("trained %s seed %llu: %zu actions in %.1f s, occluded %llu; results in %s\n",
+                scene.name.c_str(), static_cast<unsigned long long>(o.seed), rows.size(), wall_s,
+                static_cast<unsigned long long>(sum.occluded), o.out.c_str());
+  }
+  if (failed) {
+    throw std::runtime_error(o.scene + ": training stopped by a safe stop (" +
+                             hal::to_string(sum.status.reason) + "); partial results in " + o.out);
+  }
+  if (sum.diverged) throw std::runtime_error(o.scene + ": the weights diverged; no policy written");
+  return partial ? 130 : 0;
+}
+
+}  // namespace
+
+void register_train(CLI::App& root, Registry& reg) {
+  auto o = std::make_shared<TrainOptions>();
+  CLI::App* sub = root.add_subcommand("train", "Train the Q-learner on a simulated scene");
+  sub->add_option("--scene", o->scene, "scene file (YAML)")->required()->check(CLI::ExistingFile);
+  sub->add_option("--seed", o->seed, "seed of the weights and exploration")->capture_default_str();
+  sub->add_option("--out", o->out, "output folder")->required();
+  sub->add_option("--episodes", o->episodes, "override the scene's N_episode");
+  sub->add_option("--actions", o->actions, "override the scene's N_action");
+  sub->add_flag("--quiet", o->quiet, "no closing line");
+  reg.add(sub, [o] { return run_train(*o); });
+}
+
+}  // namespace tissueq::cli

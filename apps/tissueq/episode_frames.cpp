@@ -1,0 +1,103 @@
+#include "episode_frames.hpp"
+
+#include <cstdio>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <stdexcept>
+
+#include "tissueq/apps/atomic_file.hpp"
+
+namespace tissueq::cli {
+
+namespace {
+const cv::Scalar kIdpColour(0, 0, 0);        // black, as the paper's IDPs
+const cv::Scalar kTtpColour(0, 200, 255);    // amber cross on the green marker
+const cv::Scalar kInvalidColour(0, 0, 255);  // red: TTP invalid this frame
+}  // namespace
+
+EpisodeFrames::EpisodeFrames(const std::filesystem::path& video, int width, int height,
+                             const std::array<std::array<double, 2>, 2>& idp_px, double fps)
+    : video_(video), video_tmp_(apps::temp_path_for(video)), idp_(idp_px) {
+  writer_ = std::make_unique<cv::VideoWriter>();
+  bool ok = false;
+  try {
+    ok = writer_->open(video_tmp_.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
+                       cv::Size(width, height));
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(video.string() + ": cannot open the video writer: " + e.what());
+  }
+  if (!ok) throw std::runtime_error(video.string() + ": cannot open the video writer (MJPG)");
+}
+
+EpisodeFrames::~EpisodeFrames() {
+  if (!finished_ && writer_) {
+    writer_->release();
+    std::error_code ec;
+    std::filesystem::remove(video_tmp_, ec);  // never leave a partial video as if whole
+  }
+}
+
+void EpisodeFrames::add(const hal::FrameBuffer& frame, const control::Observation& obs,
+                        const std::string& caption) {
+  const cv::Mat rgb(frame.height, frame.width, CV_8UC3, frame.data);
+  cv::Mat img;
+  cv::cvtColor(rgb, img, cv::COLOR_RGB2BGR);
+  for (int k = 0; k < 2; ++k) {
+    const cv::Point d(static_cast<int>(std::lround(idp_[k][0])),
+                      static_cast<int>(std::lround(idp_[k][1])));
+    cv::circle(img, d, 7, kIdpColour, 2, cv::LINE_AA);
+    char dlabel[8];
+    std::snprintf(dlabel, sizeof(dlabel), "D%d", k + 1);
+    cv::putText(img, dlabel, d + cv::Point(9, -9), cv::FONT_HERSHEY_SIMPLEX, 0.5, kIdpColour, 1,
+                cv::LINE_AA);
+    const auto& t = obs.ttp[static_cast<std::size_t>(k)];
+    const cv::Point p(static_cast<int>(std::lround(t.u)), static_cast<int>(std::lround(t.v)));
+    const cv::Scalar col = t.valid ? kTtpColour : kInvalidColour;
+    cv::drawMarker(img, p, col, cv::MARKER_CROSS, 14, 2, cv::LINE_AA);
+    char label[8];
+    std::snprintf(label, sizeof(label), "T%d%s", k + 1, t.valid ? "" : "?");
+    cv::putText(img, label, p + cv::Point(9, 16), cv::FONT_HERSHEY_SIMPLEX, 0.5, col, 1,
+                cv::LINE_AA);
+  }
+  cv::rectangle(img, {0, 0}, {img.cols, 26}, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::putText(img, caption, {8, 18}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(30, 30, 30), 1,
+              cv::LINE_AA);
+  writer_->write(img);
+  cv::Mat small;
+  cv::resize(img, small, cv::Size(img.cols / 2, img.rows / 2), 0, 0, cv::INTER_AREA);
+  thumbs_.push_back(small);
+}
+
+void EpisodeFrames::finish(const std::filesystem::path& strip, int panels) {
+  writer_->release();
+  apps::commit_atomic(video_tmp_, video_);
+  finished_ = true;
+  if (thumbs_.empty()) return;
+  std::vector<cv::Mat> chosen;
+  const int n = static_cast<int>(thumbs_.size());
+  const int k = std::min(panels, n);
+  for (int i = 0; i < k; ++i) {
+    const int idx =
+        k == 1 ? n - 1 : static_cast<int>(std::lround(static_cast<double>(i) * (n - 1) / (k - 1)));
+    cv::Mat panel = thumbs_[static_cast<std::size_t>(idx)].clone();
+    const char label = static_cast<char>('a' + i);
+    cv::putText(panel, std::string("(") + label + ")", {8, panel.rows - 10},
+                cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(30, 30, 30), 2, cv::LINE_AA);
+    chosen.push_back(panel);
+  }
+  cv::Mat out;
+  cv::hconcat(chosen, out);
+  const auto tmp = apps::temp_path_for(strip);
+  if (!cv::imwrite(tmp.string(), out))
+    throw std::runtime_error(strip.string() + ": cannot write PNG");
+  apps::commit_atomic(tmp, strip);
+}
+
+}  // namespace tissueq::cli
+
+namespace tissueq::cli {
+std::size_t EpisodeFrames::count() const noexcept {
+  return thumbs_.size();
+}
+}  // namespace tissueq::cli

@@ -1,0 +1,44 @@
+#pragma once
+// Frames of a test episode for people: each tracked frame with the IDPs and
+// the tracked TTPs drawn in, streamed to episode.avi (MJPG) and kept small for
+// frames.png, the paper's Fig. 3 strip from initialisation to completion.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tissueq/control/observation.hpp"
+#include "tissueq/hal/camera.hpp"
+
+namespace cv {
+class Mat;
+class VideoWriter;
+}  // namespace cv
+
+namespace tissueq::cli {
+
+class EpisodeFrames {
+ public:
+  // Opens the video on a temporary name next to `video` (renamed by finish()).
+  // Throws std::runtime_error naming the file if it cannot be opened.
+  EpisodeFrames(const std::filesystem::path& video, int width, int height,
+                const std::array<std::array<double, 2>, 2>& idp_px, double fps = 5.0);
+  ~EpisodeFrames();
+
+  // Adds one frame (RGB) with its observation; `caption` is drawn on it.
+  void add(const hal::FrameBuffer& frame, const control::Observation& obs,
+           const std::string& caption);
+  // Closes the video into place and writes the strip of `panels` frames.
+  void finish(const std::filesystem::path& strip, int panels = 4);
+  std::size_t count() const noexcept;
+
+ private:
+  std::filesystem::path video_;
+  std::filesystem::path video_tmp_;
+  std::unique_ptr<cv::VideoWriter> writer_;
+  std::vector<cv::Mat> thumbs_;
+  std::array<std::array<double, 2>, 2> idp_;
+  bool finished_ = false;
+};
+
+}  // namespace tissueq::cli

@@ -1,0 +1,132 @@
+#include "sim_session.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "tissueq/sim/desired.hpp"
+
+namespace tissueq::cli {
+
+namespace {
+
+// The tracker is told where the TTPs are in the first image, as a surgeon
+// would click them: the rest configuration's true projections.
+control::vision::TrackerConfig tracker_config(const std::array<std::array<double, 2>, 2>& at) {
+  control::vision::TrackerConfig cfg;
+  cfg.assign.has_initial = true;
+  cfg.assign.initial_px = at;
+  return cfg;
+}
+
+// Safety defaults around the graspers' rest points: at most this far from
+// rest (a cap on tissue strain), inside the scene's workspace box.
+constexpr double kMaxStretchM = 0.016;
+
+}  // namespace
+
+SimSession::SimSession(const sim::Scene& scene)
+    : scene_(scene), plant_(scene_), arm_(plant_, clock_), camera_(plant_, clock_) {
+  if (!camera_.renderer().ok()) {
+    throw std::runtime_error(scene_.source + ": cannot create the OSMesa off-screen context");
+  }
+  idps_ = sim::desired_pixels(scene_);
+  plant_.reset();
+  for (int t = 0; t < sim::kTargets; ++t) {
+    const sim::Pixel p = camera_.renderer().ttp_pixel(plant_.tissue(), t);
+    initial_ttp_px_[static_cast<std::size_t>(t)] = {p.u, p.v};
+  }
+  tracker_ = std::make_unique<control::vision::TtpTracker>(tracker_config(initial_ttp_px_));
+  const int w = camera_.width();
+  const int h = camera_.height();
+  if (!tracker_->configure(w, h).is_ok()) {
+    throw std::runtime_error(scene_.source + ": tracker: " + tracker_->last_error());
+  }
+  pixels_.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3U, 0);
+  frame_.data = pixels_.data();
+  frame_.width = w;
+  frame_.height = h;
+  frame_.capacity = pixels_.size();
+  if (!arm_.enable().is_ok())
+    throw std::runtime_error(scene_.source + ": sim arm refused to enable");
+}
+
+std::array<hal::Vec2, hal::kGraspers> SimSession::home() const noexcept {
+  return {plant_.tissue().grasper_home(0), plant_.tissue().grasper_home(1)};
+}
+
+hal::Status SimSession::begin_episode(int, control::GrasperTargets& start) noexcept {
+  plant_.reset();
+  tracker_->reset();
+  start = home();
+  pending_ = false;
+  return hal::Status::ok();
+}
+
+void SimSession::request_observation(std::int64_t) noexcept {
+  pending_ = true;
+}
+
+hal::Status SimSession::advance(std::int64_t dt_ns) noexcept {
+  if (pending_) {
+    pending_ = false;
+    hal::FrameInfo info;
+    control::Observation obs;
+    if (camera_.grab(frame_, info).is_ok()) {
+      ++frames_;
+      if (!tracker_->track(frame_, info, obs).is_ok()) ++tracker_errors_;
+      mailbox_.publish(obs);
+      if (sink_) sink_(frame_, obs);
+    }
+    // A failed grab publishes nothing: the controller's watchdog sees it.
+  }
+  return plant_.advance(dt_ns);
+}
+
+control::ControllerConfig SimSession::controller_config(bool train) const {
+  control::ControllerConfig c;
+  c.train = train;
+  c.episodes = scene_.training.episodes;
+  c.actions_per_episode = scene_.training.actions_per_episode;
+  c.test_actions = scene_.training.actions_per_episode;
+  c.step_m = scene_.actions.step_m;
+  c.move_s = scene_.actions.move_s;
+  c.settle_s = scene_.actions.settle_s;
+  for (int t = 0; t < control::kTtps; ++t) {
+    c.idp_px[static_cast<std::size_t>(t)] = {idps_[static_cast<std::size_t>(t)].u,
+                                             idps_[static_cast<std::size_t>(t)].v};
+  }
+  const double period_s = static_cast<double>(plant_.step_ns()) * 1e-9;
+  c.shaper = control::limits_for_move(c.step_m, c.move_s, period_s);
+  c.observation_timeout_ns = 1'000'000'000;
+  return c;
+}
+
+control::SafetyLimits SimSession::safety_limits() const {
+  control::SafetyLimits l;
+  const auto rest = home();
+  for (int k = 0; k < hal::kGraspers; ++k) {
+    l.rest[static_cast<std::size_t>(k)] = rest[static_cast<std::size_t>(k)];
+    l.workspace[static_cast<std::size_t>(k)].min = {scene_.workspace.min_m[0],
+                                                    scene_.workspace.min_m[1]};
+    l.workspace[static_cast<std::size_t>(k)].max = {scene_.workspace.max_m[0],
+                                                    scene_.workspace.max_m[1]};
+  }
+  l.max_stretch_m = kMaxStretchM;
+  const auto c = controller_config(true);
+  l.max_step_m = 1.5 * c.shaper.max_speed_m_s * c.shaper.period_s;
+  return l;
+}
+
+learning::LearnerConfig learner_config_for(const sim::Scene& scene, std::uint64_t seed) {
+  learning::LearnerConfig cfg;
+  cfg.seed = seed;
+  cfg.gamma = scene.training.gamma;
+  cfg.features.success_reward = scene.training.success_reward;
+  cfg.set_budget(scene.training.episodes, scene.training.actions_per_episode);
+  if (const char* bad = cfg.validate()) {
+    throw std::runtime_error(scene.source + ": training: " + bad);
+  }
+  return cfg;
+}
+
+}  // namespace tissueq::cli

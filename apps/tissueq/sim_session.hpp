@@ -1,0 +1,82 @@
+#pragma once
+// The wiring of one closed-loop run on the simulated plant (PX4 style: the
+// algorithm classes know nothing of this file). It owns the plant, its HAL
+// backends, the tracker and the mailbox, and plays the controller's
+// surroundings under the lockstep executor:
+//   EpisodeHooks   begin_episode() resets the plant; request_observation()
+//                  marks that a frame is wanted
+//   SimulatedTime  advance() renders and tracks the wanted frame (before the
+//                  plant moves on, so the frame shows the settled tissue),
+//                  publishes the Observation, then steps the plant
+// Not real-time itself (rendering allocates nothing per frame but OSMesa and
+// OpenCV are not bounded); the controller's cycle it serves is.
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "tissueq/control/controller.hpp"
+#include "tissueq/control/mailbox.hpp"
+#include "tissueq/control/vision/ttp_tracker.hpp"
+#include "tissueq/hal/clock.hpp"
+#include "tissueq/hal_sim/sim_arm.hpp"
+#include "tissueq/hal_sim/sim_camera.hpp"
+#include "tissueq/hal_sim/sim_plant.hpp"
+#include "tissueq/learning/q_learner.hpp"
+#include "tissueq/sim/scene.hpp"
+
+namespace tissueq::cli {
+
+// A frame the tracker saw, for people: called after each tracked frame.
+using FrameSink =
+    std::function<void(const hal::FrameBuffer& frame, const control::Observation& obs)>;
+
+class SimSession final : public control::EpisodeHooks, public control::SimulatedTime {
+ public:
+  // Builds everything for `scene` (allocates, creates the OSMesa context).
+  // Throws std::runtime_error naming the scene file when the renderer or the
+  // tracker cannot start.
+  explicit SimSession(const sim::Scene& scene);
+
+  hal::Status begin_episode(int episode, control::GrasperTargets& start) noexcept override;
+  void request_observation(std::int64_t not_before_ns) noexcept override;
+  hal::Status advance(std::int64_t dt_ns) noexcept override;
+
+  void set_frame_sink(FrameSink sink) { sink_ = std::move(sink); }
+
+  hal::SimClock& clock() noexcept { return clock_; }
+  hal::Arm& arm() noexcept { return arm_; }
+  control::LatestMailbox<control::Observation>& mailbox() noexcept { return mailbox_; }
+  const sim::Scene& scene() const noexcept { return scene_; }
+  const hal_sim::SimPlant& plant() const noexcept { return plant_; }
+  const hal_sim::SimCamera& camera() const noexcept { return camera_; }
+  const std::array<sim::Pixel, sim::kTargets>& idps() const noexcept { return idps_; }
+  std::uint64_t frames() const noexcept { return frames_; }
+  std::uint64_t tracker_errors() const noexcept { return tracker_errors_; }
+  std::array<hal::Vec2, hal::kGraspers> home() const noexcept;
+
+  // The controller's configuration and safety limits for this scene.
+  control::ControllerConfig controller_config(bool train) const;
+  control::SafetyLimits safety_limits() const;
+
+ private:
+  sim::Scene scene_;
+  hal::SimClock clock_;
+  hal_sim::SimPlant plant_;
+  hal_sim::SimArm arm_;
+  hal_sim::SimCamera camera_;
+  std::unique_ptr<control::vision::TtpTracker> tracker_;  // made once the TTPs are seen
+  control::LatestMailbox<control::Observation> mailbox_;
+  std::array<sim::Pixel, sim::kTargets> idps_{};
+  std::array<std::array<double, 2>, 2> initial_ttp_px_{};
+  std::vector<std::uint8_t> pixels_;
+  hal::FrameBuffer frame_;
+  FrameSink sink_;
+  bool pending_ = false;
+  std::uint64_t frames_ = 0;
+  std::uint64_t tracker_errors_ = 0;
+};
+
+// The learner's configuration for a scene's training section and a seed.
+learning::LearnerConfig learner_config_for(const sim::Scene& scene, std::uint64_t seed);
+
+}  // namespace tissueq::cli
