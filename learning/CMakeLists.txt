@@ -4,6 +4,7 @@
 tissueq_library(learning CORE
   SOURCES
     src/broyden_servo.cpp
+    src/core_headers.cpp
     src/q_learner.cpp
     src/toy_plant.cpp
   DEPS Eigen3::Eigen)
