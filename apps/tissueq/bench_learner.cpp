@@ -89,13 +89,15 @@ struct Rate {
   double median_final_px = 0;
 };
 
-Rate learner_rate(const LearnerConfig& base, int seeds, const ToyPlantConfig& plant = {}) {
+Rate learner_rate(const LearnerConfig& base, int seeds, const ToyPlantConfig& plant = {},
+                  bool honour_validity = true) {
   Rate r;
   std::vector<double> finals;
   for (int s = 0; s < seeds; ++s) {
     LearnerConfig cfg = base;
     cfg.seed = 1000 + static_cast<std::uint64_t>(s);
-    const ToyTrial t = run_toy_trial(cfg, static_cast<std::uint64_t>(s + 1), plant);
+    const ToyTrial t =
+        run_toy_trial(cfg, static_cast<std::uint64_t>(s + 1), plant, honour_validity);
     r.solved += t.success;
     r.diverged += t.diverged;
     finals.push_back(t.final_error_px);
@@ -246,6 +248,12 @@ int run_learner_bench(const LearnerBenchOptions& o) {
         Variant{"goals up to 12 steps away", far}, Variant{"cross coupling 0.35", coupled},
         Variant{"observed TTPs +-1 px uniform noise", noisy}})
     variants.push_back(rate_json(learner_rate(LearnerConfig{}, n, v.plant), n, v.what));
+  ToyPlantConfig occluded;  // 10 % of views lose TTP 1 (reported at pixel (0, 0))
+  occluded.occlusion_rate = 0.1;
+  variants.push_back(rate_json(learner_rate(LearnerConfig{}, n, occluded, true), n,
+                               "10 % occluded views, updates halted (paper)"));
+  variants.push_back(rate_json(learner_rate(LearnerConfig{}, n, occluded, false), n,
+                               "10 % occluded views, learned as if valid"));
   bar.update(10, "variants");
   bar.finish();
 

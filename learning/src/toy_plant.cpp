@@ -47,6 +47,9 @@ ToyPlant::ToyPlant(std::uint64_t seed, const ToyPlantConfig& cfg) noexcept : cfg
 void ToyPlant::reset() noexcept {
   g_.setZero();
   observe();
+  // An episode starts from a clear view (the paper re-initialises the scene).
+  state_ = true_state_;
+  valid_ = true;
 }
 
 const State& ToyPlant::step(int a) noexcept {
@@ -57,27 +60,43 @@ const State& ToyPlant::step(int a) noexcept {
 
 void ToyPlant::observe() noexcept {
   Vec4 t = t0_ + a_ * g_;
+  true_state_.d = state_.d;
+  true_state_.t[0] = Eigen::Vector2d(t(0), t(1));
+  true_state_.t[1] = Eigen::Vector2d(t(2), t(3));
   if (cfg_.pixel_noise > 0.0)
     for (int i = 0; i < 4; ++i) t(i) += noise_.uniform(-cfg_.pixel_noise, cfg_.pixel_noise);
+  valid_ = !(cfg_.occlusion_rate > 0.0 && noise_.uniform() < cfg_.occlusion_rate);
+  if (!valid_) {  // a lost tracker that reports its TTP at the image origin
+    t(0) = 0.0;
+    t(1) = 0.0;
+  }
   state_.t[0] = Eigen::Vector2d(t(0), t(1));
   state_.t[1] = Eigen::Vector2d(t(2), t(3));
 }
 
 ToyTrial run_toy_trial(const LearnerConfig& cfg, std::uint64_t plant_seed,
-                       const ToyPlantConfig& plant_cfg) noexcept {
+                       const ToyPlantConfig& plant_cfg, bool honour_validity) noexcept {
   ToyPlant plant(plant_seed, plant_cfg);
   QLearner learner(cfg);
   ToyTrial out;
   const int n_episodes = learner.config().epsilon.episodes;
   const int n_actions = learner.config().epsilon.actions_per_episode;
+  const double success = learner.config().features.success_reward;
   for (int ep = 0; ep < n_episodes && !out.diverged; ++ep) {
     plant.reset();
     learner.begin_episode(ep);
+    State last_valid = plant.state();
+    bool s_valid = true;
     for (int i = 0; i < n_actions; ++i) {
-      const State s = plant.state();
+      // With halting, act on the newest valid view; without, on whatever came.
+      const State s = (s_valid || !honour_validity) ? plant.state() : last_valid;
       const Decision d = learner.select(s);
       const State& s_next = plant.step(d.action);
-      const StepResult r = learner.update(s, d.action, reward(s_next), s_next, true);
+      const bool next_valid = plant.observation_valid();
+      const bool learn = !honour_validity || (s_valid && next_valid);
+      const StepResult r = learner.update(s, d.action, reward(s_next), s_next, learn);
+      if (next_valid) last_valid = s_next;
+      s_valid = next_valid;
       if (r.diverged) {
         out.diverged = true;
         break;
@@ -86,16 +105,19 @@ ToyTrial run_toy_trial(const LearnerConfig& cfg, std::uint64_t plant_seed,
   }
   learner.set_mode(Mode::kGreedyTest);
   plant.reset();
-  out.best_error_px = plant.state().error().norm();
+  out.best_error_px = plant.true_state().error().norm();
+  State last_valid = plant.state();
   for (int i = 0; i < n_actions; ++i) {
-    const State& s = plant.step(learner.greedy(plant.state()));
-    const double err = s.error().norm();
+    plant.step(learner.greedy(last_valid));
+    if (plant.observation_valid()) last_valid = plant.state();
+    const State& truth = plant.true_state();
+    const double err = truth.error().norm();
     if (err < out.best_error_px) out.best_error_px = err;
-    if (out.test_actions_to_success < 0 && reward(s) > cfg.features.success_reward)
+    if (out.test_actions_to_success < 0 && reward(truth) > success)
       out.test_actions_to_success = i + 1;
   }
-  out.final_error_px = plant.state().error().norm();
-  out.success = reward(plant.state()) > learner.config().features.success_reward && !out.diverged;
+  out.final_error_px = plant.true_state().error().norm();
+  out.success = reward(plant.true_state()) > success && !out.diverged;
   out.weights = learner.weights();
   return out;
 }

@@ -72,3 +72,21 @@ TEST(ToyPlantLearning, UntrainedWeightsRarelySolveIt) {
   }
   EXPECT_LT(solved, 10);
 }
+
+TEST(ToyPlantLearning, HaltingOnOccludedObservationsKeepsLearningSound) {
+  // 10 % of observations corrupted (TTP 1 reported at the image origin). Learning
+  // only from valid transitions, as the paper does, still solves the plants;
+  // learning from the corrupted ones as if true does not.
+  ToyPlantConfig occluded;
+  occluded.occlusion_rate = 0.1;
+  int halting = 0, not_halting = 0;
+  for (int s = 0; s < 100; ++s) {
+    LearnerConfig cfg;
+    cfg.seed = 1000 + static_cast<std::uint64_t>(s);
+    const auto plant = static_cast<std::uint64_t>(s + 1);
+    halting += run_toy_trial(cfg, plant, occluded, true).success;
+    not_halting += run_toy_trial(cfg, plant, occluded, false).success;
+  }
+  EXPECT_GE(halting, 88);
+  EXPECT_LT(not_halting, 60);
+}

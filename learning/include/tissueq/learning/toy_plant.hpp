@@ -25,6 +25,10 @@ struct ToyPlantConfig {
   int max_goal_steps = 6;          // |g*_i| <= this (integer)
   double goal_jitter_steps = 0.2;  // sub-step offset of the IDPs
   double pixel_noise = 0.0;        // uniform +-noise on each observed TTP coordinate
+  // Probability that an observation is corrupted, as when a grasper covers a TTP
+  // and a tracker without a validity check loses it: TTP 1 is then reported at
+  // pixel (0, 0) and the observation is flagged invalid.
+  double occlusion_rate = 0.0;
 };
 
 class ToyPlant {
@@ -37,7 +41,12 @@ class ToyPlant {
   // Moves the graspers by action a's components and returns the new state.
   // Real-time safe.
   const State& step(int a) noexcept;
+  // What the camera reports (noise and occlusions included).
   const State& state() const noexcept { return state_; }
+  // False when the last observation was corrupted by an occlusion.
+  bool observation_valid() const noexcept { return valid_; }
+  // The TTPs' true positions, for judging success.
+  const State& true_state() const noexcept { return true_state_; }
 
   const Mat4& jacobian() const noexcept { return a_; }  // pixels per step
   bool mirrored() const noexcept { return mirrored_; }
@@ -50,13 +59,19 @@ class ToyPlant {
   Vec4 t0_ = Vec4::Zero();
   Vec4 g_ = Vec4::Zero();
   State state_{};
+  State true_state_{};
   Rng noise_{0};
+  bool valid_ = true;
   bool mirrored_ = false;
   double rotation_ = 0.0;
 };
 
 // One trial of the paper's protocol on a toy plant: N_episode x N_action training
-// actions (Algorithm 1), then one greedy test episode of N_action actions.
+// actions (Algorithm 1), then one greedy test episode of N_action actions. The
+// learner acts on the newest valid observation; with honour_validity a
+// transition is learned only when both of its observations are valid (the
+// paper's halting), without it corrupted observations are learned as if true.
+// Success is judged on the true TTP positions.
 struct ToyTrial {
   double final_error_px = 0.0;       // |e| after the last test action
   double best_error_px = 0.0;        // smallest |e| seen in the test episode
@@ -69,6 +84,7 @@ struct ToyTrial {
 // Not for the cycle (a few thousand decisions). plant_seed draws the plant, the
 // learner uses cfg.seed.
 ToyTrial run_toy_trial(const LearnerConfig& cfg, std::uint64_t plant_seed,
-                       const ToyPlantConfig& plant = ToyPlantConfig{}) noexcept;
+                       const ToyPlantConfig& plant = ToyPlantConfig{},
+                       bool honour_validity = true) noexcept;
 
 }  // namespace tissueq::learning
