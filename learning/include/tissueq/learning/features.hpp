@@ -92,7 +92,7 @@ inline void q_all(const Weights& w, const StateFeatures& sf,
 }
 
 // Index of the largest entry; ties go to the lowest index (deterministic).
-// NaN entries never win. Real-time safe.
+// NaN entries never win (unless all are NaN: then the last). Real-time safe.
 inline int argmax_lowest(const std::array<double, kActions>& q) noexcept {
   int best = 0;
   for (int a = 1; a < kActions; ++a)
