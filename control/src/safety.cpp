@@ -23,6 +23,19 @@ hal::Reason arm_fault_reason(hal::Status arm_status, const hal::ArmState& arm) n
   return hal::Reason::kNone;
 }
 
+// Pulls p onto the circle of `radius` around `centre` when it lies outside;
+// true when it did. A point already on the circle (a clamped target, give or
+// take rounding) is left alone and not counted as an intervention.
+bool clamp_to_radius(hal::Vec2 centre, double radius, hal::Vec2& p) noexcept {
+  const double dx = p.x - centre.x;
+  const double dy = p.y - centre.y;
+  const double dist = std::hypot(dx, dy);
+  if (dist <= radius * (1.0 + 1e-9)) return false;
+  const double s = radius / dist;
+  p = {centre.x + dx * s, centre.y + dy * s};
+  return true;
+}
+
 }  // namespace
 
 SafetyLimits limits_around(const std::array<hal::Vec2, hal::kGraspers>& rest, double half_box_m,
@@ -71,15 +84,7 @@ void SafetySupervisor::latch(hal::Reason why) noexcept {
 
 hal::Vec2 SafetySupervisor::limit_target(int k, hal::Vec2 p) noexcept {
   // Stretch: pull back onto the circle around the rest point.
-  const hal::Vec2 r = lim_.rest[k];
-  const double dx = p.x - r.x;
-  const double dy = p.y - r.y;
-  const double dist = std::hypot(dx, dy);
-  if (dist > lim_.max_stretch_m) {
-    const double s = lim_.max_stretch_m / dist;
-    p = {r.x + dx * s, r.y + dy * s};
-    ++counters_.stretch_clamps;
-  }
+  if (clamp_to_radius(lim_.rest[k], lim_.max_stretch_m, p)) ++counters_.stretch_clamps;
   // Workspace box.
   const Box& b = lim_.workspace[k];
   const hal::Vec2 boxed{std::clamp(p.x, b.min.x, b.max.x), std::clamp(p.y, b.min.y, b.max.y)};
@@ -108,15 +113,7 @@ hal::Status SafetySupervisor::filter(const hal::ArmCommand& wanted, hal::Status 
   for (int k = 0; k < hal::kGraspers; ++k) {
     hal::Vec2 p = limit_target(k, wanted.position_m[k]);
     // Step: at most max_step_m from the last command, along the same direction.
-    const hal::Vec2 from = last_.position_m[k];
-    const double sx = p.x - from.x;
-    const double sy = p.y - from.y;
-    const double step = std::hypot(sx, sy);
-    if (step > lim_.max_step_m) {
-      const double s = lim_.max_step_m / step;
-      p = {from.x + sx * s, from.y + sy * s};
-      ++counters_.step_limits;
-    }
+    if (clamp_to_radius(last_.position_m[k], lim_.max_step_m, p)) ++counters_.step_limits;
     out.position_m[k] = p;
   }
   last_ = out;
