@@ -163,7 +163,8 @@ void TtpAssigner::update(const Blob* blobs, int n, int width, int height,
     TtpInvalid why = TtpInvalid::kNone;
     if (b.touches_border) {
       why = TtpInvalid::kOutsideImage;
-    } else if (b.fill < cfg_.min_fill_ratio ||
+    } else if ((track_[ui].usual_fill > 0.0 &&
+                b.fill < cfg_.min_fill_fraction * track_[ui].usual_fill) ||
                (track_[ui].usual_area_px > 0.0 &&
                 b.area_px < cfg_.min_area_fraction * track_[ui].usual_area_px)) {
       why = TtpInvalid::kTooSmall;
@@ -200,6 +201,8 @@ void TtpAssigner::finish(int i, const Blob* blob, TtpInvalid why, TtpObservation
   t.usual_area_px = t.usual_area_px <= 0.0
                         ? blob->area_px
                         : t.usual_area_px + cfg_.area_smoothing * (blob->area_px - t.usual_area_px);
+  t.usual_fill = t.usual_fill <= 0.0 ? blob->fill
+                                      : t.usual_fill + cfg_.area_smoothing * (blob->fill - t.usual_fill);
   t.frames_invalid = 0;
 }
 
@@ -222,8 +225,8 @@ const char* validate(const TrackerConfig& c) noexcept {
   if (!(a.min_blob_area_px >= 0.0)) return "min_blob_area_px: must be >= 0";
   if (!(a.min_area_fraction >= 0.0 && a.min_area_fraction <= 1.0))
     return "min_area_fraction: must be in [0, 1]";
-  if (!(a.min_fill_ratio >= 0.0 && a.min_fill_ratio <= 1.0))
-    return "min_fill_ratio: must be in [0, 1]";
+  if (!(a.min_fill_fraction >= 0.0 && a.min_fill_fraction <= 1.0))
+    return "min_fill_fraction: must be in [0, 1]";
   if (!(a.merge_area_fraction > 0.0)) return "merge_area_fraction: must be > 0";
   if (!(a.area_smoothing >= 0.0 && a.area_smoothing <= 1.0) ||
       !(a.velocity_smoothing >= 0.0 && a.velocity_smoothing <= 1.0))

@@ -37,18 +37,20 @@ struct AssignmentConfig {
   double initial_gate_px = 60.0;
   // Blobs smaller than this are noise and are ignored.
   double min_blob_area_px = 6.0;
-  // Valid only if area >= min_area_fraction * usual area and the blob fills at
-  // least min_fill_ratio of its smallest enclosing circle (else kTooSmall). The
-  // first catches a TTP hidden in part, the second one whose visible part is
-  // still large but no longer round (its centre would be biased). Both sit well
-  // above "half covered" and below the noise of a fully visible disc; see
-  // docs/vision.md for the measurement.
+  // Valid only if area >= min_area_fraction * usual area and the blob's fill
+  // (area over its smallest enclosing circle's) >= min_fill_fraction * usual
+  // fill (else kTooSmall). The first catches a TTP hidden in part, the second
+  // one whose visible part is still large but no longer its usual shape (its
+  // centre would be biased). The fill is compared with its own usual value, not
+  // with 1, because a disc seen obliquely is an ellipse. Both thresholds sit
+  // well above "half covered" and below the noise of a fully visible marker;
+  // see docs/vision.md for the measurement.
   double min_area_fraction = 0.75;
-  double min_fill_ratio = 0.8;
+  double min_fill_fraction = 0.8;
   // A blob in both TTPs' gates with area >= merge_area_fraction * (sum of both
   // usual areas) holds both TTPs: both are kMerged.
   double merge_area_fraction = 0.75;
-  // Usual area: running mean over valid frames, this weight per frame.
+  // Usual area and fill: running means over valid frames, this weight per frame.
   double area_smoothing = 0.02;
   // Expected area of one TTP blob in pixels; 0 learns it from the first frame.
   double expected_area_px = 0.0;

@@ -37,6 +37,7 @@ struct TtpTrack {
   double vel_u = 0.0;  // pixels per frame
   double vel_v = 0.0;
   double usual_area_px = 0.0;
+  double usual_fill = 0.0;  // 0: not seen yet
   double radius_px = 0.0;
   int frames_invalid = 0;
 };
