@@ -187,6 +187,15 @@ void TtpAssigner::finish(int i, const Blob* blob, TtpInvalid why, TtpObservation
   o.area_px = blob != nullptr ? blob->area_px : 0.0;
   if (!o.valid) {
     ++t.frames_invalid;
+    // A blob that fails only the area or fill test while no occluder runs along
+    // its outline is a TTP whose look has changed (the tissue stretched, the
+    // view turned), not one being covered: let the usual values follow, so
+    // that it becomes valid again instead of staying invalid for ever. Next to
+    // a grasper the usual values stay put, so a slow cover cannot teach them.
+    if (blob != nullptr && why == TtpInvalid::kTooSmall &&
+        blob->occluded_outline <= cfg_.max_occluded_outline) {
+      learn_look(t, *blob);
+    }
     return;
   }
   const double frames = t.frames_invalid + 1.0;
@@ -198,12 +207,15 @@ void TtpAssigner::finish(int i, const Blob* blob, TtpInvalid why, TtpObservation
   t.u = blob->u;
   t.v = blob->v;
   t.radius_px = std::max(blob->radius_px, 1e-6);
-  t.usual_area_px = t.usual_area_px <= 0.0
-                        ? blob->area_px
-                        : t.usual_area_px + cfg_.area_smoothing * (blob->area_px - t.usual_area_px);
-  t.usual_fill = t.usual_fill <= 0.0 ? blob->fill
-                                      : t.usual_fill + cfg_.area_smoothing * (blob->fill - t.usual_fill);
+  learn_look(t, *blob);
   t.frames_invalid = 0;
+}
+
+void TtpAssigner::learn_look(TtpTrack& t, const Blob& b) const noexcept {
+  const double a = cfg_.area_smoothing;
+  t.usual_area_px =
+      t.usual_area_px <= 0.0 ? b.area_px : t.usual_area_px + a * (b.area_px - t.usual_area_px);
+  t.usual_fill = t.usual_fill <= 0.0 ? b.fill : t.usual_fill + a * (b.fill - t.usual_fill);
 }
 
 const char* validate(const TrackerConfig& c) noexcept {
@@ -211,6 +223,9 @@ const char* validate(const TrackerConfig& c) noexcept {
     const int top = k == 0 ? 180 : 256;
     if (c.hsv.low[k] < 0 || c.hsv.high[k] >= top || c.hsv.low[k] > c.hsv.high[k])
       return "hsv: each low must be <= high, H in [0,179], S and V in [0,255]";
+    if (c.occluder.low[k] < 0 || c.occluder.high[k] >= top ||
+        c.occluder.low[k] > c.occluder.high[k])
+      return "occluder: each low must be <= high, H in [0,179], S and V in [0,255]";
   }
   if (c.blur_kernel < 1 || c.blur_kernel % 2 == 0 || c.blur_kernel > 31)
     return "blur_kernel: must be odd, in [1, 31]";
@@ -227,6 +242,8 @@ const char* validate(const TrackerConfig& c) noexcept {
     return "min_area_fraction: must be in [0, 1]";
   if (!(a.min_fill_fraction >= 0.0 && a.min_fill_fraction <= 1.0))
     return "min_fill_fraction: must be in [0, 1]";
+  if (!(a.max_occluded_outline >= 0.0 && a.max_occluded_outline <= 1.0))
+    return "max_occluded_outline: must be in [0, 1]";
   if (!(a.merge_area_fraction > 0.0)) return "merge_area_fraction: must be > 0";
   if (!(a.area_smoothing >= 0.0 && a.area_smoothing <= 1.0) ||
       !(a.velocity_smoothing >= 0.0 && a.velocity_smoothing <= 1.0))

@@ -19,7 +19,7 @@ struct TtpTracker::Impl {
   TtpAssigner assigner;
   int width = 0;  // fixed resolution (0: not yet)
   int height = 0;
-  cv::Mat blurred, hsv, mask;  // full size, allocated once per resolution
+  cv::Mat blurred, hsv, mask, occluder;  // full size, allocated once per resolution
   std::vector<std::vector<cv::Point>> contours;
   std::array<Blob, kMaxBlobs> blobs{};
   int nblobs = 0;
@@ -39,6 +39,8 @@ struct TtpTracker::Impl {
     hsv.create(h, w, CV_8UC3);
     mask.create(h, w, CV_8UC1);
     mask.setTo(0);
+    occluder.create(h, w, CV_8UC1);
+    occluder.setTo(0);
   }
 
   // Gate windows around both predictions, merged into one when they overlap;
@@ -107,7 +109,31 @@ struct TtpTracker::Impl {
       }
       b.touches_border =
           box.x == 0 || box.y == 0 || box.x + box.width == width || box.y + box.height == height;
+      b.occluded_outline = cfg.detect_occluders ? occluded_outline(c, r) : 1.0;
     }
+  }
+
+  // Fraction of outline points with an occluder pixel within 2 px (inside the
+  // search rect, where the occluder mask is current).
+  double occluded_outline(const std::vector<cv::Point>& c, const cv::Rect& r) const {
+    if (c.empty()) return 0.0;
+    int hits = 0;
+    for (const cv::Point& p : c) {
+      const int y0 = std::max(p.y - 2, r.y), y1 = std::min(p.y + 2, r.y + r.height - 1);
+      const int x0 = std::max(p.x - 2, r.x), x1 = std::min(p.x + 2, r.x + r.width - 1);
+      bool hit = false;
+      for (int y = y0; y <= y1 && !hit; ++y) {
+        const std::uint8_t* row = occluder.ptr<std::uint8_t>(y);
+        for (int x = x0; x <= x1; ++x) {
+          if (row[x] != 0) {
+            hit = true;
+            break;
+          }
+        }
+      }
+      hits += hit ? 1 : 0;
+    }
+    return static_cast<double>(hits) / static_cast<double>(c.size());
   }
 
   void process(const cv::Mat& frame, int code, Observation& out) {
@@ -115,6 +141,8 @@ struct TtpTracker::Impl {
     nblobs = 0;
     const cv::Scalar lo(cfg.hsv.low[0], cfg.hsv.low[1], cfg.hsv.low[2]);
     const cv::Scalar hi(cfg.hsv.high[0], cfg.hsv.high[1], cfg.hsv.high[2]);
+    const cv::Scalar olo(cfg.occluder.low[0], cfg.occluder.low[1], cfg.occluder.low[2]);
+    const cv::Scalar ohi(cfg.occluder.high[0], cfg.occluder.high[1], cfg.occluder.high[2]);
     for (int k = 0; k < nrects; ++k) {
       const SearchRect& s = rects[static_cast<unsigned>(k)];
       const cv::Rect r(s.x, s.y, s.width, s.height);
@@ -125,6 +153,10 @@ struct TtpTracker::Impl {
                        cfg.blur_sigma, cfg.blur_sigma, cv::BORDER_REPLICATE);
       cv::cvtColor(blur_roi, hsv_roi, code);
       cv::inRange(hsv_roi, lo, hi, mask_roi);
+      if (cfg.detect_occluders) {
+        cv::Mat occ_roi = occluder(r);
+        cv::inRange(hsv_roi, olo, ohi, occ_roi);
+      }
       cv::findContours(mask_roi, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE,
                        cv::Point(r.x, r.y));
       collect(r);

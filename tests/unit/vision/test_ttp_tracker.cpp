@@ -28,6 +28,7 @@ struct Accuracy {
 // Runs one tracker per centre method on the same frames.
 std::array<Accuracy, 2> measure(int frames, bool noisy) {
   TrackerConfig mec_cfg;
+  mec_cfg.centre = CentreMethod::kMinEnclosingCircle;
   TrackerConfig cen_cfg;
   cen_cfg.centre = CentreMethod::kCentroid;
   TtpTracker trackers[2] = {TtpTracker(mec_cfg), TtpTracker(cen_cfg)};

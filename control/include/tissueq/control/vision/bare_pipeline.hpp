@@ -1,6 +1,7 @@
 #pragma once
 // The bare OpenCV calls the tracker is made of, in the same order on the same
-// rectangles, with nothing around them: GaussianBlur, cvtColor(->HSV), inRange,
+// rectangles, with nothing around them: GaussianBlur, cvtColor(->HSV), inRange
+// (TTP colour, and occluder colour when enabled),
 // findContours, then per contour moments and minEnclosingCircle. It is the
 // baseline of `tissueq bench vision` (ours / bare) and of the allocation test
 // (the tracker may allocate only what these calls allocate themselves).
@@ -14,7 +15,7 @@
 namespace tissueq::control::vision {
 
 struct BarePipeline {
-  cv::Mat blurred, hsv, mask;
+  cv::Mat blurred, hsv, mask, occluder;
   std::vector<std::vector<cv::Point>> contours;
   double sink = 0.0;  // keeps the per-contour results alive against the optimiser
 

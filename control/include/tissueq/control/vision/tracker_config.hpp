@@ -14,6 +14,13 @@ struct HsvRange {
   std::array<int, 3> high{85, 255, 255};
 };
 
+// Colours of what may hide a TTP: the graspers are grey (low saturation, not
+// black). A TTP blob whose outline runs along such pixels is partly covered.
+struct OccluderRange {
+  std::array<int, 3> low{0, 0, 40};
+  std::array<int, 3> high{179, 50, 255};
+};
+
 // How a blob's pixels become one position.
 enum class CentreMethod : std::uint8_t {
   kMinEnclosingCircle = 0,  // the paper's: centre of the smallest enclosing circle
@@ -47,6 +54,11 @@ struct AssignmentConfig {
   // see docs/vision.md for the measurement.
   double min_area_fraction = 0.75;
   double min_fill_fraction = 0.8;
+  // The usual area and fill also follow a kTooSmall blob, but only while at
+  // most this fraction of its outline has an occluder pixel
+  // (TrackerConfig::occluder) within 2 px: a shape change away from any
+  // grasper is the tissue deforming, one along a grasper is a cover.
+  double max_occluded_outline = 0.02;
   // A blob in both TTPs' gates with area >= merge_area_fraction * (sum of both
   // usual areas) holds both TTPs: both are kMerged.
   double merge_area_fraction = 0.75;
@@ -66,8 +78,14 @@ struct AssignmentConfig {
 
 struct TrackerConfig {
   HsvRange hsv{};
-  int blur_kernel = 5;      // odd, >= 1 (1: no blur)
-  double blur_sigma = 1.0;  // pixels
+  OccluderRange occluder{};
+  bool detect_occluders = true;  // false: the usual look never follows a kTooSmall blob
+  int blur_kernel = 5;           // odd, >= 1 (1: no blur)
+  double blur_sigma = 1.0;       // pixels
+  // The paper's enclosing circle by default: it keeps its centre while a
+  // grasper covers a small part of the marker (the centroid moves by up to
+  // 3 px then), though on the plant's aliased, unoccluded markers the centroid
+  // is two to three times more accurate (docs/vision.md has both).
   CentreMethod centre = CentreMethod::kMinEnclosingCircle;
   SearchMode search = SearchMode::kGated;
   // Resolution the tracker accepts; 0 x 0: the first frame's (then fixed until

@@ -27,6 +27,8 @@ struct Blob {
   // area / area of the smallest enclosing circle (radius + 0.5 px): about 1 for
   // a whole disc, lower for a disc with a part cut away by a grasper.
   double fill = 1.0;
+  // Fraction of its outline next to occluder-coloured pixels (a grasper).
+  double occluded_outline = 0.0;
   bool touches_border = false;  // its outline touches the image border
 };
 
@@ -68,6 +70,7 @@ class TtpAssigner {
  private:
   bool initialise(const Blob* blobs, int n, Observation& out) noexcept;
   void finish(int i, const Blob* blob, TtpInvalid why, TtpObservation& o) noexcept;
+  void learn_look(TtpTrack& t, const Blob& b) const noexcept;
 
   AssignmentConfig cfg_;
   std::array<TtpTrack, kTtps> track_{};
