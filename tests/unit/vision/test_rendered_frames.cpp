@@ -39,6 +39,27 @@ int marker_pixels(const hal::FrameBuffer& f, sim::Pixel p, int r) {
   return n;
 }
 
+// Distance of the marker pixels' centroid (within r px of p) to p.
+double marker_centroid_error(const hal::FrameBuffer& f, sim::Pixel p, int r) {
+  double su = 0, sv = 0;
+  int n = 0;
+  for (int v = std::max(0, static_cast<int>(p.v) - r);
+       v <= std::min(f.height - 1, static_cast<int>(p.v) + r); ++v) {
+    for (int u = std::max(0, static_cast<int>(p.u) - r);
+         u <= std::min(f.width - 1, static_cast<int>(p.u) + r); ++u) {
+      const std::uint8_t* px =
+          f.data + 3 * (static_cast<std::size_t>(v) * static_cast<std::size_t>(f.width) +
+                        static_cast<std::size_t>(u));
+      if (std::memcmp(px, sim::kMarkerRgb.data(), 3) == 0) {
+        su += u;
+        sv += v;
+        ++n;
+      }
+    }
+  }
+  return n > 0 ? std::hypot(su / n - p.u, sv / n - p.v) : -1.0;
+}
+
 struct SceneFigures {
   std::vector<double> err;  // visible and valid
   int visible = 0, visible_valid = 0;
@@ -86,8 +107,9 @@ SceneFigures run_scene(const char* name, CentreMethod method, int frames) {
       const double e = std::hypot(ob.u - truth.u, ob.v - truth.v);
       if (ob.valid && e > 5.0) ++fig.swaps;  // valid but elsewhere: a swap or a wrong blob
       if (ob.valid && e > 2.0 && std::getenv("TQ_DEBUG"))
-        std::printf("k %d ttp %d FAR e %.2f area %.1f visible %d seen %d/%d\n", k, i, e, ob.area_px,
-                    visible, seen, rest_pixels[ui]);
+        std::printf("k %d ttp %d FAR e %.2f area %.1f visible %d seen %d/%d centroid-truth %.2f\n",
+                    k, i, e, ob.area_px, visible, seen, rest_pixels[ui],
+                    marker_centroid_error(fb, truth, 25));
       if (visible) {
         ++fig.visible;
         if (!ob.valid && std::getenv("TQ_DEBUG"))
