@@ -31,11 +31,15 @@ class Registry {
 // `tissueq bench ...`: the parent of every benchmark.
 CLI::App* register_bench(CLI::App& root, Registry& reg);
 void register_bench_loop(CLI::App& bench, Registry& reg);
-void register_bench_vision(CLI::App& bench, Registry& reg);
-// `tissueq track ...`: the TTP tracker over video (apps/tissueq/cmd_track.cpp).
-void register_track(CLI::App& root, Registry& reg);
 // `tissueq render` (cmd_render.cpp) and `tissueq bench sim` (bench_sim.cpp).
 void register_render(CLI::App& root, Registry& reg);
 void register_bench_sim(CLI::App& bench, Registry& reg);
+void register_bench_vision(CLI::App& bench, Registry& reg);
+// `tissueq track ...`: the TTP tracker over video (apps/tissueq/cmd_track.cpp).
+void register_track(CLI::App& root, Registry& reg);
+void register_bench_learner(CLI::App& bench, Registry& reg);
+// `tissueq train` / `tissueq test`: the closed loop on the simulated plant.
+void register_train(CLI::App& root, Registry& reg);
+void register_test(CLI::App& root, Registry& reg);
 
 }  // namespace tissueq::cli

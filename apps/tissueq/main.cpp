@@ -31,10 +31,13 @@ int main(int argc, char** argv) {
   Registry reg;
   CLI::App* bench = register_bench(app, reg);
   register_bench_loop(*bench, reg);
-  register_bench_vision(*bench, reg);
-  register_track(app, reg);
   register_bench_sim(*bench, reg);
   register_render(app, reg);
+  register_bench_vision(*bench, reg);
+  register_track(app, reg);
+  register_bench_learner(*bench, reg);
+  register_train(app, reg);
+  register_test(app, reg);
 
   try {
     app.parse(argc, argv);

@@ -53,15 +53,13 @@ double QLearner::alpha() const noexcept {
 }
 
 double QLearner::q(const State& s, int a) const noexcept {
-  return w_.dot(features(s, a, cfg_.features));
+  return dot_in_order(w_, features(s, a, cfg_.features));
 }
 
 double QLearner::max_q(const State& s, int* argmax) const noexcept {
-  std::array<double, kActions> qs;
-  q_all(w_, state_features(s, cfg_.features), qs);
-  const int best = argmax_lowest(qs);
-  if (argmax != nullptr) *argmax = best;
-  return qs[static_cast<std::size_t>(best)];
+  const BestAction best = best_action(w_, state_features(s, cfg_.features));
+  if (argmax != nullptr) *argmax = best.action;
+  return best.q;
 }
 
 int QLearner::greedy(const State& s) const noexcept {
@@ -71,11 +69,11 @@ int QLearner::greedy(const State& s) const noexcept {
 }
 
 Decision QLearner::select(const State& s) noexcept {
-  std::array<double, kActions> qs;
-  q_all(w_, state_features(s, cfg_.features), qs);
+  const StateFeatures sf = state_features(s, cfg_.features);
+  const BestAction best = best_action(w_, sf);
   Decision d;
-  d.greedy_action = argmax_lowest(qs);
-  d.max_q = qs[static_cast<std::size_t>(d.greedy_action)];
+  d.greedy_action = best.action;
+  d.max_q = best.q;
   d.epsilon = epsilon();
   d.action = d.greedy_action;
   // Two draws per decision whatever the outcome, so that the stream (and thus a
@@ -86,7 +84,7 @@ Decision QLearner::select(const State& s) noexcept {
     d.action = random_action;
     d.explored = true;
   }
-  d.q = qs[static_cast<std::size_t>(d.action)];
+  d.q = d.explored ? dot_in_order(w_, features(sf, d.action)) : d.max_q;
   return d;
 }
 
@@ -97,11 +95,12 @@ StepResult QLearner::update(const State& s, int a, double r, const State& s_next
   out.reward = r;
   const StateFeatures sf = state_features(s, cfg_.features);
   const FeatureVector f = features(sf, a);
-  out.q = w_.dot(f);
+  out.q = dot_in_order(w_, f);
   out.max_q_next = max_q(s_next);
   out.td_error = r + cfg_.gamma * out.max_q_next - out.q;
   const bool finite = std::isfinite(out.td_error) && std::isfinite(r);
-  if (mode_ == Mode::kTrain && observation_valid && finite && !diverged_) {
+  const bool action_ok = a >= 0 && a < kActions;
+  if (mode_ == Mode::kTrain && observation_valid && action_ok && finite && !diverged_) {
     out.alpha = alpha();
     w_ += (out.alpha * out.td_error) * f;
     out.updated = true;

@@ -50,6 +50,12 @@ TEST(QLearner, InvalidConfigIsReportedAndReplaced) {
   cfg.features.error_scale_px = 0;
   EXPECT_NE(cfg.validate(), nullptr);
   EXPECT_EQ(LearnerConfig{}.validate(), nullptr);
+  cfg = LearnerConfig{};
+  cfg.epsilon.actions_per_episode = 100;  // schedules disagree on N_action
+  EXPECT_STREQ(cfg.validate(),
+               "learning_rate.actions_per_episode must equal epsilon.actions_per_episode");
+  cfg.set_budget(5, 100);
+  EXPECT_EQ(cfg.validate(), nullptr);
   EXPECT_EQ(LearnerConfig::paper().validate(), nullptr);
 }
 
@@ -102,6 +108,9 @@ TEST(QLearner, NonFiniteRewardIsNotLearned) {
   l.set_weights(ramp());
   const State s = make_state(100, 100, 200, 200);
   EXPECT_FALSE(l.update(s, 8, std::nan(""), s, true).updated);
+  EXPECT_EQ(l.weights(), ramp());
+  EXPECT_FALSE(l.update(s, 25, 0.1, s, true).updated);
+  EXPECT_FALSE(l.update(s, -1, 0.1, s, true).updated);
   EXPECT_EQ(l.weights(), ramp());
 }
 

@@ -12,7 +12,8 @@
 //     "weights": [17 numbers],
 //     "success_reward": 0.08, "error_scale_px": 200, "gamma": 0.9,
 //     "training": {"scene": "c1", "seed": 1, "episodes": 10,
-//                  "actions_per_episode": 200, "git_revision": "abc123"},
+//                  "actions_per_episode": 200, "git_revision": "abc123",
+//                  "image_width": 640, "image_height": 480},  // image_*: optional
 //     "checksum": "fnv1a64:0123456789abcdef"
 //   }
 // The checksum is FNV-1a (64 bit) of the compact, key-sorted JSON text of the
@@ -25,6 +26,7 @@
 #include <string_view>
 
 #include "tissueq/learning/features.hpp"
+#include "tissueq/learning/q_learner.hpp"
 #include "tissueq/learning/types.hpp"
 
 namespace tissueq::learning {
@@ -40,6 +42,8 @@ struct PolicyTraining {
   int episodes = 0;
   int actions_per_episode = 0;
   std::string git_revision;
+  int image_width = 0;   // camera resolution of the training frames; 0: unknown
+  int image_height = 0;
 };
 
 struct Policy {
@@ -69,6 +73,13 @@ void save_policy(const std::filesystem::path& path, const Policy& p);
 
 // Reads and checks path (policy_from_json). Throws PolicyError.
 Policy load_policy(const std::filesystem::path& path);
+
+// The policy of a trained learner: its weights, feature configuration and gamma.
+Policy policy_of(const QLearner& learner, const PolicyTraining& training);
+
+// A learner configuration that evaluates `p` as it was trained (features and
+// gamma from p, the rest from base); load p.weights with QLearner::set_weights.
+LearnerConfig config_for(const Policy& p, LearnerConfig base = LearnerConfig{});
 
 // FNV-1a 64 of bytes, as "fnv1a64:" + 16 lower-case hex digits.
 std::string fnv1a64_hex(std::string_view bytes);
