@@ -27,6 +27,8 @@ struct Blob {
   // area / area of the smallest enclosing circle (radius + 0.5 px): about 1 for
   // a whole disc, lower for a disc with a part cut away by a grasper.
   double fill = 1.0;
+  // Fraction of its outline next to occluder-coloured pixels (a grasper).
+  double occluded_outline = 0.0;
   bool touches_border = false;  // its outline touches the image border
 };
 
@@ -37,6 +39,7 @@ struct TtpTrack {
   double vel_u = 0.0;  // pixels per frame
   double vel_v = 0.0;
   double usual_area_px = 0.0;
+  double usual_fill = 0.0;  // 0: not seen yet
   double radius_px = 0.0;
   int frames_invalid = 0;
 };
@@ -67,6 +70,7 @@ class TtpAssigner {
  private:
   bool initialise(const Blob* blobs, int n, Observation& out) noexcept;
   void finish(int i, const Blob* blob, TtpInvalid why, TtpObservation& o) noexcept;
+  void learn_look(TtpTrack& t, const Blob& b) const noexcept;
 
   AssignmentConfig cfg_;
   std::array<TtpTrack, kTtps> track_{};
