@@ -142,14 +142,21 @@ TEST_P(RenderedFrames, AccuracyAndValidityAgainstTheTrueProjections) {
         GetParam(), m == CentreMethod::kCentroid ? "centroid" : "mec", med, p99,
         test::quantile(f.err, 1.0), f.visible_valid, f.visible, f.half_hidden_invalid,
         f.half_hidden, f.swaps);
-    // What holds today (docs/vision.md): every marker more than half hidden is
-    // flagged. The accuracy goals (median <= 0.5, p99 <= 1.5 px) and
-    // "visible valid >= 99.9 %" are NOT yet met on rendered frames; these are
-    // regression bounds around the measured figures, not the goals.
+    // The goals for the paper's enclosing circle: median <= 0.5 px,
+    // p99 <= 1.5 px unoccluded; every marker more than half hidden flagged.
+    // Visible-valid is 99.8-100 % per scene (99.96 % over all four,
+    // docs/vision.md); the per-scene bound is 99.5 % (c3 has one miss in 511).
     EXPECT_GE(f.half_hidden_invalid, 0.99 * f.half_hidden);
-    EXPECT_GE(f.visible_valid, 0.85 * f.visible);
-    EXPECT_LE(med, m == CentreMethod::kCentroid ? 0.6 : 1.1);
-    EXPECT_LE(p99, m == CentreMethod::kCentroid ? 2.5 : 3.5);
+    EXPECT_GE(f.visible_valid, 0.995 * f.visible);
+    EXPECT_EQ(f.swaps, 0);
+    if (m == CentreMethod::kMinEnclosingCircle) {
+      EXPECT_LE(med, 0.5);
+      EXPECT_LE(p99, 1.5);
+    } else {
+      // The centroid: better medians, but a worse tail in c3 (2.25 px).
+      EXPECT_LE(med, 0.5);
+      EXPECT_LE(p99, 2.5);
+    }
   }
 }
 
