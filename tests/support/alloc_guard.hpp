@@ -1,7 +1,8 @@
 #pragma once
 // Counts heap allocations made on the current thread while armed. Linking
 // alloc_guard.cpp into a test binary interposes operator new/delete (every
-// form) and malloc/calloc/realloc/free, so allocations from the C++ runtime and
+// form) and malloc/calloc/realloc/free/posix_memalign/aligned_alloc/memalign, so
+// allocations from the C++ runtime and
 // from C libraries are both seen. Used to hold cycle code to "no allocation
 // after start-up".
 #include <cstdint>

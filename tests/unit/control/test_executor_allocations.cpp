@@ -75,6 +75,10 @@ TEST(AllocGuard, SeesNewAndMalloc) {
     void* volatile q = std::malloc(10);
     std::free(q);
     EXPECT_EQ(g.count(), before + 1);
+    void* a = nullptr;
+    ASSERT_EQ(posix_memalign(&a, 64, 256), 0);  // cv::Mat storage comes this way
+    std::free(a);
+    EXPECT_EQ(g.count(), before + 2);
   }
 }
 

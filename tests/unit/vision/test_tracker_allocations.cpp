@@ -1,9 +1,8 @@
 // "Buffers allocated once per resolution": after the first frame the tracker
 // must not allocate anything the bare OpenCV calls it wraps do not allocate
-// themselves on the same frames. alloc_guard counts new/malloc; OpenCV's
-// cv::Mat storage comes from posix_memalign, which alloc_guard does not see, so
-// this file counts posix_memalign too (the image buffers are exactly what would
-// show up there if they were reallocated).
+// themselves on the same frames. alloc_guard counts new/malloc and
+// posix_memalign, where OpenCV's cv::Mat storage comes from (the image buffers
+// are exactly what would show up there if they were reallocated).
 #include <gtest/gtest.h>
 
 #include <cerrno>
@@ -16,19 +15,6 @@
 #include "tissueq/control/vision/ttp_tracker.hpp"
 #include "vision_test_util.hpp"
 
-extern "C" void* __libc_memalign(std::size_t, std::size_t);
-
-namespace {
-thread_local bool g_memalign_armed = false;
-thread_local std::uint64_t g_memalign_count = 0;
-}  // namespace
-
-extern "C" int posix_memalign(void** p, std::size_t alignment, std::size_t n) {
-  if (g_memalign_armed) ++g_memalign_count;
-  *p = __libc_memalign(alignment, n);
-  return *p != nullptr ? 0 : ENOMEM;
-}
-
 using namespace tissueq;
 using namespace tissueq::control::vision;
 
@@ -36,19 +22,14 @@ namespace {
 
 struct Counts {
   std::uint64_t heap = 0;
-  std::uint64_t aligned = 0;
 };
 
 template <typename F>
 Counts count(F&& f) {
-  g_memalign_count = 0;
-  g_memalign_armed = true;
   test::alloc_guard_arm();
   f();
   Counts c;
   c.heap = test::alloc_guard_disarm();
-  g_memalign_armed = false;
-  c.aligned = g_memalign_count;
   return c;
 }
 
@@ -82,17 +63,12 @@ TEST(TtpTrackerAllocations, SteadyStateAllocatesNoMoreThanTheBareOpenCvCalls) {
         continue;  // the first frame allocates the buffers
       }
       EXPECT_EQ(tracker.mask()->data, mask_data) << "buffers are not reallocated";
-      EXPECT_EQ(c.aligned, b.aligned) << "frame " << k << ": image buffers (posix_memalign)";
       ours.heap += c.heap;
-      ours.aligned += c.aligned;
       base.heap += b.heap;
-      base.aligned += b.aligned;
     }
     std::printf(
-        "[figures] %s: allocations per frame over 59 frames: ours %.2f (+%.2f aligned), "
-        "bare OpenCV calls %.2f (+%.2f aligned)\n",
-        mode == SearchMode::kGated ? "gated" : "full frame", ours.heap / 59.0, ours.aligned / 59.0,
-        base.heap / 59.0, base.aligned / 59.0);
+        "[figures] %s: allocations per frame over 59 frames: ours %.2f, bare OpenCV calls %.2f\n",
+        mode == SearchMode::kGated ? "gated" : "full frame", ours.heap / 59.0, base.heap / 59.0);
     // findContours' output vectors (one std::vector<cv::Point> per contour) grow
     // on slightly different frames in the two runs, so single frames differ by
     // one either way; one allocation of our own per frame would add 59.
@@ -105,5 +81,5 @@ TEST(TtpTrackerAllocations, TheCounterSeesAnAllocation) {
     cv::Mat m(100, 100, CV_8UC1);
     m.setTo(1);
   });
-  EXPECT_GE(c.heap + c.aligned, 1u) << "the hooks must see a cv::Mat allocation";
+  EXPECT_GE(c.heap, 1u) << "the guard must see a cv::Mat allocation (posix_memalign)";
 }
