@@ -64,6 +64,23 @@ extern "C" void* realloc(void* p, std::size_t n) {
 extern "C" void free(void* p) {
   __libc_free(p);
 }
+// cv::Mat and other aligned buffers come through these.
+extern "C" int posix_memalign(void** out, std::size_t align, std::size_t n) {
+  note();
+  if (align < sizeof(void*) || (align & (align - 1)) != 0) return 22;  // EINVAL
+  void* p = __libc_memalign(align, n);
+  if (p == nullptr) return 12;  // ENOMEM
+  *out = p;
+  return 0;
+}
+extern "C" void* aligned_alloc(std::size_t align, std::size_t n) {
+  note();
+  return __libc_memalign(align, n);
+}
+extern "C" void* memalign(std::size_t align, std::size_t n) {
+  note();
+  return __libc_memalign(align, n);
+}
 
 namespace {
 void* raw_new(std::size_t n) {
