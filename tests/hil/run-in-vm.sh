@@ -91,9 +91,19 @@ mount -t 9p -o trans=virtio,version=9p2000.L,ro hostroot /mnt || echo "vm: hostr
 mount -t proc proc /mnt/proc
 mount -t sysfs sys /mnt/sys
 mount -t devtmpfs dev /mnt/dev
+# The guest's /tmp is a tmpfs (the host root is read-only), which would hide a
+# host checkout under /tmp: the folders named in vm-out/keep are bound back.
+mkdir -p /vmout /hosttmp
+mount -t 9p -o trans=virtio,version=9p2000.L vmout /vmout || echo "vm: out mount failed"
+mount -o bind /mnt/tmp /hosttmp
 mount -t tmpfs tmp /mnt/tmp
 mkdir -p /mnt/tmp/vm-out
-mount -t 9p -o trans=virtio,version=9p2000.L vmout /mnt/tmp/vm-out || echo "vm: out mount failed"
+mount -o bind /vmout /mnt/tmp/vm-out
+if [ -s /vmout/keep ]; then
+  while read -r d; do
+    mkdir -p "/mnt/tmp/\$d" && mount -o bind "/hosttmp/\$d" "/mnt/tmp/\$d" || echo "vm: cannot keep /tmp/\$d"
+  done </vmout/keep
+fi
 ip link add dev vcan0 type vcan && ip link set up vcan0 || echo "vm: vcan0 failed"
 chroot /mnt /bin/sh /tmp/vm-out/cmd.sh </dev/console >/dev/console 2>&1
 rc=\$?
@@ -121,6 +131,11 @@ trap 'rm -rf "$out"' EXIT
   printf 'cd %q || exit 125\n' "$PWD"
   printf '%q ' "$@"; echo
 } >"$out/cmd.sh"
+# Host folders under /tmp that the run needs (the checkout, the binaries): their
+# first component below /tmp, once each.
+for p in "$PWD" "$@"; do
+  case "$p" in /tmp/?*) p=${p#/tmp/}; echo "${p%%/*}" ;; esac
+done | sort -u | grep -v '^tissueq-vm-out\.' >"$out/keep" || true
 
 echo "run-in-vm: booting $kver under qemu (tcg)"
 start=$(date +%s%N)
