@@ -1,0 +1,11 @@
+# tissueq::hal_can — hal::Arm over CiA 402 drives on SocketCAN.
+# CanMaster is the pure part (frames in, frames out, time as an argument) and is
+# what the unit tests drive against firmware_if::Drive; CanArm is the thin
+# SocketCAN shell around it (non-blocking CAN_RAW, kernel filters, error frames).
+tissueq_library(hal_can CORE
+  SOURCES
+    src/axis_config.cpp
+    src/can_master.cpp
+    src/can_master_cycle.cpp
+    src/can_arm.cpp
+  DEPS tissueq::hal tissueq::firmware_if tissueq::firmware_if_socketcan)

@@ -1,0 +1,54 @@
+#pragma once
+// The axis configuration of the CAN arm: which drive moves which grasper axis,
+// and how metres in the robot base frame become drive position counts.
+//
+//   counts = offset_counts + sign * round(metres * counts_per_m)
+//
+// Pure, noexcept, no allocation; the conversions are real-time safe.
+#include <array>
+#include <cstdint>
+
+#include "tissueq/hal/status.hpp"
+#include "tissueq/hal/types.hpp"
+
+namespace tissueq::hal_can {
+
+struct AxisConfig {
+  std::uint8_t node = 0;           // CANopen node id 1..127
+  double counts_per_m = 1.0e6;     // drive counts per metre of grasper travel (> 0)
+  int sign = 1;                    // +1 or -1: drive direction vs. the base-frame axis
+  std::int32_t offset_counts = 0;  // drive counts at 0 m
+  double min_m = -0.05;            // travel of the axis in the base frame, metres
+  double max_m = 0.05;             //   (min_m < max_m); also written to 0x607D
+};
+
+struct CanArmConfig {
+  // Grasper 1 x, y, grasper 2 x, y (hal::ArmState::axes order): nodes 1, 2, 3, 4.
+  std::array<AxisConfig, hal::kAxes> axes{AxisConfig{1}, AxisConfig{2}, AxisConfig{3},
+                                          AxisConfig{4}};
+  std::uint32_t period_us = 1000;               // servo period: SYNC interval and 0x60C2
+  std::uint16_t heartbeat_ms = 20;              // drive heartbeat producer 0x1017
+  std::uint32_t heartbeat_timeout_us = 60000;   // master consumer timeout (> heartbeat_ms)
+  std::uint8_t max_missed_tpdo = 2;             // consecutive cycles without TPDO1 tolerated
+  std::uint32_t following_error_window = 2000;  // 0x6065, counts
+  std::uint32_t sdo_timeout_us = 100000;        // per SDO transfer
+  std::uint32_t boot_timeout_us = 5000000;      // waiting for boot-up / heartbeat
+  std::uint32_t enable_timeout_us = 2000000;    // CiA 402 enable sequence
+  std::uint32_t fault_reset_cycles = 50;        // cycles a fault reset may take
+  std::uint32_t shutdown_timeout_us = 1000000;  // quick stop + disable voltage acks
+};
+
+// ok, or error(kInvalidArgument) for: node outside 1..127 or repeated, counts_per_m
+// not finite and > 0, sign not +-1, min_m >= max_m, a limit outside int32 counts,
+// period 0, heartbeat_ms 0 or timeout <= heartbeat period, window 0.
+hal::Status validate(const CanArmConfig& c) noexcept;
+
+// Metres -> counts. ok; error(kInvalidArgument) for a non-finite value;
+// error(kOutOfRange) outside [min_m, max_m] (counts then untouched).
+hal::Status to_counts(const AxisConfig& a, double metres, std::int32_t& counts) noexcept;
+// Counts -> metres (exact inverse of to_counts up to the rounding of one count).
+double to_metres(const AxisConfig& a, std::int32_t counts) noexcept;
+// The axis travel in counts, ordered (lo <= hi) whatever the sign: for 0x607D.
+void limit_counts(const AxisConfig& a, std::int32_t& lo, std::int32_t& hi) noexcept;
+
+}  // namespace tissueq::hal_can

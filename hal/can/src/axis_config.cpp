@@ -1,0 +1,56 @@
+#include "tissueq/hal_can/axis_config.hpp"
+
+#include <cmath>
+
+namespace tissueq::hal_can {
+
+namespace {
+constexpr double kI32Max = 2147483647.0;
+constexpr double kI32Min = -2147483648.0;
+
+double raw_counts(const AxisConfig& a, double metres) noexcept {
+  return static_cast<double>(a.offset_counts) +
+         static_cast<double>(a.sign) * std::round(metres * a.counts_per_m);
+}
+}  // namespace
+
+hal::Status validate(const CanArmConfig& c) noexcept {
+  const auto bad = hal::Status::error(hal::Reason::kInvalidArgument);
+  for (std::size_t i = 0; i < c.axes.size(); ++i) {
+    const AxisConfig& a = c.axes[i];
+    if (a.node < 1 || a.node > 127) return bad;
+    for (std::size_t j = 0; j < i; ++j)
+      if (c.axes[j].node == a.node) return bad;
+    if (!std::isfinite(a.counts_per_m) || a.counts_per_m <= 0.0) return bad;
+    if (a.sign != 1 && a.sign != -1) return bad;
+    if (!std::isfinite(a.min_m) || !std::isfinite(a.max_m) || a.min_m >= a.max_m) return bad;
+    for (double m : {a.min_m, a.max_m}) {
+      const double r = raw_counts(a, m);
+      if (r > kI32Max || r < kI32Min) return bad;
+    }
+  }
+  if (c.period_us == 0 || c.heartbeat_ms == 0 || c.following_error_window == 0) return bad;
+  if (c.heartbeat_timeout_us <= static_cast<std::uint32_t>(c.heartbeat_ms) * 1000u) return bad;
+  return hal::Status::ok();
+}
+
+hal::Status to_counts(const AxisConfig& a, double metres, std::int32_t& counts) noexcept {
+  if (!std::isfinite(metres)) return hal::Status::error(hal::Reason::kInvalidArgument);
+  if (metres < a.min_m || metres > a.max_m) return hal::Status::error(hal::Reason::kOutOfRange);
+  counts = static_cast<std::int32_t>(raw_counts(a, metres));
+  return hal::Status::ok();
+}
+
+double to_metres(const AxisConfig& a, std::int32_t counts) noexcept {
+  return static_cast<double>(a.sign) *
+         (static_cast<double>(counts) - static_cast<double>(a.offset_counts)) / a.counts_per_m;
+}
+
+void limit_counts(const AxisConfig& a, std::int32_t& lo, std::int32_t& hi) noexcept {
+  const auto c1 = static_cast<std::int32_t>(raw_counts(a, a.min_m));
+  const auto c2 = static_cast<std::int32_t>(raw_counts(a, a.max_m));
+  lo = c1 < c2 ? c1 : c2;
+  hi = c1 < c2 ? c2 : c1;
+}
+
+}  // namespace tissueq::hal_can

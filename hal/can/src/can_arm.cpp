@@ -1,0 +1,146 @@
+#include "tissueq/hal_can/can_arm.hpp"
+
+#include <fcntl.h>
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+#include <sys/socket.h>
+
+#include <array>
+#include <cerrno>
+#include <ctime>
+
+namespace tissueq::hal_can {
+
+std::uint64_t CanArm::now_us() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000ull +
+         static_cast<std::uint64_t>(ts.tv_nsec) / 1000ull;
+}
+
+const char* CanArm::last_error() const noexcept {
+  if (master_.phase() == CanMaster::Phase::kFailed) return master_.failure_text();
+  return io_failed_ ? bus_.error() : "";
+}
+
+hal::Status CanArm::configure(const char* iface, const CanArmConfig& cfg) noexcept {
+  configured_ = false;
+  const hal::Status v = master_.configure(cfg);
+  if (!v) return v;
+  io_failed_ = true;  // until the socket is up, last_error() is the socket's
+  if (!bus_.open(iface)) return hal::Status::error(hal::Reason::kIoError);
+  const int fd = bus_.fd();
+  // Our COB-ids only: heartbeat, EMCY, TPDO1 and SDO responses of each node.
+  std::array<can_filter, 4 * hal::kAxes> filters{};
+  std::size_t n = 0;
+  for (const AxisConfig& a : cfg.axes)
+    for (std::uint32_t base :
+         {fi::cob::kHeartbeat, fi::cob::kEmcy, fi::cob::kTpdo1, fi::cob::kSdoTx})
+      filters[n++] = can_filter{base + a.node, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG};
+  const can_err_mask_t err = CAN_ERR_BUSOFF | CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_ACK;
+  const int flags = ::fcntl(fd, F_GETFL, 0);
+  if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
+                   static_cast<socklen_t>(n * sizeof(can_filter))) < 0 ||
+      ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err, sizeof err) < 0 || flags < 0 ||
+      ::fcntl(fd, F_SETFL, flags | O_NONBLOCK) < 0) {
+    bus_.close();
+    return hal::Status::error(hal::Reason::kIoError);
+  }
+  io_failed_ = false;
+  configured_ = true;
+  return hal::Status::ok();
+}
+
+void CanArm::drain() noexcept {
+  for (int i = 0; i < kMaxRxPerCycle; ++i) {
+    fi::CanFrame f;
+    std::uint64_t stamp = 0;
+    const int r = bus_.receive(f, stamp, 0);
+    if (r <= 0) {
+      if (r < 0) io_failed_ = true;
+      return;
+    }
+    master_.on_frame(f, now_us());
+  }
+}
+
+hal::Status CanArm::flush(fi::Outbox& out) noexcept {
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (bus_.send(out[i])) continue;
+    const int e = bus_.last_errno();
+    if (e == ENOBUFS || e == EAGAIN) {
+      ++master_.counters().back_pressure;
+      return hal::Status::error(hal::Reason::kWouldBlock);
+    }
+    io_failed_ = true;
+    return hal::Status::error(hal::Reason::kIoError);
+  }
+  return hal::Status::ok();
+}
+
+hal::Status CanArm::run_until(bool shutdown) noexcept {
+  const std::uint64_t period = master_.config().period_us;
+  std::uint64_t next = now_us();
+  if (shutdown)
+    master_.begin_shutdown(next);
+  else
+    master_.begin_startup(next);
+  for (;;) {
+    // Take frames until the next period starts (poll with the time left).
+    for (std::uint64_t t = now_us(); t < next; t = now_us()) {
+      fi::CanFrame f;
+      std::uint64_t stamp = 0;
+      const int r = bus_.receive(f, stamp, static_cast<int>(next - t));
+      if (r < 0) return hal::Status::error(hal::Reason::kIoError);
+      if (r > 0) master_.on_frame(f, now_us());
+    }
+    next += period;
+    fi::Outbox out;
+    const CanMaster::Phase p = master_.step(now_us(), out);
+    const hal::Status s = flush(out);
+    if (s.reason == hal::Reason::kIoError) return s;
+    if (p == CanMaster::Phase::kFailed) return hal::Status::error(master_.failure_reason());
+    if (p == (shutdown ? CanMaster::Phase::kOff : CanMaster::Phase::kRunning))
+      return hal::Status::ok();
+  }
+}
+
+hal::Status CanArm::enable() noexcept {
+  if (!configured_) return hal::Status::error(hal::Reason::kNotConfigured);
+  return run_until(false);
+}
+
+hal::Status CanArm::disable() noexcept {
+  if (!configured_) return hal::Status::error(hal::Reason::kNotConfigured);
+  return run_until(true);
+}
+
+hal::Status CanArm::quick_stop() noexcept {
+  if (!configured_) return hal::Status::error(hal::Reason::kNotConfigured);
+  fi::Outbox out;
+  (void)master_.quick_stop(out);
+  const hal::Status s = flush(out);
+  return s ? s : hal::Status::error(hal::Reason::kIoError);
+}
+
+hal::Status CanArm::read(hal::ArmState& out) noexcept {
+  if (!configured_) return hal::Status::error(hal::Reason::kNotConfigured);
+  io_failed_ = false;
+  drain();
+  fi::Outbox tx;
+  const hal::Status s = master_.read_cycle(now_us(), out, tx);
+  if (tx.size() != 0) (void)flush(tx);
+  if (!s.is_fail_safe() && io_failed_) return hal::Status::error(hal::Reason::kIoError);
+  return s;
+}
+
+hal::Status CanArm::write(const hal::ArmCommand& cmd) noexcept {
+  if (!configured_) return hal::Status::error(hal::Reason::kNotConfigured);
+  fi::Outbox out;
+  const hal::Status s = master_.write_cycle(cmd, out);
+  const hal::Status f = flush(out);
+  return s.is_fail_safe() || !s ? s : f;
+}
+
+}  // namespace tissueq::hal_can

@@ -1,0 +1,377 @@
+// CanMaster: configuration, frame intake and the start-up phases (boot-up,
+// identity, SDO configuration, NMT start, CiA 402 enable).
+#include <cstdio>
+
+#include "tissueq/hal_can/can_master.hpp"
+
+namespace tissueq::hal_can {
+
+namespace {
+// Linux <linux/can/error.h> error classes (in the id of an error frame) and
+// controller status bits (data[1]); copied so the pure part needs no kernel header.
+constexpr std::uint32_t kErrCrtl = 0x004;
+constexpr std::uint32_t kErrAck = 0x020;
+constexpr std::uint32_t kErrBusOff = 0x040;
+constexpr std::uint8_t kCrtlPassive = 0x10 | 0x20;  // RX / TX error passive
+
+// 0x60C2: period = value x 10^exponent s with an 8-bit value; false if the
+// period has no such exact form.
+bool encode_period(std::uint32_t period_us, std::uint8_t& value, std::int8_t& exponent) noexcept {
+  std::uint32_t v = period_us;
+  std::int8_t e = -6;
+  while (v > 255u && v % 10u == 0u) {
+    v /= 10u;
+    ++e;
+  }
+  if (v == 0u || v > 255u) return false;
+  value = static_cast<std::uint8_t>(v);
+  exponent = e;
+  return true;
+}
+
+constexpr struct {
+  std::uint16_t index;
+  std::uint8_t sub;
+} kIdentity[4] = {{fi::od::kDeviceType, 0},
+                  {fi::od::kIdentity, 1},
+                  {fi::od::kIdentity, 2},
+                  {fi::od::kIdentity, 3}};
+}  // namespace
+
+const char* to_string(CanMaster::Phase p) noexcept {
+  switch (p) {
+    case CanMaster::Phase::kIdle:
+      return "idle";
+    case CanMaster::Phase::kWaitBoot:
+      return "wait_boot";
+    case CanMaster::Phase::kIdentity:
+      return "identity";
+    case CanMaster::Phase::kConfigure:
+      return "configure";
+    case CanMaster::Phase::kEnable:
+      return "enable";
+    case CanMaster::Phase::kRunning:
+      return "running";
+    case CanMaster::Phase::kFailSafe:
+      return "fail_safe";
+    case CanMaster::Phase::kShutdown:
+      return "shutdown";
+    case CanMaster::Phase::kOff:
+      return "off";
+    case CanMaster::Phase::kFailed:
+      return "failed";
+  }
+  return "unknown";
+}
+
+hal::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
+  *this = CanMaster{};
+  const hal::Status v = validate(cfg);
+  std::uint8_t pv = 0;
+  std::int8_t pe = 0;
+  if (!v) return v;
+  if (!encode_period(cfg.period_us, pv, pe))
+    return hal::Status::error(hal::Reason::kInvalidArgument);
+  cfg_ = cfg;
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    const AxisConfig& ax = cfg_.axes[a];
+    sup_[a].configure(ax.node, cfg_.heartbeat_timeout_us, cfg_.max_missed_tpdo);
+    sdo_[a] = fi::SdoClient(cfg_.sdo_timeout_us);
+    seq_[a] = fi::SdoSequencer(cfg_.sdo_timeout_us);
+    fi::CspSetup s;
+    s.heartbeat_ms = cfg_.heartbeat_ms;
+    s.period_value = pv;
+    s.period_exponent = pe;
+    s.following_error_window = cfg_.following_error_window;
+    limit_counts(ax, s.limit_min, s.limit_max);
+    fi::SdoStep* p = plan_[a].data();
+    std::size_t n = fi::build_csp_setup(ax.node, s, p, kPlanCap);
+    // Read every configured value back (the plan's writes are confirmed, but a
+    // drive may clamp or ignore a value and still confirm).
+    auto r = [&](std::uint16_t i, std::uint8_t sub, std::uint32_t mask, std::uint32_t want) {
+      p[n++] = fi::SdoStep{false, i, sub, 0, 0, mask, want};
+    };
+    r(fi::od::kProducerHeartbeat, 0, 0xFFFF, cfg_.heartbeat_ms);
+    r(fi::od::kInterpolationPeriod, 1, 0xFF, pv);
+    r(fi::od::kInterpolationPeriod, 2, 0xFF, static_cast<std::uint8_t>(pe));
+    r(fi::od::kFollowingErrorWindow, 0, 0xFFFFFFFFu, cfg_.following_error_window);
+    r(fi::od::kSoftwareLimits, 1, 0xFFFFFFFFu, static_cast<std::uint32_t>(s.limit_min));
+    r(fi::od::kSoftwareLimits, 2, 0xFFFFFFFFu, static_cast<std::uint32_t>(s.limit_max));
+    r(fi::od::kRpdoComm, 2, 0xFF, 1);
+    r(fi::od::kTpdoComm, 2, 0xFF, 1);
+    plan_len_[a] = n;
+  }
+  configured_ = true;
+  return hal::Status::ok();
+}
+
+int CanMaster::axis_of(std::uint8_t node) const noexcept {
+  for (std::size_t a = 0; a < hal::kAxes; ++a)
+    if (cfg_.axes[a].node == node) return static_cast<int>(a);
+  return -1;
+}
+
+void CanMaster::on_frame(const fi::CanFrame& f, std::uint64_t now_us) noexcept {
+  if ((f.flags & fi::frame_flag::kError) != 0) {
+    ++counters_.error_frames;
+    const bool passive = (f.id & kErrCrtl) != 0 && (f.data[1] & kCrtlPassive) != 0;
+    if ((f.id & (kErrBusOff | kErrAck)) != 0 || passive) bus_fault_ = true;
+    return;
+  }
+  if ((f.flags & (fi::frame_flag::kRemote | fi::frame_flag::kExtended)) != 0) {
+    ++counters_.unknown_frames;
+    return;
+  }
+  const fi::FrameClass c = fi::classify(f);
+  const int a = axis_of(c.node);
+  const bool from_drive = c.kind == fi::FrameKind::kHeartbeat || c.kind == fi::FrameKind::kEmcy ||
+                          (c.kind == fi::FrameKind::kTpdo && c.pdo == 1) ||
+                          c.kind == fi::FrameKind::kSdoResponse;
+  if (!from_drive || a < 0) {
+    ++counters_.unknown_frames;
+    return;
+  }
+  const auto ax = static_cast<std::size_t>(a);
+  switch (c.kind) {
+    case fi::FrameKind::kHeartbeat:
+      if (f.len != 1) ++counters_.malformed;
+      break;
+    case fi::FrameKind::kEmcy: {
+      fi::Emcy e;
+      if (fi::decode_emcy(f, e) != fi::Result::kOk) {
+        ++counters_.malformed;
+      } else if (e.code != fi::emcy_code::kNoError) {
+        last_emcy_[ax] = e.code;
+      }
+      break;
+    }
+    case fi::FrameKind::kTpdo:
+      if (f.len != 6) ++counters_.malformed;
+      break;
+    default:  // SDO response: kept for this step's transfer of that node
+      if (f.len != 8) {
+        ++counters_.malformed;
+        return;
+      }
+      sdo_rx_[ax] = f;
+      sdo_rx_valid_[ax] = true;
+      return;
+  }
+  sup_[ax].on_frame(f, now_us);
+}
+
+void CanMaster::begin_startup(std::uint64_t now_us) noexcept {
+  if (!configured_) {
+    fail("start-up: not configured", 0, hal::Reason::kNotConfigured);
+    return;
+  }
+  const CanArmConfig c = cfg_;
+  (void)configure(c);  // fresh supervisors, sequencers, counters
+  phase_ = Phase::kWaitBoot;
+  phase_start_us_ = now_us;
+  deadline_us_ = now_us + cfg_.boot_timeout_us;
+}
+
+void CanMaster::fail(const char* what, std::size_t axis, hal::Reason why) noexcept {
+  failure_reason_ = why;
+  const std::uint16_t sw = sup_[axis].has_feedback() ? sup_[axis].feedback().statusword : 0;
+  std::snprintf(failure_, sizeof failure_,
+                "%s: drive %u state %s statusword 0x%04X last EMCY 0x%04X", what,
+                static_cast<unsigned>(cfg_.axes[axis].node),
+                sup_[axis].has_feedback() ? fi::to_string(fi::decode_state(sw)) : "no_feedback",
+                static_cast<unsigned>(sw), static_cast<unsigned>(last_emcy_[axis]));
+  phase_ = Phase::kFailed;
+}
+
+CanMaster::Phase CanMaster::step(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  switch (phase_) {
+    case Phase::kWaitBoot:
+      step_boot(now_us, out);
+      break;
+    case Phase::kIdentity:
+      step_identity(now_us, out);
+      break;
+    case Phase::kConfigure:
+      step_configure(now_us, out);
+      break;
+    case Phase::kEnable:
+      step_enable(now_us, out);
+      break;
+    case Phase::kFailSafe:
+      queue_all(fi::controlword::kQuickStop, out);
+      break;
+    case Phase::kShutdown:
+      step_shutdown(now_us, out);
+      break;
+    default:
+      break;
+  }
+  sdo_rx_valid_.fill(false);
+  return phase_;
+}
+
+void CanMaster::step_boot(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  int missing = -1;
+  for (std::size_t a = 0; a < hal::kAxes; ++a)
+    if (!sup_[a].heartbeat().seen() && missing < 0) missing = static_cast<int>(a);
+  if (missing < 0) {
+    phase_ = Phase::kIdentity;
+    return;
+  }
+  if (now_us > deadline_us_) {
+    fail("start-up: no boot-up or heartbeat", static_cast<std::size_t>(missing),
+         hal::Reason::kTimeout);
+    return;
+  }
+  // A drive that booted before us and produces no heartbeat (0x1017 = 0, the CiA
+  // 301 default) is silent: half way, ask the silent ones to reset their
+  // communication, which makes them send boot-up.
+  if (!reset_sent_ && now_us >= phase_start_us_ + cfg_.boot_timeout_us / 2) {
+    reset_sent_ = true;
+    for (std::size_t a = 0; a < hal::kAxes; ++a) {
+      if (sup_[a].heartbeat().seen()) continue;
+      fi::CanFrame f;
+      if (fi::encode_nmt({fi::NmtCommand::kResetCommunication, cfg_.axes[a].node}, f) ==
+          fi::Result::kOk)
+        out.push(f);
+    }
+  }
+}
+
+void CanMaster::step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  bool all = true;
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    if (ident_step_[a] >= 4) continue;
+    all = false;
+    fi::SdoClient& c = sdo_[a];
+    if (sdo_rx_valid_[a]) c.on_frame(sdo_rx_[a]);
+    fi::CanFrame tx;
+    bool send = false;
+    c.on_tick(now_us, tx, send);
+    if (send) out.push(tx);
+    switch (c.state()) {
+      case fi::SdoClient::State::kIdle: {
+        const auto& id = kIdentity[ident_step_[a]];
+        if (c.read(cfg_.axes[a].node, id.index, id.sub, now_us, tx) == fi::Result::kOk)
+          out.push(tx);
+        break;
+      }
+      case fi::SdoClient::State::kBusy:
+        break;
+      case fi::SdoClient::State::kDone: {
+        std::uint32_t* dst[4] = {&ident_[a].device_type, &ident_[a].vendor_id,
+                                 &ident_[a].product_code, &ident_[a].revision};
+        *dst[ident_step_[a]] = c.value();
+        if (ident_step_[a] == 0 && (c.value() & 0xFFFFu) != fi::od::kDeviceProfile402) {
+          fail("start-up: 0x1000 is not a CiA 402 drive", a, hal::Reason::kProtocol);
+          return;
+        }
+        ++ident_step_[a];
+        c.reset();
+        break;
+      }
+      default:
+        fail("start-up: identity read (0x1000/0x1018) failed", a, hal::Reason::kProtocol);
+        return;
+    }
+  }
+  if (all) {
+    for (std::size_t a = 0; a < hal::kAxes; ++a)
+      seq_[a].start(cfg_.axes[a].node, plan_[a].data(), plan_len_[a]);
+    phase_ = Phase::kConfigure;
+    step_configure(now_us, out);
+  }
+}
+
+void CanMaster::step_configure(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  bool running = false;
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    fi::CanFrame tx;
+    bool send = false;
+    const auto s = seq_[a].step(sdo_rx_valid_[a] ? &sdo_rx_[a] : nullptr, now_us, tx, send);
+    if (send) out.push(tx);
+    if (s == fi::SdoSequencer::State::kFailed) {
+      const fi::SdoStep& st = plan_[a][seq_[a].failed_step()];
+      char what[96];
+      std::snprintf(what, sizeof what, "start-up: SDO %s 0x%04X:%u failed (abort 0x%08X)",
+                    st.write ? "write" : "read-back", static_cast<unsigned>(st.index),
+                    static_cast<unsigned>(st.sub), static_cast<unsigned>(seq_[a].abort_code()));
+      fail(what, a, hal::Reason::kProtocol);
+      return;
+    }
+    running |= s == fi::SdoSequencer::State::kRunning;
+  }
+  if (running) return;
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    fi::CanFrame f;
+    if (fi::encode_nmt({fi::NmtCommand::kStart, cfg_.axes[a].node}, f) == fi::Result::kOk)
+      out.push(f);
+  }
+  sync(out);  // the first TPDOs carry the actual positions the enable starts from
+  phase_ = Phase::kEnable;
+  phase_start_us_ = now_us;
+  deadline_us_ = now_us + cfg_.enable_timeout_us;
+}
+
+void CanMaster::step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  bool all = true;
+  int first_off = -1;
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    const fi::AxisSupervisor& s = sup_[a];
+    if (!s.has_feedback()) {
+      all = false;
+      if (first_off < 0) first_off = static_cast<int>(a);
+      continue;
+    }
+    const std::uint16_t sw = s.feedback().statusword;
+    const fi::DriveState st = fi::decode_state(sw);
+    hold_[a] = s.feedback().position_actual;  // target = actual: enabling never jumps
+    std::uint16_t cw = 0;
+    if (st == fi::DriveState::kFault || st == fi::DriveState::kFaultReactionActive) {
+      // One fault reset: the 0 -> 1 edge of bit 7 once, then bit 7 held (no new edge).
+      if (!reset_used_[a]) {
+        reset_used_[a] = true;
+        reset_cycles_[a] = 0;
+      } else if (++reset_cycles_[a] > cfg_.fault_reset_cycles) {
+        fail("start-up: drive stays in fault after one fault reset", a, hal::Reason::kDeviceFault);
+        return;
+      }
+      // Bit 7 stays high while the one reset acts; a later fault gets 0 (no edge).
+      const bool first = reset_cycles_[a] == 0 || (last_cw_[a] & fi::controlword::kFaultReset) != 0;
+      cw = st == fi::DriveState::kFault && first ? fi::controlword::kFaultReset : 0;
+    } else {
+      cw = en_[a].next(sw, true);
+    }
+    last_cw_[a] = cw;
+    if (!en_[a].reached(sw, true)) {
+      all = false;
+      if (first_off < 0) first_off = static_cast<int>(a);
+    }
+    fi::CanFrame f;
+    if (fi::encode_rpdo1({cfg_.axes[a].node, cw, hold_[a]}, f) == fi::Result::kOk) out.push(f);
+  }
+  if (all) {
+    for (auto& s : sup_) s.clear();  // a start-up EMCY that a reset cleared is history
+    fault_ = FaultRecord{};
+    bus_fault_ = false;
+    phase_ = Phase::kRunning;  // the first write_cycle sends the setpoints and SYNC
+    return;
+  }
+  if (now_us > deadline_us_) {
+    fail("start-up: CiA 402 enable timed out", static_cast<std::size_t>(first_off),
+         hal::Reason::kTimeout);
+    return;
+  }
+  sync(out);
+}
+
+void CanMaster::describe_fault(char* buf, std::size_t n) const noexcept {
+  if (buf == nullptr || n == 0) return;
+  std::snprintf(buf, n, "fault %s node %u state %s statusword 0x%04X emcy 0x%04X at %llu us",
+                hal::to_string(fault_.reason), static_cast<unsigned>(fault_.node),
+                fi::to_string(fault_.state), static_cast<unsigned>(fault_.statusword),
+                static_cast<unsigned>(fault_.emcy_code),
+                static_cast<unsigned long long>(fault_.time_us));
+}
+
+}  // namespace tissueq::hal_can

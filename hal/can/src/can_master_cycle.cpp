@@ -1,0 +1,195 @@
+// CanMaster: the servo cycle (feedback, faults, setpoints), quick stop and shutdown.
+#include "tissueq/hal_can/can_master.hpp"
+
+namespace tissueq::hal_can {
+
+namespace {
+bool faulted(fi::DriveState s) noexcept {
+  return s == fi::DriveState::kFault || s == fi::DriveState::kFaultReactionActive;
+}
+hal::Reason reason_of(fi::AxisHealth h) noexcept {
+  switch (h) {
+    case fi::AxisHealth::kEmcy:
+    case fi::AxisHealth::kDriveFault:
+      return hal::Reason::kDeviceFault;
+    case fi::AxisHealth::kHeartbeatLost:
+      return hal::Reason::kHeartbeatLost;
+    case fi::AxisHealth::kMissingFeedback:
+      return hal::Reason::kMissingFeedback;
+    case fi::AxisHealth::kOk:
+      break;
+  }
+  return hal::Reason::kNone;
+}
+}  // namespace
+
+void CanMaster::sync(fi::Outbox& out) noexcept {
+  fi::CanFrame f;
+  if (fi::encode_sync({}, f) == fi::Result::kOk) out.push(f);
+}
+
+void CanMaster::queue_all(std::uint16_t controlword, fi::Outbox& out) noexcept {
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    fi::CanFrame f;
+    if (fi::encode_rpdo1({cfg_.axes[a].node, controlword, hold_[a]}, f) == fi::Result::kOk)
+      out.push(f);
+  }
+  sync(out);
+}
+
+void CanMaster::latch(hal::Reason r, std::size_t axis, std::uint64_t now_us) noexcept {
+  if (fault_.reason != hal::Reason::kNone) return;  // the first fault is the one that counts
+  fault_.reason = r;
+  fault_.time_us = now_us;
+  if (r == hal::Reason::kBusOff) {
+    fault_.node = 0;
+    return;
+  }
+  const fi::AxisSupervisor& s = sup_[axis];
+  fault_.node = cfg_.axes[axis].node;
+  fault_.statusword = s.has_feedback() ? s.feedback().statusword : 0;
+  fault_.state = s.has_feedback() ? s.state() : fi::DriveState::kUnknown;
+  fault_.emcy_code = last_emcy_[axis];
+}
+
+hal::Status CanMaster::read_cycle(std::uint64_t now_us, hal::ArmState& out,
+                                  fi::Outbox& tx) noexcept {
+  if (phase_ != Phase::kRunning && phase_ != Phase::kFailSafe)
+    return hal::Status::error(hal::Reason::kNotEnabled);
+  hal::Status st = hal::Status::ok();
+  const bool was_running = phase_ == Phase::kRunning;
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    fi::AxisSupervisor& s = sup_[a];
+    const fi::AxisHealth h = s.end_cycle(now_us);
+    const bool fresh = s.missed_in_a_row() == 0;
+    const std::uint16_t sw = s.feedback().statusword;
+    const fi::DriveState ds = s.state();
+    hal::AxisState& ax = out.axes[a];
+    ax.enabled = ds == fi::DriveState::kOperationEnabled;
+    ax.fault = faulted(ds);
+    ax.following_error = (sw & fi::statusword::kFollowingError) != 0;
+    ax.feedback_fresh = fresh;
+    ax.device_word = sw;
+    if (fresh) hold_[a] = s.feedback().position_actual;
+    hal::Reason r = reason_of(h);
+    if (r == hal::Reason::kNone && fresh) {
+      if (ax.following_error)
+        r = hal::Reason::kFollowingError;
+      else if (!ax.enabled)
+        r = hal::Reason::kDeviceFault;  // left Operation enabled without an EMCY
+    }
+    if (r != hal::Reason::kNone) {
+      // Once stopping, drives leaving Operation enabled is the stop, not a fault.
+      if (was_running) latch(r, a, now_us);
+      st = hal::worst(st, hal::Status::fail_safe(r));
+    } else if (!fresh) {
+      st = hal::worst(st, hal::Status::error(hal::Reason::kMissingFeedback));
+    }
+  }
+  if (bus_fault_) {
+    if (was_running) latch(hal::Reason::kBusOff, 0, now_us);
+    st = hal::worst(st, hal::Status::fail_safe(hal::Reason::kBusOff));
+  }
+  for (int g = 0; g < hal::kGraspers; ++g) {
+    const auto x = static_cast<std::size_t>(2 * g);
+    out.position_m[static_cast<std::size_t>(g)] = {to_metres(cfg_.axes[x], hold_[x]),
+                                                   to_metres(cfg_.axes[x + 1], hold_[x + 1])};
+  }
+  out.stamp_ns = static_cast<std::int64_t>(now_us) * 1000;
+  if (phase_ == Phase::kFailSafe) {
+    // Already stopping: keep reporting, and keep saying why.
+    return hal::Status::fail_safe(fault_.reason != hal::Reason::kNone ? fault_.reason
+                                                                      : hal::Reason::kFaultLatched);
+  }
+  if (st.is_fail_safe() && was_running) {
+    phase_ = Phase::kFailSafe;
+    queue_all(fi::controlword::kQuickStop, tx);  // the stop leaves in this very cycle
+    return hal::Status::fail_safe(fault_.reason);
+  }
+  return st;
+}
+
+hal::Status CanMaster::write_cycle(const hal::ArmCommand& cmd, fi::Outbox& out) noexcept {
+  if (phase_ == Phase::kFailSafe) {
+    queue_all(fi::controlword::kQuickStop, out);
+    return hal::Status::fail_safe(fault_.reason != hal::Reason::kNone ? fault_.reason
+                                                                      : hal::Reason::kFaultLatched);
+  }
+  if (phase_ != Phase::kRunning) return hal::Status::error(hal::Reason::kNotEnabled);
+  std::array<std::int32_t, hal::kAxes> counts{};
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    const hal::Vec2& p = cmd.position_m[a / 2];
+    const hal::Status s = to_counts(cfg_.axes[a], a % 2 == 0 ? p.x : p.y, counts[a]);
+    if (!s) return s;  // nothing queued: the drives keep their last target
+  }
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    fi::CanFrame f;
+    if (fi::encode_rpdo1({cfg_.axes[a].node, fi::controlword::kEnableOperation, counts[a]}, f) ==
+        fi::Result::kOk)
+      out.push(f);
+  }
+  sync(out);
+  return hal::Status::ok();
+}
+
+hal::Status CanMaster::quick_stop(fi::Outbox& out) noexcept {
+  queue_all(fi::controlword::kQuickStop, out);
+  if (phase_ == Phase::kRunning || phase_ == Phase::kEnable) phase_ = Phase::kFailSafe;
+  return hal::Status::ok();
+}
+
+void CanMaster::begin_shutdown(std::uint64_t now_us) noexcept {
+  phase_ = Phase::kShutdown;
+  shutdown_stage_ = 0;
+  phase_start_us_ = now_us;
+  deadline_us_ = now_us + cfg_.shutdown_timeout_us;
+}
+
+// Stage 0: quick stop until no drive is Operation enabled; stage 1: disable
+// voltage until every drive is Switch on disabled (or Fault: no power either);
+// stage 2: NMT pre-operational until every heartbeat says so.
+void CanMaster::step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  int pending = -1;
+  for (std::size_t a = 0; a < hal::kAxes && shutdown_stage_ < 2; ++a) {
+    (void)sup_[a].end_cycle(now_us);
+    const fi::DriveState s = sup_[a].state();
+    const bool fresh = sup_[a].missed_in_a_row() == 0;
+    const bool acked = shutdown_stage_ == 0
+                           ? fresh && s != fi::DriveState::kOperationEnabled
+                           : fresh && (s == fi::DriveState::kSwitchOnDisabled || faulted(s));
+    if (!acked && pending < 0) pending = static_cast<int>(a);
+  }
+  if (shutdown_stage_ == 2) {
+    for (std::size_t a = 0; a < hal::kAxes; ++a)
+      if (sup_[a].heartbeat().state() != fi::NmtState::kPreOperational && pending < 0)
+        pending = static_cast<int>(a);
+    if (pending < 0) {
+      phase_ = Phase::kOff;
+      return;
+    }
+  } else if (pending < 0 && now_us > phase_start_us_) {
+    ++shutdown_stage_;
+    if (shutdown_stage_ == 2) {
+      for (std::size_t a = 0; a < hal::kAxes; ++a) {
+        fi::CanFrame f;
+        if (fi::encode_nmt({fi::NmtCommand::kEnterPreOperational, cfg_.axes[a].node}, f) ==
+            fi::Result::kOk)
+          out.push(f);
+      }
+      return;
+    }
+  }
+  if (now_us > deadline_us_) {
+    static constexpr const char* kWhat[3] = {"shutdown: quick stop not acknowledged",
+                                             "shutdown: disable voltage not acknowledged",
+                                             "shutdown: NMT pre-operational not acknowledged"};
+    fail(kWhat[shutdown_stage_], pending < 0 ? 0 : static_cast<std::size_t>(pending),
+         hal::Reason::kTimeout);
+    return;
+  }
+  if (shutdown_stage_ < 2)
+    queue_all(shutdown_stage_ == 0 ? fi::controlword::kQuickStop : fi::controlword::kDisableVoltage,
+              out);
+}
+
+}  // namespace tissueq::hal_can

@@ -1,0 +1,97 @@
+#pragma once
+// CanMaster against four in-process firmware_if::Drive on the loopback bus.
+// One period: the drives' time advances, the master takes what they sent,
+// then steps (start-up) or runs read_cycle + write_cycle, and its frames go out.
+#include <array>
+#include <functional>
+
+#include "../firmware_if/loopback.hpp"
+#include "tissueq/hal_can/can_master.hpp"
+
+namespace tissueq::hal_can::test {
+
+namespace fi = tissueq::firmware_if;
+
+struct Rig {
+  std::array<fi::Drive, 4> drives;
+  fi::test::Loopback bus;
+  CanMaster m;
+  CanArmConfig cfg;
+  std::function<void()> each_period;  // test hook (fault injection)
+
+  explicit Rig(std::array<std::int32_t, 4> initial = {1000, -2000, 3000, 0})
+      : drives{fi::Drive{{1, initial[0]}}, fi::Drive{{2, initial[1]}}, fi::Drive{{3, initial[2]}},
+               fi::Drive{{4, initial[3]}}} {
+    bus.rx.reserve(4096);
+    for (auto& d : drives) bus.drives.push_back(&d);
+  }
+  void power_on() {
+    for (auto& d : drives) {
+      fi::Outbox o;
+      d.power_on(bus.now_us, o);
+      for (std::size_t i = 0; i < o.size(); ++i) bus.deliver(o[i], &d);
+    }
+  }
+  void feed() {
+    for (const fi::CanFrame& f : bus.rx) m.on_frame(f, bus.now_us);
+    bus.rx.clear();
+  }
+  void send(const fi::Outbox& o) {
+    for (std::size_t i = 0; i < o.size(); ++i) bus.send(o[i]);
+  }
+  // Start-up to kRunning or kFailed (or `max_periods`); the final phase.
+  CanMaster::Phase startup(int max_periods = 20000) {
+    if (!m.configure(cfg)) return CanMaster::Phase::kFailed;
+    power_on();
+    m.begin_startup(bus.now_us);
+    return run(max_periods, CanMaster::Phase::kRunning);
+  }
+  CanMaster::Phase shutdown(int max_periods = 5000) {
+    m.begin_shutdown(bus.now_us);
+    return run(max_periods, CanMaster::Phase::kOff);
+  }
+  CanMaster::Phase run(int max_periods, CanMaster::Phase goal) {
+    for (int i = 0; i < max_periods; ++i) {
+      if (each_period) each_period();
+      feed();
+      fi::Outbox o;
+      const CanMaster::Phase p = m.step(bus.now_us, o);
+      send(o);
+      if (p == goal || p == CanMaster::Phase::kFailed) return p;
+      bus.tick(cfg.period_us);
+    }
+    return m.phase();
+  }
+  // One servo cycle: read the last SYNC's TPDOs, send `cmd`. Returns read's status.
+  hal::Status cycle(const hal::ArmCommand& cmd, hal::ArmState& st, hal::Status* wrote = nullptr) {
+    bus.tick(cfg.period_us);
+    if (each_period) each_period();
+    feed();
+    fi::Outbox tx;
+    const hal::Status r = m.read_cycle(bus.now_us, st, tx);
+    send(tx);
+    fi::Outbox o;
+    const hal::Status w = m.write_cycle(cmd, o);
+    send(o);
+    if (wrote != nullptr) *wrote = w;
+    return r;
+  }
+  // The first cycle after start-up: the enable's last TPDOs are fresh, no tick.
+  hal::Status first(hal::ArmState& st) {
+    fi::Outbox tx;
+    const hal::Status r = m.read_cycle(bus.now_us, st, tx);
+    send(tx);
+    fi::Outbox o;
+    (void)m.write_cycle(hold(st), o);
+    send(o);
+    return r;
+  }
+  // The command that holds every axis where the master last saw it.
+  hal::ArmCommand hold(const hal::ArmState& st) const {
+    hal::ArmCommand c;
+    c.position_m = st.position_m;
+    return c;
+  }
+};
+
+}  // namespace tissueq::hal_can::test
