@@ -13,3 +13,18 @@ tissueq_warnings(test_hil_canopen)
 add_test(NAME hil_canopen
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm.sh $<TARGET_FILE:test_hil_canopen>)
 set_tests_properties(hil_canopen PROPERTIES LABELS hil TIMEOUT 1200 SKIP_RETURN_CODE 77)
+
+# hal_can::CanArm against four emulated drives, run the same way (VM if needed).
+if(TARGET tissueq_hal_can)
+  add_executable(test_hil_can_arm hil_support.cpp test_hil_can_arm.cpp)
+  set_target_properties(test_hil_can_arm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(test_hil_can_arm PRIVATE tissueq::hal_can tissueq::firmware_if_socketcan
+                                                 GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_hil_can_arm PRIVATE
+    TISSUEQ_DRIVE_EMU="$<TARGET_FILE:tissueq-drive-emu>")
+  add_dependencies(test_hil_can_arm tissueq-drive-emu)
+  tissueq_warnings(test_hil_can_arm)
+  add_test(NAME hil_can_arm
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm.sh $<TARGET_FILE:test_hil_can_arm>)
+  set_tests_properties(hil_can_arm PROPERTIES LABELS hil TIMEOUT 1200 SKIP_RETURN_CODE 77)
+endif()

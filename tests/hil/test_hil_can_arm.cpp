@@ -1,0 +1,173 @@
+// hal_can::CanArm on vcan0 against four emulated drives (tissueq-drive-emu):
+// start-up, a move, shutdown, and each injected fault ending in fail-safe or a
+// start-up failure that names the drive. Runs natively or in the VM
+// (run-in-vm.sh); the configuration is generous on timing because the VM is slow.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <ctime>
+#include <string>
+
+#include "hil_support.hpp"
+#include "tissueq/hal_can/can_arm.hpp"
+
+namespace fi = tissueq::firmware_if;
+namespace hal = tissueq::hal;
+using tissueq::hal_can::CanArm;
+using tissueq::hal_can::CanArmConfig;
+using tissueq::hil::Proc;
+
+namespace {
+
+CanArmConfig hil_config() {
+  CanArmConfig c;
+  // 10 ms: under qemu TCG the emulator and the test stall for several ms at a
+  // time (2 ms cycles saw 6 TPDOs missed in a row); a robot PC runs 1 ms.
+  c.period_us = 10000;
+  c.heartbeat_ms = 20;
+  c.heartbeat_timeout_us = 500000;
+  c.max_missed_tpdo = 5;
+  c.boot_timeout_us = 20000000;
+  c.enable_timeout_us = 5000000;
+  c.sdo_timeout_us = 500000;
+  c.fault_reset_cycles = 100;
+  c.shutdown_timeout_us = 5000000;
+  return c;
+}
+
+void sleep_until(std::uint64_t t_us) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t_us / 1000000u);
+  ts.tv_nsec = static_cast<long>((t_us % 1000000u) * 1000u);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+  }
+}
+
+// Runs the servo loop (read, then write) for up to `cycles` periods; `cmd` may
+// change the command. The index of the first fail-safe read (cycles if none).
+template <class F>
+int servo(CanArm& arm, int cycles, hal::ArmState& st, hal::ArmCommand& cmd, F&& on_cycle,
+          hal::Status* first_bad = nullptr) {
+  std::uint64_t next = CanArm::now_us();
+  for (int i = 0; i < cycles; ++i) {
+    next += arm.master().config().period_us;
+    sleep_until(next);
+    const hal::Status r = arm.read(st);
+    if (!r && first_bad != nullptr && first_bad->is_ok()) *first_bad = r;
+    if (r.is_fail_safe()) return i;
+    on_cycle(i, cmd);
+    (void)arm.write(cmd);
+  }
+  return cycles;
+}
+
+struct Started {
+  Proc emu;
+  CanArm arm;
+  hal::ArmState st;
+  hal::ArmCommand cmd;
+  hal::Status enabled;
+  explicit Started(const std::vector<std::string>& faults)
+      : emu(tissueq::hil::emulator("1-4", faults)) {
+    EXPECT_TRUE(arm.configure(tissueq::hil::kIface, hil_config())) << arm.last_error();
+    enabled = arm.enable();
+  }
+  void first_read() {
+    ASSERT_FALSE(arm.read(st).is_fail_safe());
+    cmd.position_m = st.position_m;
+  }
+};
+
+}  // namespace
+
+TEST(HilCanArm, StartupMoveAndCleanShutdown) {
+  Started s({});
+  ASSERT_TRUE(s.enabled) << s.arm.last_error();
+  for (std::size_t a = 0; a < 4; ++a) {
+    EXPECT_EQ(s.arm.master().identity(a).product_code, 0x54510402u);
+    EXPECT_EQ(s.arm.master().identity(a).device_type & 0xFFFFu, 0x0192u);
+  }
+  s.first_read();
+  const hal::ArmCommand start = s.cmd;
+  // Grasper 1 +1 mm in x, grasper 2 -0.5 mm in y, ramped at 4 mm/s (40 um per
+  // 10 ms cycle), then held.
+  hal::Status bad = hal::Status::ok();
+  const int n = servo(
+      s.arm, 100, s.st, s.cmd,
+      [&](int i, hal::ArmCommand& c) {
+        const double f = std::fmin(1.0, (i + 1) / 25.0);
+        c.position_m[0].x = start.position_m[0].x + 0.001 * f;
+        c.position_m[1].y = start.position_m[1].y - 0.0005 * f;
+      },
+      &bad);
+  EXPECT_EQ(n, 100) << hal::to_string(bad.reason);
+  EXPECT_NEAR(s.st.position_m[0].x, start.position_m[0].x + 0.001, 2e-6);
+  EXPECT_NEAR(s.st.position_m[1].y, start.position_m[1].y - 0.0005, 2e-6);
+  EXPECT_NEAR(s.st.position_m[0].y, start.position_m[0].y, 2e-6);
+  for (const hal::AxisState& ax : s.st.axes) EXPECT_TRUE(ax.enabled);
+  const hal::Status off = s.arm.disable();
+  EXPECT_TRUE(off) << s.arm.last_error();
+}
+
+TEST(HilCanArm, HeartbeatStopEndsInFailSafe) {
+  Started s({"--fault", "heartbeat-stop:3"});
+  ASSERT_TRUE(s.enabled) << s.arm.last_error();
+  // Node 3's last heartbeat was its boot-up; the loss is due 500 ms after it at
+  // the latest, i.e. within 50 cycles of 10 ms from here, and read() says so in
+  // the cycle it is due (often the very first: start-up took longer than that).
+  const int n = servo(s.arm, 400, s.st, s.cmd, [&](int i, hal::ArmCommand& c) {
+    if (i == 0) c.position_m = s.st.position_m;  // hold where the axes are
+  });
+  EXPECT_LE(n, 51);
+  EXPECT_EQ(s.arm.master().fault().reason, hal::Reason::kHeartbeatLost);
+  EXPECT_EQ(s.arm.master().fault().node, 3);
+  EXPECT_TRUE(s.arm.write(s.cmd).is_fail_safe());  // stays stopped
+}
+
+TEST(HilCanArm, EmcyEndsInFailSafeInTheCycleAfter) {
+  Started s({"--fault", "emcy:2:0x5530:100"});
+  ASSERT_TRUE(s.enabled) << s.arm.last_error();
+  s.first_read();
+  // The emulator counts SYNCs received in Operation enabled: start-up ends at the
+  // SYNC that enabled the drive, so write i sends SYNC i + 1 and the EMCY comes
+  // with SYNC 101 (write 100); read 101 sees it (+ up to 3 cycles of VM latency).
+  const int n = servo(s.arm, 400, s.st, s.cmd, [](int, hal::ArmCommand&) {});
+  EXPECT_GE(n, 101);
+  EXPECT_LE(n, 104);
+  EXPECT_EQ(s.arm.master().fault().reason, hal::Reason::kDeviceFault);
+  EXPECT_EQ(s.arm.master().fault().node, 2);
+  EXPECT_EQ(s.arm.master().fault().emcy_code, 0x5530);
+}
+
+TEST(HilCanArm, DrivesGoingSilentEndInMissingFeedback) {
+  Started s({});
+  ASSERT_TRUE(s.enabled) << s.arm.last_error();
+  s.first_read();
+  int stopped_at = -1;
+  const int n = servo(s.arm, 400, s.st, s.cmd, [&](int i, hal::ArmCommand&) {
+    if (i == 50) {
+      s.emu.stop();  // power lost on every drive: no TPDO, no heartbeat
+      stopped_at = i;
+    }
+  });
+  // max_missed_tpdo = 5: the 6th cycle without TPDO is fail-safe (+1 for a TPDO
+  // of the last SYNC that may still have arrived).
+  EXPECT_LE(n - stopped_at, 7);
+  EXPECT_EQ(s.arm.master().fault().reason, hal::Reason::kMissingFeedback);
+}
+
+TEST(HilCanArm, DroppedTpdosFailStartupNamingTheDrive) {
+  Started s({"--fault", "drop-tpdo:4:1"});
+  EXPECT_EQ(s.enabled, hal::Status::error(hal::Reason::kTimeout));
+  const std::string e = s.arm.last_error();
+  EXPECT_NE(e.find("drive 4"), std::string::npos) << e;
+  EXPECT_NE(e.find("no_feedback"), std::string::npos) << e;
+}
+
+TEST(HilCanArm, MalformedFramesFailStartupAndAreCounted) {
+  Started s({"--fault", "malformed:1"});
+  EXPECT_FALSE(s.enabled);
+  const std::string e = s.arm.last_error();
+  EXPECT_NE(e.find("drive 1"), std::string::npos) << e;
+  EXPECT_GT(s.arm.master().counters().malformed, 0u);
+}
