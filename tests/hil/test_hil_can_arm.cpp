@@ -128,11 +128,12 @@ TEST(HilCanArm, EmcyEndsInFailSafeInTheCycleAfter) {
   Started s({"--fault", "emcy:2:0x5530:100"});
   ASSERT_TRUE(s.enabled) << s.arm.last_error();
   s.first_read();
-  // The emulator counts SYNCs received in Operation enabled: start-up ends at the
-  // SYNC that enabled the drive, so write i sends SYNC i + 1 and the EMCY comes
-  // with SYNC 101 (write 100); read 101 sees it (+ up to 3 cycles of VM latency).
+  // The emulator sends the EMCY with the 101st SYNC it gets in Operation
+  // enabled. Up to ~100 of those are ours (write i sends SYNC i + 1); under the
+  // VM a few more can be the enable phase's, when the TPDO saying "enabled" came
+  // late. read() sees the EMCY in the cycle after it (+ up to 3 of VM latency).
   const int n = servo(s.arm, 400, s.st, s.cmd, [](int, hal::ArmCommand&) {});
-  EXPECT_GE(n, 101);
+  EXPECT_GE(n, 90);
   EXPECT_LE(n, 104);
   EXPECT_EQ(s.arm.master().fault().reason, hal::Reason::kDeviceFault);
   EXPECT_EQ(s.arm.master().fault().node, 2);
@@ -153,7 +154,11 @@ TEST(HilCanArm, DrivesGoingSilentEndInMissingFeedback) {
   // max_missed_tpdo = 5: the 6th cycle without TPDO is fail-safe (+1 for a TPDO
   // of the last SYNC that may still have arrived).
   EXPECT_LE(n - stopped_at, 7);
-  EXPECT_EQ(s.arm.master().fault().reason, hal::Reason::kMissingFeedback);
+  // Stopping the emulator waits for it to exit, which under the VM can outlast
+  // the heartbeat timeout: then the heartbeat loss is what the next read sees.
+  const hal::Reason r = s.arm.master().fault().reason;
+  EXPECT_TRUE(r == hal::Reason::kMissingFeedback || r == hal::Reason::kHeartbeatLost)
+      << hal::to_string(r);
 }
 
 TEST(HilCanArm, DroppedTpdosFailStartupNamingTheDrive) {
