@@ -34,11 +34,12 @@ add_executable(tissueq
   tissueq/run_output.cpp
   tissueq/episode_frames.cpp
   tissueq/cmd_train.cpp
-  tissueq/cmd_test.cpp)
+  tissueq/cmd_test.cpp
+  tissueq/bench_can.cpp)
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
   tissueq::sim_io tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
-  tissueq::learning_io tissueq::hal_sim tissueq::plot
+  tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                 OUTPUT_VARIABLE TISSUEQ_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

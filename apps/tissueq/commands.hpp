@@ -41,5 +41,7 @@ void register_bench_learner(CLI::App& bench, Registry& reg);
 // `tissueq train` / `tissueq test`: the closed loop on the simulated plant.
 void register_train(CLI::App& root, Registry& reg);
 void register_test(CLI::App& root, Registry& reg);
+// `tissueq bench can`: the CAN arm against emulated drives (bench_can.cpp).
+void register_bench_can(CLI::App& bench, Registry& reg);
 
 }  // namespace tissueq::cli

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   register_bench_learner(*bench, reg);
   register_train(app, reg);
   register_test(app, reg);
+  register_bench_can(*bench, reg);
 
   try {
     app.parse(argc, argv);

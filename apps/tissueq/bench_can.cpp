@@ -1,0 +1,199 @@
+// `tissueq bench can`: the CAN arm's cycle against four emulated drives on a
+// SocketCAN interface (vcan0; in the qemu VM where the kernel has no CAN).
+//   cycle_cpu_us      CPU time (CLOCK_THREAD_CPUTIME_ID) of CanArm::read + write
+//                     in one servo cycle: the controller side of the bus
+//   sync_to_last_tpdo_us  kernel receive stamps (SO_TIMESTAMP, on a second
+//                     socket) from our SYNC to the last of the four TPDO1 it asked for
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <climits>
+#include <cstdio>
+#include <ctime>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/firmware_if/socketcan.hpp"
+#include "tissueq/hal_can/can_arm.hpp"
+
+extern char** environ;
+
+namespace tissueq::cli {
+namespace {
+
+namespace fi = tissueq::firmware_if;
+
+struct CanBenchOptions {
+  std::string iface = "vcan0";
+  std::string emulator;  // default: tissueq-drive-emu next to this program
+  int cycles = 2000;
+  int period_us = 1000;
+  int max_missed = 5;
+  std::string json;
+};
+
+std::uint64_t thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull +
+         static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+std::string sibling(const char* name) {
+  char buf[PATH_MAX] = {};
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  std::string self = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string();
+  const auto slash = self.rfind('/');
+  return (slash == std::string::npos ? std::string(".") : self.substr(0, slash)) + "/" + name;
+}
+
+// The emulator as a child; SIGTERM + wait on scope exit.
+struct Child {
+  pid_t pid = -1;
+  explicit Child(const std::vector<std::string>& argv) {
+    std::vector<char*> a;
+    for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+    a.push_back(nullptr);
+    if (posix_spawn(&pid, a[0], nullptr, nullptr, a.data(), environ) != 0)
+      throw std::runtime_error("bench can: cannot start " + argv[0]);
+  }
+  ~Child() {
+    if (pid > 0) {
+      ::kill(pid, SIGTERM);
+      int st = 0;
+      ::waitpid(pid, &st, 0);
+    }
+  }
+};
+
+nlohmann::json quantiles(std::vector<double> v) {
+  if (v.empty()) return nullptr;
+  std::sort(v.begin(), v.end());
+  auto q = [&](double p) {
+    return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+  };
+  return {{"n", v.size()}, {"p50", q(0.5)}, {"p99", q(0.99)}, {"max", v.back()}};
+}
+
+int run_can(const CanBenchOptions& o) {
+  if (o.cycles < 10) throw UsageError("--cycles: must be >= 10");
+  if (o.period_us < 250) throw UsageError("--period-us: must be >= 250");
+  if (o.max_missed < 0 || o.max_missed > 100) throw UsageError("--max-missed: 0..100");
+  const std::string emu = o.emulator.empty() ? sibling("tissueq-drive-emu") : o.emulator;
+  fi::SocketCan sniff;
+  if (!sniff.open(o.iface.c_str()))
+    throw std::runtime_error("bench can: --iface " + o.iface + ": " + sniff.error());
+  Child child({emu, "--iface", o.iface, "--nodes", "1-4"});
+  hal_can::CanArmConfig cfg;
+  cfg.period_us = static_cast<std::uint32_t>(o.period_us);
+  cfg.heartbeat_timeout_us = 500000;
+  cfg.max_missed_tpdo = static_cast<std::uint8_t>(o.max_missed);
+  cfg.boot_timeout_us = 20000000;
+  cfg.sdo_timeout_us = 500000;
+  hal_can::CanArm arm;
+  if (!arm.configure(o.iface.c_str(), cfg))
+    throw std::runtime_error(std::string("bench can: ") + arm.last_error());
+  const hal::Status en = arm.enable();
+  if (!en)
+    throw std::runtime_error(std::string("bench can: start-up: ") + hal::to_string(en.reason) +
+                             ": " + arm.last_error());
+  hal::ArmState st;
+  hal::ArmCommand cmd;
+  std::vector<double> cpu_us, sync_to_last_us;
+  cpu_us.reserve(static_cast<std::size_t>(o.cycles));
+  sync_to_last_us.reserve(static_cast<std::size_t>(o.cycles));
+  std::uint64_t sync_stamp = 0, last_tpdo = 0;
+  int tpdos = 0, missing = 0;
+  auto drain_sniffer = [&] {
+    fi::CanFrame f;
+    std::uint64_t t = 0;
+    while (sniff.receive(f, t, 0) == 1) {
+      if (f.id == fi::cob::kSync && (f.flags & fi::frame_flag::kError) == 0) {
+        if (sync_stamp != 0 && tpdos == 4)
+          sync_to_last_us.push_back(double(last_tpdo - sync_stamp));
+        sync_stamp = t;
+        tpdos = 0;
+      } else if (f.id > fi::cob::kTpdo1 && f.id <= fi::cob::kTpdo1 + 4 && sync_stamp != 0) {
+        ++tpdos;
+        last_tpdo = t;
+      }
+    }
+  };
+  std::uint64_t next = hal_can::CanArm::now_us();
+  std::string stop_reason;
+  for (int i = 0; i < o.cycles + 1; ++i) {
+    next += cfg.period_us;
+    timespec ts{static_cast<time_t>(next / 1000000u), static_cast<long>((next % 1000000u) * 1000u)};
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
+    }
+    const std::uint64_t c0 = thread_cpu_ns();
+    const hal::Status r = arm.read(st);
+    if (i == 0) cmd.position_m = st.position_m;  // hold where the axes are
+    const hal::Status w = arm.write(cmd);
+    const std::uint64_t c1 = thread_cpu_ns();
+    if (r.is_fail_safe() || w.is_fail_safe()) {
+      char buf[192];
+      arm.master().describe_fault(buf, sizeof buf);
+      stop_reason = buf;
+      break;
+    }
+    if (!r) ++missing;
+    if (i > 0) cpu_us.push_back(static_cast<double>(c1 - c0) / 1000.0);
+    drain_sniffer();
+  }
+  const hal::Status off = arm.disable();
+  if (!stop_reason.empty())
+    throw std::runtime_error("bench can: fail-safe after " + std::to_string(cpu_us.size()) +
+                             " cycles: " + stop_reason);
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  const auto& c = arm.master().counters();
+  nlohmann::json j = {
+      {"bench", "can"},
+      {"iface", o.iface},
+      {"host", host},
+      {"in_vm", std::getenv("TISSUEQ_IN_VM") != nullptr},
+      {"drives", 4},
+      {"period_us", o.period_us},
+      {"cycles", cpu_us.size()},
+      {"cycle_cpu_us", quantiles(cpu_us)},
+      {"sync_to_last_tpdo_us", quantiles(sync_to_last_us)},
+      {"cycles_with_missing_feedback", missing},
+      {"unknown_frames", c.unknown_frames},
+      {"malformed_frames", c.malformed},
+      {"back_pressure", c.back_pressure},
+      {"shutdown_acknowledged", off.is_ok()},
+  };
+  const std::string text = j.dump(2) + "\n";
+  std::cout << text;
+  if (!o.json.empty()) apps::write_file_atomic(o.json, text);
+  return off.is_ok() ? 0 : 1;
+}
+
+}  // namespace
+
+void register_bench_can(CLI::App& bench, Registry& reg) {
+  auto o = std::make_shared<CanBenchOptions>();
+  CLI::App* sub =
+      bench.add_subcommand("can", "CAN arm cycle CPU time and SYNC-to-last-TPDO with the emulator");
+  sub->add_option("--iface", o->iface, "SocketCAN interface")->capture_default_str();
+  sub->add_option("--emulator", o->emulator, "drive emulator (default: next to tissueq)");
+  sub->add_option("--cycles", o->cycles, "servo cycles measured")->capture_default_str();
+  sub->add_option("--period-us", o->period_us, "servo period")->capture_default_str();
+  sub->add_option("--max-missed", o->max_missed, "TPDO misses tolerated in a row")
+      ->capture_default_str();
+  sub->add_option("--json", o->json, "also write the figures to this file");
+  reg.add(sub, [o] { return run_can(*o); });
+}
+
+}  // namespace tissueq::cli
