@@ -4,6 +4,9 @@
 //                     in one servo cycle: the controller side of the bus
 //   sync_to_last_tpdo_us  kernel receive stamps (SO_TIMESTAMP, on a second
 //                     socket) from our SYNC to the last of the four TPDO1 it asked for
+// With --in-process: no socket; the pure CanMaster against four in-process
+// firmware_if::Drive, timing only the master's on_frame + read_cycle +
+// write_cycle (the controller-side decision work, without system calls).
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -23,8 +26,10 @@
 
 #include "commands.hpp"
 #include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/firmware_if/drive.hpp"
 #include "tissueq/firmware_if/socketcan.hpp"
 #include "tissueq/hal_can/can_arm.hpp"
+#include "tissueq/hal_can/can_master.hpp"
 
 extern char** environ;
 
@@ -39,6 +44,7 @@ struct CanBenchOptions {
   int cycles = 2000;
   int period_us = 1000;
   int max_missed = 5;
+  bool in_process = false;
   std::string json;
 };
 
@@ -85,10 +91,103 @@ nlohmann::json quantiles(std::vector<double> v) {
   return {{"n", v.size()}, {"p50", q(0.5)}, {"p99", q(0.99)}, {"max", v.back()}};
 }
 
+// Four in-process drives; frames a drive sends go to the master's queue and the
+// other drives (heartbeats), as the loopback bus of the unit tests.
+struct InProcessBus {
+  std::array<fi::Drive, 4> drives{fi::Drive{{1}}, fi::Drive{{2}}, fi::Drive{{3}}, fi::Drive{{4}}};
+  std::vector<fi::CanFrame> rx;
+  std::uint64_t now_us = 0;
+  void deliver(const fi::Outbox& o, const fi::Drive* from) {
+    for (std::size_t i = 0; i < o.size(); ++i) {
+      rx.push_back(o[i]);
+      for (fi::Drive& d : drives) {
+        if (&d == from) continue;
+        fi::Outbox ignore;
+        d.on_frame(o[i], now_us, ignore);
+      }
+    }
+  }
+  void send(const fi::Outbox& o) {
+    for (std::size_t i = 0; i < o.size(); ++i)
+      for (fi::Drive& d : drives) {
+        fi::Outbox out;
+        d.on_frame(o[i], now_us, out);
+        deliver(out, &d);
+      }
+  }
+  void tick(std::uint64_t us) {
+    now_us += us;
+    for (fi::Drive& d : drives) {
+      fi::Outbox out;
+      d.on_tick(now_us, out);
+      deliver(out, &d);
+    }
+  }
+};
+
+int run_in_process(const CanBenchOptions& o) {
+  InProcessBus bus;
+  bus.rx.reserve(4096);
+  hal_can::CanArmConfig cfg;
+  cfg.period_us = static_cast<std::uint32_t>(o.period_us);
+  hal_can::CanMaster m;
+  if (!m.configure(cfg)) throw UsageError("--period-us: not representable in 0x60C2");
+  for (fi::Drive& d : bus.drives) {
+    fi::Outbox out;
+    d.power_on(0, out);
+    bus.deliver(out, &d);
+  }
+  m.begin_startup(0);
+  for (int i = 0; i < 100000 && m.phase() != hal_can::CanMaster::Phase::kRunning; ++i) {
+    for (const fi::CanFrame& f : bus.rx) m.on_frame(f, bus.now_us);
+    bus.rx.clear();
+    fi::Outbox out;
+    if (m.step(bus.now_us, out) == hal_can::CanMaster::Phase::kFailed)
+      throw std::runtime_error(std::string("bench can: start-up: ") + m.failure_text());
+    bus.send(out);
+    bus.tick(cfg.period_us);
+  }
+  hal::ArmState st;
+  hal::ArmCommand cmd;
+  std::vector<double> cpu_us;
+  cpu_us.reserve(static_cast<std::size_t>(o.cycles));
+  for (int i = 0; i < o.cycles + 1; ++i) {
+    if (i > 0) bus.tick(cfg.period_us);
+    const std::uint64_t c0 = thread_cpu_ns();
+    for (const fi::CanFrame& f : bus.rx) m.on_frame(f, bus.now_us);
+    fi::Outbox tx;
+    const hal::Status r = m.read_cycle(bus.now_us, st, tx);
+    if (i == 0) cmd.position_m = st.position_m;
+    fi::Outbox out;
+    const hal::Status w = m.write_cycle(cmd, out);
+    const std::uint64_t c1 = thread_cpu_ns();
+    if (!r || !w)
+      throw std::runtime_error(std::string("bench can: cycle ") + std::to_string(i) + ": " +
+                               hal::to_string(r.reason));
+    if (i > 0) cpu_us.push_back(static_cast<double>(c1 - c0) / 1000.0);
+    bus.rx.clear();
+    bus.send(out);
+  }
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  nlohmann::json j = {{"bench", "can"},
+                      {"mode", "in_process"},
+                      {"host", host},
+                      {"drives", 4},
+                      {"period_us", o.period_us},
+                      {"cycles", cpu_us.size()},
+                      {"master_cycle_cpu_us", quantiles(cpu_us)}};
+  const std::string text = j.dump(2) + "\n";
+  std::cout << text;
+  if (!o.json.empty()) apps::write_file_atomic(o.json, text);
+  return 0;
+}
+
 int run_can(const CanBenchOptions& o) {
   if (o.cycles < 10) throw UsageError("--cycles: must be >= 10");
   if (o.period_us < 250) throw UsageError("--period-us: must be >= 250");
   if (o.max_missed < 0 || o.max_missed > 100) throw UsageError("--max-missed: 0..100");
+  if (o.in_process) return run_in_process(o);
   const std::string emu = o.emulator.empty() ? sibling("tissueq-drive-emu") : o.emulator;
   fi::SocketCan sniff;
   if (!sniff.open(o.iface.c_str()))
@@ -192,6 +291,8 @@ void register_bench_can(CLI::App& bench, Registry& reg) {
   sub->add_option("--period-us", o->period_us, "servo period")->capture_default_str();
   sub->add_option("--max-missed", o->max_missed, "TPDO misses tolerated in a row")
       ->capture_default_str();
+  sub->add_flag("--in-process", o->in_process,
+                "no socket: the pure master against in-process drives (master CPU time only)");
   sub->add_option("--json", o->json, "also write the figures to this file");
   reg.add(sub, [o] { return run_can(*o); });
 }
