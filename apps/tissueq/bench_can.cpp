@@ -42,7 +42,7 @@ struct CanBenchOptions {
   std::string iface = "vcan0";
   std::string emulator;  // default: tissueq-drive-emu next to this program
   int cycles = 2000;
-  int period_us = 1000;
+  int period_us = 2000;
   int max_missed = 5;
   bool in_process = false;
   std::string json;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "tissueq/firmware_if/bus_load.hpp"
+
 namespace tissueq::hal_can {
 
 namespace {
@@ -31,6 +33,8 @@ hal::Status validate(const CanArmConfig& c) noexcept {
   }
   if (c.period_us == 0 || c.heartbeat_ms == 0 || c.following_error_window == 0) return bad;
   if (c.heartbeat_timeout_us <= static_cast<std::uint32_t>(c.heartbeat_ms) * 1000u) return bad;
+  const double hz = 1.0e6 / static_cast<double>(c.period_us);
+  if (!firmware_if::bus_load(hal::kAxes, hz, c.bitrate).fits) return bad;
   return hal::Status::ok();
 }
 

@@ -59,4 +59,9 @@ TEST(AxisConfig, ValidateNamesBadConfigurations) {
   d = c;
   d.period_us = 0;
   EXPECT_TRUE(bad(d));
+  d = c;
+  d.period_us = 1000;  // 975 bits per 1 ms cycle: 97.5 % of 1 Mbit/s
+  EXPECT_TRUE(bad(d));
+  d.bitrate = 2.0e6;  // 48.75 %
+  EXPECT_TRUE(tissueq::hal_can::validate(d));
 }

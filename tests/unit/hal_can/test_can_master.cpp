@@ -27,8 +27,8 @@ TEST(CanMaster, StartupConfiguresEveryDriveAndEnablesWithoutAJump) {
     // +-0.05 m at 1e6 counts/m, sign +1, offset 0.
     EXPECT_EQ(static_cast<std::int32_t>(d.od().get(0x607D, 1)), -50000);
     EXPECT_EQ(static_cast<std::int32_t>(d.od().get(0x607D, 2)), 50000);
-    // 1000 us = 100 x 10^-5 s.
-    EXPECT_EQ(d.od().get(0x60C2, 1), 100u);
+    // 2000 us = 200 x 10^-5 s.
+    EXPECT_EQ(d.od().get(0x60C2, 1), 200u);
     EXPECT_EQ(static_cast<std::int8_t>(d.od().get(0x60C2, 2)), -5);
     EXPECT_EQ(r.m.identity(a).device_type & 0xFFFFu, 0x0192u);
     EXPECT_EQ(r.m.identity(a).product_code, 0x54510402u);
@@ -69,7 +69,7 @@ TEST(CanMaster, CspMotionReachesTheCommandedCartesianPoint) {
   EXPECT_DOUBLE_EQ(st.position_m[1].y, 0.0005);  // -(0 - 500) / 1e6
   hal::ArmCommand goal;
   goal.position_m = {hal::Vec2{0.002, -0.001}, hal::Vec2{0.0015, 0.003}};
-  // Ramp the setpoint at 0.1 m/s (100 counts per 1 ms cycle), well inside the
+  // Ramp the setpoint at 0.05 m/s (100 counts per 2 ms cycle), well inside the
   // drives' 200000 counts/s.
   hal::ArmCommand sp;
   sp.position_m = st.position_m;

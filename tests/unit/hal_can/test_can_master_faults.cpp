@@ -59,10 +59,11 @@ TEST(CanMasterFaults, HeartbeatLossWithinItsTimeoutPlusOneCycle) {
   p.stop_heartbeat = true;
   t.inject(t.r.drives[2], p);
   // The last heartbeat was at most 20 ms ago; the timeout is 60 ms: loss is
-  // seen between 40 and 60 ms from now, and read() says so in that cycle.
+  // due between 40 and 60 ms from now, i.e. in cycle 20..30 of 2 ms (+1 for
+  // the strict "longer than"), and read() says so in that cycle.
   const int n = t.until_fail_safe(200);
-  EXPECT_GE(n, 40);
-  EXPECT_LE(n, 61);
+  EXPECT_GE(n, 20);
+  EXPECT_LE(n, 31);
   EXPECT_EQ(t.r.m.fault().reason, hal::Reason::kHeartbeatLost);
   EXPECT_EQ(t.r.m.fault().node, 3);
 }

@@ -26,7 +26,10 @@ struct CanArmConfig {
   // Grasper 1 x, y, grasper 2 x, y (hal::ArmState::axes order): nodes 1, 2, 3, 4.
   std::array<AxisConfig, hal::kAxes> axes{AxisConfig{1}, AxisConfig{2}, AxisConfig{3},
                                           AxisConfig{4}};
-  std::uint32_t period_us = 1000;               // servo period: SYNC interval and 0x60C2
+  // Servo period: SYNC interval and 0x60C2. 2 ms (500 Hz): four CSP axes at
+  // 1 kHz would need 97.5 % of a 1 Mbit/s bus (firmware_if::bus_load), refused.
+  std::uint32_t period_us = 2000;
+  double bitrate = 1000000.0;                   // bit/s of the bus, for the bus-load check
   std::uint16_t heartbeat_ms = 20;              // drive heartbeat producer 0x1017
   std::uint32_t heartbeat_timeout_us = 60000;   // master consumer timeout (> heartbeat_ms)
   std::uint8_t max_missed_tpdo = 2;             // consecutive cycles without TPDO1 tolerated
@@ -40,7 +43,8 @@ struct CanArmConfig {
 
 // ok, or error(kInvalidArgument) for: node outside 1..127 or repeated, counts_per_m
 // not finite and > 0, sign not +-1, min_m >= max_m, a limit outside int32 counts,
-// period 0, heartbeat_ms 0 or timeout <= heartbeat period, window 0.
+// period 0, heartbeat_ms 0 or timeout <= heartbeat period, window 0, or a
+// worst-case bus load above firmware_if::kMaxBusLoad (70 %) at period and bitrate.
 hal::Status validate(const CanArmConfig& c) noexcept;
 
 // Metres -> counts. ok; error(kInvalidArgument) for a non-finite value;
