@@ -34,7 +34,10 @@ add_executable(tissueq
   tissueq/run_output.cpp
   tissueq/episode_frames.cpp
   tissueq/cmd_train.cpp
-  tissueq/cmd_test.cpp)
+  tissueq/cmd_test.cpp
+  tissueq/baseline_task.cpp
+  tissueq/cmd_baseline.cpp
+  tissueq/cmd_sweep.cpp)
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
   tissueq::sim_io tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp

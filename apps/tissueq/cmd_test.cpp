@@ -29,6 +29,7 @@ struct TestOptions {
   int actions = 0;  // 0: the scene's N_action
   bool no_video = false;
   bool quiet = false;
+  SessionTuning tuning;
 };
 
 int run_test(const TestOptions& o) {
@@ -47,7 +48,7 @@ int run_test(const TestOptions& o) {
   const std::filesystem::path out(o.out);
   install_interrupt_handler();
 
-  SimSession session(scene);
+  SimSession session(scene, o.tuning);
   // Test with the features it was trained with.
   const learning::LearnerConfig lc =
       learning::config_for(policy, learner_config_for(scene, policy.training.seed));
@@ -150,6 +151,7 @@ void register_test(CLI::App& root, Registry& reg) {
                   "most actions of the test episode (default: the scene's N_action)");
   sub->add_flag("--no-video", o->no_video, "skip episode.avi and frames.png");
   sub->add_flag("--quiet", o->quiet, "no closing line");
+  add_tuning_options(sub, o->tuning);
   reg.add(sub, [o] { return run_test(*o); });
 }
 

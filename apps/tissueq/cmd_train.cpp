@@ -28,6 +28,7 @@ struct TrainOptions {
   int episodes = 0;  // 0: the scene's
   int actions = 0;   // 0: the scene's
   bool quiet = false;
+  SessionTuning tuning;
 };
 
 constexpr std::uint64_t kChunkCycles = 2000;
@@ -43,8 +44,8 @@ int run_train(const TrainOptions& o) {
   install_interrupt_handler();
 
   const auto t0 = std::chrono::steady_clock::now();
-  SimSession session(scene);
-  learning::QLearner learner(learner_config_for(scene, o.seed));
+  SimSession session(scene, o.tuning);
+  learning::QLearner learner(learner_config_for(scene, o.seed, o.tuning));
   auto records = std::make_unique<control::Controller::Records>();
   control::Controller ctl(session.arm(), session.mailbox(), learner, session, *records);
   if (!ctl.configure(session.controller_config(true), session.safety_limits()).is_ok()) {
@@ -146,6 +147,7 @@ void register_train(CLI::App& root, Registry& reg) {
   sub->add_option("--episodes", o->episodes, "override the scene's N_episode");
   sub->add_option("--actions", o->actions, "override the scene's N_action");
   sub->add_flag("--quiet", o->quiet, "no closing line");
+  add_tuning_options(sub, o->tuning);
   reg.add(sub, [o] { return run_train(*o); });
 }
 

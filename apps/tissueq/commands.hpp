@@ -41,5 +41,8 @@ void register_bench_learner(CLI::App& bench, Registry& reg);
 // `tissueq train` / `tissueq test`: the closed loop on the simulated plant.
 void register_train(CLI::App& root, Registry& reg);
 void register_test(CLI::App& root, Registry& reg);
+// `tissueq baseline` (cmd_baseline.cpp) and `tissueq sweep` (cmd_sweep.cpp).
+void register_baseline(CLI::App& root, Registry& reg);
+void register_sweep(CLI::App& root, Registry& reg);
 
 }  // namespace tissueq::cli

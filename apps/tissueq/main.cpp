@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   register_bench_learner(*bench, reg);
   register_train(app, reg);
   register_test(app, reg);
+  register_baseline(app, reg);
+  register_sweep(app, reg);
 
   try {
     app.parse(argc, argv);

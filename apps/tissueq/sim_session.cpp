@@ -24,8 +24,21 @@ constexpr double kMaxStretchM = 0.016;
 
 }  // namespace
 
-SimSession::SimSession(const sim::Scene& scene)
-    : scene_(scene), plant_(scene_), arm_(plant_, clock_), camera_(plant_, clock_) {
+void add_tuning_options(CLI::App* sub, SessionTuning& t) {
+  sub->add_option("--error-scale", t.error_scale_px, "learner feature scale, px (tuning)");
+  sub->add_option("--lr-gain", t.lr_gain, "learning-rate gain (tuning)");
+  sub->add_option("--nlms", t.normalized_step, "normalised TD step 0/1 (tuning)");
+  sub->add_option_function<double>(
+      "--max-stretch-mm", [&t](double mm) { t.max_stretch_m = mm * 1e-3; },
+      "safety stretch cap, mm (tuning)");
+}
+
+SimSession::SimSession(const sim::Scene& scene, const SessionTuning& tuning)
+    : scene_(scene),
+      tuning_(tuning),
+      plant_(scene_),
+      arm_(plant_, clock_),
+      camera_(plant_, clock_) {
   if (!camera_.renderer().ok()) {
     throw std::runtime_error(scene_.source + ": cannot create the OSMesa off-screen context");
   }
@@ -111,14 +124,18 @@ control::SafetyLimits SimSession::safety_limits() const {
     l.workspace[static_cast<std::size_t>(k)].max = {scene_.workspace.max_m[0],
                                                     scene_.workspace.max_m[1]};
   }
-  l.max_stretch_m = kMaxStretchM;
+  l.max_stretch_m = tuning_.max_stretch_m > 0 ? tuning_.max_stretch_m : kMaxStretchM;
   const auto c = controller_config(true);
   l.max_step_m = 1.5 * c.shaper.max_speed_m_s * c.shaper.period_s;
   return l;
 }
 
-learning::LearnerConfig learner_config_for(const sim::Scene& scene, std::uint64_t seed) {
+learning::LearnerConfig learner_config_for(const sim::Scene& scene, std::uint64_t seed,
+                                           const SessionTuning& tuning) {
   learning::LearnerConfig cfg;
+  if (tuning.error_scale_px > 0) cfg.features.error_scale_px = tuning.error_scale_px;
+  if (tuning.lr_gain > 0) cfg.learning_rate.gain = tuning.lr_gain;
+  cfg.normalized_step = tuning.normalized_step != 0;
   cfg.seed = seed;
   cfg.gamma = scene.training.gamma;
   cfg.features.success_reward = scene.training.success_reward;

@@ -10,6 +10,7 @@
 //                  publishes the Observation, then steps the plant
 // Not real-time itself (rendering allocates nothing per frame but OSMesa and
 // OpenCV are not bounded); the controller's cycle it serves is.
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -30,12 +31,25 @@ namespace tissueq::cli {
 using FrameSink =
     std::function<void(const hal::FrameBuffer& frame, const control::Observation& obs)>;
 
+// Overrides of the closed loop's tuning for experiments (0: the default).
+// Every default is documented in docs/reproduction.md with the measurement
+// that chose it; these options exist so that each row there is one command.
+struct SessionTuning {
+  double error_scale_px = 0.0;  // learner's feature scale
+  double lr_gain = 0.0;         // learning-rate gain
+  double max_stretch_m = 0.0;   // safety stretch cap
+  int normalized_step = -1;     // -1: default (on), 0 off, 1 on
+};
+
+// Adds --error-scale, --lr-gain, --max-stretch-mm to a command.
+void add_tuning_options(CLI::App* sub, SessionTuning& t);
+
 class SimSession final : public control::EpisodeHooks, public control::SimulatedTime {
  public:
   // Builds everything for `scene` (allocates, creates the OSMesa context).
   // Throws std::runtime_error naming the scene file when the renderer or the
   // tracker cannot start.
-  explicit SimSession(const sim::Scene& scene);
+  explicit SimSession(const sim::Scene& scene, const SessionTuning& tuning = {});
 
   hal::Status begin_episode(int episode, control::GrasperTargets& start) noexcept override;
   void request_observation(std::int64_t not_before_ns) noexcept override;
@@ -60,6 +74,7 @@ class SimSession final : public control::EpisodeHooks, public control::Simulated
 
  private:
   sim::Scene scene_;
+  SessionTuning tuning_;
   hal::SimClock clock_;
   hal_sim::SimPlant plant_;
   hal_sim::SimArm arm_;
@@ -77,6 +92,7 @@ class SimSession final : public control::EpisodeHooks, public control::Simulated
 };
 
 // The learner's configuration for a scene's training section and a seed.
-learning::LearnerConfig learner_config_for(const sim::Scene& scene, std::uint64_t seed);
+learning::LearnerConfig learner_config_for(const sim::Scene& scene, std::uint64_t seed,
+                                           const SessionTuning& tuning = {});
 
 }  // namespace tissueq::cli

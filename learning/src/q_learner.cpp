@@ -102,6 +102,10 @@ StepResult QLearner::update(const State& s, int a, double r, const State& s_next
   const bool action_ok = a >= 0 && a < kActions;
   if (mode_ == Mode::kTrain && observation_valid && action_ok && finite && !diverged_) {
     out.alpha = alpha();
+    if (cfg_.normalized_step) {
+      const double f2 = dot_in_order(f, f);
+      if (f2 > 1.0) out.alpha /= f2;
+    }
     w_ += (out.alpha * out.td_error) * f;
     out.updated = true;
     const double w_max = w_.cwiseAbs().maxCoeff();

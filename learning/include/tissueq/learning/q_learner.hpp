@@ -36,6 +36,12 @@ struct LearnerConfig {
   // updates stop and StepResult::diverged is set: the weights are then
   // meaningless and the caller should stop training. 0: only the finite check.
   double divergence_limit = 1e9;
+  // Our choice where the paper leaves the step size open: when true, the step
+  // is alpha / max(1, |f|^2) (normalised LMS), so that one transition never
+  // moves Q(s, a) past its TD target (alpha |f|^2 <= alpha < 2). Off by
+  // default (the toy-plant figures of docs/learning.md); the closed loop on the
+  // simulated plant turns it on (docs/reproduction.md).
+  bool normalized_step = false;
 
   // The paper's own form: raw pixel features, alpha = K / (K + n), not cyclical.
   static LearnerConfig paper(double k = 1000.0) noexcept;
