@@ -119,6 +119,7 @@ int run_test(const TestOptions& o) {
                                                          : nlohmann::json(nullptr)},
       {"stopped_by_f17", sum.actions_to_success >= 0},
       {"occluded", sum.occluded},
+      {"retreats", sum.retreats},
       {"success_error_px", success_error_px},
       {"partial", partial},
       {"git_revision", git_revision()},

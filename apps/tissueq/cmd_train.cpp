@@ -107,6 +107,7 @@ int run_train(const TrainOptions& o) {
       {"weights", std::vector<double>(learner.weights().data(), learner.weights().data() + 17)},
       {"occluded", sum.occluded},
       {"updates_halted", sum.updates_halted},
+      {"retreats", sum.retreats},
       {"diverged", sum.diverged},
       {"idp_px",
        {{session.idps()[0].u, session.idps()[0].v}, {session.idps()[1].u, session.idps()[1].v}}},

@@ -11,8 +11,11 @@ namespace {
 
 // The tracker is told where the TTPs are in the first image, as a surgeon
 // would click them: the rest configuration's true projections.
-control::vision::TrackerConfig tracker_config(const std::array<std::array<double, 2>, 2>& at) {
+control::vision::TrackerConfig tracker_config(const std::array<std::array<double, 2>, 2>& at,
+                                              const SessionTuning& t) {
   control::vision::TrackerConfig cfg;
+  if (t.min_area_fraction > 0) cfg.assign.min_area_fraction = t.min_area_fraction;
+  if (t.min_fill_ratio > 0) cfg.assign.min_fill_ratio = t.min_fill_ratio;
   cfg.assign.has_initial = true;
   cfg.assign.initial_px = at;
   return cfg;
@@ -21,6 +24,7 @@ control::vision::TrackerConfig tracker_config(const std::array<std::array<double
 // Safety defaults around the graspers' rest points: at most this far from
 // rest (a cap on tissue strain), inside the scene's workspace box.
 constexpr double kMaxStretchM = 0.016;
+constexpr double kErrorScalePx = 50.0;
 
 }  // namespace
 
@@ -28,6 +32,9 @@ void add_tuning_options(CLI::App* sub, SessionTuning& t) {
   sub->add_option("--error-scale", t.error_scale_px, "learner feature scale, px (tuning)");
   sub->add_option("--lr-gain", t.lr_gain, "learning-rate gain (tuning)");
   sub->add_option("--nlms", t.normalized_step, "normalised TD step 0/1 (tuning)");
+  sub->add_option("--min-area-fraction", t.min_area_fraction, "tracker (tuning)");
+  sub->add_option("--min-fill-ratio", t.min_fill_ratio, "tracker (tuning)");
+  sub->add_option("--retreat", t.retreat, "undo a move that hid a TTP 0/1 (tuning)");
   sub->add_option_function<double>(
       "--max-stretch-mm", [&t](double mm) { t.max_stretch_m = mm * 1e-3; },
       "safety stretch cap, mm (tuning)");
@@ -48,7 +55,8 @@ SimSession::SimSession(const sim::Scene& scene, const SessionTuning& tuning)
     const sim::Pixel p = camera_.renderer().ttp_pixel(plant_.tissue(), t);
     initial_ttp_px_[static_cast<std::size_t>(t)] = {p.u, p.v};
   }
-  tracker_ = std::make_unique<control::vision::TtpTracker>(tracker_config(initial_ttp_px_));
+  tracker_ =
+      std::make_unique<control::vision::TtpTracker>(tracker_config(initial_ttp_px_, tuning_));
   const int w = camera_.width();
   const int h = camera_.height();
   if (!tracker_->configure(w, h).is_ok()) {
@@ -111,6 +119,7 @@ control::ControllerConfig SimSession::controller_config(bool train) const {
   const double period_s = static_cast<double>(plant_.step_ns()) * 1e-9;
   c.shaper = control::limits_for_move(c.step_m, c.move_s, period_s);
   c.observation_timeout_ns = 1'000'000'000;
+  c.retreat_on_occlusion = tuning_.retreat > 0;  // measured worse on c1: off by default
   return c;
 }
 
@@ -133,6 +142,11 @@ control::SafetyLimits SimSession::safety_limits() const {
 learning::LearnerConfig learner_config_for(const sim::Scene& scene, std::uint64_t seed,
                                            const SessionTuning& tuning) {
   learning::LearnerConfig cfg;
+  // The plant's TTPs move 1-3 px per 1 mm action and start 20-65 px from
+  // their IDPs: errors are scaled by 50 px (the toy plant's 200 px left the
+  // weights' random start dominating), and the normalised step keeps the
+  // larger errors met while exploring from diverging (docs/reproduction.md).
+  cfg.features.error_scale_px = kErrorScalePx;
   if (tuning.error_scale_px > 0) cfg.features.error_scale_px = tuning.error_scale_px;
   if (tuning.lr_gain > 0) cfg.learning_rate.gain = tuning.lr_gain;
   cfg.normalized_step = tuning.normalized_step != 0;

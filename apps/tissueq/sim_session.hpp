@@ -35,10 +35,13 @@ using FrameSink =
 // Every default is documented in docs/reproduction.md with the measurement
 // that chose it; these options exist so that each row there is one command.
 struct SessionTuning {
-  double error_scale_px = 0.0;  // learner's feature scale
-  double lr_gain = 0.0;         // learning-rate gain
-  double max_stretch_m = 0.0;   // safety stretch cap
-  int normalized_step = -1;     // -1: default (on), 0 off, 1 on
+  double error_scale_px = 0.0;     // learner's feature scale
+  double lr_gain = 0.0;            // learning-rate gain
+  double max_stretch_m = 0.0;      // safety stretch cap
+  int normalized_step = -1;        // -1: default (on), 0 off, 1 on
+  double min_area_fraction = 0.0;  // tracker: least visible fraction of a TTP
+  double min_fill_ratio = 0.0;     // tracker: least roundness of a TTP blob
+  int retreat = -1;                // undo a move that hid a TTP: -1 default (off), 0 off, 1 on
 };
 
 // Adds --error-scale, --lr-gain, --max-stretch-mm to a command.

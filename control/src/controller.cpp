@@ -124,6 +124,17 @@ bool Controller::decide(const Observation& o, std::int64_t now) noexcept {
       episode_over = true;
     }
   }
+  if (cfg_.retreat_on_occlusion && !episode_over && !valid && have_prev_ && prev_valid_) {
+    // Our choice where the paper only halts learning: a move that hid a TTP is
+    // undone at once. Acting greedily on the frozen last-known state repeats
+    // the same move (the state does not change), pushing the grasper further
+    // over the marker; the sheet is elastic, so the reverse move restores the
+    // view. select() above still ran, so the random stream is unchanged.
+    const auto c = learning::action_components(a_prev_);
+    d.action = learning::action_from_components(-c[0], -c[1], -c[2], -c[3]);
+    d.explored = false;
+    ++summary_.retreats;
+  }
   if (!episode_over) {
     rec.next_action = d.action;
     rec.explored = d.explored;

@@ -45,12 +45,13 @@ class EpisodeHooks {
 };
 
 struct ControllerConfig {
-  bool train = true;              // false: one greedy test episode (epsilon = alpha = 0)
-  int episodes = 10;              // N_episode (training)
-  int actions_per_episode = 200;  // N_action (training)
-  int test_actions = 200;         // most decisions of a test episode
-  bool stop_when_done = true;     // test: end at f17 (greedy still and R > threshold)
-  double step_m = 0.001;          // action step of each grasper
+  bool train = true;                  // false: one greedy test episode (epsilon = alpha = 0)
+  int episodes = 10;                  // N_episode (training)
+  int actions_per_episode = 200;      // N_action (training)
+  int test_actions = 200;             // most decisions of a test episode
+  bool stop_when_done = true;         // test: end at f17 (greedy still and R > threshold)
+  bool retreat_on_occlusion = false;  // undo at once a move after which a TTP was hidden
+  double step_m = 0.001;              // action step of each grasper
   double move_s = 0.05;
   double settle_s = 0.15;
   std::array<hal::Vec2, kTtps> idp_px{};                // IDPs (u, v) in pixels
@@ -71,6 +72,7 @@ struct ControllerSummary {
   std::uint64_t decisions = 0;
   std::uint64_t occluded = 0;            // decisions whose observation was invalid
   std::uint64_t updates_halted = 0;      // TD updates skipped (occlusion)
+  std::uint64_t retreats = 0;            // moves undone because they hid a TTP
   std::int64_t actions_to_success = -1;  // test: decisions until f17 held, -1 if never
   bool success = false;                  // last observation had R > threshold
   double final_error_px = 0.0;
