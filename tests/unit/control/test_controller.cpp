@@ -203,6 +203,36 @@ TEST(Controller, OcclusionHaltsUpdatesButNotActions) {
   EXPECT_EQ(rig.ctl->summary().occluded, static_cast<std::uint64_t>(rig.cam.seq / 4));
 }
 
+TEST(Controller, RetreatUndoesTheMoveThatHidATtp) {
+  for (bool on : {false, true}) {
+    Rig rig(3, true, 2, 30);
+    rig.cam.occlude_every = 4;
+    rig.cfg.retreat_on_occlusion = on;
+    rig.run();
+    const auto rows = rig.drain();
+    ASSERT_EQ(rows.size(), 60u);
+    int retreats = 0, inverse = 0;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      // rows[i].action led to rows[i]'s view; next_action is chosen from it.
+      if (!rows[i].occluded || rows[i - 1].occluded || rows[i].next_action < 0 ||
+          rows[i].episode != rows[i - 1].episode)
+        continue;
+      const auto c = learning::action_components(rows[i].action);
+      const int undo = learning::action_from_components(-c[0], -c[1], -c[2], -c[3]);
+      ++retreats;
+      inverse += rows[i].next_action == undo ? 1 : 0;
+    }
+    ASSERT_GT(retreats, 5);
+    if (on) {
+      EXPECT_EQ(inverse, retreats) << "every newly hidden view undoes the last move";
+      EXPECT_EQ(rig.ctl->summary().retreats, static_cast<std::uint64_t>(retreats));
+    } else {
+      EXPECT_LT(inverse, retreats) << "off: the learner chooses";
+      EXPECT_EQ(rig.ctl->summary().retreats, 0u);
+    }
+  }
+}
+
 TEST(Controller, TrainedThenGreedyTestReachesTheGoalAndStops) {
   // Train with the paper's budget on the linear camera, then test greedily.
   Rig train(7, true, 10, 200);
