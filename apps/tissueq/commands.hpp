@@ -43,5 +43,8 @@ void register_train(CLI::App& root, Registry& reg);
 void register_test(CLI::App& root, Registry& reg);
 // `tissueq bench can`: the CAN arm against emulated drives (bench_can.cpp).
 void register_bench_can(CLI::App& bench, Registry& reg);
+// `tissueq baseline` (cmd_baseline.cpp) and `tissueq sweep` (cmd_sweep.cpp).
+void register_baseline(CLI::App& root, Registry& reg);
+void register_sweep(CLI::App& root, Registry& reg);
 
 }  // namespace tissueq::cli

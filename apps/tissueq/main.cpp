@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   register_train(app, reg);
   register_test(app, reg);
   register_bench_can(*bench, reg);
+  register_baseline(app, reg);
+  register_sweep(app, reg);
 
   try {
     app.parse(argc, argv);
