@@ -15,7 +15,7 @@ control::vision::TrackerConfig tracker_config(const std::array<std::array<double
                                               const SessionTuning& t) {
   control::vision::TrackerConfig cfg;
   if (t.min_area_fraction > 0) cfg.assign.min_area_fraction = t.min_area_fraction;
-  if (t.min_fill_ratio > 0) cfg.assign.min_fill_ratio = t.min_fill_ratio;
+  if (t.min_fill_ratio > 0) cfg.assign.min_fill_fraction = t.min_fill_ratio;
   cfg.assign.has_initial = true;
   cfg.assign.initial_px = at;
   return cfg;

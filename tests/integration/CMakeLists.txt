@@ -1,7 +1,7 @@
 # End-to-end runs of the tissueq binary (label integration).
 find_package(nlohmann_json REQUIRED)
 tissueq_test(test_closed_loop_e2e LABEL integration TIMEOUT 600 SOURCES test_closed_loop_e2e.cpp
-  DEPS nlohmann_json::nlohmann_json)
+  DEPS nlohmann_json::nlohmann_json tissueq::learning_io)
 target_compile_definitions(test_closed_loop_e2e PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
   TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 add_dependencies(test_closed_loop_e2e tissueq)

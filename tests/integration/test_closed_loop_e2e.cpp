@@ -17,6 +17,8 @@
 #include <string>
 #include <thread>
 
+#include "tissueq/learning/policy_file.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -112,10 +114,11 @@ TEST_F(ClosedLoopE2E, TrainThenTestWritesEveryFileAndIsDeterministic) {
 
 TEST_F(ClosedLoopE2E, PolicyForAnotherImageSizeIsOneClearLine) {
   ASSERT_EQ(train("a").rc, 0);
-  auto p = json_of(dir_ / "a" / "policy.json");
-  p["training"]["image_width"] = 320;
-  p["training"]["image_height"] = 240;
-  std::ofstream(dir_ / "small.json") << p.dump(2);
+  // A well-formed policy (valid checksum) that was trained on 320x240 frames.
+  tissueq::learning::Policy p = tissueq::learning::load_policy(dir_ / "a" / "policy.json");
+  p.training.image_width = 320;
+  p.training.image_height = 240;
+  tissueq::learning::save_policy(dir_ / "small.json", p);
   const Outcome t = tissueq("test --scene " + kScene + " --policy " +
                                 (dir_ / "small.json").string() + " --out " + (dir_ / "t").string(),
                             dir_);
