@@ -36,3 +36,17 @@ endforeach()
 if(TISSUEQ_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# `cmake --install build --prefix P` (or `make install`): the libraries, their
+# headers and a CMake package, so that another program can
+# find_package(tissueq) and link tissueq::learning, tissueq::control, ...
+include(CMakePackageConfigHelpers)
+install(EXPORT tissueqTargets NAMESPACE tissueq:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tissueq)
+configure_package_config_file(cmake/tissueqConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/tissueqConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tissueq)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tissueqConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tissueqConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/tissueqConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tissueq)

@@ -1,7 +1,7 @@
 # tissueq — the two commands a user needs:
 #   make demo   install what is missing, build, run the main job
 #   make test   install what is missing, build, run every test (HIL included)
-# Other targets: deps, build, tsan, format, clean.
+# Other targets: deps, build, tsan, install (PREFIX=/usr/local), format, clean.
 
 BUILD      ?= build
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
@@ -16,7 +16,7 @@ DEB_PACKAGES := \
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build demo test tsan format clean
+.PHONY: all deps build demo test tsan install format clean
 
 all: build
 
@@ -52,6 +52,11 @@ tsan: deps
 	cmake --preset tsan >/dev/null
 	cmake --build --preset tsan -j $(JOBS) --target test_control_primitives
 	ctest --preset tsan -R test_control_primitives
+
+# Libraries, headers, binaries and the CMake package (find_package(tissueq)).
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD) --prefix $(PREFIX)
 
 format:
 	find hal control learning sim firmware_if apps tests -name '*.[ch]pp' | xargs clang-format -i

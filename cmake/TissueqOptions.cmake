@@ -41,6 +41,14 @@ function(tissueq_library name)
     endif()
   endif()
   add_library(tissueq::${name} ALIAS tissueq_${name})
+  # Installed and exported as tissueq::<name> (find_package(tissueq)).
+  set_target_properties(tissueq_${name} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS tissueq_${name} EXPORT tissueqTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
 endfunction()
 
 # tissueq_test(name LABEL label SOURCES ... DEPS ...)

@@ -5,3 +5,8 @@ tissueq_test(test_closed_loop_e2e LABEL integration TIMEOUT 600 SOURCES test_clo
 target_compile_definitions(test_closed_loop_e2e PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
   TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 add_dependencies(test_closed_loop_e2e tissueq)
+
+# make install / find_package(tissueq) from another project.
+add_test(NAME package_find_package
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(package_find_package PROPERTIES LABELS integration TIMEOUT 300)

@@ -1,0 +1,34 @@
+// Links the installed learner and executors and runs them once: exit 0 only
+// when the greedy action of a hand-made state and a lockstep run come out right.
+#include <cstdio>
+
+#include "tissueq/control/lockstep_executor.hpp"
+#include "tissueq/learning/q_learner.hpp"
+
+namespace {
+struct Count final : tissueq::control::CycleTask {
+  int n = 0;
+  tissueq::control::CycleOutcome cycle(const tissueq::control::CycleContext&) noexcept override {
+    return ++n == 5 ? tissueq::control::CycleOutcome::kFinished : tissueq::control::CycleOutcome::kContinue;
+  }
+};
+}  // namespace
+
+int main() {
+  using namespace tissueq;
+  learning::QLearner q;
+  learning::Weights w = learning::Weights::Zero();
+  w(0) = 1.0;  // f1 = e_1x * a_1x: moving grasper 1 along +x pays when TTP 1 is left of its IDP
+  q.set_weights(w);
+  learning::State s;
+  s.t[0] = {100, 100};
+  s.d[0] = {150, 100};
+  s.t[1] = s.d[1] = {200, 200};
+  const int a = q.greedy(s);
+  hal::SimClock clock;
+  control::LockstepExecutor ex(clock, nullptr, 1000);
+  Count task;
+  const auto r = ex.run(task, 100);
+  std::printf("greedy action %d, lockstep cycles %llu\n", a, static_cast<unsigned long long>(r.cycles));
+  return (a == learning::action_index(1, 0) && r.cycles == 5) ? 0 : 1;
+}
