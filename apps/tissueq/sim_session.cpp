@@ -9,22 +9,31 @@ namespace tissueq::cli {
 
 namespace {
 
+// Safety defaults around the graspers' rest points: at most this far from
+// rest (a cap on tissue strain), inside the scene's workspace box.
+constexpr double kMaxStretchM = 0.016;
+constexpr double kErrorScalePx = 50.0;
+constexpr double kMinAreaFraction = 0.45;
+constexpr double kMinFillRatio = 0.5;
+
 // The tracker is told where the TTPs are in the first image, as a surgeon
 // would click them: the rest configuration's true projections.
 control::vision::TrackerConfig tracker_config(const std::array<std::array<double, 2>, 2>& at,
                                               const SessionTuning& t) {
   control::vision::TrackerConfig cfg;
+  // The camera looks at the sheet obliquely: a TTP far from it (c2's TTP 2)
+  // images as a blob of about half the usual area and less round, which the
+  // tracker's defaults (0.75, 0.8) flagged as hidden in 1984 of 2010 views of
+  // c2 seed 1 (learning halted all run). At 0.45 / 0.5: 145 views, success.
+  // A half-covered disc's centroid is off by at most 0.42 r, about 2 px here.
+  cfg.assign.min_area_fraction = kMinAreaFraction;
+  cfg.assign.min_fill_ratio = kMinFillRatio;
   if (t.min_area_fraction > 0) cfg.assign.min_area_fraction = t.min_area_fraction;
   if (t.min_fill_ratio > 0) cfg.assign.min_fill_ratio = t.min_fill_ratio;
   cfg.assign.has_initial = true;
   cfg.assign.initial_px = at;
   return cfg;
 }
-
-// Safety defaults around the graspers' rest points: at most this far from
-// rest (a cap on tissue strain), inside the scene's workspace box.
-constexpr double kMaxStretchM = 0.016;
-constexpr double kErrorScalePx = 50.0;
 
 }  // namespace
 
