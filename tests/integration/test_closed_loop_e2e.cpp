@@ -111,18 +111,26 @@ TEST_F(ClosedLoopE2E, TrainThenTestWritesEveryFileAndIsDeterministic) {
 }
 
 TEST_F(ClosedLoopE2E, PolicyForAnotherImageSizeIsOneClearLine) {
-  ASSERT_EQ(train("a").rc, 0);
-  auto p = json_of(dir_ / "a" / "policy.json");
-  p["training"]["image_width"] = 320;
-  p["training"]["image_height"] = 240;
-  std::ofstream(dir_ / "small.json") << p.dump(2);
-  const Outcome t = tissueq("test --scene " + kScene + " --policy " +
-                                (dir_ / "small.json").string() + " --out " + (dir_ / "t").string(),
-                            dir_);
+  // A policy trained on C1 rendered at 320 x 240, tested on C1 at 640 x 480.
+  std::string yaml = slurp(kScene);
+  const auto at = yaml.find("resolution: [640, 480]");
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, 22, "resolution: [320, 240]");
+  std::ofstream(dir_ / "small.yaml") << yaml;
+  ASSERT_EQ(tissueq("train --scene " + (dir_ / "small.yaml").string() +
+                        " --seed 1 --episodes 1 --actions 5 --quiet --out " + (dir_ / "s").string(),
+                    dir_)
+                .rc,
+            0);
+  const Outcome t =
+      tissueq("test --scene " + kScene + " --policy " + (dir_ / "s" / "policy.json").string() +
+                  " --out " + (dir_ / "t").string(),
+              dir_);
   EXPECT_EQ(t.rc, 1);
   EXPECT_EQ(lines(t.err), 1) << t.err;
   EXPECT_NE(t.err.find("320x240"), std::string::npos) << t.err;
   EXPECT_NE(t.err.find("640x480"), std::string::npos) << t.err;
+  EXPECT_FALSE(fs::exists(dir_ / "t" / "summary.json")) << "refused before running";
 }
 
 TEST_F(ClosedLoopE2E, InterruptedTrainingIsMarkedPartialAndWritesNoPolicy) {
