@@ -88,6 +88,31 @@ TEST(QLearner, OneTdUpdateByHand) {
   EXPECT_EQ(l.point().n_action, 101);  // advanced by one action
 }
 
+TEST(QLearner, NormalisedStepDividesAlphaByTheFeatureNormAboveOne) {
+  LearnerConfig cfg = LearnerConfig::paper(1000.0);
+  cfg.normalized_step = true;
+  QLearner l(cfg);
+  l.set_weights(ramp());
+  l.set_point({2, 100});                               // alpha = 1000 / 1500
+  const State s = make_state(100, 100, 200, 200);      // e = (3, -2, 1, 4)
+  const State s_next = make_state(102, 99, 201, 203);  // as in OneTdUpdateByHand
+  const double r = reward(s_next);
+  const StepResult out = l.update(s, 8, r, s_next, true);
+  const double td = r + 0.9 * 0.22 - 1.26;
+  const double f2 = 2 * (9 + 4 + 1 + 16);  // a = 8 moves both graspers: |f|^2 = 2 |e|^2
+  const double alpha = (1000.0 / 1500.0) / f2;
+  EXPECT_NEAR(out.alpha, alpha, 1e-15);
+  const double f[kFeatures] = {3, 0, 0, 3, -2, 0, 0, -2, 1, 0, 0, 1, 4, 0, 0, 4, 0};
+  for (int i = 0; i < kFeatures; ++i)
+    EXPECT_NEAR(l.weights()(i), 0.01 * (i + 1) + alpha * td * f[i], 1e-12) << i;
+  // |f|^2 <= 1 (errors scaled by 10 px: |f|^2 = 0.6): alpha unchanged.
+  cfg.features.error_scale_px = 10.0;
+  QLearner small(cfg);
+  small.set_weights(ramp());
+  small.set_point({2, 100});
+  EXPECT_DOUBLE_EQ(small.update(s, 8, r, s_next, true).alpha, 1000.0 / 1500.0);
+}
+
 TEST(QLearner, InvalidObservationHaltsTheUpdateButNotTheSchedule) {
   QLearner l(LearnerConfig::paper());
   l.set_weights(ramp());
