@@ -7,8 +7,11 @@ build=${1:-build}
 bin="$build/bin"
 out=out/demo
 mkdir -p "$out"
-echo "== train C1 (seed 1): 10 episodes x 200 actions, rendering and tracking included"
-"$bin/tissueq" train --scene scenes/c1.yaml --seed 1 --out "$out/c1/train"
+# Seed 2: a representative success (seed 1 is one of the C1 failures listed in
+# docs/reproduction.md; any seed: SEED=N make demo).
+seed=${SEED:-2}
+echo "== train C1 (seed $seed): 10 episodes x 200 actions, rendering and tracking included"
+"$bin/tissueq" train --scene scenes/c1.yaml --seed "$seed" --out "$out/c1/train"
 echo "== test C1: one greedy episode"
 "$bin/tissueq" test --scene scenes/c1.yaml --policy "$out/c1/train/policy.json" --out "$out/c1/test"
 echo "== realtime loop against cyclictest (1 s, 1 kHz)"
