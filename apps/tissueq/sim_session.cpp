@@ -125,6 +125,10 @@ control::ControllerConfig SimSession::controller_config(bool train) const {
     c.idp_px[static_cast<std::size_t>(t)] = {idps_[static_cast<std::size_t>(t)].u,
                                              idps_[static_cast<std::size_t>(t)].v};
   }
+  for (int t = 0; t < control::kTtps; ++t) {
+    const auto& p = initial_ttp_px_[static_cast<std::size_t>(t)];
+    c.initial_ttp_px[static_cast<std::size_t>(t)] = {p[0], p[1]};
+  }
   const double period_s = static_cast<double>(plant_.step_ns()) * 1e-9;
   c.shaper = control::limits_for_move(c.step_m, c.move_s, period_s);
   c.observation_timeout_ns = 1'000'000'000;

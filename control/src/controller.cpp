@@ -68,6 +68,7 @@ void Controller::start_episode(std::int64_t now) noexcept {
     return;
   }
   targets_ = start;
+  last_ttp_ = cfg_.initial_ttp_px;  // not the previous episode's last view
   shaper_.reset(start);
   safety_.rebase(start);
   if (cfg_.train) learner_.begin_episode(episode_);

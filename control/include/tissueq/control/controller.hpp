@@ -54,7 +54,11 @@ struct ControllerConfig {
   double step_m = 0.001;              // action step of each grasper
   double move_s = 0.05;
   double settle_s = 0.15;
-  std::array<hal::Vec2, kTtps> idp_px{};                // IDPs (u, v) in pixels
+  std::array<hal::Vec2, kTtps> idp_px{};  // IDPs (u, v) in pixels
+  // Where the TTPs are at each episode's start (as a surgeon clicks them; the
+  // tracker is given the same): the learner's state until a TTP is first seen
+  // valid in the episode. Default (0, 0) for callers that do not know.
+  std::array<hal::Vec2, kTtps> initial_ttp_px{};
   std::int64_t observation_timeout_ns = 2'000'000'000;  // no fresh frame this long: fail safe
   ShaperLimits shaper{};                                // from limits_for_move() unless set
 };
