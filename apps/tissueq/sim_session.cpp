@@ -27,7 +27,7 @@ control::vision::TrackerConfig tracker_config(const std::array<std::array<double
   // c2 seed 1 (learning halted all run). At 0.45 / 0.5: 145 views, success.
   // A half-covered disc's centroid is off by at most 0.42 r, about 2 px here.
   cfg.assign.min_area_fraction = kMinAreaFraction;
-  cfg.assign.min_fill_ratio = kMinFillRatio;
+  cfg.assign.min_fill_fraction = kMinFillRatio;
   if (t.min_area_fraction > 0) cfg.assign.min_area_fraction = t.min_area_fraction;
   if (t.min_fill_ratio > 0) cfg.assign.min_fill_fraction = t.min_fill_ratio;
   cfg.assign.has_initial = true;
