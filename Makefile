@@ -43,8 +43,8 @@ build: deps $(BUILD)/build.ninja
 demo: build
 	@bash scripts/demo.sh $(BUILD)
 
-# Every label: unit, integration, hil, fuzz. Then the lock-free primitives again
-# under ThreadSanitizer.
+# The lock-free primitives under ThreadSanitizer first (tsan), then every ctest
+# label of the main build: unit, integration, hil (qemu VM), fuzz.
 test: build tsan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
