@@ -107,64 +107,47 @@ Result encode_sdo_response(std::uint8_t node, const Sdo& m, CanFrame& out) noexc
   }
 }
 
-Result decode_sdo_request(const CanFrame& f, std::uint8_t& node, Sdo& m) noexcept {
-  const Result r = check_frame(f, cob::kSdoRx, node);
+namespace {
+
+// Both directions share one layout: one command specifier carries expedited
+// data (download request / upload response), one only the index and sub-index
+// (upload request / download response), and the abort. The other specifiers
+// 0..6 are segmented or block transfers (unsupported); 7 is no command.
+Result decode_sdo(const CanFrame& f, std::uint32_t cob_base, std::uint8_t data_cs,
+                  SdoCommand data_cmd, std::uint8_t head_cs, SdoCommand head_cmd,
+                  std::uint8_t& node, Sdo& m) noexcept {
+  const Result r = check_frame(f, cob_base, node);
   if (r != Result::kOk) return r;
   const std::uint8_t cs = f.data[0] >> 5;
   m = Sdo{};
-  switch (cs) {
-    case kCcsDownload:
-      m.command = SdoCommand::kDownloadRequest;
-      return read_expedited(f, m);
-    case kCcsUpload:
-      m.command = SdoCommand::kUploadRequest;
-      if ((f.data[0] & 0x1F) != 0) return Result::kReservedBits;
-      read_head(f, m);
-      return zero_tail(f);
-    case kCsAbort:
-      m.command = SdoCommand::kAbort;
-      if ((f.data[0] & 0x1F) != 0) return Result::kReservedBits;
-      read_head(f, m);
-      m.value = get_u32(f.data + 4);
-      return Result::kOk;
-    case 0:
-    case 3:
-    case 5:
-    case 6:
-      return Result::kUnsupported;  // segment, block transfers
-    default:
-      return Result::kBadValue;
+  if (cs == data_cs) {
+    m.command = data_cmd;
+    return read_expedited(f, m);
   }
+  if (cs == head_cs || cs == kCsAbort) {
+    if ((f.data[0] & 0x1F) != 0) return Result::kReservedBits;
+    read_head(f, m);
+    if (cs == head_cs) {
+      m.command = head_cmd;
+      return zero_tail(f);
+    }
+    m.command = SdoCommand::kAbort;
+    m.value = get_u32(f.data + 4);
+    return Result::kOk;
+  }
+  return cs == 7 ? Result::kBadValue : Result::kUnsupported;
+}
+
+}  // namespace
+
+Result decode_sdo_request(const CanFrame& f, std::uint8_t& node, Sdo& m) noexcept {
+  return decode_sdo(f, cob::kSdoRx, kCcsDownload, SdoCommand::kDownloadRequest, kCcsUpload,
+                    SdoCommand::kUploadRequest, node, m);
 }
 
 Result decode_sdo_response(const CanFrame& f, std::uint8_t& node, Sdo& m) noexcept {
-  const Result r = check_frame(f, cob::kSdoTx, node);
-  if (r != Result::kOk) return r;
-  const std::uint8_t cs = f.data[0] >> 5;
-  m = Sdo{};
-  switch (cs) {
-    case kScsUpload:
-      m.command = SdoCommand::kUploadResponse;
-      return read_expedited(f, m);
-    case kScsDownload:
-      m.command = SdoCommand::kDownloadResponse;
-      if ((f.data[0] & 0x1F) != 0) return Result::kReservedBits;
-      read_head(f, m);
-      return zero_tail(f);
-    case kCsAbort:
-      m.command = SdoCommand::kAbort;
-      if ((f.data[0] & 0x1F) != 0) return Result::kReservedBits;
-      read_head(f, m);
-      m.value = get_u32(f.data + 4);
-      return Result::kOk;
-    case 0:
-    case 1:
-    case 5:
-    case 6:
-      return Result::kUnsupported;
-    default:
-      return Result::kBadValue;
-  }
+  return decode_sdo(f, cob::kSdoTx, kScsUpload, SdoCommand::kUploadResponse, kScsDownload,
+                    SdoCommand::kDownloadResponse, node, m);
 }
 
 }  // namespace tissueq::firmware_if

@@ -23,26 +23,13 @@ using namespace tissueq::control::vision;
 
 namespace {
 
-// Marker-coloured pixels within r px of p.
-int marker_pixels(const hal::FrameBuffer& f, sim::Pixel p, int r) {
+// Count and centroid of the marker-coloured pixels within r px of p.
+struct MarkerStats {
   int n = 0;
-  for (int v = std::max(0, static_cast<int>(p.v) - r);
-       v <= std::min(f.height - 1, static_cast<int>(p.v) + r); ++v) {
-    for (int u = std::max(0, static_cast<int>(p.u) - r);
-         u <= std::min(f.width - 1, static_cast<int>(p.u) + r); ++u) {
-      const std::uint8_t* px =
-          f.data + 3 * (static_cast<std::size_t>(v) * static_cast<std::size_t>(f.width) +
-                        static_cast<std::size_t>(u));
-      n += std::memcmp(px, sim::kMarkerRgb.data(), 3) == 0;
-    }
-  }
-  return n;
-}
-
-// Distance of the marker pixels' centroid (within r px of p) to p.
-double marker_centroid_error(const hal::FrameBuffer& f, sim::Pixel p, int r) {
   double su = 0, sv = 0;
-  int n = 0;
+};
+MarkerStats marker_stats(const hal::FrameBuffer& f, sim::Pixel p, int r) {
+  MarkerStats m;
   for (int v = std::max(0, static_cast<int>(p.v) - r);
        v <= std::min(f.height - 1, static_cast<int>(p.v) + r); ++v) {
     for (int u = std::max(0, static_cast<int>(p.u) - r);
@@ -51,12 +38,24 @@ double marker_centroid_error(const hal::FrameBuffer& f, sim::Pixel p, int r) {
           f.data + 3 * (static_cast<std::size_t>(v) * static_cast<std::size_t>(f.width) +
                         static_cast<std::size_t>(u));
       if (std::memcmp(px, sim::kMarkerRgb.data(), 3) == 0) {
-        su += u;
-        sv += v;
-        ++n;
+        m.su += u;
+        m.sv += v;
+        ++m.n;
       }
     }
   }
+  return m;
+}
+
+int marker_pixels(const hal::FrameBuffer& f, sim::Pixel p, int r) {
+  return marker_stats(f, p, r).n;
+}
+
+// Distance of the marker pixels' centroid (within r px of p) to p.
+double marker_centroid_error(const hal::FrameBuffer& f, sim::Pixel p, int r) {
+  const MarkerStats m = marker_stats(f, p, r);
+  const int n = m.n;
+  const double su = m.su, sv = m.sv;
   return n > 0 ? std::hypot(su / n - p.u, sv / n - p.v) : -1.0;
 }
 
