@@ -74,9 +74,13 @@ void SocketCan::close() noexcept {
 
 bool SocketCan::send(const CanFrame& f) noexcept {
   can_frame k{};
-  k.can_id = f.id & ((f.flags & frame_flag::kExtended) ? CAN_EFF_MASK : CAN_SFF_MASK);
+  // Error frames keep their whole class mask (CAN_ERR_MASK, 29 bits): tests
+  // write them raw on vcan to play a controller reporting a bus error.
+  const bool wide = (f.flags & (frame_flag::kExtended | frame_flag::kError)) != 0;
+  k.can_id = f.id & (wide ? CAN_EFF_MASK : CAN_SFF_MASK);
   if (f.flags & frame_flag::kExtended) k.can_id |= CAN_EFF_FLAG;
   if (f.flags & frame_flag::kRemote) k.can_id |= CAN_RTR_FLAG;
+  if (f.flags & frame_flag::kError) k.can_id |= CAN_ERR_FLAG;
   k.len = f.len > 8 ? 8 : f.len;
   std::memcpy(k.data, f.data, 8);
   const ssize_t n = ::write(fd_, &k, sizeof k);
@@ -116,7 +120,9 @@ int SocketCan::receive(CanFrame& f, std::uint64_t& stamp_us, int timeout_us) noe
   if (k.can_id & CAN_EFF_FLAG) f.flags |= frame_flag::kExtended;
   if (k.can_id & CAN_RTR_FLAG) f.flags |= frame_flag::kRemote;
   if (k.can_id & CAN_ERR_FLAG) f.flags |= frame_flag::kError;
-  f.id = k.can_id & ((k.can_id & CAN_EFF_FLAG) ? CAN_EFF_MASK : CAN_SFF_MASK);
+  // Error frames: the id is the error class mask (CAN_ERR_MASK), not an 11-bit id.
+  const bool wide = (k.can_id & (CAN_EFF_FLAG | CAN_ERR_FLAG)) != 0;
+  f.id = k.can_id & (wide ? CAN_EFF_MASK : CAN_SFF_MASK);
   f.len = k.len;  // the kernel guarantees <= 8 for classic frames
   std::memcpy(f.data, k.data, 8);
   stamp_us = realtime_us();

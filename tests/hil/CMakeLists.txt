@@ -16,9 +16,10 @@ set_tests_properties(hil_canopen PROPERTIES LABELS hil TIMEOUT 1200 SKIP_RETURN_
 
 # hal_can::CanArm against four emulated drives, run the same way (VM if needed).
 if(TARGET tissueq_hal_can)
-  add_executable(test_hil_can_arm hil_support.cpp test_hil_can_arm.cpp)
+  add_executable(test_hil_can_arm hil_support.cpp test_hil_can_arm.cpp test_hil_can_log.cpp)
   set_target_properties(test_hil_can_arm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  target_link_libraries(test_hil_can_arm PRIVATE tissueq::hal_can tissueq::firmware_if_socketcan
+  target_link_libraries(test_hil_can_arm PRIVATE tissueq::hal_can tissueq::hal_can_log
+                                                 tissueq::firmware_if_socketcan
                                                  GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_hil_can_arm PRIVATE
     TISSUEQ_DRIVE_EMU="$<TARGET_FILE:tissueq-drive-emu>")

@@ -52,6 +52,10 @@ hal::Status CanArm::configure(const char* iface, const CanArmConfig& cfg) noexce
   return hal::Status::ok();
 }
 
+void CanArm::log_rx(const fi::CanFrame& f, std::uint64_t stamp_us) noexcept {
+  if (log_ != nullptr) (void)log_->push(LoggedFrame{stamp_us, f, false});
+}
+
 void CanArm::drain() noexcept {
   for (int i = 0; i < kMaxRxPerCycle; ++i) {
     fi::CanFrame f;
@@ -61,13 +65,17 @@ void CanArm::drain() noexcept {
       if (r < 0) io_failed_ = true;
       return;
     }
+    log_rx(f, stamp);
     master_.on_frame(f, now_us());
   }
 }
 
 hal::Status CanArm::flush(fi::Outbox& out) noexcept {
   for (std::size_t i = 0; i < out.size(); ++i) {
-    if (bus_.send(out[i])) continue;
+    if (bus_.send(out[i])) {
+      if (log_ != nullptr) (void)log_->push(LoggedFrame{fi::realtime_us(), out[i], true});
+      continue;
+    }
     const int e = bus_.last_errno();
     if (e == ENOBUFS || e == EAGAIN) {
       ++master_.counters().back_pressure;
@@ -93,7 +101,10 @@ hal::Status CanArm::run_until(bool shutdown) noexcept {
       std::uint64_t stamp = 0;
       const int r = bus_.receive(f, stamp, static_cast<int>(next - t));
       if (r < 0) return hal::Status::error(hal::Reason::kIoError);
-      if (r > 0) master_.on_frame(f, now_us());
+      if (r > 0) {
+        log_rx(f, stamp);
+        master_.on_frame(f, now_us());
+      }
     }
     next += period;
     fi::Outbox out;

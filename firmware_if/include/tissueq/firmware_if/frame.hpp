@@ -12,7 +12,7 @@
 namespace tissueq::firmware_if {
 
 struct CanFrame {
-  std::uint32_t id = 0;    // 11-bit COB-ID (0..0x7FF) for CANopen frames
+  std::uint32_t id = 0;    // 11-bit COB-ID (0..0x7FF); 29 bits if extended; error class if error
   std::uint8_t len = 0;    // data length 0..8
   std::uint8_t flags = 0;  // FrameFlag bits
   std::uint8_t reserved0 = 0;

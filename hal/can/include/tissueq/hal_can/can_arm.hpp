@@ -17,6 +17,7 @@
 #include "tissueq/firmware_if/socketcan.hpp"
 #include "tissueq/hal/arm.hpp"
 #include "tissueq/hal_can/can_master.hpp"
+#include "tissueq/hal_can/frame_log.hpp"
 
 namespace tissueq::hal_can {
 
@@ -57,6 +58,14 @@ class CanArm final : public hal::Arm {
   // error(kIoError): another send error.
   hal::Status write(const hal::ArmCommand& cmd) noexcept override;
 
+  // Every frame sent (stamped with CLOCK_REALTIME after the write succeeded) and
+  // every frame received, error frames included (stamped with the kernel's
+  // SO_TIMESTAMP), in start-up, cycles and shutdown, is pushed into `log`
+  // (nullptr: off, the default). Real-time safe: the push never blocks; a full
+  // ring drops the frame and counts it (log->dropped()). Set it before
+  // enable(); `log` must outlive the arm or be reset to nullptr.
+  void set_frame_log(FrameLog* log) noexcept { log_ = log; }
+
   const CanMaster& master() const noexcept { return master_; }
   // The last start-up/shutdown failure or socket error; "" if none.
   const char* last_error() const noexcept;
@@ -68,12 +77,14 @@ class CanArm final : public hal::Arm {
  private:
   hal::Status flush(fi::Outbox& out) noexcept;
   void drain() noexcept;
+  void log_rx(const fi::CanFrame& f, std::uint64_t stamp_us) noexcept;
   hal::Status run_until(bool shutdown) noexcept;
 
   fi::SocketCan bus_;
   CanMaster master_;
   bool configured_ = false;
   bool io_failed_ = false;
+  FrameLog* log_ = nullptr;
 };
 
 }  // namespace tissueq::hal_can
