@@ -20,6 +20,16 @@ target_include_directories(tissueq_plot SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(tissueq_plot PUBLIC tissueq::appkit ${OpenCV_LIBS})
 tissueq_warnings(tissueq_plot)
 
+# `tissueq run`'s configuration loader and the cross-thread sim plant, in a
+# library so that the unit tests link them (tests/unit/apps).
+find_package(yaml-cpp REQUIRED)
+add_library(tissueq_run STATIC tissueq/run_config.cpp tissueq/plant_link.cpp)
+add_library(tissueq::run ALIAS tissueq_run)
+target_include_directories(tissueq_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
+target_link_libraries(tissueq_run PUBLIC tissueq::hal_can tissueq::hal_sim tissueq::control
+  tissueq::firmware_if PRIVATE yaml-cpp)
+tissueq_warnings(tissueq_run)
+
 add_executable(tissueq
   tissueq/main.cpp
   tissueq/cmd_bench.cpp
@@ -38,11 +48,12 @@ add_executable(tissueq
   tissueq/bench_can.cpp
   tissueq/baseline_task.cpp
   tissueq/cmd_baseline.cpp
-  tissueq/cmd_sweep.cpp)
-find_package(yaml-cpp REQUIRED)
+  tissueq/cmd_sweep.cpp
+  tissueq/cmd_run.cpp
+  tissueq/run_report.cpp)
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
   tissueq::sim_io tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
-  tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can
+  tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can tissueq::run
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                 OUTPUT_VARIABLE TISSUEQ_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

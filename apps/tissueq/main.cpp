@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   register_bench_can(*bench, reg);
   register_baseline(app, reg);
   register_sweep(app, reg);
+  register_run(app, reg);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,227 @@
+#include "plant_link.hpp"
+
+#include <pthread.h>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace tissueq::cli {
+
+// ---- PlantThread ----
+
+PlantThread::PlantThread(const sim::Scene& scene, GrasperSource source,
+                         std::int64_t max_catch_up_ns)
+    : plant_(scene),
+      sim_arm_(plant_, clock_),
+      source_(source),
+      max_catch_up_ns_(max_catch_up_ns),
+      period_ns_(plant_.step_ns()) {
+  plant_.reset();
+  (void)sim_arm_.enable();
+  // The first state, so the cycle's first read() has one.
+  hal::ArmState st;
+  (void)sim_arm_.read(st);
+  plant_states_.publish(st);
+}
+
+PlantThread::~PlantThread() {
+  stop();
+}
+
+std::array<hal::Vec2, hal::kGraspers> PlantThread::home() const noexcept {
+  return {plant_.tissue().grasper_home(0), plant_.tissue().grasper_home(1)};
+}
+
+void PlantThread::step_once(std::int64_t now_ns) {
+  hal::ArmState st;
+  bool publish = false;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    const std::uint64_t want = reset_requested_.load(std::memory_order_acquire);
+    if (want != reset_done_) {
+      plant_.reset();
+      reset_done_ = want;
+      ++stats_.resets;
+    }
+    if (source_ == GrasperSource::kCommands) {
+      hal::ArmCommand cmd;
+      if (commands_.take(cmd) && !sim_arm_.write(cmd).is_ok()) ++stats_.rejected;
+    } else {
+      hal::ArmState measured;
+      if (arm_states_.take(measured)) plant_.tissue().set_grasper_positions(measured.position_m);
+    }
+    std::int64_t dt = last_ns_ == 0 ? period_ns_ : now_ns - last_ns_;
+    if (dt > max_catch_up_ns_) {
+      stats_.lag_ns += dt - max_catch_up_ns_;
+      dt = max_catch_up_ns_;
+    }
+    last_ns_ = now_ns;
+    if (dt > 0 && plant_.advance(dt).is_fail_safe()) stats_.failed = true;
+    ++stats_.steps;
+    if (source_ == GrasperSource::kCommands) {
+      (void)sim_arm_.read(st);  // fail_safe is carried by the axes' fault bits
+      publish = true;
+    }
+  }
+  if (publish) plant_states_.publish(st);
+}
+
+void PlantThread::run() {
+  pthread_setname_np(pthread_self(), "tq-plant");
+  std::int64_t next = clock_.now_ns();
+  while (!stop_.load(std::memory_order_acquire)) {
+    next += period_ns_;
+    const std::int64_t now = clock_.now_ns();
+    // Far behind (a slow machine, a long render holding the lock): start the
+    // schedule again from now instead of running a burst of short steps.
+    if (now - next > 10 * period_ns_) next = now;
+    (void)clock_.sleep_until(next);
+    step_once(clock_.now_ns());
+  }
+}
+
+void PlantThread::start() {
+  if (thread_.joinable()) return;
+  stop_.store(false, std::memory_order_release);
+  last_ns_ = 0;
+  thread_ = std::thread([this] { run(); });
+}
+
+void PlantThread::stop() {
+  stop_.store(true, std::memory_order_release);
+  if (thread_.joinable()) thread_.join();
+}
+
+bool PlantThread::snapshot(sim::Tissue& out, std::int64_t& stamp_ns, std::uint64_t& epoch) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (reset_done_ != reset_requested_.load(std::memory_order_acquire)) return false;
+  out = plant_.tissue();  // same grid: the vectors keep their storage
+  stamp_ns = clock_.now_ns();
+  epoch = reset_done_;
+  return true;
+}
+
+PlantStats PlantThread::stats() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return stats_;
+}
+
+// ---- SimLinkArm ----
+
+SimLinkArm::SimLinkArm(PlantThread& plant, std::int64_t stale_ns) noexcept
+    : plant_(plant), stale_ns_(stale_ns) {}
+
+hal::Status SimLinkArm::enable() noexcept {
+  enabled_ = true;
+  quick_stopped_ = false;
+  return hal::Status::ok();
+}
+
+hal::Status SimLinkArm::disable() noexcept {
+  enabled_ = false;
+  return hal::Status::ok();
+}
+
+hal::Status SimLinkArm::quick_stop() noexcept {
+  quick_stopped_ = true;
+  return hal::Status::ok();
+}
+
+hal::Status SimLinkArm::read(hal::ArmState& out) noexcept {
+  hal::ArmState st;
+  const bool fresh = plant_.plant_states().take(st);
+  if (fresh) {
+    last_ = st;
+    have_state_ = true;
+  }
+  if (!have_state_) return hal::Status::error(hal::Reason::kNotEnabled);
+  out = last_;
+  bool fault = false;
+  for (auto& a : out.axes) {
+    a.feedback_fresh = fresh;
+    a.enabled = a.enabled && enabled_;
+    fault = fault || a.fault;
+  }
+  if (fault) return hal::Status::fail_safe(hal::Reason::kDeviceFault);
+  if (clock_.now_ns() - last_.stamp_ns > stale_ns_)
+    return hal::Status::error(hal::Reason::kMissingFeedback);
+  return hal::Status::ok();
+}
+
+hal::Status SimLinkArm::write(const hal::ArmCommand& cmd) noexcept {
+  if (!enabled_ || quick_stopped_) return hal::Status::error(hal::Reason::kNotEnabled);
+  const auto& w = plant_.scene().workspace;
+  for (const hal::Vec2& p : cmd.position_m) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+      return hal::Status::error(hal::Reason::kInvalidArgument);
+    if (p.x < w.min_m[0] || p.x > w.max_m[0] || p.y < w.min_m[1] || p.y > w.max_m[1])
+      return hal::Status::error(hal::Reason::kOutOfRange);
+  }
+  plant_.commands().publish(cmd);
+  return hal::Status::ok();
+}
+
+// ---- ArmStateTap ----
+
+hal::Status ArmStateTap::read(hal::ArmState& out) noexcept {
+  const hal::Status st = inner_.read(out);
+  last_ = out;
+  has_state_ = true;
+  if (out_ != nullptr) out_->publish(out);
+  return st;
+}
+
+// ---- PlantCamera ----
+
+PlantCamera::PlantCamera(PlantThread& plant, double fps)
+    : plant_(plant),
+      frame_ns_(static_cast<std::int64_t>(std::llround(1e9 / fps))),
+      snapshot_(plant.scene()),
+      renderer_(plant.scene()) {
+  if (!renderer_.ok()) {
+    throw std::runtime_error(plant.scene().source +
+                             ": camera sim: cannot create the OSMesa off-screen context");
+  }
+}
+
+hal::Status PlantCamera::grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept {
+  const std::int64_t now = clock_.now_ns();
+  if (next_ns_ == 0 || now - next_ns_ > frame_ns_) next_ns_ = now;  // no bursts after a stall
+  (void)clock_.sleep_until(next_ns_);
+  next_ns_ += frame_ns_;
+  const std::int64_t give_up = clock_.now_ns() + 200'000'000;
+  for (;;) {
+    std::int64_t stamp = 0;
+    std::uint64_t epoch = 0;
+    if (plant_.snapshot(snapshot_, stamp, epoch)) {
+      const hal::Status st = renderer_.render(snapshot_, buf, sim::RenderOptions{});
+      if (!st.is_ok()) return st;
+      // A reset requested while rendering: this frame shows the old episode.
+      if (plant_.requested_epoch() == epoch) {
+        info.stamp_ns = stamp;
+        info.sequence = ++sequence_;
+        return hal::Status::ok();
+      }
+    }
+    if (clock_.now_ns() > give_up) return hal::Status::error(hal::Reason::kTimeout);
+    (void)clock_.sleep_until(clock_.now_ns() + 1'000'000);
+  }
+}
+
+// ---- PacedCamera ----
+
+PacedCamera::PacedCamera(std::unique_ptr<hal::Camera> inner, double fps)
+    : inner_(std::move(inner)), frame_ns_(static_cast<std::int64_t>(std::llround(1e9 / fps))) {}
+
+hal::Status PacedCamera::grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept {
+  const std::int64_t now = clock_.now_ns();
+  if (next_ns_ == 0 || now - next_ns_ > frame_ns_) next_ns_ = now;
+  (void)clock_.sleep_until(next_ns_);
+  next_ns_ += frame_ns_;
+  const hal::Status st = inner_->grab(buf, info);
+  if (st.is_ok()) info.stamp_ns = clock_.now_ns();
+  return st;
+}
+
+}  // namespace tissueq::cli

@@ -1,0 +1,365 @@
+// Run configuration YAML -> RunConfig, with one-line errors naming file, line
+// and field (the same style as the scene files, sim/src/scene_io.cpp).
+#include "run_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+
+#include "tissueq/firmware_if/bus_load.hpp"
+
+namespace tissueq::cli {
+
+const char* to_string(ArmBackend b) noexcept {
+  return b == ArmBackend::kCan ? "can" : "sim";
+}
+const char* to_string(CameraBackend b) noexcept {
+  switch (b) {
+    case CameraBackend::kSim:
+      return "sim";
+    case CameraBackend::kV4l2:
+      return "v4l2";
+    case CameraBackend::kVideo:
+      return "video";
+    case CameraBackend::kImages:
+      return "images";
+  }
+  return "?";
+}
+const char* to_string(PolicyMode m) noexcept {
+  return m == PolicyMode::kTrain ? "train" : "greedy";
+}
+
+namespace {
+
+class Parser {
+ public:
+  explicit Parser(std::string source) : source_(std::move(source)) {
+    base_ = std::filesystem::path(source_).parent_path();
+  }
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& field,
+                         const std::string& what) const {
+    const int line = at.IsDefined() ? at.Mark().line + 1 : 0;
+    throw RunConfigError(source_ + ":" + std::to_string(line) + ": " + field + ": " + what);
+  }
+
+  YAML::Node child(const YAML::Node& parent, const char* key, const std::string& field,
+                   bool required) const {
+    if (!parent.IsMap()) fail(parent, field, "expected a mapping");
+    YAML::Node n = parent[key];
+    if (!n.IsDefined() || n.IsNull()) {
+      if (required) fail(parent, field, "missing");
+      return YAML::Node(YAML::NodeType::Undefined);
+    }
+    return n;
+  }
+
+  void only_keys(const YAML::Node& map, const std::string& field,
+                 std::initializer_list<const char*> keys) const {
+    if (!map.IsMap()) fail(map, field.empty() ? "(top level)" : field, "expected a mapping");
+    for (const auto& kv : map) {
+      const auto name = kv.first.as<std::string>();
+      bool known = false;
+      for (const char* k : keys) known = known || name == k;
+      if (!known) fail(kv.first, field.empty() ? name : field + "." + name, "unknown field");
+    }
+  }
+
+  double number(const YAML::Node& n, const std::string& field) const {
+    double v = 0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
+      fail(n, field, "expected a finite number, got '" + (n.IsScalar() ? n.Scalar() : "") + "'");
+    return v;
+  }
+
+  // An integer in [lo, hi].
+  std::int64_t integer(const YAML::Node& n, const std::string& field, std::int64_t lo,
+                       std::int64_t hi) const {
+    const double v = number(n, field);
+    if (v != std::floor(v)) fail(n, field, "expected an integer, got '" + n.Scalar() + "'");
+    if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
+      fail(n, field,
+           "expected " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + n.Scalar());
+    return static_cast<std::int64_t>(v);
+  }
+
+  bool boolean(const YAML::Node& n, const std::string& field) const {
+    bool b = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b))
+      fail(n, field, "expected true or false, got '" + (n.IsScalar() ? n.Scalar() : "") + "'");
+    return b;
+  }
+
+  std::string text(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar() || n.Scalar().empty()) fail(n, field, "expected a non-empty string");
+    return n.Scalar();
+  }
+
+  // A path relative to the configuration's folder.
+  std::string path(const YAML::Node& n, const std::string& field) const {
+    const std::filesystem::path p(text(n, field));
+    return (p.is_absolute() || base_.empty() ? p : base_ / p).lexically_normal().string();
+  }
+
+  template <typename F>
+  void opt(const YAML::Node& parent, const char* key, const std::string& field, F&& set) const {
+    const YAML::Node n = child(parent, key, field, false);
+    if (n.IsDefined()) set(n, field);
+  }
+
+  RunConfig parse(const YAML::Node& root);
+
+ private:
+  void parse_arm(const YAML::Node& n, ArmSection& a);
+  void parse_axis(const YAML::Node& n, const std::string& f, hal_can::AxisConfig& ax);
+  void parse_camera(const YAML::Node& n, CameraSection& c);
+  void parse_policy(const YAML::Node& n, PolicySection& p);
+  void parse_realtime(const YAML::Node& n, RealtimeSection& r);
+  void parse_tracker(const YAML::Node& n, TrackerSection& t);
+
+  std::string source_;
+  std::filesystem::path base_;
+};
+
+constexpr std::int64_t kU32 = std::numeric_limits<std::uint32_t>::max();
+constexpr std::int64_t kI32Min = std::numeric_limits<std::int32_t>::min();
+constexpr std::int64_t kI32Max = std::numeric_limits<std::int32_t>::max();
+
+void Parser::parse_axis(const YAML::Node& n, const std::string& f, hal_can::AxisConfig& ax) {
+  only_keys(n, f, {"node", "counts_per_m", "sign", "offset_counts", "min_m", "max_m"});
+  ax.node =
+      static_cast<std::uint8_t>(integer(child(n, "node", f + ".node", true), f + ".node", 1, 127));
+  opt(n, "counts_per_m", f + ".counts_per_m", [&](const YAML::Node& v, const std::string& g) {
+    ax.counts_per_m = number(v, g);
+    if (ax.counts_per_m <= 0) fail(v, g, "expected > 0, got " + v.Scalar());
+  });
+  opt(n, "sign", f + ".sign", [&](const YAML::Node& v, const std::string& g) {
+    ax.sign = static_cast<int>(integer(v, g, -1, 1));
+    if (ax.sign == 0) fail(v, g, "expected 1 or -1, got 0");
+  });
+  opt(n, "offset_counts", f + ".offset_counts", [&](const YAML::Node& v, const std::string& g) {
+    ax.offset_counts = static_cast<std::int32_t>(integer(v, g, kI32Min, kI32Max));
+  });
+  opt(n, "min_m", f + ".min_m",
+      [&](const YAML::Node& v, const std::string& g) { ax.min_m = number(v, g); });
+  opt(n, "max_m", f + ".max_m",
+      [&](const YAML::Node& v, const std::string& g) { ax.max_m = number(v, g); });
+  if (ax.min_m >= ax.max_m) fail(n, f, "min_m must be below max_m");
+}
+
+void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
+  only_keys(n, "arm",
+            {"backend", "iface", "bitrate", "period_us", "heartbeat_ms", "heartbeat_timeout_us",
+             "max_missed_tpdo", "following_error_window", "sdo_timeout_us", "boot_timeout_us",
+             "enable_timeout_us", "shutdown_timeout_us", "axes"});
+  const YAML::Node b = child(n, "backend", "arm.backend", true);
+  const std::string kind = text(b, "arm.backend");
+  if (kind == "sim") {
+    a.backend = ArmBackend::kSim;
+    for (const char* k : {"iface", "axes", "bitrate", "period_us"})
+      if (n[k].IsDefined()) fail(n[k], std::string("arm.") + k, "only for backend can");
+    return;
+  }
+  if (kind != "can") fail(b, "arm.backend", "expected sim or can, got '" + kind + "'");
+  a.backend = ArmBackend::kCan;
+  hal_can::CanArmConfig& c = a.can;
+  a.iface = text(child(n, "iface", "arm.iface", true), "arm.iface");
+  auto u32 = [&](const char* key, std::int64_t lo, auto& dst) {
+    opt(n, key, std::string("arm.") + key, [&](const YAML::Node& v, const std::string& g) {
+      using T = std::remove_reference_t<decltype(dst)>;
+      dst = static_cast<T>(
+          integer(v, g, lo, std::min<std::int64_t>(kU32, std::numeric_limits<T>::max())));
+    });
+  };
+  opt(n, "bitrate", "arm.bitrate", [&](const YAML::Node& v, const std::string& g) {
+    c.bitrate = number(v, g);
+    if (c.bitrate < 10000 || c.bitrate > 1000000)
+      fail(v, g, "expected 10000..1000000 bit/s (classic CAN), got " + v.Scalar());
+  });
+  u32("period_us", 100, c.period_us);
+  u32("heartbeat_ms", 1, c.heartbeat_ms);
+  u32("heartbeat_timeout_us", 1, c.heartbeat_timeout_us);
+  u32("max_missed_tpdo", 0, c.max_missed_tpdo);
+  u32("following_error_window", 1, c.following_error_window);
+  u32("sdo_timeout_us", 1000, c.sdo_timeout_us);
+  u32("boot_timeout_us", 1000, c.boot_timeout_us);
+  u32("enable_timeout_us", 1000, c.enable_timeout_us);
+  u32("shutdown_timeout_us", 1000, c.shutdown_timeout_us);
+  if (c.heartbeat_timeout_us <= static_cast<std::uint32_t>(c.heartbeat_ms) * 1000U)
+    fail(child(n, "heartbeat_timeout_us", "arm.heartbeat_timeout_us", false).IsDefined()
+             ? n["heartbeat_timeout_us"]
+             : n,
+         "arm.heartbeat_timeout_us", "must exceed heartbeat_ms (one heartbeat period)");
+  const YAML::Node axes = child(n, "axes", "arm.axes", true);
+  if (!axes.IsSequence() || axes.size() != static_cast<std::size_t>(hal::kAxes))
+    fail(axes, "arm.axes", "expected a list of 4 axes (grasper 1 x, y, grasper 2 x, y)");
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    const std::string f = "arm.axes[" + std::to_string(i) + "]";
+    parse_axis(axes[i], f, c.axes[i]);
+    for (std::size_t k = 0; k < i; ++k)
+      if (c.axes[k].node == c.axes[i].node)
+        fail(axes[i]["node"], f + ".node",
+             "node " + std::to_string(c.axes[i].node) + " already used by arm.axes[" +
+                 std::to_string(k) + "]");
+  }
+  const firmware_if::BusLoad load = firmware_if::bus_load(hal::kAxes, 1e6 / c.period_us, c.bitrate);
+  if (!load.fits) {
+    const YAML::Node at = n["period_us"].IsDefined() ? n["period_us"] : n;
+    fail(at, "arm.period_us", load.message);
+  }
+  if (!hal_can::validate(c).is_ok()) fail(n, "arm", "rejected by the CAN arm's checks");
+}
+
+void Parser::parse_camera(const YAML::Node& n, CameraSection& c) {
+  only_keys(n, "camera", {"backend", "device", "path", "fps", "initial_ttp_px"});
+  const YAML::Node b = child(n, "backend", "camera.backend", true);
+  const std::string kind = text(b, "camera.backend");
+  if (kind == "sim") {
+    c.backend = CameraBackend::kSim;
+  } else if (kind == "v4l2") {
+    c.backend = CameraBackend::kV4l2;
+    c.source = text(child(n, "device", "camera.device", true), "camera.device");
+  } else if (kind == "video" || kind == "images") {
+    c.backend = kind == "video" ? CameraBackend::kVideo : CameraBackend::kImages;
+    c.source = path(child(n, "path", "camera.path", true), "camera.path");
+  } else {
+    fail(b, "camera.backend", "expected sim, v4l2, video or images, got '" + kind + "'");
+  }
+  if (c.backend != CameraBackend::kV4l2 && n["device"].IsDefined())
+    fail(n["device"], "camera.device", "only for backend v4l2");
+  if (c.backend != CameraBackend::kVideo && c.backend != CameraBackend::kImages &&
+      n["path"].IsDefined())
+    fail(n["path"], "camera.path", "only for backends video and images");
+  opt(n, "fps", "camera.fps", [&](const YAML::Node& v, const std::string& g) {
+    c.fps = number(v, g);
+    if (c.fps <= 0 || c.fps > 1000) fail(v, g, "expected 0 < fps <= 1000, got " + v.Scalar());
+  });
+  opt(n, "initial_ttp_px", "camera.initial_ttp_px", [&](const YAML::Node& v, const std::string& g) {
+    if (!v.IsSequence() || v.size() != 2) fail(v, g, "expected [[u1, v1], [u2, v2]]");
+    std::array<std::array<double, 2>, 2> px{};
+    for (std::size_t t = 0; t < 2; ++t) {
+      const std::string gt = g + "[" + std::to_string(t) + "]";
+      if (!v[t].IsSequence() || v[t].size() != 2) fail(v[t], gt, "expected [u, v] pixels");
+      for (std::size_t k = 0; k < 2; ++k) {
+        px[t][k] = number(v[t][k], gt + "[" + std::to_string(k) + "]");
+        if (px[t][k] < 0) fail(v[t][k], gt, "pixels must be >= 0");
+      }
+    }
+    c.initial_ttp_px = px;
+  });
+  if (c.backend != CameraBackend::kSim && !c.initial_ttp_px)
+    fail(n, "camera.initial_ttp_px",
+         "missing: a real camera needs the TTPs' pixels in the first frame");
+}
+
+void Parser::parse_policy(const YAML::Node& n, PolicySection& p) {
+  only_keys(n, "policy", {"file", "mode", "seed", "episodes", "actions"});
+  opt(n, "file", "policy.file",
+      [&](const YAML::Node& v, const std::string& g) { p.file = path(v, g); });
+  opt(n, "mode", "policy.mode", [&](const YAML::Node& v, const std::string& g) {
+    const std::string m = text(v, g);
+    if (m == "greedy") {
+      p.mode = PolicyMode::kGreedy;
+    } else if (m == "train") {
+      p.mode = PolicyMode::kTrain;
+    } else {
+      fail(v, g, "expected greedy or train, got '" + m + "'");
+    }
+  });
+  opt(n, "seed", "policy.seed", [&](const YAML::Node& v, const std::string& g) {
+    p.seed = static_cast<std::uint64_t>(integer(v, g, 0, kI32Max));
+  });
+  opt(n, "episodes", "policy.episodes", [&](const YAML::Node& v, const std::string& g) {
+    p.episodes = static_cast<int>(integer(v, g, 1, 100000));
+  });
+  opt(n, "actions", "policy.actions", [&](const YAML::Node& v, const std::string& g) {
+    p.actions = static_cast<int>(integer(v, g, 1, 1000000));
+  });
+  if (p.mode == PolicyMode::kGreedy && n["episodes"].IsDefined())
+    fail(n["episodes"], "policy.episodes", "only for mode train (greedy runs one episode)");
+}
+
+void Parser::parse_realtime(const YAML::Node& n, RealtimeSection& r) {
+  only_keys(n, "realtime", {"priority", "cpu", "lock_memory", "require_realtime", "period_us"});
+  opt(n, "priority", "realtime.priority", [&](const YAML::Node& v, const std::string& g) {
+    r.priority = static_cast<int>(integer(v, g, 0, 99));
+  });
+  opt(n, "cpu", "realtime.cpu", [&](const YAML::Node& v, const std::string& g) {
+    r.cpu = static_cast<int>(integer(v, g, -1, 1023));
+  });
+  opt(n, "lock_memory", "realtime.lock_memory",
+      [&](const YAML::Node& v, const std::string& g) { r.lock_memory = boolean(v, g); });
+  opt(n, "require_realtime", "realtime.require_realtime",
+      [&](const YAML::Node& v, const std::string& g) { r.require_realtime = boolean(v, g); });
+  opt(n, "period_us", "realtime.period_us", [&](const YAML::Node& v, const std::string& g) {
+    r.period_us = static_cast<std::uint32_t>(integer(v, g, 100, 1000000));
+  });
+}
+
+void Parser::parse_tracker(const YAML::Node& n, TrackerSection& t) {
+  only_keys(n, "tracker", {"min_area_fraction", "min_fill_fraction"});
+  auto fraction = [&](const char* key, double& dst) {
+    opt(n, key, std::string("tracker.") + key, [&](const YAML::Node& v, const std::string& g) {
+      dst = number(v, g);
+      if (dst <= 0 || dst > 1) fail(v, g, "expected 0 < value <= 1, got " + v.Scalar());
+    });
+  };
+  fraction("min_area_fraction", t.min_area_fraction);
+  fraction("min_fill_fraction", t.min_fill_fraction);
+}
+
+RunConfig Parser::parse(const YAML::Node& root) {
+  only_keys(root, "", {"scene", "arm", "camera", "policy", "realtime", "tracker"});
+  RunConfig c;
+  c.source = source_;
+  c.scene = path(child(root, "scene", "scene", true), "scene");
+  parse_arm(child(root, "arm", "arm", true), c.arm);
+  parse_camera(child(root, "camera", "camera", true), c.camera);
+  opt(root, "policy", "policy",
+      [&](const YAML::Node& v, const std::string&) { parse_policy(v, c.policy); });
+  opt(root, "realtime", "realtime",
+      [&](const YAML::Node& v, const std::string&) { parse_realtime(v, c.realtime); });
+  opt(root, "tracker", "tracker",
+      [&](const YAML::Node& v, const std::string&) { parse_tracker(v, c.tracker); });
+  if (c.arm.backend == ArmBackend::kCan) {
+    const YAML::Node rt = root["realtime"];
+    if (c.realtime.period_us != 0 && c.realtime.period_us != c.arm.can.period_us)
+      fail(rt["period_us"], "realtime.period_us",
+           "must equal arm.period_us (" + std::to_string(c.arm.can.period_us) +
+               " us): the servo cycle is the SYNC period");
+    c.realtime.period_us = c.arm.can.period_us;
+  }
+  return c;
+}
+
+}  // namespace
+
+RunConfig parse_run_config(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw RunConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": (yaml): " + e.msg);
+  }
+  try {
+    return Parser(source).parse(root);
+  } catch (const YAML::Exception& e) {
+    throw RunConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": (yaml): " + e.msg);
+  }
+}
+
+RunConfig load_run_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw RunConfigError(path + ":0: (file): cannot be read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return parse_run_config(s.str(), path);
+}
+
+}  // namespace tissueq::cli

@@ -1,0 +1,89 @@
+#pragma once
+// The configuration of `tissueq run --config F`: which scene, which arm
+// (`can` or `sim`), which camera (`sim`, `v4l2`, `video`, `images`), which
+// policy and mode, and the real-time settings. docs/run.md is the reference.
+//
+// Loading is not real-time (yaml-cpp; allocates, throws). Every error is one
+// line "file:line: field: what" (line 1-based; 0 when the field is missing
+// from the whole file), e.g.
+//   configs/robot-vcan.yaml:14: arm.axes[2].sign: expected 1 or -1, got 2
+// Relative paths (scene, camera path, policy file) are taken relative to the
+// folder of the configuration file, so a config works from any directory.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "tissueq/hal_can/axis_config.hpp"
+
+namespace tissueq::cli {
+
+struct RunConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+enum class ArmBackend : std::uint8_t { kSim, kCan };
+enum class CameraBackend : std::uint8_t { kSim, kV4l2, kVideo, kImages };
+enum class PolicyMode : std::uint8_t { kGreedy, kTrain };
+
+const char* to_string(ArmBackend b) noexcept;
+const char* to_string(CameraBackend b) noexcept;
+const char* to_string(PolicyMode m) noexcept;
+
+struct ArmSection {
+  ArmBackend backend = ArmBackend::kSim;
+  std::string iface = "can0";   // can: SocketCAN interface
+  hal_can::CanArmConfig can{};  // can: bus, timing and the four axes
+};
+
+struct CameraSection {
+  CameraBackend backend = CameraBackend::kSim;
+  std::string source;  // v4l2: device (/dev/video0); video: file; images: folder
+  double fps = 30.0;   // sim/video/images: frames per second delivered (wall time)
+  // Where the TTPs are in the first frame (a surgeon's clicks). Optional with
+  // camera sim (then the rendered rest configuration's true pixels).
+  std::optional<std::array<std::array<double, 2>, 2>> initial_ttp_px;
+};
+
+struct PolicySection {
+  std::string file;  // greedy: the policy to execute (--policy overrides)
+  PolicyMode mode = PolicyMode::kGreedy;
+  std::uint64_t seed = 1;  // train
+  int episodes = 0;        // train: N_episode (0: the scene's)
+  int actions = 0;         // decisions per episode (0: the scene's N_action)
+};
+
+struct RealtimeSection {
+  int priority = 80;
+  int cpu = -1;
+  bool lock_memory = true;
+  bool require_realtime = false;
+  // Servo period. Arm can: must equal arm.period_us (the SYNC period), which
+  // is the default; arm sim: default the plant's step (1 ms in the scenes).
+  std::uint32_t period_us = 0;
+};
+
+struct TrackerSection {
+  // Defaults: the values `tissueq train`/`test` use (sim_session.cpp).
+  double min_area_fraction = 0.45;
+  double min_fill_fraction = 0.5;
+};
+
+struct RunConfig {
+  std::string source;  // the file it came from
+  std::string scene;   // resolved path of the scene file
+  ArmSection arm;
+  CameraSection camera;
+  PolicySection policy;
+  RealtimeSection realtime;
+  TrackerSection tracker;
+};
+
+// Reads and checks a run configuration. Throws RunConfigError (one line).
+RunConfig load_run_config(const std::string& path);
+// Parses YAML text; `source` names it in errors and its folder resolves
+// relative paths. Throws RunConfigError.
+RunConfig parse_run_config(const std::string& yaml_text, const std::string& source);
+
+}  // namespace tissueq::cli

@@ -1,0 +1,160 @@
+#include "run_report.hpp"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "run_output.hpp"
+#include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/learning/reward.hpp"
+
+namespace tissueq::cli {
+
+namespace {
+
+nlohmann::json latency_us(const control::LatencyHistogram& h) {
+  return {{"p50", static_cast<double>(h.quantile(0.5)) * 1e-3},
+          {"p99", static_cast<double>(h.quantile(0.99)) * 1e-3},
+          {"max", static_cast<double>(h.max()) * 1e-3},
+          {"n", h.count()}};
+}
+
+nlohmann::json realtime_json(const RunReport& r) {
+  const control::RealtimeResult& res = *r.result;
+  char grants[256];
+  control::describe_grants(*r.rt_config, res.grants, grants, sizeof grants);
+  return {{"period_us", r.rt_config->period_ns / 1000},
+          {"cycles", res.stats.cycles},
+          {"overruns", res.stats.overruns},
+          {"skipped_periods", res.stats.skipped_periods},
+          {"wakeup_us", latency_us(res.stats.wakeup)},
+          {"compute_us", latency_us(res.stats.compute)},
+          {"grants",
+           {{"fifo", res.grants.fifo},
+            {"affinity", res.grants.affinity},
+            {"memory_locked", res.grants.memory_locked},
+            {"text", grants}}}};
+}
+
+nlohmann::json fault_json(const RunReport& r, std::string& text) {
+  if (r.can != nullptr && r.can->fault().reason != hal::Reason::kNone) {
+    char buf[192];
+    r.can->describe_fault(buf, sizeof buf);
+    text = buf;
+    const hal_can::FaultRecord& f = r.can->fault();
+    char emcy[8];
+    std::snprintf(emcy, sizeof emcy, "0x%04X", f.emcy_code);
+    return {{"reason", hal::to_string(f.reason)},
+            {"node", f.node},
+            {"time_us", f.time_us},
+            {"emcy", emcy},
+            {"statusword", f.statusword},
+            {"text", text}};
+  }
+  if (r.fail_safe()) {
+    text = std::string("fault ") + hal::to_string(r.summary->status.reason);
+    return {{"reason", hal::to_string(r.summary->status.reason)}, {"text", text}};
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+bool RunReport::fail_safe() const noexcept {
+  return result != nullptr && result->outcome == control::CycleOutcome::kDeactivate;
+}
+
+int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool quiet) {
+  const control::ControllerSummary& sum = *r.summary;
+  const bool train = r.config->policy.mode == PolicyMode::kTrain;
+  const double success_error_px = learning::error_norm_of_reward(r.success_reward);
+  apps::write_file_atomic(out / "run.csv", decisions_csv(r.rows));
+  if (!r.rows.empty()) {
+    if (train)
+      write_reward_plot(r.rows, r.scene->name, r.success_reward, out / "reward.png");
+    else
+      write_error_plot(r.rows, r.scene->name, success_error_px, out / "error.png");
+  }
+  std::string fault_text;
+  const nlohmann::json fault = fault_json(r, fault_text);
+  const bool partial = r.partial();
+  nlohmann::json j = {
+      {"scene", r.scene->name},
+      {"scene_file", r.config->scene},
+      {"config", r.config->source},
+      {"mode", to_string(r.config->policy.mode)},
+      {"arm", to_string(r.config->arm.backend)},
+      {"camera", to_string(r.config->camera.backend)},
+      {"policy", r.policy_path},
+      {"final_error_px", sum.final_error_px},
+      {"initial_error_px", r.rows.empty() ? 0.0 : r.rows.front().error_px},
+      {"success", sum.success && !partial},
+      {"actions", r.rows.empty() ? 0 : r.rows.back().index},
+      {"decisions", sum.decisions},
+      {"actions_to_success", sum.actions_to_success >= 0 ? nlohmann::json(sum.actions_to_success)
+                                                         : nlohmann::json(nullptr)},
+      {"stopped_by_f17", sum.actions_to_success >= 0},
+      {"occluded", sum.occluded},
+      {"retreats", sum.retreats},
+      {"success_error_px", success_error_px},
+      {"partial", partial},
+      {"interrupted", r.interrupted},
+      {"budget_expired", r.budget_expired},
+      {"fault", fault},
+      {"safety",
+       {{"workspace_clamps", r.safety->workspace_clamps},
+        {"stretch_clamps", r.safety->stretch_clamps},
+        {"step_limits", r.safety->step_limits},
+        {"stale_holds", r.safety->stale_holds},
+        {"faults", r.safety->faults}}},
+      {"vision",
+       {{"frames", r.vision.frames},
+        {"camera_errors", r.vision.camera_errors},
+        {"tracker_errors", r.vision.tracker_errors}}},
+      {"startup_s", r.startup_s},
+      {"run_s", r.run_s},
+      {"shutdown", {{"acknowledged", r.shutdown_ok}, {"error", r.shutdown_error}}},
+      {"policy_written", r.policy_written},
+      {"git_revision", git_revision()},
+  };
+  if (r.ran.is_ok()) j["realtime"] = realtime_json(r);
+  if (r.has_plant) {
+    j["plant"] = {{"steps", r.plant.steps},
+                  {"resets", r.plant.resets},
+                  {"rejected_commands", r.plant.rejected},
+                  {"lag_s", static_cast<double>(r.plant.lag_ns) * 1e-9},
+                  {"failed", r.plant.failed}};
+  }
+  if (r.can != nullptr) {
+    const hal_can::BusCounters& c = r.can->counters();
+    j["can"] = {{"unknown_frames", c.unknown_frames},
+                {"malformed", c.malformed},
+                {"error_frames", c.error_frames},
+                {"back_pressure", c.back_pressure}};
+  }
+  int code = 0;
+  if (!r.ran.is_ok()) code = 1;
+  if (r.fail_safe()) code = kExitFailSafe;
+  if (!r.shutdown_ok) code = kExitShutdown;
+  j["exit_code"] = code;
+  apps::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
+
+  if (!r.ran.is_ok()) {
+    char grants[256];
+    control::describe_grants(*r.rt_config, r.result->grants, grants, sizeof grants);
+    std::fprintf(stderr, "tissueq: run: realtime executor: %s (%s)\n", hal::to_string(r.ran.reason),
+                 grants);
+  }
+  if (r.fail_safe()) std::fprintf(stderr, "tissueq: run: fail-safe stop: %s\n", fault_text.c_str());
+  if (!r.shutdown_ok)
+    std::fprintf(stderr, "tissueq: run: shutdown not acknowledged: %s\n", r.shutdown_error.c_str());
+  if (!quiet) {
+    std::printf("run %s: final error %.1f px, %s after %d actions%s; results in %s\n",
+                r.scene->name.c_str(), sum.final_error_px,
+                sum.success && !partial ? "success" : "no success",
+                r.rows.empty() ? 0 : r.rows.back().index, partial ? " (partial)" : "",
+                out.string().c_str());
+  }
+  return code;
+}
+
+}  // namespace tissueq::cli

@@ -1,0 +1,177 @@
+// The cross-thread sim plant of `tissueq run`: commands and states pass
+// through the mailboxes, resets are seen by the camera side only once done,
+// the CAN arm's states move the plant's graspers, and the RT-side calls
+// allocate nothing.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "alloc_guard.hpp"
+#include "plant_link.hpp"
+#include "tissueq/sim/scene_io.hpp"
+
+namespace hal = tissueq::hal;
+using tissueq::cli::ArmStateTap;
+using tissueq::cli::GrasperSource;
+using tissueq::cli::PlantThread;
+using tissueq::cli::SimLinkArm;
+
+namespace {
+
+tissueq::sim::Scene c1() {
+  return tissueq::sim::load_scene(std::string(TISSUEQ_SOURCE_DIR) + "/scenes/c1.yaml");
+}
+
+std::int64_t now_ns() {
+  return hal::MonotonicClock{}.now_ns();
+}
+
+// A stand-in for the CAN arm: reports the positions it is given.
+class FakeArm final : public hal::Arm {
+ public:
+  hal::Status enable() noexcept override { return hal::Status::ok(); }
+  hal::Status disable() noexcept override { return hal::Status::ok(); }
+  hal::Status quick_stop() noexcept override { return hal::Status::ok(); }
+  hal::Status read(hal::ArmState& out) noexcept override {
+    out = state;
+    return status;
+  }
+  hal::Status write(const hal::ArmCommand&) noexcept override { return hal::Status::ok(); }
+  hal::ArmState state;
+  hal::Status status = hal::Status::ok();
+};
+
+}  // namespace
+
+TEST(PlantLink, CommandsReachThePlantAndStatesComeBack) {
+  PlantThread plant(c1(), GrasperSource::kCommands);
+  SimLinkArm arm(plant);
+  hal::ArmState st;
+  // Before enable the constructor's first state is there; axes not enabled.
+  EXPECT_TRUE(arm.read(st).is_ok());
+  EXPECT_FALSE(st.axes[0].enabled);
+  EXPECT_NEAR(st.position_m[0].x, 0.036, 1e-12);  // grasped node (9, 12) at 4 mm
+  EXPECT_NEAR(st.position_m[1].x, 0.060, 1e-12);
+  hal::ArmCommand cmd;
+  EXPECT_EQ(arm.write(cmd).reason, hal::Reason::kNotEnabled);
+  ASSERT_TRUE(arm.enable().is_ok());
+  cmd.position_m = {hal::Vec2{0.037, 0.047}, hal::Vec2{0.059, 0.049}};
+  ASSERT_TRUE(arm.write(cmd).is_ok());
+  // Nothing new until the plant thread has stepped: the same state, not fresh.
+  EXPECT_TRUE(arm.read(st).is_ok());
+  EXPECT_FALSE(st.axes[0].feedback_fresh);
+  EXPECT_NEAR(st.position_m[0].x, 0.036, 1e-12);
+  plant.step_once(now_ns());
+  EXPECT_TRUE(arm.read(st).is_ok());
+  EXPECT_TRUE(st.axes[0].feedback_fresh);
+  EXPECT_TRUE(st.axes[3].enabled);
+  EXPECT_EQ(st.position_m[0], (hal::Vec2{0.037, 0.047}));
+  EXPECT_EQ(st.position_m[1], (hal::Vec2{0.059, 0.049}));
+  EXPECT_EQ(plant.stats().steps, 1u);
+}
+
+TEST(PlantLink, SimLinkArmRefusesWhatTheSimArmWould) {
+  PlantThread plant(c1(), GrasperSource::kCommands);
+  SimLinkArm arm(plant);
+  ASSERT_TRUE(arm.enable().is_ok());
+  hal::ArmCommand cmd;
+  cmd.position_m = {hal::Vec2{0.036, 0.048}, hal::Vec2{NAN, 0.048}};
+  EXPECT_EQ(arm.write(cmd).reason, hal::Reason::kInvalidArgument);
+  cmd.position_m[1] = {5.0, 0.048};  // far outside the workspace
+  EXPECT_EQ(arm.write(cmd).reason, hal::Reason::kOutOfRange);
+  plant.step_once(now_ns());
+  hal::ArmState st;
+  EXPECT_TRUE(arm.read(st).is_ok());
+  EXPECT_NEAR(st.position_m[1].x, 0.060, 1e-12);  // nothing reached the plant
+  // After a quick stop nothing more is sent: the graspers hold.
+  ASSERT_TRUE(arm.quick_stop().is_ok());
+  cmd.position_m = {hal::Vec2{0.037, 0.048}, hal::Vec2{0.060, 0.048}};
+  EXPECT_EQ(arm.write(cmd).reason, hal::Reason::kNotEnabled);
+}
+
+TEST(PlantLink, StaleStatesAreMissingFeedback) {
+  PlantThread plant(c1(), GrasperSource::kCommands);
+  SimLinkArm arm(plant, 2'000'000);  // 2 ms
+  ASSERT_TRUE(arm.enable().is_ok());
+  plant.step_once(now_ns());
+  hal::ArmState st;
+  EXPECT_TRUE(arm.read(st).is_ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(arm.read(st).reason, hal::Reason::kMissingFeedback);
+  plant.step_once(now_ns());
+  EXPECT_TRUE(arm.read(st).is_ok());
+}
+
+TEST(PlantLink, ResetIsSeenByTheCameraOnlyOnceDone) {
+  PlantThread plant(c1(), GrasperSource::kCommands);
+  SimLinkArm arm(plant);
+  ASSERT_TRUE(arm.enable().is_ok());
+  hal::ArmCommand cmd;
+  cmd.position_m = {hal::Vec2{0.040, 0.048}, hal::Vec2{0.060, 0.048}};
+  ASSERT_TRUE(arm.write(cmd).is_ok());
+  plant.step_once(now_ns());
+  tissueq::sim::Tissue snap(plant.scene());
+  std::int64_t stamp = 0;
+  std::uint64_t epoch = 99;
+  ASSERT_TRUE(plant.snapshot(snap, stamp, epoch));
+  EXPECT_EQ(epoch, 0u);
+  EXPECT_EQ(snap.grasper_positions()[0].x, 0.040);
+  plant.request_reset();
+  EXPECT_FALSE(plant.snapshot(snap, stamp, epoch));  // the old episode's tissue
+  plant.step_once(now_ns());
+  ASSERT_TRUE(plant.snapshot(snap, stamp, epoch));
+  EXPECT_EQ(epoch, 1u);
+  EXPECT_NEAR(snap.grasper_positions()[0].x, 0.036, 1e-12);
+  EXPECT_EQ(plant.stats().resets, 1u);
+}
+
+TEST(PlantLink, TheCanArmsStatesMoveTheGraspers) {
+  PlantThread plant(c1(), GrasperSource::kArmState);
+  FakeArm can;
+  can.state.position_m = {hal::Vec2{0.0365, 0.0475}, hal::Vec2{0.0602, 0.0481}};
+  ArmStateTap tap(can, &plant.arm_states());
+  hal::ArmState st;
+  can.status = hal::Status::error(hal::Reason::kMissingFeedback);
+  EXPECT_EQ(tap.read(st).reason, hal::Reason::kMissingFeedback);  // passed through
+  EXPECT_TRUE(tap.has_state());
+  EXPECT_EQ(tap.last().position_m[0].x, 0.0365);
+  plant.step_once(now_ns());
+  tissueq::sim::Tissue snap(plant.scene());
+  std::int64_t stamp = 0;
+  std::uint64_t epoch = 0;
+  ASSERT_TRUE(plant.snapshot(snap, stamp, epoch));
+  EXPECT_EQ(snap.grasper_positions()[0], (hal::Vec2{0.0365, 0.0475}));
+  EXPECT_EQ(snap.grasper_positions()[1], (hal::Vec2{0.0602, 0.0481}));
+}
+
+TEST(PlantLink, TheRtSideAllocatesNothing) {
+  PlantThread plant(c1(), GrasperSource::kCommands);
+  SimLinkArm arm(plant);
+  ASSERT_TRUE(arm.enable().is_ok());
+  plant.start();
+  FakeArm can;
+  ArmStateTap tap(can, &plant.arm_states());
+  hal::ArmState st;
+  hal::ArmCommand cmd;
+  cmd.position_m = {hal::Vec2{0.036, 0.048}, hal::Vec2{0.060, 0.048}};
+  std::uint64_t fresh = 0;
+  {
+    tissueq::test::AllocGuard g;
+    for (int i = 0; i < 200; ++i) {
+      cmd.position_m[0].x = 0.036 + 1e-6 * i;
+      (void)arm.write(cmd);
+      if (arm.read(st).is_ok() && st.axes[0].feedback_fresh) ++fresh;
+      (void)tap.read(st);
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    EXPECT_EQ(g.count(), 0u);
+  }
+  plant.stop();
+  EXPECT_GT(fresh, 0u);
+  EXPECT_GT(plant.stats().steps, 0u);
+  // The last command reached the plant thread.
+  EXPECT_TRUE(arm.read(st).is_ok());
+  EXPECT_NEAR(st.position_m[0].x, 0.036 + 1e-6 * 199, 1e-12);
+}
