@@ -55,13 +55,15 @@ target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::
   tissueq::sim_io tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
   tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can tissueq::run
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
-execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE TISSUEQ_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT TISSUEQ_GIT_REVISION)
-  set(TISSUEQ_GIT_REVISION unknown)
-endif()
-set_source_files_properties(tissueq/run_output.cpp PROPERTIES
-  COMPILE_DEFINITIONS TISSUEQ_GIT_REVISION="${TISSUEQ_GIT_REVISION}")
+# git_revision in summaries: regenerated at every build (not only at configure).
+set(TISSUEQ_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/tissueq_git_revision.hpp)
+add_custom_target(tissueq_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${TISSUEQ_REVISION_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitRevision.cmake
+  BYPRODUCTS ${TISSUEQ_REVISION_HEADER}
+  COMMENT "git revision for summaries")
+add_dependencies(tissueq tissueq_git_revision)
+target_include_directories(tissueq PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 tissueq_warnings(tissueq)
 install(TARGETS tissueq RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -7,9 +7,7 @@
 #include "tissueq/apps/plot.hpp"
 #include "tissueq/control/observation.hpp"
 
-#ifndef TISSUEQ_GIT_REVISION
-#define TISSUEQ_GIT_REVISION "unknown"
-#endif
+#include "tissueq_git_revision.hpp"  // generated at build time (cmake/GitRevision.cmake)
 
 namespace tissueq::cli {
 
