@@ -19,11 +19,30 @@
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
+constexpr int kMaxBacklog = 256;  // frames taken in one go before the timers run
 void on_signal(int) {
   g_stop = 1;
 }
 
 namespace fi = tissueq::firmware_if;
+
+// One stderr line per EMCY a drive sends (fault or reset), with its CLOCK_REALTIME
+// time and the drive's state after it: what HIL tests and a person at the bench
+// read to see why and when a drive stopped.
+void log_emcy(const fi::CanFrame& f, const std::vector<fi::Drive>& drives) {
+  fi::Emcy e;
+  if (fi::classify(f).kind != fi::FrameKind::kEmcy || fi::decode_emcy(f, e) != fi::Result::kOk)
+    return;
+  const char* state = "unknown";
+  for (const fi::Drive& d : drives)
+    if (d.node() == e.node) state = fi::to_string(d.state());
+  const std::uint64_t t = fi::realtime_us();
+  std::fprintf(stderr,
+               "tissueq-drive-emu: (%llu.%06llu) node %u EMCY 0x%04X register 0x%02X state %s\n",
+               static_cast<unsigned long long>(t / 1000000u),
+               static_cast<unsigned long long>(t % 1000000u), static_cast<unsigned>(e.node),
+               static_cast<unsigned>(e.code), static_cast<unsigned>(e.error_register), state);
+}
 
 int run(const std::string& iface, const std::vector<std::uint8_t>& nodes,
         const std::map<std::uint8_t, fi::FaultPlan>& plans, const fi::DriveConfig& base,
@@ -42,6 +61,7 @@ int run(const std::string& iface, const std::vector<std::uint8_t>& nodes,
   std::uint64_t dropped = 0;
   auto flush = [&]() {
     for (std::size_t i = 0; i < out.size(); ++i) {
+      log_emcy(out[i], drives);
       if (bus.send(out[i])) continue;
       // A full transmit queue is what a saturated bus looks like: drop, count.
       if (bus.last_errno() != ENOBUFS)
@@ -64,11 +84,19 @@ int run(const std::string& iface, const std::vector<std::uint8_t>& nodes,
     const int wait = next > now ? static_cast<int>(next - now) : 0;
     fi::CanFrame f;
     std::uint64_t stamp = 0;
-    const int r = bus.receive(f, stamp, wait);
+    int r = bus.receive(f, stamp, wait);
     if (r < 0) throw std::runtime_error(std::string("receive: ") + bus.error());
     if (r == 1) {
-      for (fi::Drive& d : drives) d.on_frame(f, stamp, out);
-      flush();
+      // Take the whole backlog before the timers run: after a stall of this
+      // process the queue holds frames stamped long ago, and running the
+      // heartbeat consumer between them would see the master's heartbeat as
+      // late when a newer one is already queued (bounded: kMaxBacklog).
+      for (int k = 1; r == 1; ++k) {
+        for (fi::Drive& d : drives) d.on_frame(f, stamp, out);
+        flush();
+        r = k < kMaxBacklog ? bus.receive(f, stamp, 0) : 0;
+      }
+      if (r < 0) throw std::runtime_error(std::string("receive: ") + bus.error());
     }
     now = fi::realtime_us();
     for (fi::Drive& d : drives) d.on_tick(now, out);

@@ -166,6 +166,7 @@ int run_in_process(const CanBenchOptions& o) {
                                hal::to_string(r.reason));
     if (i > 0) cpu_us.push_back(static_cast<double>(c1 - c0) / 1000.0);
     bus.rx.clear();
+    bus.send(tx);  // the master heartbeat, when due
     bus.send(out);
   }
   char host[256] = {};

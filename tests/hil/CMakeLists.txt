@@ -25,6 +25,15 @@ if(TARGET tissueq_hal_can)
     TISSUEQ_DRIVE_EMU="$<TARGET_FILE:tissueq-drive-emu>")
   add_dependencies(test_hil_can_arm tissueq-drive-emu)
   tissueq_warnings(test_hil_can_arm)
+  # The smallest controller, for tests that kill one (test_hil_master_heartbeat).
+  add_executable(tissueq-hil-hold can_arm_hold.cpp)
+  set_target_properties(tissueq-hil-hold PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(tissueq-hil-hold PRIVATE tissueq::hal_can)
+  tissueq_warnings(tissueq-hil-hold)
+  target_sources(test_hil_can_arm PRIVATE test_hil_master_heartbeat.cpp)
+  target_compile_definitions(test_hil_can_arm PRIVATE
+    TISSUEQ_HIL_HOLD="$<TARGET_FILE:tissueq-hil-hold>")
+  add_dependencies(test_hil_can_arm tissueq-hil-hold)
   add_test(NAME hil_can_arm
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm.sh $<TARGET_FILE:test_hil_can_arm>)
   set_tests_properties(hil_can_arm PROPERTIES LABELS hil TIMEOUT 1200 SKIP_RETURN_CODE 77)

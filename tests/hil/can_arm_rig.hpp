@@ -20,6 +20,9 @@ inline hal_can::CanArmConfig hil_config() {
   c.sdo_timeout_us = 500000;
   c.fault_reset_cycles = 100;
   c.shutdown_timeout_us = 5000000;
+  // The drives stop on their own after 500 ms without the master (VM stalls).
+  c.master_heartbeat_ms = 20;
+  c.master_heartbeat_timeout_ms = 500;
   return c;
 }
 

@@ -8,13 +8,16 @@
 #include <unistd.h>
 
 #include <array>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 extern char** environ;
 
 namespace tissueq::hil {
 
-Proc::Proc(const std::vector<std::string>& argv, const std::string& out_file) {
+Proc::Proc(const std::vector<std::string>& argv, const std::string& out_file,
+           const std::string& err_file) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -22,6 +25,9 @@ Proc::Proc(const std::vector<std::string>& argv, const std::string& out_file) {
   posix_spawn_file_actions_init(&fa);
   if (!out_file.empty()) {
     posix_spawn_file_actions_addopen(&fa, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  }
+  if (!err_file.empty()) {
+    posix_spawn_file_actions_addopen(&fa, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   }
   if (posix_spawnp(&pid_, args[0], &fa, nullptr, args.data(), environ) != 0) pid_ = -1;
   posix_spawn_file_actions_destroy(&fa);
@@ -45,6 +51,25 @@ void Proc::stop() {
   if (pid_ <= 0) return;
   kill(pid_, SIGTERM);
   wait();
+}
+
+void Proc::signal(int sig) {
+  if (pid_ > 0) kill(pid_, sig);
+}
+
+std::string read_text(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool wait_for_text(const std::string& file, const std::string& text, int timeout_ms) {
+  for (int t = 0; t <= timeout_ms; t += 50) {
+    if (read_text(file).find(text) != std::string::npos) return true;
+    usleep(50000);
+  }
+  return false;
 }
 
 int run(const std::vector<std::string>& argv) {

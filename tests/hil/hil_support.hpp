@@ -17,22 +17,30 @@ namespace fi = tissueq::firmware_if;
 
 inline const char* kIface = "vcan0";
 
-// A child process; SIGTERM + wait on destruction. stdout goes to `out_file`
-// when given.
+// A child process; SIGTERM + wait on destruction. stdout goes to `out_file`,
+// stderr to `err_file`, when given.
 class Proc {
  public:
-  explicit Proc(const std::vector<std::string>& argv, const std::string& out_file = "");
+  explicit Proc(const std::vector<std::string>& argv, const std::string& out_file = "",
+                const std::string& err_file = "");
   ~Proc();
   Proc(const Proc&) = delete;
   Proc& operator=(const Proc&) = delete;
   int wait();  // exit status (or 128 + signal)
   void stop();
+  void signal(int sig);  // sends `sig` (e.g. SIGKILL); wait() collects the exit
+  pid_t pid() const { return pid_; }
   bool started() const { return pid_ > 0; }
 
  private:
   pid_t pid_ = -1;
   int status_ = -1;
 };
+
+// Polls `file` (every 50 ms, up to `timeout_ms`) until it contains `text`.
+bool wait_for_text(const std::string& file, const std::string& text, int timeout_ms);
+// The whole file ("" if missing).
+std::string read_text(const std::string& file);
 
 // Runs a command to completion; its exit status.
 int run(const std::vector<std::string>& argv);

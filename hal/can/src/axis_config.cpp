@@ -34,7 +34,19 @@ hal::Status validate(const CanArmConfig& c) noexcept {
   if (c.period_us == 0 || c.heartbeat_ms == 0 || c.following_error_window == 0) return bad;
   if (c.heartbeat_timeout_us <= static_cast<std::uint32_t>(c.heartbeat_ms) * 1000u) return bad;
   const double hz = 1.0e6 / static_cast<double>(c.period_us);
-  if (!firmware_if::bus_load(hal::kAxes, hz, c.bitrate).fits) return bad;
+  const firmware_if::BusLoad load = firmware_if::bus_load(hal::kAxes, hz, c.bitrate);
+  if (!load.fits) return bad;
+  if (c.master_heartbeat_ms != 0) {
+    if (c.master_node < 1 || c.master_node > 127) return bad;
+    for (const AxisConfig& a : c.axes)
+      if (a.node == c.master_node) return bad;
+    const std::uint64_t timeout_us = 1000ull * c.master_heartbeat_timeout_ms;
+    if (timeout_us <= 1000ull * c.master_heartbeat_ms + c.period_us) return bad;
+    // One 1-byte frame per heartbeat period on top of the cycle's frames.
+    const double hb_load = static_cast<double>(firmware_if::worst_case_frame_bits(1)) * 1000.0 /
+                           static_cast<double>(c.master_heartbeat_ms) / c.bitrate;
+    if (load.load + hb_load > firmware_if::kMaxBusLoad) return bad;
+  }
   return hal::Status::ok();
 }
 

@@ -83,6 +83,10 @@ hal::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
     s.period_value = pv;
     s.period_exponent = pe;
     s.following_error_window = cfg_.following_error_window;
+    if (cfg_.master_heartbeat_ms != 0) {
+      s.master_node = cfg_.master_node;
+      s.master_heartbeat_timeout_ms = cfg_.master_heartbeat_timeout_ms;
+    }
     limit_counts(ax, s.limit_min, s.limit_max);
     fi::SdoStep* p = plan_[a].data();
     std::size_t n = fi::build_csp_setup(ax.node, s, p, kPlanCap);
@@ -92,6 +96,10 @@ hal::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
       p[n++] = fi::SdoStep{false, i, sub, 0, 0, mask, want};
     };
     r(fi::od::kProducerHeartbeat, 0, 0xFFFF, cfg_.heartbeat_ms);
+    r(fi::od::kConsumerHeartbeat, 1, 0xFFFFFFFFu,
+      cfg_.master_heartbeat_ms != 0
+          ? (static_cast<std::uint32_t>(cfg_.master_node) << 16) | cfg_.master_heartbeat_timeout_ms
+          : 0u);
     r(fi::od::kInterpolationPeriod, 1, 0xFF, pv);
     r(fi::od::kInterpolationPeriod, 2, 0xFF, static_cast<std::uint8_t>(pe));
     r(fi::od::kFollowingErrorWindow, 0, 0xFFFFFFFFu, cfg_.following_error_window);
@@ -183,7 +191,24 @@ void CanMaster::fail(const char* what, std::size_t axis, hal::Reason why) noexce
   phase_ = Phase::kFailed;
 }
 
+void CanMaster::produce_heartbeat(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  if (cfg_.master_heartbeat_ms == 0 || phase_ == Phase::kIdle || phase_ == Phase::kOff ||
+      phase_ == Phase::kFailed)
+    return;
+  if (next_master_hb_us_ != 0 && now_us < next_master_hb_us_) return;
+  fi::CanFrame f;
+  if (fi::encode_heartbeat({cfg_.master_node, fi::NmtState::kOperational}, f) != fi::Result::kOk)
+    return;
+  out.push(f);
+  ++counters_.master_heartbeats;
+  // On schedule (no drift at the cycle's granularity); after a stall, from now.
+  const std::uint64_t period = 1000ull * cfg_.master_heartbeat_ms;
+  next_master_hb_us_ = next_master_hb_us_ == 0 ? now_us + period : next_master_hb_us_ + period;
+  if (next_master_hb_us_ <= now_us) next_master_hb_us_ = now_us + period;
+}
+
 CanMaster::Phase CanMaster::step(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  produce_heartbeat(now_us, out);
   switch (phase_) {
     case Phase::kWaitBoot:
       step_boot(now_us, out);

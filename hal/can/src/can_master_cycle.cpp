@@ -1,4 +1,6 @@
 // CanMaster: the servo cycle (feedback, faults, setpoints), quick stop and shutdown.
+#include <cstdio>
+
 #include "tissueq/hal_can/can_master.hpp"
 
 namespace tissueq::hal_can {
@@ -56,6 +58,12 @@ hal::Status CanMaster::read_cycle(std::uint64_t now_us, hal::ArmState& out,
                                   fi::Outbox& tx) noexcept {
   if (phase_ != Phase::kRunning && phase_ != Phase::kFailSafe)
     return hal::Status::error(hal::Reason::kNotEnabled);
+  const hal::Status s = evaluate(now_us, out, tx);
+  produce_heartbeat(now_us, tx);  // after a quick stop: the stop goes first on the bus
+  return s;
+}
+
+hal::Status CanMaster::evaluate(std::uint64_t now_us, hal::ArmState& out, fi::Outbox& tx) noexcept {
   hal::Status st = hal::Status::ok();
   const bool was_running = phase_ == Phase::kRunning;
   for (std::size_t a = 0; a < hal::kAxes; ++a) {
@@ -141,35 +149,50 @@ hal::Status CanMaster::quick_stop(fi::Outbox& out) noexcept {
 void CanMaster::begin_shutdown(std::uint64_t now_us) noexcept {
   phase_ = Phase::kShutdown;
   shutdown_stage_ = 0;
+  preop_sent_ = false;
   phase_start_us_ = now_us;
   deadline_us_ = now_us + cfg_.shutdown_timeout_us;
 }
 
 // Stage 0: quick stop until no drive is Operation enabled; stage 1: disable
 // voltage until every drive is Switch on disabled (or Fault: no power either);
-// stage 2: NMT pre-operational until every heartbeat says so.
+// stage 2 (master heartbeat on): 0x1016:1 = 0 on every drive, so that the
+// master going silent after a clean shutdown is no heartbeat event; stage 3:
+// NMT pre-operational until every heartbeat says so.
 void CanMaster::step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept {
   int pending = -1;
-  for (std::size_t a = 0; a < hal::kAxes && shutdown_stage_ < 2; ++a) {
-    (void)sup_[a].end_cycle(now_us);
-    const fi::DriveState s = sup_[a].state();
-    const bool fresh = sup_[a].missed_in_a_row() == 0;
-    const bool acked = shutdown_stage_ == 0
-                           ? fresh && s != fi::DriveState::kOperationEnabled
-                           : fresh && (s == fi::DriveState::kSwitchOnDisabled || faulted(s));
-    if (!acked && pending < 0) pending = static_cast<int>(a);
+  if (shutdown_stage_ < 2) {
+    for (std::size_t a = 0; a < hal::kAxes; ++a) {
+      (void)sup_[a].end_cycle(now_us);
+      const fi::DriveState s = sup_[a].state();
+      const bool fresh = sup_[a].missed_in_a_row() == 0;
+      const bool acked = shutdown_stage_ == 0
+                             ? fresh && s != fi::DriveState::kOperationEnabled
+                             : fresh && (s == fi::DriveState::kSwitchOnDisabled || faulted(s));
+      if (!acked && pending < 0) pending = static_cast<int>(a);
+    }
+    if (pending < 0 && now_us > phase_start_us_) {
+      ++shutdown_stage_;
+      if (shutdown_stage_ == 2) {
+        consumer_off_sent_.fill(false);
+        for (auto& c : sdo_) c.reset();
+        if (cfg_.master_heartbeat_ms == 0) shutdown_stage_ = 3;
+      }
+    }
   }
   if (shutdown_stage_ == 2) {
-    for (std::size_t a = 0; a < hal::kAxes; ++a)
-      if (sup_[a].heartbeat().state() != fi::NmtState::kPreOperational && pending < 0)
-        pending = static_cast<int>(a);
-    if (pending < 0) {
-      phase_ = Phase::kOff;
+    if (step_consumer_off(now_us, out)) {
+      shutdown_stage_ = 3;
+    } else if (phase_ == Phase::kFailed) {
       return;
+    } else {
+      for (std::size_t a = 0; a < hal::kAxes && pending < 0; ++a)
+        if (sdo_[a].state() != fi::SdoClient::State::kDone) pending = static_cast<int>(a);
     }
-  } else if (pending < 0 && now_us > phase_start_us_) {
-    ++shutdown_stage_;
-    if (shutdown_stage_ == 2) {
+  }
+  if (shutdown_stage_ == 3) {
+    if (!preop_sent_) {
+      preop_sent_ = true;
       for (std::size_t a = 0; a < hal::kAxes; ++a) {
         fi::CanFrame f;
         if (fi::encode_nmt({fi::NmtCommand::kEnterPreOperational, cfg_.axes[a].node}, f) ==
@@ -178,18 +201,61 @@ void CanMaster::step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept {
       }
       return;
     }
+    for (std::size_t a = 0; a < hal::kAxes; ++a)
+      if (sup_[a].heartbeat().state() != fi::NmtState::kPreOperational && pending < 0)
+        pending = static_cast<int>(a);
+    if (pending < 0) {
+      phase_ = Phase::kOff;
+      return;
+    }
   }
   if (now_us > deadline_us_) {
-    static constexpr const char* kWhat[3] = {"shutdown: quick stop not acknowledged",
-                                             "shutdown: disable voltage not acknowledged",
-                                             "shutdown: NMT pre-operational not acknowledged"};
+    static constexpr const char* kWhat[4] = {
+        "shutdown: quick stop not acknowledged", "shutdown: disable voltage not acknowledged",
+        "shutdown: heartbeat consumer off (0x1016:1 = 0) not acknowledged",
+        "shutdown: NMT pre-operational not acknowledged"};
     fail(kWhat[shutdown_stage_], pending < 0 ? 0 : static_cast<std::size_t>(pending),
          hal::Reason::kTimeout);
     return;
   }
-  if (shutdown_stage_ < 2)
+  if (shutdown_stage_ < 3)
     queue_all(shutdown_stage_ == 0 ? fi::controlword::kQuickStop : fi::controlword::kDisableVoltage,
               out);
+}
+
+bool CanMaster::step_consumer_off(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  bool all = true;
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    fi::SdoClient& c = sdo_[a];
+    if (sdo_rx_valid_[a]) c.on_frame(sdo_rx_[a]);
+    fi::CanFrame tx;
+    bool send = false;
+    c.on_tick(now_us, tx, send);
+    if (send) out.push(tx);
+    if (!consumer_off_sent_[a]) {
+      consumer_off_sent_[a] = true;
+      if (c.write(cfg_.axes[a].node, fi::od::kConsumerHeartbeat, 1, 0, 4, now_us, tx) ==
+          fi::Result::kOk)
+        out.push(tx);
+    }
+    switch (c.state()) {
+      case fi::SdoClient::State::kDone:
+        break;
+      case fi::SdoClient::State::kBusy:
+      case fi::SdoClient::State::kIdle:
+        all = false;
+        break;
+      default: {
+        char what[96];
+        std::snprintf(what, sizeof what,
+                      "shutdown: heartbeat consumer off (0x1016:1 = 0) failed (abort 0x%08X)",
+                      static_cast<unsigned>(c.abort_code()));
+        fail(what, a, hal::Reason::kProtocol);
+        return false;
+      }
+    }
+  }
+  return all;
 }
 
 }  // namespace tissueq::hal_can

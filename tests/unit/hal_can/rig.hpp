@@ -4,6 +4,7 @@
 // then steps (start-up) or runs read_cycle + write_cycle, and its frames go out.
 #include <array>
 #include <functional>
+#include <vector>
 
 #include "../firmware_if/loopback.hpp"
 #include "tissueq/hal_can/can_master.hpp"
@@ -36,8 +37,18 @@ struct Rig {
     for (const fi::CanFrame& f : bus.rx) m.on_frame(f, bus.now_us);
     bus.rx.clear();
   }
+  // Every frame the master sent, with the bus time (when `record` is set).
+  struct Sent {
+    std::uint64_t t_us;
+    fi::CanFrame frame;
+  };
+  bool record = false;
+  std::vector<Sent> sent;
   void send(const fi::Outbox& o) {
-    for (std::size_t i = 0; i < o.size(); ++i) bus.send(o[i]);
+    for (std::size_t i = 0; i < o.size(); ++i) {
+      if (record) sent.push_back({bus.now_us, o[i]});
+      bus.send(o[i]);
+    }
   }
   // Start-up to kRunning or kFailed (or `max_periods`); the final phase.
   CanMaster::Phase startup(int max_periods = 20000) {

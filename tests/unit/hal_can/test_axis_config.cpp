@@ -65,3 +65,43 @@ TEST(AxisConfig, ValidateNamesBadConfigurations) {
   d.bitrate = 2.0e6;  // 48.75 %
   EXPECT_TRUE(tissueq::hal_can::validate(d));
 }
+
+TEST(AxisConfig, MasterHeartbeatFieldsAreChecked) {
+  CanArmConfig c;  // defaults: node 0x7F, 10 ms, consumer 50 ms, 2 ms cycle
+  EXPECT_EQ(c.master_node, 0x7F);
+  EXPECT_EQ(c.master_heartbeat_ms, 10);
+  EXPECT_EQ(c.master_heartbeat_timeout_ms, 50);
+  EXPECT_TRUE(tissueq::hal_can::validate(c));
+  auto bad = [](CanArmConfig x) {
+    return tissueq::hal_can::validate(x).reason == Reason::kInvalidArgument;
+  };
+  CanArmConfig d = c;
+  d.master_node = 0;
+  EXPECT_TRUE(bad(d));
+  d.master_node = 128;
+  EXPECT_TRUE(bad(d));
+  d.master_node = 3;  // a drive's node: its heartbeat id would collide
+  EXPECT_TRUE(bad(d));
+  d = c;
+  d.master_heartbeat_timeout_ms = 12;  // 12 ms == 10 ms + one 2 ms cycle: no margin
+  EXPECT_TRUE(bad(d));
+  d.master_heartbeat_timeout_ms = 13;
+  EXPECT_TRUE(tissueq::hal_can::validate(d));
+  d = c;
+  d.master_heartbeat_ms = 0;  // off: node and consumer time are not used
+  d.master_node = 0;
+  d.master_heartbeat_timeout_ms = 0;
+  EXPECT_TRUE(tissueq::hal_can::validate(d));
+  // The heartbeat's frames count in the bus-load budget: at 250 kbit/s an 8 ms
+  // cycle is 975 bits x 125 Hz = 48.75 %; a 20 ms master heartbeat adds 65 bits
+  // x 50 Hz = 1.3 %, a 1 ms one 26 % (74.75 % in all, over 70 %).
+  d = c;
+  d.bitrate = 250000.0;
+  d.period_us = 8000;
+  d.master_heartbeat_ms = 20;
+  d.master_heartbeat_timeout_ms = 100;
+  EXPECT_TRUE(tissueq::hal_can::validate(d));
+  d.master_heartbeat_ms = 1;
+  d.master_heartbeat_timeout_ms = 10;
+  EXPECT_TRUE(bad(d));
+}

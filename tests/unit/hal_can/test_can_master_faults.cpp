@@ -32,16 +32,25 @@ struct Running {
       const hal::Status s = r.m.read_cycle(r.bus.now_us, st, tx);
       if (s.is_fail_safe()) {
         EXPECT_EQ(s.reason, r.m.fault().reason);
-        EXPECT_EQ(tx.size(), 5u);  // quick stop to the four axes, SYNC
-        for (std::size_t k = 0; k + 1 < tx.size(); ++k) {
+        // Quick stop to the four axes, SYNC (then the master heartbeat if due).
+        EXPECT_GE(tx.size(), 5u);
+        for (std::size_t k = 0; k < 4 && k < tx.size(); ++k) {
           fi::CspCommand c;
           EXPECT_EQ(fi::decode_rpdo1(tx[k], c), fi::Result::kOk);
           EXPECT_EQ(c.controlword, fi::controlword::kQuickStop);
         }
+        if (tx.size() >= 5) {
+          EXPECT_EQ(tx[4].id, fi::cob::kSync);
+        }
+        if (tx.size() > 5) {
+          EXPECT_EQ(tx[5].id, 0x700u + r.cfg.master_node);
+        }
+        EXPECT_LE(tx.size(), 6u);
         r.send(tx);
         EXPECT_EQ(r.m.phase(), CanMaster::Phase::kFailSafe);
         return i;
       }
+      r.send(tx);  // the master heartbeat, when due
       fi::Outbox o;
       (void)r.m.write_cycle(hold, o);
       r.send(o);

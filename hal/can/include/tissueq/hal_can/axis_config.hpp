@@ -39,12 +39,27 @@ struct CanArmConfig {
   std::uint32_t enable_timeout_us = 2000000;    // CiA 402 enable sequence
   std::uint32_t fault_reset_cycles = 50;        // cycles a fault reset may take
   std::uint32_t shutdown_timeout_us = 1000000;  // quick stop + disable voltage acks
+  // The master's own heartbeat (NMT heartbeat producer, COB-id 0x700 +
+  // master_node, state operational), sent from CanMaster::step() and
+  // read_cycle() every master_heartbeat_ms; each drive consumes it (0x1016:1 =
+  // master_node << 16 | master_heartbeat_timeout_ms, written and read back at
+  // start-up, cleared at shutdown) and faults with EMCY 0x8130 when the
+  // controller goes silent for that long (a crashed or killed controller stops
+  // the arm). master_heartbeat_ms = 0: off (no heartbeat, 0x1016:1 = 0).
+  // 0x7F: the highest node id, clear of the drives' ids (which start at 1).
+  std::uint8_t master_node = 0x7F;
+  std::uint16_t master_heartbeat_ms = 10;          // producer period
+  std::uint16_t master_heartbeat_timeout_ms = 50;  // drives' consumer time
 };
 
 // ok, or error(kInvalidArgument) for: node outside 1..127 or repeated, counts_per_m
 // not finite and > 0, sign not +-1, min_m >= max_m, a limit outside int32 counts,
-// period 0, heartbeat_ms 0 or timeout <= heartbeat period, window 0, or a
-// worst-case bus load above firmware_if::kMaxBusLoad (70 %) at period and bitrate.
+// period 0, heartbeat_ms 0 or timeout <= heartbeat period, window 0, a
+// worst-case bus load above firmware_if::kMaxBusLoad (70 %) at period and bitrate
+// (the master heartbeat's frames included), or, with master_heartbeat_ms != 0:
+// master_node outside 1..127 or equal to a drive's node, or a consumer time
+// not above master_heartbeat_ms + one period (the heartbeat leaves with a
+// cycle, so up to one period late).
 hal::Status validate(const CanArmConfig& c) noexcept;
 
 // Metres -> counts. ok; error(kInvalidArgument) for a non-finite value;

@@ -50,10 +50,11 @@ struct FaultRecord {
 
 // Counters for logs and tests.
 struct BusCounters {
-  std::uint32_t unknown_frames = 0;  // ids outside our nodes / not CANopen
-  std::uint32_t malformed = 0;       // our ids with wrong lengths or bad contents
-  std::uint32_t error_frames = 0;    // controller error frames
-  std::uint32_t back_pressure = 0;   // sends refused (ENOBUFS), counted by the shell
+  std::uint32_t unknown_frames = 0;     // ids outside our nodes / not CANopen
+  std::uint32_t malformed = 0;          // our ids with wrong lengths or bad contents
+  std::uint32_t error_frames = 0;       // controller error frames
+  std::uint32_t back_pressure = 0;      // sends refused (ENOBUFS), counted by the shell
+  std::uint32_t master_heartbeats = 0;  // own heartbeats queued (0x700 + master_node)
 };
 
 class CanMaster {
@@ -70,7 +71,7 @@ class CanMaster {
     kOff,        // shutdown acknowledged by every drive
     kFailed,     // start-up or shutdown failed; failure_text() says why
   };
-  static constexpr std::size_t kPlanCap = fi::kCspSetupSteps + 8;
+  static constexpr std::size_t kPlanCap = fi::kCspSetupSteps + 9;
 
   // ok, or error(kInvalidArgument) (see validate()). Resets everything.
   hal::Status configure(const CanArmConfig& cfg) noexcept;
@@ -79,7 +80,9 @@ class CanMaster {
   void begin_startup(std::uint64_t now_us) noexcept;
   void begin_shutdown(std::uint64_t now_us) noexcept;
   // Start-up / shutdown / fail-safe hold: one period's work. Puts the frames to
-  // send in `out` (RPDOs before SYNC). Returns the phase after the step.
+  // send in `out` (RPDOs before SYNC; the master heartbeat when due, in every
+  // phase from begin_startup() until kOff / kFailed). Returns the phase after
+  // the step.
   Phase step(std::uint64_t now_us, fi::Outbox& out) noexcept;
 
   // Every received frame (any phase). Unknown ids and wrong lengths are counted
@@ -87,7 +90,9 @@ class CanMaster {
   // missing ACK latch a bus fault (seen by the next read_cycle).
   void on_frame(const fi::CanFrame& f, std::uint64_t now_us) noexcept;
 
-  // Evaluates the TPDOs of the last SYNC into `out`. Real-time safe.
+  // Evaluates the TPDOs of the last SYNC into `out`. Real-time safe. When the
+  // master heartbeat is due (config().master_heartbeat_ms) it is put in `tx`
+  // too, whatever the status: send `tx` every cycle.
   // ok: fresh, healthy feedback of every axis. error(kMissingFeedback): some TPDO
   // missed, within max_missed_tpdo (out keeps the last values, feedback_fresh
   // false). error(kNotEnabled): not running (start-up not done). fail_safe(reason):
@@ -127,6 +132,9 @@ class CanMaster {
   void step_configure(std::uint64_t now_us, fi::Outbox& out) noexcept;
   void step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept;
   void step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept;
+  bool step_consumer_off(std::uint64_t now_us, fi::Outbox& out) noexcept;  // true: all done
+  void produce_heartbeat(std::uint64_t now_us, fi::Outbox& out) noexcept;
+  hal::Status evaluate(std::uint64_t now_us, hal::ArmState& out, fi::Outbox& tx) noexcept;
   void queue_all(std::uint16_t controlword, fi::Outbox& out) noexcept;  // RPDO1 x4, SYNC
   void sync(fi::Outbox& out) noexcept;
   int axis_of(std::uint8_t node) const noexcept;
@@ -155,6 +163,9 @@ class CanMaster {
   std::array<bool, hal::kAxes> sdo_rx_valid_{};
   bool bus_fault_ = false;
   std::uint8_t shutdown_stage_ = 0;
+  bool preop_sent_ = false;
+  std::array<bool, hal::kAxes> consumer_off_sent_{};
+  std::uint64_t next_master_hb_us_ = 0;  // 0: the next call sends one
   FaultRecord fault_{};
   BusCounters counters_{};
   hal::Reason failure_reason_ = hal::Reason::kNone;
