@@ -64,3 +64,17 @@ target_link_libraries(tissueq-drive-emu PRIVATE tissueq_drive_emu_options
                                                 tissueq::firmware_if_socketcan CLI11::CLI11)
 tissueq_warnings(tissueq-drive-emu)
 install(TARGETS tissueq-drive-emu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Deployment files (docs/deployment.md): the systemd unit into
+# <prefix>/lib/systemd/system (a path systemd reads for /usr/local; other
+# prefixes: `systemctl link`), its ExecStart rewritten at install time to this
+# prefix's bin/tissueq; the deployment page next to it for Documentation=.
+install(CODE "
+  file(READ \"${PROJECT_SOURCE_DIR}/deploy/tissueq.service\" unit)
+  string(REPLACE \"/usr/local/bin/tissueq\" \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/tissueq\" unit \"\${unit}\")
+  string(REPLACE \"file:///usr/local/share/doc/tissueq\" \"file://\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}\" unit \"\${unit}\")
+  set(dst \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/lib/systemd/system/tissueq.service\")
+  message(STATUS \"Installing: \${dst}\")
+  file(WRITE \"\${dst}\" \"\${unit}\")
+")
+install(FILES ${PROJECT_SOURCE_DIR}/docs/deployment.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -29,6 +29,10 @@ int main(int argc, char** argv) {
   tissueq::hal_can::CanArmConfig cfg = tissueq::hil::hil_config();
   cfg.master_heartbeat_ms = static_cast<std::uint16_t>(std::atoi(argv[2]));
   cfg.master_heartbeat_timeout_ms = static_cast<std::uint16_t>(std::atoi(argv[3]));
+  // What is tested is the drives' reaction to this process dying, not its own
+  // supervision: tolerate VM stalls (1 s without TPDO or heartbeat).
+  cfg.max_missed_tpdo = 100;
+  cfg.heartbeat_timeout_us = 1000000;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   CanArm arm;

@@ -1,5 +1,5 @@
 // The master heartbeat on a real bus: a controller (tissueq-hil-hold, CanArm
-// with master heartbeat 20 ms, drives' consumer time 200 ms) killed with
+// with master heartbeat 20 ms, drives' consumer time 500 ms) killed with
 // SIGKILL: every emulated drive sends EMCY 0x8130 and faults within the consumer
 // time of the master's last heartbeat; and stopped with SIGTERM (clean
 // shutdown): no drive faults afterwards, their consumer entries are 0.
@@ -25,7 +25,9 @@ using tissueq::hil::Rx;
 namespace {
 
 constexpr int kHbMs = 20;
-constexpr int kConsumerMs = 200;
+// 500 ms: the VM's own stalls (up to ~400 ms at load 9 on 2 cores) must not
+// trip the consumer while the controller runs; a robot PC uses 50 ms.
+constexpr int kConsumerMs = 500;
 // How late the emulator may see its consumer deadline. It wakes for it (poll
 // timeout = the deadline), so natively that is scheduling latency (50 ms is
 // generous); under qemu TCG on a loaded host the whole guest stalls (up to
@@ -57,7 +59,7 @@ TEST(HilMasterHeartbeat, KilledControllerStopsEveryDriveWithinTheConsumerTime) {
   Files f;
   Master m;
   Proc emu(tissueq::hil::emulator("1-4"), "", f("emu.err"));
-  Proc ctl(hold("20", "200"), f("ctl.out"), f("ctl.err"));
+  Proc ctl(hold("20", "500"), f("ctl.out"), f("ctl.err"));
   ASSERT_TRUE(tissueq::hil::wait_for_text(f("ctl.out"), "enabled", 60000))
       << tissueq::hil::read_text(f("ctl.err"));
   m.drain(500);  // half a second of steady running: the consumers are armed and fed
@@ -108,7 +110,7 @@ TEST(HilMasterHeartbeat, CleanShutdownLeavesNoHeartbeatEvent) {
   Files f;
   Master m;
   Proc emu(tissueq::hil::emulator("1-4"), "", f("emu.err"));
-  Proc ctl(hold("20", "200"), f("ctl.out"), f("ctl.err"));
+  Proc ctl(hold("20", "500"), f("ctl.out"), f("ctl.err"));
   ASSERT_TRUE(tissueq::hil::wait_for_text(f("ctl.out"), "enabled", 60000))
       << tissueq::hil::read_text(f("ctl.err"));
   m.drain(300);

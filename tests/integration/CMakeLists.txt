@@ -10,3 +10,8 @@ add_dependencies(test_closed_loop_e2e tissueq)
 add_test(NAME package_find_package
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(package_find_package PROPERTIES LABELS integration TIMEOUT 300)
+
+# The systemd unit as make install leaves it (deploy/tissueq.service).
+add_test(NAME systemd_unit_verify
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-unit.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(systemd_unit_verify PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77)
