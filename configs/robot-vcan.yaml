@@ -36,6 +36,10 @@ arm:
 camera:
   backend: sim   # the plant watching the drives, rendered at 30 frames/s
   fps: 30
+  # Under qemu TCG one frame takes about a second to render and the plant
+  # steps about 30 times slower than real time, so a decision waits several
+  # seconds for the frame of the settled tissue (docs/run.md); on a PC 1 s.
+  observation_timeout_s: 60
 
 policy:
   mode: greedy   # the policy file comes from --policy

@@ -13,9 +13,11 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "commands.hpp"
 #include "plant_link.hpp"
@@ -121,6 +123,8 @@ int run_run(const RunOptions& o) {
   cc.shaper = control::limits_for_move(cc.step_m, cc.move_s, period_s);
   limits.max_step_m = 1.5 * cc.shaper.max_speed_m_s * period_s;
   if (!train && cfg.policy.actions > 0) cc.test_actions = cfg.policy.actions;
+  cc.observation_timeout_ns =
+      static_cast<std::int64_t>(std::llround(cfg.camera.observation_timeout_s * 1e9));
   if (cfg.camera.initial_ttp_px) {
     for (std::size_t t = 0; t < 2; ++t)
       cc.initial_ttp_px[t] = {(*cfg.camera.initial_ttp_px)[t][0],
@@ -163,6 +167,17 @@ int run_run(const RunOptions& o) {
   control::vision::TtpTracker tracker(tc);
   if (!tracker.configure(camera->width(), camera->height()).is_ok())
     throw std::runtime_error(o.config + ": tracker: " + tracker.last_error());
+  if (cfg.camera.backend == CameraBackend::kSim) {
+    // One frame now: the first render compiles Mesa's shaders (seconds under
+    // qemu), which must not count against the observation timeout.
+    std::vector<std::uint8_t> px(static_cast<std::size_t>(camera->width()) *
+                                 static_cast<std::size_t>(camera->height()) * 3U);
+    hal::FrameBuffer fb;
+    fb.data = px.data();
+    fb.capacity = px.size();
+    hal::FrameInfo fi;
+    (void)camera->grab(fb, fi);
+  }
   control::LatestMailbox<control::Observation> observations;
   control::vision::VisionLoop vision(*camera, tracker, observations);
 
@@ -212,6 +227,10 @@ int run_run(const RunOptions& o) {
   }
   if (plant) plant->start();
   (void)vision.start();
+  // Scripts wait for this line before they interrupt a run.
+  std::printf("run: %s arm enabled in %.2f s; running at %lld us\n", to_string(cfg.arm.backend),
+              rep.startup_s, static_cast<long long>(period_ns / 1000));
+  std::fflush(stdout);
 
   control::RealtimeResult result;
   hal::Status ran = hal::Status::ok();

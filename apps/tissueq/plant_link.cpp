@@ -3,6 +3,7 @@
 #include <pthread.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -18,6 +19,9 @@ PlantThread::PlantThread(const sim::Scene& scene, GrasperSource source,
       max_catch_up_ns_(max_catch_up_ns),
       period_ns_(plant_.step_ns()) {
   plant_.reset();
+  // Every node moving at 10 um/s: 0.5 * m * n * (1e-5)^2.
+  const double mass = scene.tissue.node_mass_kg * plant_.tissue().node_count();
+  rest_energy_j_ = 0.5 * mass * 1e-10;
   (void)sim_arm_.enable();
   // The first state, so the cycle's first read() has one.
   hal::ArmState st;
@@ -39,11 +43,14 @@ void PlantThread::step_once(std::int64_t now_ns) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     const std::uint64_t want = reset_requested_.load(std::memory_order_acquire);
+    bool changed = false;
     if (want != reset_done_) {
       plant_.reset();
       reset_done_ = want;
       ++stats_.resets;
+      changed = true;
     }
+    const auto before = plant_.tissue().grasper_positions();
     if (source_ == GrasperSource::kCommands) {
       hal::ArmCommand cmd;
       if (commands_.take(cmd) && !sim_arm_.write(cmd).is_ok()) ++stats_.rejected;
@@ -51,13 +58,18 @@ void PlantThread::step_once(std::int64_t now_ns) {
       hal::ArmState measured;
       if (arm_states_.take(measured)) plant_.tissue().set_grasper_positions(measured.position_m);
     }
-    std::int64_t dt = last_ns_ == 0 ? period_ns_ : now_ns - last_ns_;
-    if (dt > max_catch_up_ns_) {
-      stats_.lag_ns += dt - max_catch_up_ns_;
-      dt = max_catch_up_ns_;
+    changed = changed || plant_.tissue().grasper_positions() != before;
+    if (plant_clock_ns_ == 0) plant_clock_ns_ = now_ns - period_ns_;
+    const std::int64_t behind = now_ns - plant_clock_ns_;
+    if (behind > stats_.max_lag_ns) stats_.max_lag_ns = behind;
+    if (behind > period_ns_ && !changed && plant_.tissue().kinetic_energy() < rest_energy_j_) {
+      stats_.skipped_ns += behind;  // at rest: time changes nothing
+      plant_clock_ns_ = now_ns;
+    } else if (behind > 0) {
+      const std::int64_t dt = std::min(behind, max_catch_up_ns_);
+      if (plant_.advance(dt).is_fail_safe()) stats_.failed = true;
+      plant_clock_ns_ += dt;
     }
-    last_ns_ = now_ns;
-    if (dt > 0 && plant_.advance(dt).is_fail_safe()) stats_.failed = true;
     ++stats_.steps;
     if (source_ == GrasperSource::kCommands) {
       (void)sim_arm_.read(st);  // fail_safe is carried by the axes' fault bits
@@ -67,16 +79,24 @@ void PlantThread::step_once(std::int64_t now_ns) {
   if (publish) plant_states_.publish(st);
 }
 
+bool PlantThread::behind(std::int64_t now_ns) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return now_ns - plant_clock_ns_ > period_ns_;
+}
+
 void PlantThread::run() {
   pthread_setname_np(pthread_self(), "tq-plant");
   std::int64_t next = clock_.now_ns();
   while (!stop_.load(std::memory_order_acquire)) {
     next += period_ns_;
     const std::int64_t now = clock_.now_ns();
-    // Far behind (a slow machine, a long render holding the lock): start the
-    // schedule again from now instead of running a burst of short steps.
-    if (now - next > 10 * period_ns_) next = now;
-    (void)clock_.sleep_until(next);
+    // Behind (a slow machine): step again at once; start the schedule anew
+    // from now instead of bursting once caught up.
+    if (now - next > 10 * period_ns_ || behind(now)) {
+      next = now;
+    } else {
+      (void)clock_.sleep_until(next);
+    }
     step_once(clock_.now_ns());
   }
 }
@@ -84,7 +104,10 @@ void PlantThread::run() {
 void PlantThread::start() {
   if (thread_.joinable()) return;
   stop_.store(false, std::memory_order_release);
-  last_ns_ = 0;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    plant_clock_ns_ = clock_.now_ns();
+  }
   thread_ = std::thread([this] { run(); });
 }
 
@@ -97,7 +120,7 @@ bool PlantThread::snapshot(sim::Tissue& out, std::int64_t& stamp_ns, std::uint64
   std::lock_guard<std::mutex> lock(mu_);
   if (reset_done_ != reset_requested_.load(std::memory_order_acquire)) return false;
   out = plant_.tissue();  // same grid: the vectors keep their storage
-  stamp_ns = clock_.now_ns();
+  stamp_ns = plant_clock_ns_;
   epoch = reset_done_;
   return true;
 }

@@ -15,6 +15,16 @@
 // Episode resets: the cycle calls request_reset() (one atomic); the plant
 // thread resets at its next step; PlantCamera never delivers a frame of the
 // tissue from before the newest requested reset.
+//
+// The plant's clock: the plant keeps its own time on the CLOCK_MONOTONIC line
+// (the wall time its state stands for) and frames are stamped with it. On a
+// machine too slow to step the tissue in real time (qemu TCG: about 30 times)
+// the plant falls behind, and the controller, which waits for a frame taken
+// after its settle time, waits for the plant to have simulated that settling.
+// While the tissue is at rest (no grasper change, kinetic energy below that of
+// every node moving at 10 um/s) nothing changes with time, so the plant's
+// clock jumps to the wall clock: the lag never grows past one move and settle.
+// On a fast machine the plant keeps up and never jumps.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -39,18 +49,19 @@ enum class GrasperSource : std::uint8_t {
 };
 
 struct PlantStats {
-  std::uint64_t steps = 0;     // plant thread iterations
-  std::uint64_t resets = 0;    // episode resets done
-  std::uint64_t rejected = 0;  // commands the sim arm refused (workspace, NaN)
-  std::int64_t lag_ns = 0;     // wall time the plant fell behind (catch-up capped)
-  bool failed = false;         // the plant's state became non-finite
+  std::uint64_t steps = 0;      // plant thread iterations
+  std::uint64_t resets = 0;     // episode resets done
+  std::uint64_t rejected = 0;   // commands the sim arm refused (workspace, NaN)
+  std::int64_t max_lag_ns = 0;  // most the plant's clock fell behind the wall clock
+  std::int64_t skipped_ns = 0;  // wall time skipped while the tissue was at rest
+  bool failed = false;          // the plant's state became non-finite
 };
 
 class PlantThread {
  public:
   // Builds the plant of a validated scene (allocates). `max_catch_up_ns`: the
-  // most plant time one iteration advances; a slower machine makes the plant
-  // lag wall time (counted in lag_ns) instead of stepping ever larger chunks.
+  // most plant time one iteration advances (it holds the plant's lock); a plant
+  // further behind runs the next iteration at once.
   PlantThread(const sim::Scene& scene, GrasperSource source,
               std::int64_t max_catch_up_ns = 20'000'000);
   ~PlantThread();  // stops the thread
@@ -68,9 +79,9 @@ class PlantThread {
   // RT side, wait-free: reset the plant to rest at its next step.
   void request_reset() noexcept { reset_requested_.fetch_add(1, std::memory_order_acq_rel); }
 
-  // Vision side (PlantCamera): copies the tissue under the plant's lock and
-  // stamps it with CLOCK_MONOTONIC. false (out untouched) while a requested
-  // reset is not done yet. Not real-time.
+  // Vision side (PlantCamera): copies the tissue under the plant's lock;
+  // stamp_ns = the plant's clock (see top). false (out untouched) while a
+  // requested reset is not done yet. Not real-time.
   bool snapshot(sim::Tissue& out, std::int64_t& stamp_ns, std::uint64_t& epoch);
   std::uint64_t requested_epoch() const noexcept {
     return reset_requested_.load(std::memory_order_acquire);
@@ -86,6 +97,7 @@ class PlantThread {
 
  private:
   void run();
+  bool behind(std::int64_t now_ns) const;
 
   hal_sim::SimPlant plant_;
   hal::MonotonicClock clock_;
@@ -93,7 +105,8 @@ class PlantThread {
   GrasperSource source_;
   std::int64_t max_catch_up_ns_;
   std::int64_t period_ns_;
-  std::int64_t last_ns_ = 0;
+  std::int64_t plant_clock_ns_ = 0;  // 0: not started
+  double rest_energy_j_ = 0.0;
   mutable std::mutex mu_;  // plant state: plant thread vs snapshot() (both non-RT)
   PlantStats stats_;       // under mu_
   std::uint64_t reset_done_ = 0;

@@ -217,7 +217,8 @@ void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
 }
 
 void Parser::parse_camera(const YAML::Node& n, CameraSection& c) {
-  only_keys(n, "camera", {"backend", "device", "path", "fps", "initial_ttp_px"});
+  only_keys(n, "camera",
+            {"backend", "device", "path", "fps", "initial_ttp_px", "observation_timeout_s"});
   const YAML::Node b = child(n, "backend", "camera.backend", true);
   const std::string kind = text(b, "camera.backend");
   if (kind == "sim") {
@@ -240,6 +241,12 @@ void Parser::parse_camera(const YAML::Node& n, CameraSection& c) {
     c.fps = number(v, g);
     if (c.fps <= 0 || c.fps > 1000) fail(v, g, "expected 0 < fps <= 1000, got " + v.Scalar());
   });
+  opt(n, "observation_timeout_s", "camera.observation_timeout_s",
+      [&](const YAML::Node& v, const std::string& g) {
+        c.observation_timeout_s = number(v, g);
+        if (c.observation_timeout_s <= 0 || c.observation_timeout_s > 3600)
+          fail(v, g, "expected 0 < seconds <= 3600, got " + v.Scalar());
+      });
   opt(n, "initial_ttp_px", "camera.initial_ttp_px", [&](const YAML::Node& v, const std::string& g) {
     if (!v.IsSequence() || v.size() != 2) fail(v, g, "expected [[u1, v1], [u2, v2]]");
     std::array<std::array<double, 2>, 2> px{};

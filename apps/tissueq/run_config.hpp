@@ -41,6 +41,9 @@ struct CameraSection {
   CameraBackend backend = CameraBackend::kSim;
   std::string source;  // v4l2: device (/dev/video0); video: file; images: folder
   double fps = 30.0;   // sim/video/images: frames per second delivered (wall time)
+  // No fresh observation this long after the controller asked: safe stop.
+  // Default 1 s, as `tissueq train/test`; the qemu VM needs far more (docs/run.md).
+  double observation_timeout_s = 1.0;
   // Where the TTPs are in the first frame (a surgeon's clicks). Optional with
   // camera sim (then the rendered rest configuration's true pixels).
   std::optional<std::array<std::array<double, 2>, 2>> initial_ttp_px;

@@ -121,7 +121,8 @@ int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool
     j["plant"] = {{"steps", r.plant.steps},
                   {"resets", r.plant.resets},
                   {"rejected_commands", r.plant.rejected},
-                  {"lag_s", static_cast<double>(r.plant.lag_ns) * 1e-9},
+                  {"max_lag_s", static_cast<double>(r.plant.max_lag_ns) * 1e-9},
+                  {"skipped_at_rest_s", static_cast<double>(r.plant.skipped_ns) * 1e-9},
                   {"failed", r.plant.failed}};
   }
   if (r.can != nullptr) {

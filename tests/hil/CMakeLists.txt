@@ -28,3 +28,23 @@ if(TARGET tissueq_hal_can)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm.sh $<TARGET_FILE:test_hil_can_arm>)
   set_tests_properties(hil_can_arm PROPERTIES LABELS hil TIMEOUT 1200 SKIP_RETURN_CODE 77)
 endif()
+
+# `tissueq run --config configs/robot-vcan.yaml`: the learner over CAN (the
+# closed loop of issue 8) and the clean SIGINT stop, in the VM if needed. The
+# VM (qemu TCG) needs about 10 minutes for both cases (docs/run.md).
+if(TARGET tissueq)
+  find_package(nlohmann_json REQUIRED)
+  add_executable(test_hil_run test_hil_run.cpp)
+  set_target_properties(test_hil_run PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(test_hil_run PRIVATE GTest::gtest nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_hil_run PRIVATE
+    TISSUEQ_DRIVE_EMU="$<TARGET_FILE:tissueq-drive-emu>" TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+    TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_hil_run tissueq-drive-emu tissueq)
+  tissueq_warnings(test_hil_run)
+  add_test(NAME hil_run_closed_loop
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-closed-loop.sh $<TARGET_FILE:tissueq>
+            $<TARGET_FILE:test_hil_run> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(hil_run_closed_loop PROPERTIES LABELS hil TIMEOUT 1800 SKIP_RETURN_CODE 77
+    ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
+endif()

@@ -10,3 +10,11 @@ add_dependencies(test_closed_loop_e2e tissueq)
 add_test(NAME package_find_package
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-package.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(package_find_package PROPERTIES LABELS integration TIMEOUT 300)
+
+# `tissueq run --config configs/sim-c1.yaml`: the realtime executor on the
+# simulated plant (a policy trained in the test, seed 2), SIGINT, a bad config.
+tissueq_test(test_run_sim LABEL integration TIMEOUT 600 SOURCES test_run_sim.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_run_sim PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_run_sim tissueq)

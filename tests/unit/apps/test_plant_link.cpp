@@ -175,3 +175,37 @@ TEST(PlantLink, TheRtSideAllocatesNothing) {
   EXPECT_TRUE(arm.read(st).is_ok());
   EXPECT_NEAR(st.position_m[0].x, 0.036 + 1e-6 * 199, 1e-12);
 }
+
+TEST(PlantLink, ThePlantClockLagsWhileMovingAndJumpsAtRest) {
+  PlantThread plant(c1(), GrasperSource::kCommands);
+  SimLinkArm arm(plant);
+  ASSERT_TRUE(arm.enable().is_ok());
+  tissueq::sim::Tissue snap(plant.scene());
+  std::int64_t stamp = 0;
+  std::uint64_t epoch = 0;
+  const std::int64_t t0 = 1'000'000'000;
+  plant.step_once(t0);  // first step: the clock starts at t0 (one period stepped)
+  ASSERT_TRUE(plant.snapshot(snap, stamp, epoch));
+  EXPECT_EQ(stamp, t0);
+  // A grasper moves, then 100 ms of wall time pass in one go: the plant
+  // advances at most 20 ms per step, so its frames are stamped behind.
+  hal::ArmCommand cmd;
+  cmd.position_m = {hal::Vec2{0.038, 0.048}, hal::Vec2{0.060, 0.048}};
+  ASSERT_TRUE(arm.write(cmd).is_ok());
+  plant.step_once(t0 + 100'000'000);
+  ASSERT_TRUE(plant.snapshot(snap, stamp, epoch));
+  EXPECT_EQ(stamp, t0 + 20'000'000);
+  plant.step_once(t0 + 100'000'000);  // still moving: another 20 ms
+  ASSERT_TRUE(plant.snapshot(snap, stamp, epoch));
+  EXPECT_EQ(stamp, t0 + 40'000'000);
+  EXPECT_EQ(plant.stats().skipped_ns, 0);
+  // Settle (2 s of plant time), then a long gap: at rest the clock jumps.
+  for (int i = 0; i < 100; ++i) plant.step_once(t0 + 100'000'000 + 20'000'000LL * (i + 1));
+  ASSERT_TRUE(plant.snapshot(snap, stamp, epoch));
+  const std::int64_t settled = stamp;
+  plant.step_once(settled + 5'000'000'000LL);
+  ASSERT_TRUE(plant.snapshot(snap, stamp, epoch));
+  EXPECT_EQ(stamp, settled + 5'000'000'000LL);
+  EXPECT_GE(plant.stats().skipped_ns, 5'000'000'000LL);
+  EXPECT_GE(plant.stats().max_lag_ns, 5'000'000'000LL);
+}

@@ -1,0 +1,136 @@
+// HIL closed loop: `tissueq run --config configs/robot-vcan.yaml` against four
+// emulated CiA 402 drives on vcan0 (tissueq-drive-emu --nodes 1-4), with a sim
+// plant watching the drives' actual positions as the camera. The greedy policy
+// (trained on the host before the VM starts: hil-run-closed-loop.sh) must
+// bring C1 to success over CAN, and the run must exit 0 after every drive
+// acknowledged the shutdown; SIGINT must stop it the same clean way.
+//   test_hil_run POLICY.json [gtest flags]
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace {
+
+std::string g_policy;
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A child with stdout and stderr to `log`.
+pid_t spawn(const std::vector<std::string>& argv, const std::string& log) {
+  std::vector<char*> a;
+  for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+  a.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, a[0], &fa, nullptr, a.data(), environ) != 0) pid = -1;
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+class HilRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_FALSE(g_policy.empty()) << "usage: test_hil_run POLICY.json";
+    char tmpl[] = "/tmp/tq-hil-run-XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    dir_ = tmpl;
+    emu_ = spawn({TISSUEQ_DRIVE_EMU, "--iface", "vcan0", "--nodes", "1-4"}, dir_ + "/emu.log");
+    ASSERT_GT(emu_, 0);
+  }
+  void TearDown() override {
+    if (emu_ > 0) {
+      kill(emu_, SIGTERM);
+      wait_exit(emu_);
+    }
+  }
+  std::vector<std::string> run_argv(const std::string& out) const {
+    return {TISSUEQ_BIN, "run",   "--config", std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml",
+            "--policy",  g_policy, "--out",    dir_ + "/" + out};
+  }
+  std::string dir_;
+  pid_t emu_ = -1;
+};
+
+}  // namespace
+
+TEST_F(HilRun, C1ReachesSuccessOverCanAndShutsDownCleanly) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t run = spawn(run_argv("r"), dir_ + "/run.log");
+  ASSERT_GT(run, 0);
+  const int rc = wait_exit(run);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string log = slurp(dir_ + "/run.log");
+  std::printf("%s\n", log.c_str());
+  EXPECT_EQ(rc, 0) << log;
+  const auto j = nlohmann::json::parse(slurp(dir_ + "/r/summary.json"));
+  std::printf("HIL run: %s, %d actions, final error %.1f px, run %.1f s, wall %.1f s\n",
+              j["success"].get<bool>() ? "success" : "no success", j["actions"].get<int>(),
+              j["final_error_px"].get<double>(), j["run_s"].get<double>(), wall);
+  std::printf("summary: %s\n", j.dump().c_str());
+  EXPECT_EQ(j["arm"], "can");
+  EXPECT_TRUE(j["success"].get<bool>());
+  EXPECT_TRUE(j["stopped_by_f17"].get<bool>());
+  EXPECT_FALSE(j["partial"].get<bool>());
+  EXPECT_TRUE(j["fault"].is_null()) << j["fault"].dump();
+  EXPECT_TRUE(j["shutdown"]["acknowledged"].get<bool>()) << j["shutdown"].dump();
+  EXPECT_EQ(j["exit_code"], 0);
+  EXPECT_EQ(j["can"]["malformed"], 0);
+  EXPECT_GT(j["realtime"]["cycles"].get<int>(), 0);
+}
+
+TEST_F(HilRun, SigintStopsCleanly) {
+  const pid_t run = spawn(run_argv("i"), dir_ + "/int.log");
+  ASSERT_GT(run, 0);
+  bool running = false;  // the drives are enabled and the loop runs
+  for (int i = 0; i < 3000 && !running; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    running = slurp(dir_ + "/int.log").find("running at") != std::string::npos;
+  }
+  ASSERT_TRUE(running) << slurp(dir_ + "/int.log");
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  kill(run, SIGINT);
+  const int rc = wait_exit(run);
+  const std::string log = slurp(dir_ + "/int.log");
+  std::printf("%s\n", log.c_str());
+  EXPECT_EQ(rc, 0) << log;
+  const auto j = nlohmann::json::parse(slurp(dir_ + "/i/summary.json"));
+  EXPECT_TRUE(j["interrupted"].get<bool>());
+  EXPECT_TRUE(j["partial"].get<bool>());
+  EXPECT_FALSE(j["success"].get<bool>());
+  EXPECT_TRUE(j["fault"].is_null()) << j["fault"].dump();
+  EXPECT_TRUE(j["shutdown"]["acknowledged"].get<bool>()) << j["shutdown"].dump();
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  if (argc >= 2) g_policy = argv[1];
+  return RUN_ALL_TESTS();
+}
