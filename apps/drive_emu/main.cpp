@@ -124,7 +124,8 @@ int main(int argc, char** argv) {
   app.add_option("--nodes", nodes_text, "node ids: 1-4, 1,3 ...")->capture_default_str();
   app.add_option("--fault", faults,
                  "inject a fault (repeatable): heartbeat-stop:N, emcy:N:CODE[:SYNCS], "
-                 "sdo-abort:N[:INDEX[:CODE]], drop-tpdo:N:K, delay-tpdo:N:US, malformed:N");
+                 "sdo-abort:N[:INDEX[:CODE]], drop-tpdo:N:K[:SYNCS], delay-tpdo:N:US, malformed:N, "
+                 "fault-at-start:N:CODE");
   app.add_option("--heartbeat-ms", base.heartbeat_ms, "power-on heartbeat period 0x1017 (0 = off)")
       ->capture_default_str();
   app.add_option("--position", base.initial_position, "initial position, counts")

@@ -85,9 +85,15 @@ void apply_fault(const std::string& spec, std::map<std::uint8_t, firmware_if::Fa
     p.abort_index = f.size() > 2 ? static_cast<std::uint16_t>(number(f[2], what, 0xFFFF)) : 0;
     if (f.size() > 3) p.abort_code = static_cast<std::uint32_t>(number(f[3], what, 0xFFFFFFFF));
   } else if (kind == "drop-tpdo") {
-    need(3, 3);
+    need(3, 4);
     p.drop_tpdo_every = static_cast<std::uint32_t>(number(f[2], what, 1000000));
     if (p.drop_tpdo_every == 0) throw UsageError(what + ": K must be >= 1");
+    p.drop_tpdo_after_syncs =
+        f.size() > 3 ? static_cast<std::uint32_t>(number(f[3], what, 1000000)) : 0;
+  } else if (kind == "fault-at-start") {
+    need(3, 3);
+    p.fault_at_start = static_cast<std::uint16_t>(number(f[2], what, 0xFFFF));
+    if (p.fault_at_start == 0) throw UsageError(what + ": EMCY code 0 means 'no error'");
   } else if (kind == "delay-tpdo") {
     need(3, 3);
     p.delay_tpdo_us = static_cast<std::uint32_t>(number(f[2], what, 10000000));
@@ -96,7 +102,8 @@ void apply_fault(const std::string& spec, std::map<std::uint8_t, firmware_if::Fa
     p.malformed = true;
   } else {
     throw UsageError(what + ": unknown fault kind '" + kind +
-                     "' (heartbeat-stop, emcy, sdo-abort, drop-tpdo, delay-tpdo, malformed)");
+                     "' (heartbeat-stop, emcy, sdo-abort, drop-tpdo, delay-tpdo, malformed, "
+                     "fault-at-start)");
   }
 }
 

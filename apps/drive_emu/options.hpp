@@ -20,7 +20,9 @@ std::vector<std::uint8_t> parse_nodes(const std::string& text);
 //                               send EMCY CODE (hex, e.g. 0x5530) and enter fault
 //   sdo-abort:N[:INDEX[:CODE]]  abort SDOs to INDEX (hex, default all) with CODE
 //                               (hex, default 0x08000000)
-//   drop-tpdo:N:K               drop every K-th TPDO (1 = all)
+//   drop-tpdo:N:K[:SYNCS]       drop every K-th TPDO (1 = all), once SYNCS SYNCs
+//                               (default 0) passed in operation enabled
+//   fault-at-start:N:CODE       power on in fault with EMCY CODE; no reset clears it
 //   delay-tpdo:N:US             send each TPDO US microseconds late
 //   malformed:N                 TPDO1 cut to 3 bytes, heartbeats 2 bytes long
 void apply_fault(const std::string& spec, std::map<std::uint8_t, firmware_if::FaultPlan>& plans);

@@ -81,7 +81,7 @@ void Drive::power_on(std::uint64_t now_us, Outbox& out) noexcept {
   following_error_ = limit_active_ = false;
   consumer_seen_ = consumer_lost_ = false;
   error_reset_pending_ = false;
-  syncs_enabled_ = tpdo_count_ = 0;
+  syncs_enabled_ = tpdo_count_ = syncs_in_op_ = 0;
   tpdo_sync_count_ = {};
   rpdo_pending_ = {};
   delayed_count_ = 0;
@@ -90,6 +90,7 @@ void Drive::power_on(std::uint64_t now_us, Outbox& out) noexcept {
   nmt_ = NmtState::kPreOperational;
   state_ = next_state(state_, DriveCommand::kNone, false);  // T1: self-test done
   publish();
+  if (faults_.fault_at_start != 0) raise_fault(faults_.fault_at_start, out);  // injected
   const std::uint16_t hb = static_cast<std::uint16_t>(od_.get(od::kProducerHeartbeat, 0));
   next_heartbeat_us_ = now_us + 1000ull * hb;
 }

@@ -101,6 +101,11 @@ void Drive::apply_controlword(std::uint16_t cw) noexcept {
   const DriveCommand c = decode_command(cw, last_cw_);
   last_cw_ = cw;
   const DriveState before = state_;
+  if (c == DriveCommand::kFaultReset && state_ == DriveState::kFault &&
+      faults_.fault_at_start != 0) {
+    publish();  // injected: a fault that no reset clears
+    return;
+  }
   if (c == DriveCommand::kFaultReset && state_ == DriveState::kFault) {
     od_.set(od::kErrorRegister, 0, 0);
     following_error_ = false;
@@ -172,7 +177,9 @@ void Drive::send_tpdo(int n, std::uint64_t now_us, Outbox& out) noexcept {
   f.len = static_cast<std::uint8_t>(byte);
   if (faults_.malformed && n == 1 && f.len > 3) f.len = 3;
   ++tpdo_count_;
-  if (faults_.drop_tpdo_every != 0 && tpdo_count_ % faults_.drop_tpdo_every == 0) return;
+  if (faults_.drop_tpdo_every != 0 && syncs_in_op_ >= faults_.drop_tpdo_after_syncs &&
+      tpdo_count_ % faults_.drop_tpdo_every == 0)
+    return;
   if (faults_.delay_tpdo_us != 0) {
     if (delayed_count_ < delayed_.size())
       delayed_[delayed_count_++] = {now_us + faults_.delay_tpdo_us, f};
@@ -189,6 +196,7 @@ void Drive::on_sync(std::uint64_t now_us, Outbox& out) noexcept {
     if (pdo_valid(od_, comm) && od_.get(comm, 2) <= 240) apply_rpdo(n);
   }
   step_motor(out);
+  if (was_enabled && state_ == DriveState::kOperationEnabled) ++syncs_in_op_;
   // Injected EMCY: N SYNCs in operation enabled pass normally, the next faults.
   if (was_enabled && state_ == DriveState::kOperationEnabled && faults_.emcy_code != 0 &&
       ++syncs_enabled_ > faults_.emcy_after_syncs) {

@@ -53,3 +53,17 @@ TEST(DriveEmuOptions, FaultSpecs) {
     EXPECT_NE(std::string(e.what()).find("'zz'"), std::string::npos) << e.what();
   }
 }
+
+TEST(DriveEmuOptions, RunTimeTpdoLossAndFaultAtStart) {
+  std::map<std::uint8_t, fi::FaultPlan> p{{1, {}}, {4, {}}};
+  apply_fault("drop-tpdo:4:1:200", p);
+  EXPECT_EQ(p[4].drop_tpdo_every, 1u);
+  EXPECT_EQ(p[4].drop_tpdo_after_syncs, 200u);
+  apply_fault("drop-tpdo:1:2", p);
+  EXPECT_EQ(p[1].drop_tpdo_after_syncs, 0u);
+  apply_fault("fault-at-start:1:0x7500", p);
+  EXPECT_EQ(p[1].fault_at_start, 0x7500);
+  EXPECT_THROW(apply_fault("fault-at-start:1", p), UsageError);
+  EXPECT_THROW(apply_fault("fault-at-start:1:0", p), UsageError);
+  EXPECT_THROW(apply_fault("drop-tpdo:1:1:2:3", p), UsageError);
+}

@@ -62,10 +62,13 @@ struct FaultPlan {
   std::uint32_t emcy_after_syncs = 0;  //   enabled, send this EMCY and enter fault
   bool abort_sdo = false;              // abort every SDO access to `abort_index` (0 = all)
   std::uint16_t abort_index = 0;
-  std::uint32_t abort_code = 0x08000000;  // general error
-  std::uint32_t drop_tpdo_every = 0;      // != 0: drop every k-th TPDO (1 = all)
-  std::uint32_t delay_tpdo_us = 0;        // != 0: send each TPDO this late
-  bool malformed = false;                 // TPDO1 cut to 3 bytes, heartbeat sent 2 bytes long
+  std::uint32_t abort_code = 0x08000000;    // general error
+  std::uint32_t drop_tpdo_every = 0;        // != 0: drop every k-th TPDO (1 = all)
+  std::uint32_t drop_tpdo_after_syncs = 0;  //   once this many SYNCs passed in operation enabled
+  std::uint16_t fault_at_start =
+      0;  // != 0: power on in fault with this EMCY; resets do not clear it
+  std::uint32_t delay_tpdo_us = 0;  // != 0: send each TPDO this late
+  bool malformed = false;           // TPDO1 cut to 3 bytes, heartbeat sent 2 bytes long
 };
 
 class Drive {
@@ -132,6 +135,7 @@ class Drive {
   bool consumer_lost_ = false;
   bool error_reset_pending_ = false;
   std::uint32_t syncs_enabled_ = 0;
+  std::uint32_t syncs_in_op_ = 0;  // SYNCs seen in operation enabled since power-on
   std::uint32_t tpdo_count_ = 0;
   std::uint32_t tpdos_sent_ = 0;
   std::array<std::uint32_t, 4> tpdo_sync_count_{};
