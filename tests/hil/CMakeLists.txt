@@ -25,7 +25,36 @@ if(TARGET tissueq_hal_can)
     TISSUEQ_DRIVE_EMU="$<TARGET_FILE:tissueq-drive-emu>")
   add_dependencies(test_hil_can_arm tissueq-drive-emu)
   tissueq_warnings(test_hil_can_arm)
+  # The smallest controller, for tests that kill one (test_hil_master_heartbeat).
+  add_executable(tissueq-hil-hold can_arm_hold.cpp)
+  set_target_properties(tissueq-hil-hold PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(tissueq-hil-hold PRIVATE tissueq::hal_can)
+  tissueq_warnings(tissueq-hil-hold)
+  target_sources(test_hil_can_arm PRIVATE test_hil_master_heartbeat.cpp)
+  target_compile_definitions(test_hil_can_arm PRIVATE
+    TISSUEQ_HIL_HOLD="$<TARGET_FILE:tissueq-hil-hold>")
+  add_dependencies(test_hil_can_arm tissueq-hil-hold)
   add_test(NAME hil_can_arm
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm.sh $<TARGET_FILE:test_hil_can_arm>)
   set_tests_properties(hil_can_arm PROPERTIES LABELS hil TIMEOUT 1200 SKIP_RETURN_CODE 77)
+endif()
+
+# `tissueq run --config configs/robot-vcan.yaml`: the learner over CAN (the
+# closed loop of issue 8) and the clean SIGINT stop, in the VM if needed. The
+# VM (qemu TCG) needs about 10 minutes for both cases (docs/run.md).
+if(TARGET tissueq)
+  find_package(nlohmann_json REQUIRED)
+  add_executable(test_hil_run test_hil_run.cpp)
+  set_target_properties(test_hil_run PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(test_hil_run PRIVATE GTest::gtest nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_hil_run PRIVATE
+    TISSUEQ_DRIVE_EMU="$<TARGET_FILE:tissueq-drive-emu>" TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+    TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_hil_run tissueq-drive-emu tissueq)
+  tissueq_warnings(test_hil_run)
+  add_test(NAME hil_run_closed_loop
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-closed-loop.sh $<TARGET_FILE:tissueq>
+            $<TARGET_FILE:test_hil_run> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(hil_run_closed_loop PROPERTIES LABELS hil TIMEOUT 1800 SKIP_RETURN_CODE 77
+    ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
 endif()
