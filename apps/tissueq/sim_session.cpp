@@ -44,6 +44,8 @@ void add_tuning_options(CLI::App* sub, SessionTuning& t) {
   sub->add_option("--min-area-fraction", t.min_area_fraction, "tracker (tuning)");
   sub->add_option("--min-fill-ratio", t.min_fill_ratio, "tracker (tuning)");
   sub->add_option("--retreat", t.retreat, "undo a move that hid a TTP 0/1 (tuning)");
+  sub->add_option("--stop-prior", t.stop_prior,
+                  "w17 starts at success_reward / (1 - gamma) 0/1 (0: the paper's draw; tuning)");
   sub->add_option_function<double>(
       "--max-stretch-mm", [&t](double mm) { t.max_stretch_m = mm * 1e-3; },
       "safety stretch cap, mm (tuning)");
@@ -166,6 +168,12 @@ learning::LearnerConfig learner_config_for(const sim::Scene& scene, std::uint64_
   cfg.seed = seed;
   cfg.gamma = scene.training.gamma;
   cfg.features.success_reward = scene.training.success_reward;
+  // The stop feature's weight starts at the value of staying at the success
+  // threshold forever: drawn at random (the paper), it was never trained in the
+  // failing runs (no "both still" inside the success region while exploring),
+  // and a w_17 below the moves' Q near the goal never stops (reproduction.md).
+  if (tuning.stop_prior != 0)
+    cfg.stop_weight_init = cfg.features.success_reward / (1.0 - cfg.gamma);
   cfg.set_budget(scene.training.episodes, scene.training.actions_per_episode);
   if (const char* bad = cfg.validate()) {
     throw std::runtime_error(scene.source + ": training: " + bad);

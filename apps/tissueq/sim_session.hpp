@@ -42,6 +42,7 @@ struct SessionTuning {
   double min_area_fraction = 0.0;  // tracker: least visible fraction of a TTP
   double min_fill_ratio = 0.0;     // tracker: least roundness of a TTP blob
   int retreat = -1;                // undo a move that hid a TTP: -1 default (off), 0 off, 1 on
+  int stop_prior = -1;  // w_17 starts at success_reward / (1 - gamma): -1 default (on), 0 off
 };
 
 // Adds --error-scale, --lr-gain, --max-stretch-mm to a command.

@@ -22,6 +22,8 @@ const char* LearnerConfig::validate() const noexcept {
     return "learning_rate.actions_per_episode must equal epsilon.actions_per_episode";
   if (!(gamma >= 0.0 && gamma < 1.0)) return "gamma: must be in [0, 1)";
   if (!(divergence_limit >= 0.0)) return "divergence_limit: must be >= 0";
+  if (std::isinf(stop_weight_init))
+    return "stop_weight_init: must be finite or NaN (the paper's draw)";
   return nullptr;
 }
 
@@ -35,6 +37,7 @@ void QLearner::reset(const LearnerConfig& cfg) noexcept {
   rng_.reseed(cfg_.seed);
   // Algorithm 1, line 3: w_i ~ U[-0.5, 0.5], drawn first from the seed's stream.
   for (int i = 0; i < kFeatures; ++i) w_(i) = rng_.uniform() - 0.5;
+  if (std::isfinite(cfg_.stop_weight_init)) w_(kFeatures - 1) = cfg_.stop_weight_init;
   point_ = {};
   mode_ = Mode::kTrain;
   diverged_ = false;

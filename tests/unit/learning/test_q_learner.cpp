@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "alloc_guard.hpp"
 #include "tissueq/learning/q_learner.hpp"
@@ -39,6 +40,33 @@ TEST(QLearner, WeightsStartUniformInHalfUnitAndDependOnTheSeed) {
   EXPECT_DOUBLE_EQ(a.weights()(0), r.uniform() - 0.5);
   cfg.seed = 12;
   EXPECT_NE(QLearner(cfg).weights(), a.weights());
+}
+
+TEST(QLearner, StopWeightInitSetsOnlyW17AndKeepsTheStream) {
+  LearnerConfig cfg;
+  cfg.seed = 11;
+  const QLearner paper(cfg);
+  cfg.stop_weight_init = 0.08 / (1.0 - 0.9);
+  QLearner prior(cfg);
+  EXPECT_DOUBLE_EQ(prior.weights()(kFeatures - 1), 0.8);
+  EXPECT_NE(paper.weights()(kFeatures - 1), 0.8);
+  // f1..f16 are the paper's draws of the same seed (all 17 are drawn).
+  for (int i = 0; i + 1 < kFeatures; ++i) EXPECT_EQ(prior.weights()(i), paper.weights()(i)) << i;
+  // ... and the exploration stream after them is the same.
+  QLearner paper2(LearnerConfig{paper.config()});
+  const State s = make_state(100, 100, 200, 200);
+  for (int k = 0; k < 50; ++k) {
+    const Decision a = paper2.select(s);
+    const Decision b = prior.select(s);
+    EXPECT_EQ(a.explored, b.explored) << k;
+    if (a.explored) {
+      EXPECT_EQ(a.action, b.action) << k;
+    }
+  }
+  // An infinite start is refused; NaN is the paper's draw.
+  cfg.stop_weight_init = std::numeric_limits<double>::infinity();
+  EXPECT_STREQ(cfg.validate(), "stop_weight_init: must be finite or NaN (the paper's draw)");
+  EXPECT_FALSE(QLearner(cfg).configured());
 }
 
 TEST(QLearner, InvalidConfigIsReportedAndReplaced) {

@@ -18,6 +18,7 @@
 // is then greedy and update() leaves w alone (it still reports q and td_error).
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "tissueq/learning/features.hpp"
 #include "tissueq/learning/rng.hpp"
@@ -42,6 +43,17 @@ struct LearnerConfig {
   // default (the toy-plant figures of docs/learning.md); the closed loop on the
   // simulated plant turns it on (docs/reproduction.md).
   bool normalized_step = false;
+  // Our choice where the paper's random start leaves the stop feature's weight
+  // to chance: when finite, w_17 starts at this value instead of its
+  // U[-0.5, 0.5] draw (the 17 draws are still made, so every other weight and
+  // the exploration stream are unchanged). f_17 is on only for "both still"
+  // inside the success region, which exploration rarely tries there: a w_17
+  // drawn below the moves' Q values near the goal is then never trained and the
+  // greedy policy never stops (docs/reproduction.md). The closed loop sets it to
+  // success_reward / (1 - gamma), the value of staying at the success threshold
+  // forever (the fixed point of the TD update of f_17). NaN (the default): the
+  // paper's draw.
+  double stop_weight_init = std::numeric_limits<double>::quiet_NaN();
 
   // The paper's own form: raw pixel features, alpha = K / (K + n), not cyclical.
   static LearnerConfig paper(double k = 1000.0) noexcept;
