@@ -16,6 +16,12 @@ double raw_counts(const AxisConfig& a, double metres) noexcept {
 }
 }  // namespace
 
+std::uint16_t consumer_time_ms(const CanArmConfig& c) noexcept {
+  if (c.master_heartbeat_timeout_ms != 0) return c.master_heartbeat_timeout_ms;
+  const std::uint64_t ms = (static_cast<std::uint64_t>(c.heartbeat_timeout_us) + 999u) / 1000u;
+  return static_cast<std::uint16_t>(ms > 65535u ? 65535u : ms);
+}
+
 hal::Status validate(const CanArmConfig& c) noexcept {
   const auto bad = hal::Status::error(hal::Reason::kInvalidArgument);
   for (std::size_t i = 0; i < c.axes.size(); ++i) {
@@ -40,7 +46,7 @@ hal::Status validate(const CanArmConfig& c) noexcept {
     if (c.master_node < 1 || c.master_node > 127) return bad;
     for (const AxisConfig& a : c.axes)
       if (a.node == c.master_node) return bad;
-    const std::uint64_t timeout_us = 1000ull * c.master_heartbeat_timeout_ms;
+    const std::uint64_t timeout_us = 1000ull * consumer_time_ms(c);
     if (timeout_us <= 1000ull * c.master_heartbeat_ms + c.period_us) return bad;
     // One 1-byte frame per heartbeat period on top of the cycle's frames.
     const double hb_load = static_cast<double>(firmware_if::worst_case_frame_bits(1)) * 1000.0 /

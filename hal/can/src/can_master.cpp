@@ -85,7 +85,7 @@ hal::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
     s.following_error_window = cfg_.following_error_window;
     if (cfg_.master_heartbeat_ms != 0) {
       s.master_node = cfg_.master_node;
-      s.master_heartbeat_timeout_ms = cfg_.master_heartbeat_timeout_ms;
+      s.master_heartbeat_timeout_ms = consumer_time_ms(cfg_);
     }
     limit_counts(ax, s.limit_min, s.limit_max);
     fi::SdoStep* p = plan_[a].data();
@@ -98,7 +98,7 @@ hal::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
     r(fi::od::kProducerHeartbeat, 0, 0xFFFF, cfg_.heartbeat_ms);
     r(fi::od::kConsumerHeartbeat, 1, 0xFFFFFFFFu,
       cfg_.master_heartbeat_ms != 0
-          ? (static_cast<std::uint32_t>(cfg_.master_node) << 16) | cfg_.master_heartbeat_timeout_ms
+          ? (static_cast<std::uint32_t>(cfg_.master_node) << 16) | consumer_time_ms(cfg_)
           : 0u);
     r(fi::od::kInterpolationPeriod, 1, 0xFF, pv);
     r(fi::od::kInterpolationPeriod, 2, 0xFF, static_cast<std::uint8_t>(pe));

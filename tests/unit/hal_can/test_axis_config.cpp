@@ -67,11 +67,19 @@ TEST(AxisConfig, ValidateNamesBadConfigurations) {
 }
 
 TEST(AxisConfig, MasterHeartbeatFieldsAreChecked) {
-  CanArmConfig c;  // defaults: node 0x7F, 10 ms, consumer 50 ms, 2 ms cycle
+  CanArmConfig c;  // defaults: node 0x7F, 10 ms, consumer = heartbeat_timeout_us, 2 ms cycle
   EXPECT_EQ(c.master_node, 0x7F);
   EXPECT_EQ(c.master_heartbeat_ms, 10);
-  EXPECT_EQ(c.master_heartbeat_timeout_ms, 50);
+  EXPECT_EQ(c.master_heartbeat_timeout_ms, 0);
+  EXPECT_EQ(tissueq::hal_can::consumer_time_ms(c), 60);  // 60000 us
   EXPECT_TRUE(tissueq::hal_can::validate(c));
+  CanArmConfig e = c;
+  e.heartbeat_timeout_us = 500001;  // rounded up
+  EXPECT_EQ(tissueq::hal_can::consumer_time_ms(e), 501);
+  e.heartbeat_timeout_us = 100000000;  // 100 s: at most 65535 ms
+  EXPECT_EQ(tissueq::hal_can::consumer_time_ms(e), 65535);
+  e.master_heartbeat_timeout_ms = 50;  // explicit wins
+  EXPECT_EQ(tissueq::hal_can::consumer_time_ms(e), 50);
   auto bad = [](CanArmConfig x) {
     return tissueq::hal_can::validate(x).reason == Reason::kInvalidArgument;
   };

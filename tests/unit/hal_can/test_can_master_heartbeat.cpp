@@ -179,6 +179,12 @@ TEST(MasterHeartbeat, ARefusedConsumerOffFailsTheShutdownNamingTheDrive) {
   EXPECT_EQ(t.r.m.failure_reason(), hal::Reason::kProtocol);
 }
 
+TEST(MasterHeartbeat, DefaultConsumerTimeIsTheMastersHeartbeatTimeout) {
+  Running t(10, 0);  // consumer 0: heartbeat_timeout_us (60 ms) -> 60 ms
+  for (const auto& d : t.r.drives)
+    EXPECT_EQ(d.od().get(fi::od::kConsumerHeartbeat, 1), (0x7Fu << 16) | 60u);
+}
+
 TEST(MasterHeartbeat, OffMeansNoFramesAndNoConsumer) {
   Running t(0, 50);
   for (int i = 0; i < 50; ++i) ASSERT_TRUE(t.r.cycle(t.hold, t.st));

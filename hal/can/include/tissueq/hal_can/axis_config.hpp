@@ -42,15 +42,23 @@ struct CanArmConfig {
   // The master's own heartbeat (NMT heartbeat producer, COB-id 0x700 +
   // master_node, state operational), sent from CanMaster::step() and
   // read_cycle() every master_heartbeat_ms; each drive consumes it (0x1016:1 =
-  // master_node << 16 | master_heartbeat_timeout_ms, written and read back at
+  // master_node << 16 | consumer_time_ms(), written and read back at
   // start-up, cleared at shutdown) and faults with EMCY 0x8130 when the
   // controller goes silent for that long (a crashed or killed controller stops
   // the arm). master_heartbeat_ms = 0: off (no heartbeat, 0x1016:1 = 0).
   // 0x7F: the highest node id, clear of the drives' ids (which start at 1).
   std::uint8_t master_node = 0x7F;
   std::uint16_t master_heartbeat_ms = 10;          // producer period
-  std::uint16_t master_heartbeat_timeout_ms = 50;  // drives' consumer time
+  // The drives' consumer time, ms; 0 (default): the same as the master's own
+  // heartbeat_timeout_us (rounded up to ms): both sides then tolerate the same
+  // silence of the other, and a configuration made for a slow bus or host
+  // (larger heartbeat timeout) is tolerant in both directions.
+  std::uint16_t master_heartbeat_timeout_ms = 0;
 };
+
+// The consumer time written to the drives' 0x1016:1, ms: master_heartbeat_timeout_ms,
+// or (0) heartbeat_timeout_us rounded up to ms, at most 65535. Real-time safe.
+std::uint16_t consumer_time_ms(const CanArmConfig& c) noexcept;
 
 // ok, or error(kInvalidArgument) for: node outside 1..127 or repeated, counts_per_m
 // not finite and > 0, sign not +-1, min_m >= max_m, a limit outside int32 counts,
