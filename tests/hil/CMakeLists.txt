@@ -58,3 +58,21 @@ if(TARGET tissueq)
   set_tests_properties(hil_run_closed_loop PROPERTIES LABELS hil TIMEOUT 1800 SKIP_RETURN_CODE 77
     ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
 endif()
+
+# Each emulator injection through `tissueq run` ends in a safe stop (docs/hal_can.md).
+if(TARGET tissueq)
+  add_executable(test_hil_run_faults hil_support.cpp test_hil_run_faults.cpp)
+  set_target_properties(test_hil_run_faults PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(test_hil_run_faults PRIVATE tissueq::firmware_if_socketcan GTest::gtest
+                                                    nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_hil_run_faults PRIVATE
+    TISSUEQ_DRIVE_EMU="$<TARGET_FILE:tissueq-drive-emu>" TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+    TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_hil_run_faults tissueq-drive-emu tissueq)
+  tissueq_warnings(test_hil_run_faults)
+  add_test(NAME hil_run_faults
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-faults.sh $<TARGET_FILE:tissueq>
+            $<TARGET_FILE:test_hil_run_faults> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(hil_run_faults PROPERTIES LABELS hil TIMEOUT 1800 SKIP_RETURN_CODE 77
+    ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
+endif()

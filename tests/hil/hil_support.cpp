@@ -47,6 +47,19 @@ int Proc::wait() {
   return status_;
 }
 
+bool Proc::poll(int& status) {
+  if (pid_ <= 0) {
+    status = status_;
+    return true;
+  }
+  int st = 0;
+  if (waitpid(pid_, &st, WNOHANG) != pid_) return false;
+  pid_ = -1;
+  status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  status = status_;
+  return true;
+}
+
 void Proc::stop() {
   if (pid_ <= 0) return;
   kill(pid_, SIGTERM);

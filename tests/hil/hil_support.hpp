@@ -27,6 +27,8 @@ class Proc {
   Proc(const Proc&) = delete;
   Proc& operator=(const Proc&) = delete;
   int wait();  // exit status (or 128 + signal)
+  // Non-blocking: true once the child has exited (`status` as wait()).
+  bool poll(int& status);
   void stop();
   void signal(int sig);  // sends `sig` (e.g. SIGKILL); wait() collects the exit
   pid_t pid() const { return pid_; }

@@ -1,0 +1,356 @@
+// Fault tests through `tissueq run --config configs/robot-vcan.yaml` against
+// tissueq-drive-emu with each injection it supports: heartbeat loss, EMCY, a
+// drive in fault at start, TPDOs lost at run time, malformed frames, and a
+// bus-off error frame written raw on vcan0 (can-utils 2020.11 has no
+// canerrsim). Each must end in a safe stop within its bound, with the reason on
+// stderr / summary.json and a non-zero exit; candump records the bus, and no
+// RPDO1 setpoint of an enabled axis may step further than the shaper allows.
+//   test_hil_run_faults POLICY.json [gtest flags]      (hil-run-faults.sh)
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hil_support.hpp"
+#include "tissueq/firmware_if/codec.hpp"
+
+namespace fi = tissueq::firmware_if;
+namespace fs = std::filesystem;
+using tissueq::hil::Proc;
+
+namespace {
+
+std::string g_policy;
+
+// robot-vcan.yaml: 10 ms period, 500 ms heartbeat timeout, 5 TPDO misses
+// tolerated, 1 count = 1 um. Checked against the file in Bounds().
+constexpr double kPeriodMs = 10.0;
+constexpr double kHeartbeatTimeoutMs = 500.0;
+constexpr int kMaxMissedTpdo = 5;
+// The VM (qemu TCG on a shared host) stalls the whole guest by up to ~400 ms.
+double slack_ms() {
+  return std::getenv("TISSUEQ_IN_VM") != nullptr ? 500.0 : 50.0;
+}
+
+struct Frame {
+  std::uint64_t t_us = 0;
+  std::uint32_t id = 0;
+  bool error = false;
+  std::vector<std::uint8_t> data;
+};
+
+// candump -L / can-utils log lines.
+std::vector<Frame> parse_log(const std::string& path) {
+  std::vector<Frame> v;
+  std::ifstream in(path);
+  static const std::regex re(R"(\((\d+)\.(\d{6})\) \S+ ([0-9A-F]{3}|[0-9A-F]{8})#([0-9A-F]*))");
+  for (std::string l; std::getline(in, l);) {
+    std::smatch m;
+    if (!std::regex_match(l, m, re)) continue;
+    Frame f;
+    f.t_us = std::stoull(m[1]) * 1000000ull + std::stoull(m[2]);
+    f.id = static_cast<std::uint32_t>(std::stoul(m[3], nullptr, 16));
+    if (m[3].length() == 8 && (f.id & 0x20000000u) != 0) {
+      f.error = true;
+      f.id &= 0x1FFFFFFFu;
+    }
+    const std::string d = m[4];
+    for (std::size_t i = 0; i + 1 < d.size(); i += 2)
+      f.data.push_back(static_cast<std::uint8_t>(std::stoul(d.substr(i, 2), nullptr, 16)));
+    v.push_back(f);
+  }
+  return v;
+}
+
+bool is_rpdo1(const Frame& f) {
+  return !f.error && f.id > 0x200 && f.id <= 0x27F && f.data.size() == 6;
+}
+std::uint16_t controlword(const Frame& f) {
+  return static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8));
+}
+std::int32_t target(const Frame& f) {
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(f.data[2]) |
+                                   (static_cast<std::uint32_t>(f.data[3]) << 8) |
+                                   (static_cast<std::uint32_t>(f.data[4]) << 16) |
+                                   (static_cast<std::uint32_t>(f.data[5]) << 24));
+}
+
+// The shaper's largest step per cycle, in counts: limits_for_move(step_m,
+// move_s, period) has max speed 1.25 x 2 x step_m / move_s; one period of it,
+// at 1e6 counts/m. step_m and move_s are read from scenes/c1.yaml.
+double max_step_counts() {
+  std::ifstream in(std::string(TISSUEQ_SOURCE_DIR) + "/scenes/c1.yaml");
+  std::stringstream s;
+  s << in.rdbuf();
+  std::smatch m;
+  const std::string text = s.str();
+  static const std::regex step(R"(step_m:\s*([0-9.eE+-]+))"), move(R"(move_s:\s*([0-9.eE+-]+))");
+  double step_m = 0, move_s = 0;
+  if (std::regex_search(text, m, step)) step_m = std::stod(m[1]);
+  if (std::regex_search(text, m, move)) move_s = std::stod(m[1]);
+  EXPECT_GT(step_m, 0.0);
+  EXPECT_GT(move_s, 0.0);
+  return 1.25 * 2.0 * step_m / move_s * (kPeriodMs / 1000.0) * 1e6;
+}
+
+// Between consecutive "enable operation" RPDO1s (controlword 0x000F) of each
+// node, the target moves at most one shaper step (+1 count of rounding). The
+// largest step seen.
+double check_setpoint_steps(const std::vector<Frame>& bus) {
+  const double limit = max_step_counts() + 1.0;
+  std::map<std::uint32_t, std::int32_t> last;
+  double worst = 0;
+  for (const Frame& f : bus) {
+    if (!is_rpdo1(f)) continue;
+    if (controlword(f) != fi::controlword::kEnableOperation) {
+      last.erase(f.id);  // a stop or an enable step: the next setpoint starts anew
+      continue;
+    }
+    const auto it = last.find(f.id);
+    if (it != last.end()) {
+      const double d = std::abs(static_cast<double>(target(f)) - it->second);
+      worst = std::max(worst, d);
+      EXPECT_LE(d, limit) << "RPDO1 0x" << std::hex << f.id << std::dec << " at " << f.t_us;
+    }
+    last[f.id] = target(f);
+  }
+  return worst;
+}
+
+// The first quick stop (RPDO1 controlword 0x0002) on the bus; 0 if none.
+std::uint64_t first_quick_stop(const std::vector<Frame>& bus) {
+  for (const Frame& f : bus)
+    if (is_rpdo1(f) && controlword(f) == fi::controlword::kQuickStop) return f.t_us;
+  return 0;
+}
+
+struct Outcome {
+  int rc = -1;
+  std::string out;  // stdout + stderr of tissueq run
+  nlohmann::json summary;
+  std::vector<Frame> bus;
+  double wall_s = 0;
+};
+
+class HilRunFaults : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_FALSE(g_policy.empty()) << "usage: test_hil_run_faults POLICY.json";
+    dir_ = fs::temp_directory_path() /
+           ("tissueq-hil-faults-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  std::string path(const char* name) const { return (dir_ / name).string(); }
+
+  // Runs the emulator with `faults`, candump and `tissueq run`; `during` is
+  // called once the run prints "running at" (or never, if start-up fails).
+  template <class F>
+  Outcome run(const std::vector<std::string>& faults, F&& during, int timeout_s = 600) {
+    Outcome o;
+    tissueq::hil::Master m;
+    Proc dump({"candump", "-L", "-r", "4194304", "vcan0,0:0,#FFFFFFFF"}, path("bus.log"));
+    fi::CanFrame marker;
+    marker.id = 0x7E5;
+    for (int i = 0;
+         i < 100 && tissueq::hil::read_text(path("bus.log")).find("7E5#") == std::string::npos;
+         ++i) {
+      m.send(marker);
+      m.drain(200);
+    }
+    Proc emu(tissueq::hil::emulator("1-4", faults), "", path("emu.log"));
+    const auto t0 = std::chrono::steady_clock::now();
+    Proc tq({TISSUEQ_BIN, "run", "--config",
+             std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml", "--policy", g_policy,
+             "--out", path("out")},
+            path("run.out"), path("run.err"));
+    bool called = false;
+    for (int i = 0; i < timeout_s * 10; ++i) {
+      if (tq.poll(o.rc)) break;
+      if (!called &&
+          tissueq::hil::read_text(path("run.out")).find("running at") != std::string::npos) {
+        called = true;
+        during(m);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    if (o.rc < 0) {  // timed out: the test fails, the process must not linger
+      tq.signal(SIGKILL);
+      o.rc = tq.wait();
+      ADD_FAILURE() << "tissueq run did not end within " << timeout_s << " s";
+    }
+    o.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    m.drain(300);
+    emu.stop();
+    dump.stop();
+    o.out = tissueq::hil::read_text(path("run.out")) + tissueq::hil::read_text(path("run.err"));
+    const std::string s = tissueq::hil::read_text(path("out") + "/summary.json");
+    if (!s.empty()) o.summary = nlohmann::json::parse(s, nullptr, false);
+    o.bus = parse_log(path("bus.log"));
+    std::printf("%s: exit %d after %.1f s, %zu frames on the bus\n%s\nemulator:\n%s\n",
+                ::testing::UnitTest::GetInstance()->current_test_info()->name(), o.rc, o.wall_s,
+                o.bus.size(), o.out.c_str(), tissueq::hil::read_text(path("emu.log")).c_str());
+    return o;
+  }
+
+  // A fail-safe stop during the run: exit 3, the reason (and node) in
+  // summary.json and on stderr, every axis quick-stopped.
+  void expect_run_time_stop(const Outcome& o, const char* reason, int node) {
+    EXPECT_EQ(o.rc, 3) << o.out;
+    ASSERT_TRUE(o.summary.is_object()) << "no summary.json";
+    ASSERT_TRUE(o.summary["fault"].is_object()) << o.summary.dump();
+    EXPECT_EQ(o.summary["fault"]["reason"], reason) << o.summary["fault"].dump();
+    if (node >= 0) {
+      EXPECT_EQ(o.summary["fault"]["node"], node) << o.summary["fault"].dump();
+    }
+    EXPECT_EQ(o.summary["exit_code"], 3);
+    EXPECT_NE(o.out.find(std::string("fail-safe stop: fault ") + reason), std::string::npos)
+        << o.out;
+    std::map<std::uint32_t, bool> stopped;
+    for (const Frame& f : o.bus)
+      if (is_rpdo1(f) && controlword(f) == fi::controlword::kQuickStop) stopped[f.id] = true;
+    EXPECT_EQ(stopped.size(), 4u) << "quick stop not sent to every axis";
+    std::printf("largest setpoint step: %.0f counts (shaper limit %.0f)\n",
+                check_setpoint_steps(o.bus), max_step_counts());
+  }
+  // A refused start-up: exit 1, one line naming the drive, no axis ever
+  // commanded to move (no 0x000F RPDO1 to `node`).
+  void expect_startup_refused(const Outcome& o, int node, const std::string& also) {
+    EXPECT_EQ(o.rc, 1) << o.out;
+    const std::string drive = "drive " + std::to_string(node);
+    EXPECT_NE(o.out.find("arm start-up failed"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find(drive), std::string::npos) << o.out;
+    if (!also.empty()) {
+      EXPECT_NE(o.out.find(also), std::string::npos) << o.out;
+    }
+    for (const Frame& f : o.bus)
+      if (is_rpdo1(f) && f.id == 0x200u + static_cast<std::uint32_t>(node)) {
+        EXPECT_NE(controlword(f), fi::controlword::kEnableOperation) << "node " << node;
+      }
+    check_setpoint_steps(o.bus);
+  }
+
+  fs::path dir_;
+};
+
+void report_ms(const char* what, double ms, double bound) {
+  std::printf("%s: %.1f ms (bound %.1f ms)\n", what, ms, bound);
+}
+
+}  // namespace
+
+TEST(HilRunFaultsConfig, BoundsMatchRobotVcan) {
+  const std::string y =
+      tissueq::hil::read_text(std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml");
+  EXPECT_NE(y.find("period_us: 10000"), std::string::npos);
+  EXPECT_NE(y.find("heartbeat_timeout_us: 500000"), std::string::npos);
+  EXPECT_NE(y.find("max_missed_tpdo: 5"), std::string::npos);
+  EXPECT_NE(y.find("counts_per_m: 1000000"), std::string::npos);
+}
+
+TEST_F(HilRunFaults, HeartbeatLossStopsWithinTheTimeoutPlusOnePeriod) {
+  const Outcome o = run({"--fault", "heartbeat-stop:3"}, [](tissueq::hil::Master&) {});
+  std::uint64_t last_hb = 0;
+  for (const Frame& f : o.bus)
+    if (f.id == 0x703) last_hb = f.t_us;
+  const std::uint64_t stop = first_quick_stop(o.bus);
+  if (o.rc == 1) {
+    // Start-up outlasted the heartbeat timeout: refused before any motion.
+    expect_startup_refused(o, 3, "");
+    return;
+  }
+  expect_run_time_stop(o, "heartbeat_lost", 3);
+  ASSERT_NE(stop, 0u);
+  const double ms = static_cast<double>(stop - last_hb) / 1000.0;
+  report_ms("heartbeat loss: last heartbeat of node 3 -> quick stop", ms,
+            kHeartbeatTimeoutMs + kPeriodMs + slack_ms());
+  EXPECT_GE(ms, kHeartbeatTimeoutMs);
+  EXPECT_LE(ms, kHeartbeatTimeoutMs + kPeriodMs + slack_ms());
+}
+
+TEST_F(HilRunFaults, EmcyStopsInTheNextCycle) {
+  const Outcome o = run({"--fault", "emcy:2:0x5530:100"}, [](tissueq::hil::Master&) {});
+  expect_run_time_stop(o, "device_fault", 2);
+  EXPECT_EQ(o.summary["fault"]["emcy"], "0x5530");
+  std::uint64_t emcy = 0;
+  for (const Frame& f : o.bus)
+    if (f.id == 0x082 && f.data.size() == 8 && f.data[0] == 0x30 && f.data[1] == 0x55)
+      emcy = f.t_us;
+  const std::uint64_t stop = first_quick_stop(o.bus);
+  ASSERT_NE(emcy, 0u);
+  ASSERT_GT(stop, emcy);
+  const double ms = static_cast<double>(stop - emcy) / 1000.0;
+  report_ms("EMCY 0x5530 of node 2 -> quick stop", ms, 2 * kPeriodMs + slack_ms());
+  EXPECT_LE(ms, 2 * kPeriodMs + slack_ms());
+}
+
+TEST_F(HilRunFaults, DriveInFaultAtStartIsRefusedNamingIt) {
+  const Outcome o = run({"--fault", "fault-at-start:1:0x7500"}, [](tissueq::hil::Master&) {});
+  expect_startup_refused(o, 1, "0x7500");
+  EXPECT_NE(o.out.find("stays in fault"), std::string::npos) << o.out;
+}
+
+TEST_F(HilRunFaults, TpdosLostAtRunTimeStopAfterTheToleratedCycles) {
+  const Outcome o = run({"--fault", "drop-tpdo:4:1:300"}, [](tissueq::hil::Master&) {});
+  expect_run_time_stop(o, "missing_feedback", 4);
+  std::uint64_t last_tpdo = 0;
+  for (const Frame& f : o.bus)
+    if (f.id == 0x184) last_tpdo = f.t_us;
+  const std::uint64_t stop = first_quick_stop(o.bus);
+  ASSERT_GT(stop, last_tpdo);
+  const double bound = (kMaxMissedTpdo + 2) * kPeriodMs + slack_ms();
+  const double ms = static_cast<double>(stop - last_tpdo) / 1000.0;
+  report_ms("last TPDO1 of node 4 -> quick stop", ms, bound);
+  EXPECT_LE(ms, bound);
+}
+
+TEST_F(HilRunFaults, MalformedFramesAreRefusedNamingTheDrive) {
+  const Outcome o = run({"--fault", "malformed:1"}, [](tissueq::hil::Master&) {});
+  expect_startup_refused(o, 1, "");
+}
+
+TEST_F(HilRunFaults, BusOffErrorFrameStopsInTheNextCycle) {
+  std::uint64_t injected = 0;
+  const Outcome o = run({}, [&](tissueq::hil::Master& m) {
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    fi::CanFrame e;  // what a controller reports on bus-off: class CAN_ERR_BUSOFF
+    e.id = 0x040;
+    e.flags = fi::frame_flag::kError;
+    e.len = 8;
+    m.send(e);
+    injected = fi::realtime_us();
+  });
+  expect_run_time_stop(o, "bus_off", -1);
+  std::uint64_t err = 0;
+  for (const Frame& f : o.bus)
+    if (f.error && f.id == 0x040) err = f.t_us;
+  ASSERT_NE(err, 0u) << "the error frame is not on the bus log";
+  ASSERT_NE(injected, 0u);
+  const std::uint64_t stop = first_quick_stop(o.bus);
+  ASSERT_GT(stop, err);
+  const double ms = static_cast<double>(stop - err) / 1000.0;
+  report_ms("bus-off error frame -> quick stop", ms, 2 * kPeriodMs + slack_ms());
+  EXPECT_LE(ms, 2 * kPeriodMs + slack_ms());
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  if (argc >= 2) g_policy = argv[1];
+  return RUN_ALL_TESTS();
+}
