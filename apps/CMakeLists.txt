@@ -54,6 +54,7 @@ add_executable(tissueq
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
   tissueq::sim_io tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
   tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can tissueq::run
+  tissueq::hal_can_log
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                 OUTPUT_VARIABLE TISSUEQ_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

@@ -18,7 +18,9 @@ arm:
   period_us: 10000
   heartbeat_ms: 20
   heartbeat_timeout_us: 500000
-  max_missed_tpdo: 5
+  # 20 cycles (200 ms): the emulator shares the VM's two slow vCPUs with the
+  # plant and the renderer; 5 was exceeded once on a loaded host.
+  max_missed_tpdo: 20
   following_error_window: 2000
   sdo_timeout_us: 500000
   boot_timeout_us: 20000000
@@ -47,5 +49,8 @@ policy:
 realtime:
   priority: 80
   cpu: -1
-  lock_memory: true
-  require_realtime: false   # the VM and CI have no rtprio rights: warn, run anyway
+  # No mlockall in the VM: locking every mapping reads the whole of Mesa's and
+  # LLVM's shared libraries over 9p, which took about 4 minutes under TCG (the
+  # loop started that late). A robot PC locks memory (robot-example.yaml).
+  lock_memory: false
+  require_realtime: false   # CI has no rtprio rights: warn, run anyway

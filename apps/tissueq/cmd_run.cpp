@@ -1,4 +1,4 @@
-// `tissueq run --config F [--out DIR] [--policy P] [--seconds S]`:
+// `tissueq run --config F [--out DIR] [--policy P] [--can-log FILE] [--seconds S]`:
 // the controller on the realtime executor ("tq-rt") with the arm and camera the
 // configuration names (run_config.hpp; docs/run.md). Threads:
 //   tq-rt      Controller::cycle: arm read, learner, shaper, safety, arm write
@@ -34,6 +34,7 @@
 #include "tissueq/hal/video/image_sequence_camera.hpp"
 #include "tissueq/hal/video/video_capture_camera.hpp"
 #include "tissueq/hal_can/can_arm.hpp"
+#include "tissueq/hal_can/can_log_writer.hpp"
 #include "tissueq/learning/policy_file.hpp"
 #include "tissueq/sim/scene_io.hpp"
 
@@ -45,6 +46,7 @@ struct RunOptions {
   std::string config;
   std::string out = "tissueq-run";
   std::string policy;
+  std::string can_log;   // arm can: every frame, can-utils log format
   double seconds = 0.0;  // 0: no budget
   bool quiet = false;
 };
@@ -97,6 +99,8 @@ int run_run(const RunOptions& o) {
     throw UsageError("--policy: mode greedy needs a policy (--policy or policy.file in " +
                      o.config + ")");
   if (o.seconds < 0) throw UsageError("--seconds: must be >= 0");
+  if (!o.can_log.empty() && cfg.arm.backend != ArmBackend::kCan)
+    throw UsageError("--can-log: only with arm backend can (" + o.config + " has sim)");
   if (train) {
     if (cfg.policy.episodes > 0) scene.training.episodes = cfg.policy.episodes;
     if (cfg.policy.actions > 0) scene.training.actions_per_episode = cfg.policy.actions;
@@ -182,6 +186,8 @@ int run_run(const RunOptions& o) {
   control::vision::VisionLoop vision(*camera, tracker, observations);
 
   std::unique_ptr<hal_can::CanArm> can_arm;
+  std::unique_ptr<hal_can::FrameLog> frame_log;  // 256 KiB: on the heap
+  std::unique_ptr<hal_can::CanLogWriter> log_writer;
   std::unique_ptr<SimLinkArm> sim_arm;
   std::unique_ptr<ArmStateTap> tap;
   hal::Arm* arm = nullptr;
@@ -189,6 +195,13 @@ int run_run(const RunOptions& o) {
     can_arm = std::make_unique<hal_can::CanArm>();
     if (!can_arm->configure(cfg.arm.iface.c_str(), cfg.arm.can).is_ok())
       throw std::runtime_error(o.config + ": arm: " + cfg.arm.iface + ": " + can_arm->last_error());
+    if (!o.can_log.empty()) {
+      // From the start-up on: the SDO set-up and the shutdown are in the log too.
+      frame_log = std::make_unique<hal_can::FrameLog>();
+      log_writer = std::make_unique<hal_can::CanLogWriter>(*frame_log, cfg.arm.iface, o.can_log);
+      log_writer->start();
+      can_arm->set_frame_log(frame_log.get());
+    }
     tap = std::make_unique<ArmStateTap>(*can_arm, plant ? &plant->arm_states() : nullptr);
     arm = tap.get();
   } else {
@@ -223,6 +236,7 @@ int run_run(const RunOptions& o) {
     const std::string why = can ? can_arm->last_error() : hal::to_string(enabled.reason);
     (void)arm->disable();
     g_executor.store(nullptr);
+    if (can_arm) can_arm->set_frame_log(nullptr);
     throw std::runtime_error(o.config + ": arm start-up failed: " + why);
   }
   if (plant) plant->start();
@@ -250,6 +264,9 @@ int run_run(const RunOptions& o) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     while (records->pop(rec)) rep.rows.push_back(rec);
     bar.update(rep.rows.size());
+    // RealtimeExecutor::run clears its stop flag when it starts: a signal that
+    // came before (during the arm's start-up) is passed on again here.
+    if (g_signalled != 0) ex.request_stop();
     const double t =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
     if (o.seconds > 0 && t > o.seconds && !rep.budget_expired) {
@@ -262,6 +279,17 @@ int run_run(const RunOptions& o) {
   // Shut the drives down first: nothing is sent to them between here and disable().
   const hal::Status off = arm->disable();
   rep.run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+  if (log_writer) {
+    can_arm->set_frame_log(nullptr);
+    rep.can_log_path = o.can_log;
+    try {
+      log_writer->stop();  // drains the ring, renames the file onto --can-log
+    } catch (const std::exception& e) {
+      rep.can_log_error = e.what();
+    }
+    rep.can_log_written = log_writer->written();
+    rep.can_log_dropped = log_writer->dropped();
+  }
   vision.stop();
   if (plant) plant->stop();
   bar.finish();
@@ -307,6 +335,9 @@ void register_run(CLI::App& root, Registry& reg) {
   sub->add_option("--out", o->out, "output folder (default tissueq-run)");
   sub->add_option("--policy", o->policy, "policy.json to execute (overrides policy.file)")
       ->check(CLI::ExistingFile);
+  sub->add_option(
+      "--can-log", o->can_log,
+      "arm can: record every CAN frame in can-utils' log format (canplayer replays it)");
   sub->add_option("--seconds", o->seconds, "stop after this many seconds of running (partial)");
   sub->add_flag("--quiet", o->quiet, "no closing line");
   reg.add(sub, [o] { return run_run(*o); });

@@ -1,9 +1,12 @@
 #include "plant_link.hpp"
 
 #include <pthread.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -84,8 +87,20 @@ bool PlantThread::behind(std::int64_t now_ns) const {
   return now_ns - plant_clock_ns_ > period_ns_;
 }
 
+namespace {
+
+// The sim plant and its renderer are the lowest priority of the run: on a
+// small machine (the HIL VM) the drive emulator and the vision tracker must
+// not starve behind them (tq-rt is SCHED_FIFO anyway). Per-thread nice.
+void lower_this_thread() noexcept {
+  (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
+}
+
+}  // namespace
+
 void PlantThread::run() {
   pthread_setname_np(pthread_self(), "tq-plant");
+  lower_this_thread();
   std::int64_t next = clock_.now_ns();
   while (!stop_.load(std::memory_order_acquire)) {
     next += period_ns_;
@@ -209,6 +224,10 @@ PlantCamera::PlantCamera(PlantThread& plant, double fps)
 }
 
 hal::Status PlantCamera::grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept {
+  if (!lowered_ && sequence_ > 0) {  // the vision thread (the first grab is the warm-up)
+    lower_this_thread();
+    lowered_ = true;
+  }
   const std::int64_t now = clock_.now_ns();
   if (next_ns_ == 0 || now - next_ns_ > frame_ns_) next_ns_ = now;  // no bursts after a stall
   (void)clock_.sleep_until(next_ns_);

@@ -169,7 +169,9 @@ class ArmStateTap final : public hal::Arm {
   bool has_state_ = false;
 };
 
-// hal::Camera rendering the plant at `fps` in wall time (vision thread only).
+// hal::Camera rendering the plant at `fps` in wall time (vision thread only;
+// it lowers that thread's priority to nice 10 from its second grab on, the
+// first being the warm-up in the main thread).
 // Frames are stamped with the snapshot's CLOCK_MONOTONIC time; a frame whose
 // snapshot predates the newest requested reset is discarded, never delivered.
 class PlantCamera final : public hal::Camera {
@@ -191,6 +193,7 @@ class PlantCamera final : public hal::Camera {
   sim::Tissue snapshot_;
   sim::Renderer renderer_;
   std::uint64_t sequence_ = 0;
+  bool lowered_ = false;
 };
 
 // hal::Camera decorator for recorded media (video file, image folder): paces

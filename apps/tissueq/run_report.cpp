@@ -132,8 +132,14 @@ int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool
                 {"error_frames", c.error_frames},
                 {"back_pressure", c.back_pressure}};
   }
+  if (!r.can_log_path.empty()) {
+    j["can_log"] = {{"path", r.can_log_path},
+                    {"frames", r.can_log_written},
+                    {"dropped", r.can_log_dropped},
+                    {"error", r.can_log_error}};
+  }
   int code = 0;
-  if (!r.ran.is_ok()) code = 1;
+  if (!r.ran.is_ok() || !r.can_log_error.empty()) code = 1;
   if (r.fail_safe()) code = kExitFailSafe;
   if (!r.shutdown_ok) code = kExitShutdown;
   j["exit_code"] = code;
@@ -146,6 +152,8 @@ int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool
                  grants);
   }
   if (r.fail_safe()) std::fprintf(stderr, "tissueq: run: fail-safe stop: %s\n", fault_text.c_str());
+  if (!r.can_log_error.empty())
+    std::fprintf(stderr, "tissueq: run: --can-log: %s\n", r.can_log_error.c_str());
   if (!r.shutdown_ok)
     std::fprintf(stderr, "tissueq: run: shutdown not acknowledged: %s\n", r.shutdown_error.c_str());
   if (!quiet) {

@@ -5,6 +5,7 @@
 //      runs too: summary.json has "partial": true)
 //   3  a fail-safe stopped the run (fault on stderr and in summary.json)
 //   4  the shutdown was not acknowledged (stderr names the drive); wins over 3
+//   1  also when the --can-log file could not be written (after a clean run)
 // (1 and 2 are the command line's: errors before the run, usage.)
 #include <filesystem>
 #include <string>
@@ -45,6 +46,10 @@ struct RunReport {
   bool shutdown_ok = false;
   std::string shutdown_error;
   bool policy_written = false;
+  std::string can_log_path;  // --can-log ("" if not asked for)
+  std::string can_log_error;
+  std::uint64_t can_log_written = 0;
+  std::uint64_t can_log_dropped = 0;
 
   bool fail_safe() const noexcept;
   bool partial() const noexcept { return interrupted || budget_expired || fail_safe(); }

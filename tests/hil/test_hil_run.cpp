@@ -3,10 +3,11 @@
 // plant watching the drives' actual positions as the camera. The greedy policy
 // (trained on the host before the VM starts: hil-run-closed-loop.sh) must
 // bring C1 to success over CAN, and the run must exit 0 after every drive
-// acknowledged the shutdown; SIGINT must stop it the same clean way.
+// acknowledged the shutdown, with every frame in the --can-log file; SIGINT
+// must stop it the same clean way.
 //   test_hil_run POLICY.json [gtest flags]
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <stdlib.h>
@@ -72,8 +73,10 @@ class HilRun : public ::testing::Test {
     }
   }
   std::vector<std::string> run_argv(const std::string& out) const {
-    return {TISSUEQ_BIN, "run",   "--config", std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml",
-            "--policy",  g_policy, "--out",    dir_ + "/" + out};
+    return {TISSUEQ_BIN, "run",
+            "--config",  std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml",
+            "--policy",  g_policy,
+            "--out",     dir_ + "/" + out};
   }
   std::string dir_;
   pid_t emu_ = -1;
@@ -83,7 +86,9 @@ class HilRun : public ::testing::Test {
 
 TEST_F(HilRun, C1ReachesSuccessOverCanAndShutsDownCleanly) {
   const auto t0 = std::chrono::steady_clock::now();
-  const pid_t run = spawn(run_argv("r"), dir_ + "/run.log");
+  auto argv = run_argv("r");
+  argv.insert(argv.end(), {"--can-log", dir_ + "/can.log"});
+  const pid_t run = spawn(argv, dir_ + "/run.log");
   ASSERT_GT(run, 0);
   const int rc = wait_exit(run);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -104,6 +109,16 @@ TEST_F(HilRun, C1ReachesSuccessOverCanAndShutsDownCleanly) {
   EXPECT_EQ(j["exit_code"], 0);
   EXPECT_EQ(j["can"]["malformed"], 0);
   EXPECT_GT(j["realtime"]["cycles"].get<int>(), 0);
+  // --can-log: every frame in can-utils' format, none dropped; the first
+  // lines are the start-up (NMT, SDO), and one SYNC (080) per cycle at least.
+  const std::string can = slurp(dir_ + "/can.log");
+  EXPECT_EQ(j["can_log"]["dropped"], 0);
+  EXPECT_GT(j["can_log"]["frames"].get<int>(), 0);
+  std::size_t lines = 0, syncs = 0;
+  for (std::size_t p = 0; (p = can.find('\n', p)) != std::string::npos; ++p) ++lines;
+  for (std::size_t p = 0; (p = can.find(" vcan0 080#", p)) != std::string::npos; ++p) ++syncs;
+  EXPECT_EQ(lines, j["can_log"]["frames"].get<std::size_t>());
+  EXPECT_GE(syncs, j["realtime"]["cycles"].get<std::size_t>());
 }
 
 TEST_F(HilRun, SigintStopsCleanly) {

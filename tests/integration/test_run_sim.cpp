@@ -136,6 +136,6 @@ TEST_F(RunSim, BadConfigIsOneLineAndExitOne) {
   const int rc = sh(std::string(TISSUEQ_BIN) + " run --config " + cfg.string() + " --policy " +
                     policy() + " --out " + (dir_ / "b").string() + " 2>" + err.string());
   EXPECT_EQ(rc, 1);
-  EXPECT_EQ(slurp(err), "tissueq: " + cfg.string() +
-                            ":3: camera.fps: expected 0 < fps <= 1000, got -3\n");
+  EXPECT_EQ(slurp(err),
+            "tissueq: " + cfg.string() + ":3: camera.fps: expected 0 < fps <= 1000, got -3\n");
 }
