@@ -18,9 +18,7 @@ arm:
   period_us: 10000
   heartbeat_ms: 20
   heartbeat_timeout_us: 500000
-  # 20 cycles (200 ms): the emulator shares the VM's two slow vCPUs with the
-  # plant and the renderer; 5 was exceeded once on a loaded host.
-  max_missed_tpdo: 20
+  max_missed_tpdo: 5
   following_error_window: 2000
   sdo_timeout_us: 500000
   boot_timeout_us: 20000000

@@ -32,7 +32,8 @@ endif()
 
 # `tissueq run --config configs/robot-vcan.yaml`: the learner over CAN (the
 # closed loop of issue 8) and the clean SIGINT stop, in the VM if needed. The
-# VM (qemu TCG) needs about 10 minutes for both cases (docs/run.md).
+# VM (qemu TCG) ran both cases in 95 s (11 min on a host loaded to 8 with
+# mlockall still on): the timeouts leave that margin (docs/run.md).
 if(TARGET tissueq)
   find_package(nlohmann_json REQUIRED)
   add_executable(test_hil_run test_hil_run.cpp)

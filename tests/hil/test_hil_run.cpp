@@ -63,7 +63,13 @@ class HilRun : public ::testing::Test {
     char tmpl[] = "/tmp/tq-hil-run-XXXXXX";
     ASSERT_NE(mkdtemp(tmpl), nullptr);
     dir_ = tmpl;
-    emu_ = spawn({TISSUEQ_DRIVE_EMU, "--iface", "vcan0", "--nodes", "1-4"}, dir_ + "/emu.log");
+    // The emulated drives stand for firmware on its own CPU: SCHED_FIFO 70
+    // (chrt), so that the plant and the renderer sharing the VM's two slow
+    // vCPUs cannot starve their heartbeats and TPDOs (a 500 ms heartbeat
+    // loss was seen without it on a loaded host).
+    std::vector<std::string> emu = {TISSUEQ_DRIVE_EMU, "--iface", "vcan0", "--nodes", "1-4"};
+    if (access("/usr/bin/chrt", X_OK) == 0) emu.insert(emu.begin(), {"/usr/bin/chrt", "-f", "70"});
+    emu_ = spawn(emu, dir_ + "/emu.log");
     ASSERT_GT(emu_, 0);
   }
   void TearDown() override {
