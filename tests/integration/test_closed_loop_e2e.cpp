@@ -17,6 +17,8 @@
 #include <string>
 #include <thread>
 
+#include "tissueq/learning/q_learner.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -108,6 +110,25 @@ TEST_F(ClosedLoopE2E, TrainThenTestWritesEveryFileAndIsDeterministic) {
   EXPECT_GT(ts["final_error_px"].get<double>(), 0.0);
   EXPECT_EQ(ts["success"].get<bool>(), ts["final_error_px"].get<double>() < 12.5);
   EXPECT_FALSE(ts["partial"].get<bool>());
+}
+
+TEST_F(ClosedLoopE2E, StopWeightStartsAtTheSuccessValueUnlessThePaperDrawIsAsked) {
+  // One action from C1's start (23 px from the goal): f17 is off, so no
+  // update can touch w17 and the policy shows its starting value.
+  const auto one = [&](const std::string& out, const std::string& extra) {
+    return tissueq("train --scene " + kScene + " --seed 3 --episodes 1 --actions 1 --quiet " +
+                       extra + " --out " + (dir_ / out).string(),
+                   dir_);
+  };
+  ASSERT_EQ(one("prior", "").rc, 0);
+  ASSERT_EQ(one("paper", "--stop-prior 0").rc, 0);
+  const auto w17 = [&](const std::string& out) {
+    return json_of(dir_ / out / "policy.json")["weights"][16].get<double>();
+  };
+  EXPECT_NEAR(w17("prior"), 0.08 / (1.0 - 0.9), 1e-12);  // success_reward / (1 - gamma)
+  tissueq::learning::LearnerConfig cfg;
+  cfg.seed = 3;
+  EXPECT_EQ(w17("paper"), tissueq::learning::QLearner(cfg).weights()(16));  // the paper's draw
 }
 
 TEST_F(ClosedLoopE2E, PolicyForAnotherImageSizeIsOneClearLine) {
