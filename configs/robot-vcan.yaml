@@ -47,5 +47,8 @@ policy:
 realtime:
   priority: 80
   cpu: -1
-  lock_memory: true
-  require_realtime: false   # the VM and CI have no rtprio rights: warn, run anyway
+  # No mlockall in the VM: locking every mapping reads the whole of Mesa's and
+  # LLVM's shared libraries over 9p, which took about 4 minutes under TCG (the
+  # loop started that late). A robot PC locks memory (robot-example.yaml).
+  lock_memory: false
+  require_realtime: false   # CI has no rtprio rights: warn, run anyway
