@@ -141,6 +141,7 @@ struct Outcome {
   std::string out;  // stdout + stderr of tissueq run
   nlohmann::json summary;
   std::vector<Frame> bus;
+  bool can_log = false;  // bus is the run's --can-log (else candump's)
   double wall_s = 0;
 };
 
@@ -174,11 +175,16 @@ class HilRunFaults : public ::testing::Test {
       m.send(marker);
       m.drain(200);
     }
-    Proc emu(tissueq::hil::emulator("1-4", faults), "", path("emu.log"));
+    // The drives stand for firmware on its own CPU: SCHED_FIFO 70 (chrt), as
+    // test_hil_run does, so the VM's plant and renderer do not starve them.
+    std::vector<std::string> emu_argv = tissueq::hil::emulator("1-4", faults);
+    if (access("/usr/bin/chrt", X_OK) == 0)
+      emu_argv.insert(emu_argv.begin(), {"/usr/bin/chrt", "-f", "70"});
+    Proc emu(emu_argv, "", path("emu.log"));
     const auto t0 = std::chrono::steady_clock::now();
     Proc tq({TISSUEQ_BIN, "run", "--config",
              std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml", "--policy", g_policy,
-             "--out", path("out")},
+             "--out", path("out"), "--can-log", path("can.log")},
             path("run.out"), path("run.err"));
     bool called = false;
     for (int i = 0; i < timeout_s * 10; ++i) {
@@ -202,10 +208,16 @@ class HilRunFaults : public ::testing::Test {
     o.out = tissueq::hil::read_text(path("run.out")) + tissueq::hil::read_text(path("run.err"));
     const std::string s = tissueq::hil::read_text(path("out") + "/summary.json");
     if (!s.empty()) o.summary = nlohmann::json::parse(s, nullptr, false);
-    o.bus = parse_log(path("bus.log"));
-    std::printf("%s: exit %d after %.1f s, %zu frames on the bus\n%s\nemulator:\n%s\n",
+    // The run's own --can-log is the witness (every frame the arm sent and
+    // received, stamped); candump's recording of the whole bus when the run
+    // wrote none (a start-up refused before the log was committed).
+    o.bus = parse_log(path("can.log"));
+    o.can_log = !o.bus.empty();
+    if (!o.can_log) o.bus = parse_log(path("bus.log"));
+    std::printf("%s: exit %d after %.1f s, %zu frames in %s\n%s\nemulator:\n%s\n",
                 ::testing::UnitTest::GetInstance()->current_test_info()->name(), o.rc, o.wall_s,
-                o.bus.size(), o.out.c_str(), tissueq::hil::read_text(path("emu.log")).c_str());
+                o.bus.size(), o.can_log ? "the --can-log file" : "candump's log", o.out.c_str(),
+                tissueq::hil::read_text(path("emu.log")).c_str());
     return o;
   }
 
@@ -213,6 +225,7 @@ class HilRunFaults : public ::testing::Test {
   // summary.json and on stderr, every axis quick-stopped.
   void expect_run_time_stop(const Outcome& o, const char* reason, int node) {
     EXPECT_EQ(o.rc, 3) << o.out;
+    EXPECT_TRUE(o.can_log) << "no --can-log file";
     ASSERT_TRUE(o.summary.is_object()) << "no summary.json";
     ASSERT_TRUE(o.summary["fault"].is_object()) << o.summary.dump();
     EXPECT_EQ(o.summary["fault"]["reason"], reason) << o.summary["fault"].dump();
