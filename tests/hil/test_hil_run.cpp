@@ -78,11 +78,30 @@ class HilRun : public ::testing::Test {
       wait_exit(emu_);
     }
   }
+  // configs/robot-vcan.yaml with the fault tolerances widened for a loaded CI
+  // host (50 missed TPDOs, 2 s heartbeat timeout instead of 5 and 500 ms): the
+  // whole VM stalls for 100s of ms when the host is busy (a 260 ms wake-up
+  // was measured at load 10), which this test of the closed loop must ride
+  // through; the fault bounds at the shipped values are can8's
+  // test_hil_run_faults. Same backends, period, axes, camera and policy.
+  std::string tolerant_config() const {
+    std::string y = slurp(std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml");
+    auto replace = [&y](const std::string& from, const std::string& to) {
+      const auto at = y.find(from);
+      EXPECT_NE(at, std::string::npos) << from;
+      if (at != std::string::npos) y.replace(at, from.size(), to);
+    };
+    replace("scene: ../scenes/c1.yaml",
+            std::string("scene: ") + TISSUEQ_SOURCE_DIR + "/scenes/c1.yaml");
+    replace("max_missed_tpdo: 5", "max_missed_tpdo: 50");
+    replace("heartbeat_timeout_us: 500000", "heartbeat_timeout_us: 2000000");
+    const std::string path = dir_ + "/robot-vcan-ci.yaml";
+    std::ofstream(path) << y;
+    return path;
+  }
   std::vector<std::string> run_argv(const std::string& out) const {
-    return {TISSUEQ_BIN, "run",
-            "--config",  std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml",
-            "--policy",  g_policy,
-            "--out",     dir_ + "/" + out};
+    return {TISSUEQ_BIN, "run",    "--config", tolerant_config(),
+            "--policy",  g_policy, "--out",    dir_ + "/" + out};
   }
   std::string dir_;
   pid_t emu_ = -1;
