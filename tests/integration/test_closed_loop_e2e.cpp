@@ -154,6 +154,19 @@ TEST_F(ClosedLoopE2E, PolicyForAnotherImageSizeIsOneClearLine) {
   EXPECT_FALSE(fs::exists(dir_ / "t" / "summary.json")) << "refused before running";
 }
 
+// True once process `pid` has a handler for SIGINT (SigCgt in /proc/PID/status).
+bool catches_sigint(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("SigCgt:", 0) == 0) {
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return (mask >> (SIGINT - 1)) & 1u;
+    }
+  }
+  return false;
+}
+
 TEST_F(ClosedLoopE2E, InterruptedTrainingIsMarkedPartialAndWritesNoPolicy) {
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
@@ -163,8 +176,16 @@ TEST_F(ClosedLoopE2E, InterruptedTrainingIsMarkedPartialAndWritesNoPolicy) {
           "--out", out.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Interrupt once the run is under way (the full 10 x 200 budget takes seconds).
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Interrupt once the run is under way (the full 10 x 200 budget takes seconds):
+  // first wait until the child catches SIGINT (a loaded machine can take longer
+  // than any fixed pause to load the libraries and the scene), then a little more.
+  bool catching = false;
+  for (int i = 0; i < 600 && !catching; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    catching = catches_sigint(pid);
+  }
+  ASSERT_TRUE(catching) << "the train process never installed its SIGINT handler";
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   kill(pid, SIGINT);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
