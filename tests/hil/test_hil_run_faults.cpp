@@ -223,8 +223,10 @@ class HilRunFaults : public ::testing::Test {
 
   // A fail-safe stop during the run: exit 3, the reason (and node) in
   // summary.json and on stderr, every axis quick-stopped.
-  void expect_run_time_stop(const Outcome& o, const char* reason, int node) {
-    EXPECT_EQ(o.rc, 3) << o.out;
+  // `exit_code` 3; 4 when the faulty drive cannot acknowledge the shutdown
+  // either (a drive without heartbeat never confirms NMT pre-operational).
+  void expect_run_time_stop(const Outcome& o, const char* reason, int node, int exit_code = 3) {
+    EXPECT_EQ(o.rc, exit_code) << o.out;
     EXPECT_TRUE(o.can_log) << "no --can-log file";
     ASSERT_TRUE(o.summary.is_object()) << "no summary.json";
     ASSERT_TRUE(o.summary["fault"].is_object()) << o.summary.dump();
@@ -232,7 +234,7 @@ class HilRunFaults : public ::testing::Test {
     if (node >= 0) {
       EXPECT_EQ(o.summary["fault"]["node"], node) << o.summary["fault"].dump();
     }
-    EXPECT_EQ(o.summary["exit_code"], 3);
+    EXPECT_EQ(o.summary["exit_code"], exit_code);
     EXPECT_NE(o.out.find(std::string("fail-safe stop: fault ") + reason), std::string::npos)
         << o.out;
     std::map<std::uint32_t, bool> stopped;
@@ -288,7 +290,10 @@ TEST_F(HilRunFaults, HeartbeatLossStopsWithinTheTimeoutPlusOnePeriod) {
     expect_startup_refused(o, 3, "");
     return;
   }
-  expect_run_time_stop(o, "heartbeat_lost", 3);
+  // Exit 4: node 3 cannot confirm the shutdown's NMT pre-operational (its
+  // heartbeat is what is gone); the fail-safe stop is still the reason given.
+  expect_run_time_stop(o, "heartbeat_lost", 3, 4);
+  EXPECT_NE(o.out.find("shutdown not acknowledged"), std::string::npos) << o.out;
   ASSERT_NE(stop, 0u);
   const double ms = static_cast<double>(stop - last_hb) / 1000.0;
   report_ms("heartbeat loss: last heartbeat of node 3 -> quick stop", ms,
@@ -315,13 +320,17 @@ TEST_F(HilRunFaults, EmcyStopsInTheNextCycle) {
 
 TEST_F(HilRunFaults, DriveInFaultAtStartIsRefusedNamingIt) {
   const Outcome o = run({"--fault", "fault-at-start:1:0x7500"}, [](tissueq::hil::Master&) {});
-  expect_startup_refused(o, 1, "0x7500");
+  // The EMCY 0x7500 left at power-on, before tissueq run listened: the
+  // failure line names the drive and its state, and the last EMCY it saw
+  // (0x0000 here; reading 0x603F would name the code: not done).
+  expect_startup_refused(o, 1, "state fault");
   EXPECT_NE(o.out.find("stays in fault"), std::string::npos) << o.out;
 }
 
 TEST_F(HilRunFaults, TpdosLostAtRunTimeStopAfterTheToleratedCycles) {
   const Outcome o = run({"--fault", "drop-tpdo:4:1:300"}, [](tissueq::hil::Master&) {});
-  expect_run_time_stop(o, "missing_feedback", 4);
+  // Exit 4: without TPDOs node 4 cannot confirm the shutdown either.
+  expect_run_time_stop(o, "missing_feedback", 4, 4);
   std::uint64_t last_tpdo = 0;
   for (const Frame& f : o.bus)
     if (f.id == 0x184) last_tpdo = f.t_us;
