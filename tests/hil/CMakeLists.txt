@@ -61,10 +61,7 @@ if(TARGET tissueq)
 endif()
 
 # Each emulator injection through `tissueq run` ends in a safe stop (docs/hal_can.md).
-# Built, not yet in ctest: in the VM the first case (heartbeat loss) ran 360 s
-# with no action and the stop 266 s late (docs/hal_can.md, "Fault tests through
-# tissueq run"); run it by hand with hil-run-faults.sh once that is understood.
-# The same injections pass at the CanArm level (test_hil_can_arm_faults.cpp).
+# Trains the C1 policy on the host, then the VM: about 6.5 minutes of VM.
 if(TARGET tissueq)
   add_executable(test_hil_run_faults hil_support.cpp test_hil_run_faults.cpp)
   set_target_properties(test_hil_run_faults PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
@@ -75,4 +72,9 @@ if(TARGET tissueq)
     TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_hil_run_faults tissueq-drive-emu tissueq)
   tissueq_warnings(test_hil_run_faults)
+  add_test(NAME hil_run_faults
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-faults.sh $<TARGET_FILE:tissueq>
+            $<TARGET_FILE:test_hil_run_faults> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(hil_run_faults PROPERTIES LABELS hil TIMEOUT 1800 SKIP_RETURN_CODE 77
+    ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
 endif()
