@@ -33,6 +33,12 @@ arm:
   boot_timeout_us: 5000000       # waiting for every drive's boot-up or heartbeat
   enable_timeout_us: 2000000     # the CiA 402 enable sequence
   shutdown_timeout_us: 1000000   # quick stop + disable voltage acknowledgements
+  # The master's own heartbeat (COB-id 0x700 + master_node), watched by every
+  # drive through 0x1016:1: if this PC dies or hangs, the drives stop themselves
+  # (EMCY 0x8130) after master_heartbeat_timeout_ms (0: heartbeat_timeout_us).
+  master_node: 127               # 1..127, not a drive's id
+  master_heartbeat_ms: 10        # 0 turns the master's heartbeat off
+  master_heartbeat_timeout_ms: 0 # the drives' consumer time; 0: same as heartbeat_timeout_us
   # One entry per axis, in this order: grasper 1 x, grasper 1 y, grasper 2 x,
   # grasper 2 y (robot base frame, metres). For each:
   #   node           CANopen node id (1..127)

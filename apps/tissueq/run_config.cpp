@@ -157,7 +157,8 @@ void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
   only_keys(n, "arm",
             {"backend", "iface", "bitrate", "period_us", "heartbeat_ms", "heartbeat_timeout_us",
              "max_missed_tpdo", "following_error_window", "sdo_timeout_us", "boot_timeout_us",
-             "enable_timeout_us", "shutdown_timeout_us", "axes"});
+             "enable_timeout_us", "shutdown_timeout_us", "master_node", "master_heartbeat_ms",
+             "master_heartbeat_timeout_ms", "axes"});
   const YAML::Node b = child(n, "backend", "arm.backend", true);
   const std::string kind = text(b, "arm.backend");
   if (kind == "sim") {
@@ -191,6 +192,11 @@ void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
   u32("boot_timeout_us", 1000, c.boot_timeout_us);
   u32("enable_timeout_us", 1000, c.enable_timeout_us);
   u32("shutdown_timeout_us", 1000, c.shutdown_timeout_us);
+  opt(n, "master_node", "arm.master_node", [&](const YAML::Node& v, const std::string& g) {
+    c.master_node = static_cast<std::uint8_t>(integer(v, g, 1, 127));  // a CANopen node id
+  });
+  u32("master_heartbeat_ms", 0, c.master_heartbeat_ms);
+  u32("master_heartbeat_timeout_ms", 0, c.master_heartbeat_timeout_ms);
   if (c.heartbeat_timeout_us <= static_cast<std::uint32_t>(c.heartbeat_ms) * 1000U)
     fail(child(n, "heartbeat_timeout_us", "arm.heartbeat_timeout_us", false).IsDefined()
              ? n["heartbeat_timeout_us"]
@@ -208,6 +214,12 @@ void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
              "node " + std::to_string(c.axes[i].node) + " already used by arm.axes[" +
                  std::to_string(k) + "]");
   }
+  if (c.master_heartbeat_ms != 0)
+    for (std::size_t i = 0; i < c.axes.size(); ++i)
+      if (c.axes[i].node == c.master_node)
+        fail(n["master_node"].IsDefined() ? n["master_node"] : axes[i]["node"], "arm.master_node",
+             "node " + std::to_string(c.master_node) + " is arm.axes[" + std::to_string(i) +
+                 "]'s id: the master's heartbeat needs its own");
   const firmware_if::BusLoad load = firmware_if::bus_load(hal::kAxes, 1e6 / c.period_us, c.bitrate);
   if (!load.fits) {
     const YAML::Node at = n["period_us"].IsDefined() ? n["period_us"] : n;

@@ -70,6 +70,28 @@ TEST(RunConfig, RobotExampleLoads) {
   EXPECT_TRUE(c.realtime.require_realtime);
   EXPECT_EQ(c.policy.actions, 200);
   EXPECT_EQ(c.policy.file, std::string(TISSUEQ_SOURCE_DIR) + "/policy.json");
+  EXPECT_EQ(c.arm.can.master_node, 127u);
+  EXPECT_EQ(c.arm.can.master_heartbeat_ms, 10u);
+  EXPECT_EQ(c.arm.can.master_heartbeat_timeout_ms, 0u);
+}
+
+TEST(RunConfig, MasterHeartbeatFields) {
+  std::string t = kCanArm;
+  t.replace(t.find("  axes:"), 7,
+            "  master_node: 100\n  master_heartbeat_ms: 5\n  master_heartbeat_timeout_ms: 80\n"
+            "  axes:");
+  const auto c = parse_run_config(t, "/cfg/ok.yaml");
+  EXPECT_EQ(c.arm.can.master_node, 100u);
+  EXPECT_EQ(c.arm.can.master_heartbeat_ms, 5u);
+  EXPECT_EQ(c.arm.can.master_heartbeat_timeout_ms, 80u);
+  t = kCanArm;
+  t.replace(t.find("  axes:"), 7, "  master_node: 3\n  axes:");
+  EXPECT_EQ(error_of(t),
+            "/cfg/bad.yaml:6: arm.master_node: node 3 is arm.axes[2]'s id: the master's heartbeat "
+            "needs its own");
+  t = kCanArm;
+  t.replace(t.find("  axes:"), 7, "  master_node: 200\n  axes:");
+  EXPECT_EQ(error_of(t), "/cfg/bad.yaml:6: arm.master_node: expected 1..127, got 200");
 }
 
 TEST(RunConfig, SimC1Loads) {
