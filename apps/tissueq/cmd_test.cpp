@@ -107,12 +107,22 @@ int run_test(const TestOptions& o) {
   if (!rows.empty()) write_error_plot(rows, scene.name, success_error_px, out / "error.png");
   if (frames) frames->finish(out / "frames.png");
 
+  // Ground truth the learner never sees: the IDP distance of the TTP markers'
+  // true projections at the end (the tracked final_error_px is what the
+  // controller judged by; a partly hidden marker biases it).
+  double true_err2 = 0.0;
+  for (int t = 0; t < sim::kTargets; ++t) {
+    const sim::Pixel p = session.camera().renderer().ttp_pixel(session.plant().tissue(), t);
+    const sim::Pixel d = session.idps()[static_cast<std::size_t>(t)];
+    true_err2 += (p.u - d.u) * (p.u - d.u) + (p.v - d.v) * (p.v - d.v);
+  }
   nlohmann::json j = {
       {"scene", scene.name},
       {"scene_file", o.scene},
       {"policy", o.policy},
       {"final_error_px", sum.final_error_px},
       {"initial_error_px", rows.empty() ? 0.0 : rows.front().error_px},
+      {"true_final_error_px", std::sqrt(true_err2)},
       {"success", sum.success && !partial},
       {"actions", rows.empty() ? 0 : rows.back().index},
       {"actions_to_success", sum.actions_to_success >= 0 ? nlohmann::json(sum.actions_to_success)

@@ -109,6 +109,18 @@ TEST_F(ClosedLoopE2E, TrainThenTestWritesEveryFileAndIsDeterministic) {
   EXPECT_LE(ts["actions"].get<int>(), 30);
   EXPECT_GT(ts["final_error_px"].get<double>(), 0.0);
   EXPECT_EQ(ts["success"].get<bool>(), ts["final_error_px"].get<double>() < 12.5);
+  // The ground truth beside the tracked error: with both TTPs seen in the last
+  // view the two agree to the tracker's accuracy (each TTP well under 1 px).
+  const double truth = ts["true_final_error_px"].get<double>();
+  EXPECT_GE(truth, 0.0);
+  const std::string tcsv = slurp(dir_ / "t" / "test.csv");
+  const std::string last = tcsv.substr(tcsv.rfind('\n', tcsv.size() - 2) + 1);
+  std::stringstream cells(last);
+  std::string cell;
+  for (int i = 0; i <= 6; ++i) std::getline(cells, cell, ',');  // column 7: occluded
+  if (cell == "0") {
+    EXPECT_NEAR(truth, ts["final_error_px"].get<double>(), 2.0) << last;
+  }
   EXPECT_FALSE(ts["partial"].get<bool>());
 }
 
