@@ -120,20 +120,10 @@ int run_test(const TestOptions& o) {
       {"scene", scene.name},
       {"scene_file", o.scene},
       {"policy", o.policy},
-      {"final_error_px", sum.final_error_px},
-      {"initial_error_px", rows.empty() ? 0.0 : rows.front().error_px},
       {"true_final_error_px", std::sqrt(true_err2)},
-      {"success", sum.success && !partial},
-      {"actions", rows.empty() ? 0 : rows.back().index},
-      {"actions_to_success", sum.actions_to_success >= 0 ? nlohmann::json(sum.actions_to_success)
-                                                         : nlohmann::json(nullptr)},
-      {"stopped_by_f17", sum.actions_to_success >= 0},
-      {"occluded", sum.occluded},
-      {"retreats", sum.retreats},
-      {"success_error_px", success_error_px},
-      {"partial", partial},
       {"git_revision", git_revision()},
   };
+  j.update(episode_summary_json(sum, rows, success_error_px, partial));
   if (failed) j["fail_safe_reason"] = hal::to_string(sum.status.reason);
   apps::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
   if (!o.quiet) {

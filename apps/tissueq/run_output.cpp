@@ -31,6 +31,24 @@ std::string git_revision() {
   return TISSUEQ_GIT_REVISION;
 }
 
+nlohmann::json episode_summary_json(const control::ControllerSummary& sum,
+                                    const std::vector<control::DecisionRecord>& rows,
+                                    double success_error_px, bool partial) {
+  return {
+      {"final_error_px", sum.final_error_px},
+      {"initial_error_px", rows.empty() ? 0.0 : rows.front().error_px},
+      {"success", sum.success && !partial},
+      {"actions", rows.empty() ? 0 : rows.back().index},
+      {"actions_to_success", sum.actions_to_success >= 0 ? nlohmann::json(sum.actions_to_success)
+                                                         : nlohmann::json(nullptr)},
+      {"stopped_by_f17", sum.actions_to_success >= 0},
+      {"occluded", sum.occluded},
+      {"retreats", sum.retreats},
+      {"success_error_px", success_error_px},
+      {"partial", partial},
+  };
+}
+
 std::string decisions_csv(const std::vector<control::DecisionRecord>& rows) {
   std::ostringstream out;
   out << "episode,action,reward,error_px,epsilon,alpha,occluded,q,td_error,"

@@ -3,9 +3,11 @@
 // frame strip, and the interrupt flag both watch.
 #include <atomic>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "tissueq/control/controller.hpp"
 #include "tissueq/control/decision_record.hpp"
 
 namespace tissueq::cli {
@@ -23,6 +25,14 @@ void write_reward_plot(const std::vector<control::DecisionRecord>& rows, const s
 // error.png: error norm against actions in the test episode (Fig. 4b).
 void write_error_plot(const std::vector<control::DecisionRecord>& rows, const std::string& scene,
                       double success_error_px, const std::filesystem::path& path);
+
+// The fields of one greedy episode's summary.json that `tissueq test` and
+// `tissueq run` share: final/initial error, success (never when partial),
+// actions, actions_to_success (null if f17 never held), stopped_by_f17,
+// occluded, retreats, success_error_px, partial.
+nlohmann::json episode_summary_json(const control::ControllerSummary& sum,
+                                    const std::vector<control::DecisionRecord>& rows,
+                                    double success_error_px, bool partial);
 
 // Ctrl-C: the first SIGINT/SIGTERM sets the flag; runs stop at the next chunk
 // and mark their results partial.

@@ -85,18 +85,7 @@ int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool
       {"arm", to_string(r.config->arm.backend)},
       {"camera", to_string(r.config->camera.backend)},
       {"policy", r.policy_path},
-      {"final_error_px", sum.final_error_px},
-      {"initial_error_px", r.rows.empty() ? 0.0 : r.rows.front().error_px},
-      {"success", sum.success && !partial},
-      {"actions", r.rows.empty() ? 0 : r.rows.back().index},
       {"decisions", sum.decisions},
-      {"actions_to_success", sum.actions_to_success >= 0 ? nlohmann::json(sum.actions_to_success)
-                                                         : nlohmann::json(nullptr)},
-      {"stopped_by_f17", sum.actions_to_success >= 0},
-      {"occluded", sum.occluded},
-      {"retreats", sum.retreats},
-      {"success_error_px", success_error_px},
-      {"partial", partial},
       {"interrupted", r.interrupted},
       {"budget_expired", r.budget_expired},
       {"fault", fault},
@@ -116,6 +105,7 @@ int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool
       {"policy_written", r.policy_written},
       {"git_revision", git_revision()},
   };
+  j.update(episode_summary_json(sum, r.rows, success_error_px, partial));
   if (r.ran.is_ok()) j["realtime"] = realtime_json(r);
   if (r.has_plant) {
     j["plant"] = {{"steps", r.plant.steps},
