@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include "tissueq/sim/scene.hpp"
 
 namespace tissueq::sim {
@@ -12,6 +14,11 @@ Scene default_scene() {
   s.workspace.min_m = {0.004, 0.004};
   s.workspace.max_m = {0.092, 0.092};
   return s;
+}
+
+double shaft_azimuth_deg(const GrasperSpec& spec, int g) noexcept {
+  if (!std::isnan(spec.shaft_azimuth_deg)) return spec.shaft_azimuth_deg;
+  return g == 0 ? 180.0 : 0.0;  // away from each other along x
 }
 
 }  // namespace tissueq::sim

@@ -20,7 +20,6 @@ constexpr int kCylinderSegments = 24;
 constexpr double kMarkerLift_m = 3e-5;  // above the surface, against z-fighting
 constexpr double kJawBottom_m = 3e-4;   // jaw head's lowest point above the surface
 constexpr double kShaftLength_m = 0.12;
-constexpr double kShaftLean_rad = 0.5;  // ~29 degrees from vertical
 
 // Unit top-surface normal at node (i, j) from central differences of the
 // deformed mesh (one-sided at the border).
@@ -239,9 +238,13 @@ void Renderer::draw_graspers(const Tissue& t) noexcept {
     const double top = t.rest_position(t.tgp_node(g)).z;  // the surface's rest height
     const Vec3 a{p.x, p.y, top + kJawBottom_m}, b{p.x, p.y, top + hgt};
     cylinder(a, b, r);  // the jaw head, down to just above the tissue
-    const double lean = g == 0 ? -1.0 : 1.0;
-    const Vec3 c{b.x + lean * kShaftLength_m * std::sin(kShaftLean_rad), b.y,
-                 b.z + kShaftLength_m * std::cos(kShaftLean_rad)};
+    // The shaft leans toward its entry port (scene: shaft_azimuth_deg/lean_deg).
+    const GrasperSpec& gs = scene_.graspers[static_cast<std::size_t>(g)];
+    const double az = shaft_azimuth_deg(gs, g) * M_PI / 180.0;
+    const double lean = gs.shaft_lean_deg * M_PI / 180.0;
+    const double run = kShaftLength_m * std::sin(lean);
+    const Vec3 c{b.x + run * std::cos(az), b.y + run * std::sin(az),
+                 b.z + kShaftLength_m * std::cos(lean)};
     glColor3f(0.50F, 0.51F, 0.54F);
     cylinder(b, c, 0.7 * r);
   }

@@ -134,12 +134,18 @@ Scene Parser::parse(const YAML::Node& root) {
   for (std::size_t g = 0; g < kGraspers; ++g) {
     const std::string f = "graspers[" + std::to_string(g) + "]";
     lines_[f] = gl[g].Mark().line + 1;
-    only_keys(gl[g], f, {"node", "spring_n_per_m", "jaw_radius_nodes"});
+    only_keys(
+        gl[g], f,
+        {"node", "spring_n_per_m", "jaw_radius_nodes", "shaft_azimuth_deg", "shaft_lean_deg"});
     s.graspers[g].node = integers<2>(child(gl[g], "node", f + ".node", true), f + ".node");
     s.graspers[g].spring_n_per_m = req(gl[g], "spring_n_per_m", f + ".spring_n_per_m");
     if (const YAML::Node n = child(gl[g], "jaw_radius_nodes", f + ".jaw_radius_nodes", false);
         n.IsDefined())
       s.graspers[g].jaw_radius_nodes = integer(n, f + ".jaw_radius_nodes");
+    s.graspers[g].shaft_azimuth_deg =
+        opt(gl[g], "shaft_azimuth_deg", f + ".shaft_azimuth_deg", s.graspers[g].shaft_azimuth_deg);
+    s.graspers[g].shaft_lean_deg =
+        opt(gl[g], "shaft_lean_deg", f + ".shaft_lean_deg", s.graspers[g].shaft_lean_deg);
   }
 
   const YAML::Node tl = child(root, "targets", "targets", true);

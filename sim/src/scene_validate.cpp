@@ -90,6 +90,11 @@ void Checker::run() const {
     if (lateral && (gs.node[0] - r <= 0 || gs.node[1] - r <= 0 || gs.node[0] + r >= nx - 1 ||
                     gs.node[1] + r >= ny - 1))
       fail(f + ".node", "the jaws would hold a node of a fixed lateral face");
+    // NaN is "unset" (the default direction); anything else must be a number.
+    if (!std::isnan(gs.shaft_azimuth_deg))
+      range(gs.shaft_azimuth_deg, -360.0, 360.0, f + ".shaft_azimuth_deg", "deg");
+    // Up to 80 deg from vertical: a flatter shaft would lie on the tissue.
+    range(gs.shaft_lean_deg, 0.0, 80.0, f + ".shaft_lean_deg", "deg");
   }
   {
     const auto& a = s_.graspers[0];

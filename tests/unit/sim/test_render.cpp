@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "tissueq/sim/camera.hpp"
@@ -127,6 +128,51 @@ TEST(Render, AGrasperMovedOverATtpHidesIt) {
   EXPECT_FALSE(r.ttp_visible(t, f.fb, 0));
   EXPECT_EQ(marker_blob(f, p, 25).n, 0);
   EXPECT_TRUE(r.ttp_visible(t, f.fb, 1));
+}
+
+// Is the pixel the grey of an instrument (R ~ G ~ B) rather than pink tissue?
+bool grey(const Frame& f, Pixel p) {
+  const auto i =
+      3 * (static_cast<std::size_t>(std::lround(p.v)) * static_cast<std::size_t>(f.fb.width) +
+           static_cast<std::size_t>(std::lround(p.u)));
+  return std::abs(int(f.px[i]) - int(f.px[i + 1])) < 20 &&
+         std::abs(int(f.px[i]) - int(f.px[i + 2])) < 30;
+}
+
+TEST(Render, TheShaftLeansTowardItsAzimuth) {
+  Scene s = scene("c1.yaml");
+  const Tissue t(s);
+  // A point 30 mm up grasper 0's shaft when it leans toward azimuth `az`.
+  auto shaft_point = [&](double az_deg) {
+    const hal::Vec2 g = t.grasper_positions()[0];
+    const double lean = s.graspers[0].shaft_lean_deg * M_PI / 180.0, az = az_deg * M_PI / 180.0;
+    const double z = t.rest_position(t.tgp_node(0)).z + s.workspace.grasper_height_m;
+    return Vec3{g.x + 0.03 * std::sin(lean) * std::cos(az),
+                g.y + 0.03 * std::sin(lean) * std::sin(az), z + 0.03 * std::cos(lean)};
+  };
+  Frame plus_y(s), minus_y(s), unset(s), explicit_default(s);
+  s.graspers[0].shaft_azimuth_deg = 90;
+  Renderer r1(s);
+  ASSERT_TRUE(r1.render(t, plus_y.fb).is_ok());
+  s.graspers[0].shaft_azimuth_deg = -90;
+  Renderer r2(s);
+  ASSERT_TRUE(r2.render(t, minus_y.fb).is_ok());
+  const Pixel a = r1.camera().project(shaft_point(90)), b = r1.camera().project(shaft_point(-90));
+  ASSERT_TRUE(r1.camera().in_image(a) && r1.camera().in_image(b));
+  EXPECT_TRUE(grey(plus_y, a));
+  EXPECT_FALSE(grey(minus_y, a));
+  EXPECT_TRUE(grey(minus_y, b));
+  EXPECT_FALSE(grey(plus_y, b));
+  // Unset is C1's layout: grasper 1 to -x, grasper 2 to +x, pixel for pixel.
+  s.graspers[0].shaft_azimuth_deg = std::numeric_limits<double>::quiet_NaN();
+  Renderer r3(s);
+  ASSERT_TRUE(r3.render(t, unset.fb).is_ok());
+  s.graspers[0].shaft_azimuth_deg = 180;
+  s.graspers[1].shaft_azimuth_deg = 0;
+  Renderer r4(s);
+  ASSERT_TRUE(r4.render(t, explicit_default.fb).is_ok());
+  EXPECT_EQ(unset.px, explicit_default.px);
+  EXPECT_NE(unset.px, plus_y.px);
 }
 
 TEST(Render, AMarkerOffScreenIsNotVisible) {

@@ -1,6 +1,7 @@
 // Scene files: the contract's example loads, and every error names file, line, field.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <regex>
 #include <string>
@@ -75,6 +76,30 @@ TEST(SceneIo, ParsesTheDesignExample) {
   EXPECT_DOUBLE_EQ(s.actions.settle_s, 0.15);
   EXPECT_EQ(s.training.actions_per_episode, 200);
   EXPECT_DOUBLE_EQ(s.workspace.max_m[0], 0.092);
+}
+
+TEST(SceneIo, InstrumentShaftDirection) {
+  // Absent: unset (NaN), resolved per grasper to C1's layout (-x, +x), 0.5 rad lean.
+  const Scene a = parse_scene(kExample, "t.yaml");
+  EXPECT_TRUE(std::isnan(a.graspers[0].shaft_azimuth_deg));
+  EXPECT_DOUBLE_EQ(shaft_azimuth_deg(a.graspers[0], 0), 180.0);
+  EXPECT_DOUBLE_EQ(shaft_azimuth_deg(a.graspers[1], 1), 0.0);
+  EXPECT_NEAR(a.graspers[1].shaft_lean_deg * M_PI / 180.0, 0.5, 1e-12);
+  const Scene b =
+      parse_scene(edit("spring_n_per_m: 5 }",
+                       "spring_n_per_m: 5, shaft_azimuth_deg: -90, shaft_lean_deg: 40 }"),
+                  "t.yaml");
+  EXPECT_DOUBLE_EQ(shaft_azimuth_deg(b.graspers[0], 0), -90.0);
+  EXPECT_DOUBLE_EQ(b.graspers[0].shaft_lean_deg, 40.0);
+  EXPECT_DOUBLE_EQ(shaft_azimuth_deg(b.graspers[1], 1), 0.0);  // the other keeps its default
+  expect_error(edit("spring_n_per_m: 5 }", "spring_n_per_m: 5, shaft_lean_deg: 85 }"), 10,
+               "graspers[0].shaft_lean_deg", "outside [0, 80] deg");
+  expect_error(edit("spring_n_per_m: 5 }", "spring_n_per_m: 5, shaft_azimuth_deg: 400 }"), 10,
+               "graspers[0].shaft_azimuth_deg", "outside [-360, 360] deg");
+  expect_error(edit("spring_n_per_m: 5 }", "spring_n_per_m: 5, shaft_azimuth_deg: up }"), 10,
+               "graspers[0].shaft_azimuth_deg", "expected a finite number");
+  expect_error(edit("spring_n_per_m: 5 }", "spring_n_per_m: 5, shaft: 1 }"), 10,
+               "graspers[0].shaft", "unknown field");
 }
 
 TEST(SceneIo, PixelsInsteadOfOffsets) {

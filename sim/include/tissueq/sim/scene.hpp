@@ -10,6 +10,7 @@
 // (i*spacing, j*spacing, -k*spacing): layer k = 0 is the visible top surface.
 // Grasper positions (hal::ArmCommand) and the camera are in this frame.
 #include <array>
+#include <limits>
 #include <string>
 
 namespace tissueq::sim {
@@ -39,7 +40,17 @@ struct GrasperSpec {
   // added: the jaws hold the TGP (0) or the 3 x 3 nodes around it (1), the
   // spring shared equally among them (see tissue.hpp).
   int jaw_radius_nodes = 1;
+  // added: the instrument's shaft, drawn from the jaw head up toward its entry
+  // port: it leans shaft_lean_deg from vertical toward the robot-frame azimuth
+  // shaft_azimuth_deg (0 = +x, 90 = +y). Only the picture depends on it (the
+  // shaft hides what lies behind it); the physics sees the jaws alone. Absent
+  // (NaN): grasper 1 leans to -x (180), grasper 2 to +x (0).
+  double shaft_azimuth_deg = std::numeric_limits<double>::quiet_NaN();
+  double shaft_lean_deg = 28.64788975654116;  // 0.5 rad
 };
+
+// The azimuth grasper g's shaft is drawn toward (the default when unset).
+double shaft_azimuth_deg(const GrasperSpec& spec, int g) noexcept;
 
 struct TargetSpec {
   std::array<int, 2> node{0, 0};  // marked node (i, j) on the top layer (TTP)
