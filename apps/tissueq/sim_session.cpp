@@ -40,12 +40,15 @@ control::vision::TrackerConfig tracker_config(const std::array<std::array<double
 void add_tuning_options(CLI::App* sub, SessionTuning& t) {
   sub->add_option("--error-scale", t.error_scale_px, "learner feature scale, px (tuning)");
   sub->add_option("--lr-gain", t.lr_gain, "learning-rate gain (tuning)");
+  sub->add_option("--lr-k", t.lr_k, "learning-rate K of K / (K + n) (tuning)");
   sub->add_option("--nlms", t.normalized_step, "normalised TD step 0/1 (tuning)");
   sub->add_option("--min-area-fraction", t.min_area_fraction, "tracker (tuning)");
   sub->add_option("--min-fill-ratio", t.min_fill_ratio, "tracker (tuning)");
   sub->add_option("--retreat", t.retreat, "undo a move that hid a TTP 0/1 (tuning)");
   sub->add_option("--stop-prior", t.stop_prior,
                   "w17 starts at success_reward / (1 - gamma) 0/1 (0: the paper's draw; tuning)");
+  sub->add_option("--action-mask", t.action_mask,
+                  "offer only moves the safety limits allow 0/1 (tuning)");
   sub->add_option_function<double>(
       "--max-stretch-mm", [&t](double mm) { t.max_stretch_m = mm * 1e-3; },
       "safety stretch cap, mm (tuning)");
@@ -135,6 +138,7 @@ control::ControllerConfig SimSession::controller_config(bool train) const {
   c.shaper = control::limits_for_move(c.step_m, c.move_s, period_s);
   c.observation_timeout_ns = 1'000'000'000;
   c.retreat_on_occlusion = tuning_.retreat > 0;  // measured worse on c1: off by default
+  c.mask_refused_moves = tuning_.action_mask > 0;
   return c;
 }
 
@@ -164,6 +168,7 @@ learning::LearnerConfig learner_config_for(const sim::Scene& scene, std::uint64_
   cfg.features.error_scale_px = kErrorScalePx;
   if (tuning.error_scale_px > 0) cfg.features.error_scale_px = tuning.error_scale_px;
   if (tuning.lr_gain > 0) cfg.learning_rate.gain = tuning.lr_gain;
+  if (tuning.lr_k > 0) cfg.learning_rate.k = tuning.lr_k;
   cfg.normalized_step = tuning.normalized_step != 0;
   cfg.seed = seed;
   cfg.gamma = scene.training.gamma;

@@ -37,12 +37,14 @@ using FrameSink =
 struct SessionTuning {
   double error_scale_px = 0.0;     // learner's feature scale
   double lr_gain = 0.0;            // learning-rate gain
+  double lr_k = 0.0;               // learning-rate K of K / (K + n)
   double max_stretch_m = 0.0;      // safety stretch cap
   int normalized_step = -1;        // -1: default (on), 0 off, 1 on
   double min_area_fraction = 0.0;  // tracker: least visible fraction of a TTP
   double min_fill_ratio = 0.0;     // tracker: least roundness of a TTP blob
   int retreat = -1;                // undo a move that hid a TTP: -1 default (off), 0 off, 1 on
-  int stop_prior = -1;  // w_17 starts at success_reward / (1 - gamma): -1 default (on), 0 off
+  int stop_prior = -1;   // w_17 starts at success_reward / (1 - gamma): -1 default (on), 0 off
+  int action_mask = -1;  // offer only the moves safety lets a grasper make: -1 default, 0, 1
 };
 
 // Adds --error-scale, --lr-gain, --max-stretch-mm to a command.

@@ -81,8 +81,28 @@ void Controller::start_episode(std::int64_t now) noexcept {
   phase_ = Phase::kAwaitObservation;
 }
 
+learning::MoveMask Controller::allowed_moves() const noexcept {
+  learning::MoveMask mask;
+  if (!cfg_.mask_refused_moves) return mask;
+  const double step = mapper_.step_m();
+  for (int k = 0; k < hal::kGraspers; ++k) {
+    std::uint8_t bits = 1U;  // still
+    for (int m = 1; m < learning::kMoves; ++m) {
+      const auto& c = learning::kMoveComponents[static_cast<std::size_t>(m)];
+      const hal::Vec2 to{targets_[k].x + step * c[0], targets_[k].y + step * c[1]};
+      const hal::Vec2 lim = safety_.limited(k, to);
+      // Allowed only if the limits leave it whole (1 nm: rounding, not a pull).
+      if (std::fabs(lim.x - to.x) < 1e-9 && std::fabs(lim.y - to.y) < 1e-9)
+        bits = static_cast<std::uint8_t>(bits | (1U << m));
+    }
+    mask.allowed[static_cast<std::size_t>(k)] = bits;
+  }
+  return mask;
+}
+
 bool Controller::decide(const Observation& o, std::int64_t now) noexcept {
   const learning::State s = state_from(o);
+  const learning::MoveMask mask = allowed_moves();
   const bool valid = o.all_valid();
   const double r = learning::reward(s);
   DecisionRecord rec;
@@ -103,7 +123,7 @@ bool Controller::decide(const Observation& o, std::int64_t now) noexcept {
 
   if (have_prev_) {
     const bool update_valid = valid && prev_valid_;
-    const learning::StepResult step = learner_.update(s_prev_, a_prev_, r, s, update_valid);
+    const learning::StepResult step = learner_.update(s_prev_, a_prev_, r, s, update_valid, mask);
     rec.action = a_prev_;
     rec.q = step.q;
     rec.td_error = step.td_error;
@@ -118,7 +138,7 @@ bool Controller::decide(const Observation& o, std::int64_t now) noexcept {
   bool episode_over = n_action_ >= budget;
   learning::Decision d{};
   if (!episode_over) {
-    d = learner_.select(s);
+    d = learner_.select(s, mask);
     if (!cfg_.train && cfg_.stop_when_done && summary_.success &&
         d.action == learning::kStillAction) {
       summary_.actions_to_success = n_action_;

@@ -82,6 +82,12 @@ void SafetySupervisor::latch(hal::Reason why) noexcept {
   }
 }
 
+hal::Vec2 SafetySupervisor::limited(int k, hal::Vec2 p) const noexcept {
+  (void)clamp_to_radius(lim_.rest[k], lim_.max_stretch_m, p);
+  const Box& b = lim_.workspace[k];
+  return {std::clamp(p.x, b.min.x, b.max.x), std::clamp(p.y, b.min.y, b.max.y)};
+}
+
 hal::Vec2 SafetySupervisor::limit_target(int k, hal::Vec2 p) noexcept {
   // Stretch: pull back onto the circle around the rest point.
   if (clamp_to_radius(lim_.rest[k], lim_.max_stretch_m, p)) ++counters_.stretch_clamps;

@@ -59,8 +59,8 @@ double QLearner::q(const State& s, int a) const noexcept {
   return dot_in_order(w_, features(s, a, cfg_.features));
 }
 
-double QLearner::max_q(const State& s, int* argmax) const noexcept {
-  const BestAction best = best_action(w_, state_features(s, cfg_.features));
+double QLearner::max_q(const State& s, int* argmax, const MoveMask& mask) const noexcept {
+  const BestAction best = best_action(w_, state_features(s, cfg_.features), mask);
   if (argmax != nullptr) *argmax = best.action;
   return best.q;
 }
@@ -71,9 +71,9 @@ int QLearner::greedy(const State& s) const noexcept {
   return best;
 }
 
-Decision QLearner::select(const State& s) noexcept {
+Decision QLearner::select(const State& s, const MoveMask& mask) noexcept {
   const StateFeatures sf = state_features(s, cfg_.features);
-  const BestAction best = best_action(w_, sf);
+  const BestAction best = best_action(w_, sf, mask);
   Decision d;
   d.greedy_action = best.action;
   d.max_q = best.q;
@@ -84,7 +84,8 @@ Decision QLearner::select(const State& s) noexcept {
   const double u = rng_.uniform();
   const int random_action = rng_.below(kActions);
   if (mode_ == Mode::kTrain && u < d.epsilon) {
-    d.action = random_action;
+    const int m1 = random_action / kMoves, m2 = random_action % kMoves;
+    d.action = action_index(mask.allows(0, m1) ? m1 : 0, mask.allows(1, m2) ? m2 : 0);
     d.explored = true;
   }
   d.q = d.explored ? dot_in_order(w_, features(sf, d.action)) : d.max_q;
@@ -92,14 +93,14 @@ Decision QLearner::select(const State& s) noexcept {
 }
 
 StepResult QLearner::update(const State& s, int a, double r, const State& s_next,
-                            bool observation_valid) noexcept {
+                            bool observation_valid, const MoveMask& next_mask) noexcept {
   StepResult out;
   out.epsilon = epsilon();
   out.reward = r;
   const StateFeatures sf = state_features(s, cfg_.features);
   const FeatureVector f = features(sf, a);
   out.q = dot_in_order(w_, f);
-  out.max_q_next = max_q(s_next);
+  out.max_q_next = max_q(s_next, nullptr, next_mask);
   out.td_error = r + cfg_.gamma * out.max_q_next - out.q;
   const bool finite = std::isfinite(out.td_error) && std::isfinite(r);
   const bool action_ok = a >= 0 && a < kActions;

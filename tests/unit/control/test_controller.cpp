@@ -233,6 +233,29 @@ TEST(Controller, RetreatUndoesTheMoveThatHidATtp) {
   }
 }
 
+TEST(Controller, MaskedMovesNeverAimPastTheStretchCap) {
+  // A 2.4-step stretch cap: exploring graspers reach it within a few moves.
+  for (bool on : {false, true}) {
+    Rig rig(9, true, 2, 60);
+    rig.cfg.mask_refused_moves = on;
+    auto lim = control::limits_around(kStart, 0.03, 0.0024, 0.001);
+    ASSERT_TRUE(rig.ctl->configure(rig.cfg, lim).is_ok());
+    control::LockstepExecutor ex(rig.clock, &rig.cam, 1'000'000);
+    ASSERT_EQ(ex.run(*rig.ctl, 10'000'000).outcome, CycleOutcome::kFinished);
+    const auto clamps = rig.ctl->safety().counters().stretch_clamps;
+    if (on) {
+      EXPECT_EQ(clamps, 0u) << "no chosen move is pulled back onto the cap";
+    } else {
+      EXPECT_GT(clamps, 10u) << "without the mask the cap refuses moves";
+    }
+    // Every grasper position stays within the cap (plus rounding).
+    for (const auto& r : rig.drain())
+      for (int k = 0; k < 2; ++k)
+        EXPECT_LE(std::hypot(r.grasper_m[k].x - kStart[k].x, r.grasper_m[k].y - kStart[k].y),
+                  0.0024 + 1e-9);
+  }
+}
+
 TEST(Controller, TrainedThenGreedyTestReachesTheGoalAndStops) {
   // Train with the paper's budget on the linear camera, then test greedily.
   Rig train(7, true, 10, 200);

@@ -198,6 +198,42 @@ TEST(QLearner, EpsilonOneExploresAlwaysAndDrawsAreReproducible) {
   EXPECT_GE(explored, 49);  // u < 1 except with probability 2^-53 per draw
 }
 
+TEST(QLearner, MaskedMovesAreNeverChosenAndNotInTheMaxOverNextActions) {
+  // Grasper 1 may not move +x or +y, grasper 2 not -x.
+  MoveMask mask;
+  mask.allowed = {static_cast<std::uint8_t>(0x1F & ~(1U << 1) & ~(1U << 3)),
+                  static_cast<std::uint8_t>(0x1F & ~(1U << 2))};
+  const State s = make_state(100, 100, 200, 200);
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    LearnerConfig cfg;
+    cfg.seed = seed;
+    QLearner masked(cfg), open(cfg);
+    // Greedy among the allowed: brute force over the 25 Q values.
+    double best = -1e300;
+    int best_a = -1;
+    for (int a = 0; a < kActions; ++a)
+      if (mask.allows_action(a) && masked.q(s, a) > best) best = masked.q(s, a), best_a = a;
+    EXPECT_NEAR(masked.max_q(s, nullptr, mask), best, 1e-12);  // h1 + h2 vs w . f rounding
+    int arg = -1;
+    masked.max_q(s, &arg, mask);
+    EXPECT_EQ(arg, best_a);
+    EXPECT_GE(open.max_q(s), best - 1e-12);
+    for (int i = 0; i < 30; ++i) {  // epsilon = 1: every action is a random draw
+      const Decision dm = masked.select(s, mask), d = open.select(s);
+      ASSERT_TRUE(mask.allows_action(dm.action)) << dm.action;
+      // The same draws: a grasper's allowed move is kept, a refused one is "still".
+      const int m1 = d.action / kMoves, m2 = d.action % kMoves;
+      EXPECT_EQ(dm.action, action_index(mask.allows(0, m1) ? m1 : 0, mask.allows(1, m2) ? m2 : 0));
+    }
+    // The TD target's max runs over s' allowed actions.
+    QLearner u1(cfg), u2(cfg);
+    const StepResult a = u1.update(s, 0, 0.05, s, true, mask);
+    const StepResult b = u2.update(s, 0, 0.05, s, true);
+    EXPECT_NEAR(a.max_q_next, best, 1e-12);
+    EXPECT_DOUBLE_EQ(b.max_q_next, open.max_q(s));
+  }
+}
+
 TEST(QLearner, SameSeedSameRunDifferentSeedDifferentRun) {
   LearnerConfig cfg;
   cfg.seed = 77;

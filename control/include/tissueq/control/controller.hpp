@@ -51,7 +51,12 @@ struct ControllerConfig {
   int test_actions = 200;             // most decisions of a test episode
   bool stop_when_done = true;         // test: end at f17 (greedy still and R > threshold)
   bool retreat_on_occlusion = false;  // undo at once a move after which a TTP was hidden
-  double step_m = 0.001;              // action step of each grasper
+  // Offer the learner only the moves the safety limits leave whole: at its
+  // stretch cap or workspace edge a grasper's outward move is neither chosen
+  // (greedy or random: a refused random move becomes "still") nor counted in
+  // max_a' Q(s', a'), so the controller never aims where safety pulls it back.
+  bool mask_refused_moves = false;
+  double step_m = 0.001;  // action step of each grasper
   double move_s = 0.05;
   double settle_s = 0.15;
   std::array<hal::Vec2, kTtps> idp_px{};  // IDPs (u, v) in pixels
@@ -109,6 +114,9 @@ class Controller final : public CycleTask {
   // Returns false when the run is over (finished or failed).
   bool decide(const Observation& o, std::int64_t now) noexcept;
   learning::State state_from(const Observation& o) noexcept;
+  // The moves the safety limits let each grasper make from targets_ (all of
+  // them unless cfg_.mask_refused_moves).
+  learning::MoveMask allowed_moves() const noexcept;
 
   hal::Arm& arm_;
   LatestMailbox<Observation>& obs_;

@@ -73,6 +73,8 @@ class SafetySupervisor {
   // then workspace box), counting the intervention, so that the controller never
   // aims outside what filter() would pass. Real-time safe.
   hal::Vec2 limit_target(int k, hal::Vec2 p) noexcept;
+  // The same pull without counting: where limit_target would put p. Real-time safe.
+  hal::Vec2 limited(int k, hal::Vec2 p) const noexcept;
 
   // Moves the last safe setpoint to `at` (an episode reset that moved the
   // graspers) keeping counters and latch. Real-time safe.

@@ -107,20 +107,21 @@ struct BestAction {
   double q = 0.0;
 };
 
-// The greedy action without forming all 25 Q values: Q(5 m1 + m2) = h1(m1) +
-// h2(m2) (+ w_17 for a = 0 in success), so the best move of each grasper is
-// found apart (4 + 4 comparisons). Ties: each grasper's lowest-index move, and
-// "both still" wins a tie with the best move pair; in exact arithmetic this is
-// the lowest-index maximiser of all 25. NaN never wins: all-NaN weights give the
-// still action. Real-time safe.
-inline BestAction best_action(const Weights& w, const StateFeatures& sf) noexcept {
+// The greedy action among those `mask` allows, without forming all 25 Q values:
+// Q(5 m1 + m2) = h1(m1) + h2(m2) (+ w_17 for a = 0 in success), so the best
+// allowed move of each grasper is found apart (4 + 4 comparisons). Ties: each
+// grasper's lowest-index move, and "both still" wins a tie with the best move
+// pair; in exact arithmetic this is the lowest-index maximiser of the allowed
+// actions. NaN never wins: all-NaN weights give the still action. Real-time safe.
+inline BestAction best_action(const Weights& w, const StateFeatures& sf,
+                              const MoveMask& mask = kEveryMove) noexcept {
   const Vec4 g = coupling_gains(w, sf);
   const double h1[kMoves] = {0.0, g(0), -g(0), g(1), -g(1)};
   const double h2[kMoves] = {0.0, g(2), -g(2), g(3), -g(3)};
   int m1 = 0, m2 = 0;
   for (int m = 1; m < kMoves; ++m) {
-    if (h1[m] > h1[m1]) m1 = m;
-    if (h2[m] > h2[m2]) m2 = m;
+    if (mask.allows(0, m) && h1[m] > h1[m1]) m1 = m;
+    if (mask.allows(1, m) && h2[m] > h2[m2]) m2 = m;
   }
   BestAction best{kMoves * m1 + m2, h1[m1] + h2[m2]};
   if (!sf.success) return best;
@@ -128,11 +129,14 @@ inline BestAction best_action(const Weights& w, const StateFeatures& sf) noexcep
   if (w(16) >= best.q) return {kStillAction, w(16)};
   if (best.action != kStillAction) return best;
   // Both graspers' best move is "still" (g = 0 on both) but w_17 < 0: the best
-  // is another action; rare enough to take the full 25 (still bounded).
+  // is another allowed action; rare enough to take the full 25 (still bounded).
   std::array<double, kActions> q;
   q_all(w, sf, q);
-  best.action = argmax_lowest(q);
-  best.q = q[static_cast<std::size_t>(best.action)];
+  best = {kStillAction, q[0]};  // as argmax_lowest, over the allowed actions only
+  for (int a = 1; a < kActions; ++a) {
+    const double v = q[static_cast<std::size_t>(a)];
+    if (mask.allows_action(a) && (v > best.q || best.q != best.q)) best = {a, v};
+  }
   return best;
 }
 

@@ -126,21 +126,27 @@ class QLearner {
   double q(const State& s, int a) const noexcept;
   // max_a Q(s, a); *argmax (if given) gets the greedy action, ties to the lowest
   // index. Real-time safe.
-  double max_q(const State& s, int* argmax = nullptr) const noexcept;
+  // Over the actions `mask` allows (default: all 25).
+  double max_q(const State& s, int* argmax = nullptr,
+               const MoveMask& mask = kEveryMove) const noexcept;
   // The greedy action of s (deterministic). Real-time safe.
   int greedy(const State& s) const noexcept;
 
-  // Epsilon-greedy choice at the current schedule point (greedy in test mode).
-  // Draws from the learner's own stream. Real-time safe.
-  Decision select(const State& s) noexcept;
+  // Epsilon-greedy choice at the current schedule point (greedy in test mode)
+  // among the actions `mask` allows. Draws from the learner's own stream, two
+  // draws whatever the outcome; a random action whose move a grasper may not
+  // make has that grasper stay still instead (the stream is unchanged by masks).
+  // Real-time safe.
+  Decision select(const State& s, const MoveMask& mask = kEveryMove) noexcept;
 
   // One TD step (equation 4) for the transition (s, a, r, s'), then advances the
   // schedule point by one action (n_action + 1). observation_valid = false halts
   // the weight change but still advances the point, as the actions go on: pass
   // false unless both s and s' came from valid observations (no occlusion, both
   // TTPs found). An action outside [0, 25) is not learned either. Real-time safe.
+  // next_mask: the moves allowed in s' (for max_a' Q(s', a')).
   StepResult update(const State& s, int a, double r, const State& s_next,
-                    bool observation_valid = true) noexcept;
+                    bool observation_valid = true, const MoveMask& next_mask = kEveryMove) noexcept;
 
   const Weights& weights() const noexcept { return w_; }
   // Loads weights (a policy file's); clears the divergence latch.

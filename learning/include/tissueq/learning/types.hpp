@@ -63,6 +63,22 @@ inline Vec4 action_vector(int a) noexcept {
   return Vec4(c[0], c[1], c[2], c[3]);
 }
 
+// Which moves each grasper may make in a state: bit m of allowed[k] = move m of
+// grasper k (kMoveComponents order). "Still" (bit 0) is always allowed, whatever
+// the bits say. The controller clears a move that its safety limits would
+// refuse (a grasper at its stretch cap or workspace edge), so that neither the
+// greedy choice nor max_a' Q(s', a') counts a move the arm will not make.
+struct MoveMask {
+  std::array<std::uint8_t, 2> allowed{0x1F, 0x1F};  // default: every move
+  constexpr bool allows(int k, int m) const noexcept {
+    return m == 0 || ((allowed[static_cast<std::size_t>(k)] >> m) & 1U) != 0U;
+  }
+  constexpr bool allows_action(int a) const noexcept {
+    return a >= 0 && a < kActions && allows(0, a / kMoves) && allows(1, a % kMoves);
+  }
+};
+inline constexpr MoveMask kEveryMove{};
+
 // Action index of grasper moves m1, m2 in [0, 5); -1 when either is out of range.
 inline constexpr int action_index(int m1, int m2) noexcept {
   if (m1 < 0 || m1 >= kMoves || m2 < 0 || m2 >= kMoves) return -1;
