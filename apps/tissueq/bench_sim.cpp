@@ -1,7 +1,8 @@
 // `tissueq bench sim`: the plant's cost. For 25x25x1, 50x50x1 and 100x100x1
 // sheets: microseconds per 1 ms step and the real-time factor (1 ms / step
-// time), and milliseconds per 640x480 OSMesa frame; each figure the median of
-// --rounds timed runs on one thread.
+// time), and milliseconds per 640x480 OSMesa frame, whole and as two 100x100
+// regions around the TTPs (training's region-of-interest frames); each figure
+// the median of --rounds timed runs on one thread.
 #include <time.h>
 
 #include <algorithm>
@@ -208,6 +209,28 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
     ms.push_back(seconds_since(t0) * 1e3 / o.frames);
     cpu_ms.push_back((cpu_s(CLOCK_PROCESS_CPUTIME_ID) - c0) * 1e3 / o.frames);
   }
+  // Region-of-interest frames, as training renders them: two 100 x 100
+  // windows centred on the TTPs (the tracker's gates are about this size).
+  std::vector<double> roi_ms, roi_cpu_ms;
+  for (int r = 0; r < o.rounds; ++r) {
+    const auto t0 = Clock::now();
+    const double c0 = cpu_s(CLOCK_PROCESS_CPUTIME_ID);
+    for (int f = 0; f < o.frames; ++f) {
+      tissue.step();
+      sim::RenderOptions roi;
+      roi.region_count = sim::kTargets;
+      for (int k = 0; k < sim::kTargets; ++k) {
+        const sim::Pixel c = renderer.ttp_pixel(tissue, k);
+        roi.regions[static_cast<std::size_t>(k)] = {static_cast<int>(std::lround(c.u)) - 50,
+                                                    static_cast<int>(std::lround(c.v)) - 50, 100,
+                                                    100};
+      }
+      if (!renderer.render(tissue, frame, roi).is_ok())
+        throw std::runtime_error("bench sim: region render failed");
+    }
+    roi_ms.push_back(seconds_since(t0) * 1e3 / o.frames);
+    roi_cpu_ms.push_back((cpu_s(CLOCK_PROCESS_CPUTIME_ID) - c0) * 1e3 / o.frames);
+  }
   const double step_us = median(us);
   return {{"nodes", {n, n, 1}},
           {"links", tissue.link_count()},
@@ -223,6 +246,8 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
           {"ns_per_node_step", 1e3 * step_us / (n * n)},
           {"render_ms", median(ms)},
           {"render_cpu_ms", median(cpu_ms)},
+          {"render_roi_ms", median(roi_ms)},
+          {"render_roi_cpu_ms", median(roi_cpu_ms)},
           {"resolution", {s.camera.resolution[0], s.camera.resolution[1]}}};
 }
 

@@ -103,6 +103,7 @@ int run_train(const TrainOptions& o) {
       {"wall_s", wall_s},
       {"sim_s", static_cast<double>(r.end_ns) * 1e-9},
       {"frames", session.frames()},
+      {"region_frames", session.region_frames()},  // rendered as the tracker's windows only
       {"final_weights_norm", learner.weights().norm()},
       {"weights", std::vector<double>(learner.weights().data(), learner.weights().data() + 17)},
       {"occluded", sum.occluded},

@@ -35,6 +35,28 @@ control::vision::TrackerConfig tracker_config(const std::array<std::array<double
   return cfg;
 }
 
+// The pixels the tracker's next track() reads: its search rects grown by the
+// blur's reach (cv::GaussianBlur on a sub-matrix reads the parent image up to
+// kernel / 2 outside the rect), plus one pixel of margin (the renderer clips
+// them to the image). 0 (render the whole frame) while the tracker searches
+// the whole frame anyway (no tracks yet, after a reset, or kFullFrame mode).
+int render_regions(const control::vision::TtpTracker& tracker, int width, int height,
+                   std::array<sim::PixelRect, sim::kMaxRenderRegions>& out) noexcept {
+  std::array<control::vision::SearchRect, 2> rects{};
+  const int n = tracker.plan_search(rects);
+  const int grow = tracker.config().blur_kernel / 2 + 1;
+  static_assert(sim::kMaxRenderRegions >= 2, "the tracker searches up to two rects");
+  for (int k = 0; k < n; ++k) {
+    const control::vision::SearchRect& r = rects[static_cast<std::size_t>(k)];
+    if (r.x - grow <= 0 && r.y - grow <= 0 && r.x + r.width + grow >= width &&
+        r.y + r.height + grow >= height)
+      return 0;
+    out[static_cast<std::size_t>(k)] = {r.x - grow, r.y - grow, r.width + 2 * grow,
+                                        r.height + 2 * grow};
+  }
+  return n;
+}
+
 }  // namespace
 
 void add_tuning_options(CLI::App* sub, SessionTuning& t) {
@@ -46,6 +68,8 @@ void add_tuning_options(CLI::App* sub, SessionTuning& t) {
   sub->add_option("--retreat", t.retreat, "undo a move that hid a TTP 0/1 (tuning)");
   sub->add_option("--stop-prior", t.stop_prior,
                   "w17 starts at success_reward / (1 - gamma) 0/1 (0: the paper's draw; tuning)");
+  sub->add_flag("--full-frames", t.full_frames,
+                "render whole frames for the tracker (default: only its search windows)");
   sub->add_option_function<double>(
       "--max-stretch-mm", [&t](double mm) { t.max_stretch_m = mm * 1e-3; },
       "safety stretch cap, mm (tuning)");
@@ -103,7 +127,12 @@ hal::Status SimSession::advance(std::int64_t dt_ns) noexcept {
     pending_ = false;
     hal::FrameInfo info;
     control::Observation obs;
-    if (camera_.grab(frame_, info).is_ok()) {
+    std::array<sim::PixelRect, sim::kMaxRenderRegions> regions{};
+    const int n = sink_ || tuning_.full_frames
+                      ? 0
+                      : render_regions(*tracker_, frame_.width, frame_.height, regions);
+    if (n > 0) ++region_frames_;
+    if (camera_.grab_regions(frame_, info, regions, n).is_ok()) {
       ++frames_;
       if (!tracker_->track(frame_, info, obs).is_ok()) ++tracker_errors_;
       mailbox_.publish(obs);

@@ -8,6 +8,10 @@
 //   SimulatedTime  advance() renders and tracks the wanted frame (before the
 //                  plant moves on, so the frame shows the settled tissue),
 //                  publishes the Observation, then steps the plant
+// Without a frame sink (training), only the tracker's next search windows
+// (TtpTracker::plan_search, grown by the blur's reach) are rendered: the
+// tracker reads nothing else, so its Observations are the same as with whole
+// frames (docs/simulation.md, "Region-of-interest rendering").
 // Not real-time itself (rendering allocates nothing per frame but OSMesa and
 // OpenCV are not bounded); the controller's cycle it serves is.
 #include <CLI/CLI.hpp>
@@ -43,6 +47,9 @@ struct SessionTuning {
   double min_fill_ratio = 0.0;     // tracker: least roundness of a TTP blob
   int retreat = -1;                // undo a move that hid a TTP: -1 default (off), 0 off, 1 on
   int stop_prior = -1;  // w_17 starts at success_reward / (1 - gamma): -1 default (on), 0 off
+  // Render whole frames even when no frame sink looks at them (by default only
+  // the tracker's search windows are rendered then; same results, faster).
+  bool full_frames = false;
 };
 
 // Adds --error-scale, --lr-gain, --max-stretch-mm to a command.
@@ -59,6 +66,7 @@ class SimSession final : public control::EpisodeHooks, public control::Simulated
   void request_observation(std::int64_t not_before_ns) noexcept override;
   hal::Status advance(std::int64_t dt_ns) noexcept override;
 
+  // A sink sees whole frames: with one set, every frame is rendered whole.
   void set_frame_sink(FrameSink sink) { sink_ = std::move(sink); }
 
   hal::SimClock& clock() noexcept { return clock_; }
@@ -70,6 +78,8 @@ class SimSession final : public control::EpisodeHooks, public control::Simulated
   const std::array<sim::Pixel, sim::kTargets>& idps() const noexcept { return idps_; }
   std::uint64_t frames() const noexcept { return frames_; }
   std::uint64_t tracker_errors() const noexcept { return tracker_errors_; }
+  // Frames rendered as regions (the rest were whole).
+  std::uint64_t region_frames() const noexcept { return region_frames_; }
   std::array<hal::Vec2, hal::kGraspers> home() const noexcept;
 
   // The controller's configuration and safety limits for this scene.
@@ -93,6 +103,7 @@ class SimSession final : public control::EpisodeHooks, public control::Simulated
   bool pending_ = false;
   std::uint64_t frames_ = 0;
   std::uint64_t tracker_errors_ = 0;
+  std::uint64_t region_frames_ = 0;
 };
 
 // The learner's configuration for a scene's training section and a seed.

@@ -2,6 +2,7 @@
 #include <GL/gl.h>
 #include <GL/osmesa.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -71,6 +72,19 @@ void cylinder(Vec3 a, Vec3 b, double r) {
   }
 }
 
+// Clips r to the w x h image; false when nothing is left. 64-bit sums: a
+// caller's rect near INT_MAX must not wrap into the image.
+bool clip_to_image(const PixelRect& r, int w, int h, PixelRect& out) noexcept {
+  if (r.width <= 0 || r.height <= 0) return false;
+  const long long x0 = std::max<long long>(r.x, 0), y0 = std::max<long long>(r.y, 0);
+  const long long x1 = std::min<long long>(static_cast<long long>(r.x) + r.width, w);
+  const long long y1 = std::min<long long>(static_cast<long long>(r.y) + r.height, h);
+  if (x1 <= x0 || y1 <= y0) return false;
+  out = {static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1 - x0),
+         static_cast<int>(y1 - y0)};
+  return true;
+}
+
 }  // namespace
 
 Renderer::Renderer(const Scene& scene)
@@ -116,13 +130,75 @@ hal::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
     return hal::Status::error(hal::Reason::kInvalidArgument);
   if (tissue.nx() != scene_.tissue.nodes[0] || tissue.ny() != scene_.tissue.nodes[1])
     return hal::Status::error(hal::Reason::kInvalidArgument);
+  if (opt.region_count < 0 || opt.region_count > kMaxRenderRegions)
+    return hal::Status::error(hal::Reason::kInvalidArgument);
   if (!OSMesaMakeCurrent(gl_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, w, h))
     return hal::Status::error(hal::Reason::kIoError);
   OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as hal::FrameBuffer
   out.width = w;
   out.height = h;
-
+  load_tissue(tissue);
   glViewport(0, 0, w, h);
+
+  std::array<PixelRect, kMaxRenderRegions> regions{};
+  int n = 0;
+  for (int k = 0; k < opt.region_count; ++k) {
+    if (clip_to_image(opt.regions[static_cast<std::size_t>(k)], w, h,
+                      regions[static_cast<std::size_t>(n)]))
+      ++n;
+  }
+  if (opt.region_count == 0) {
+    glDisable(GL_SCISSOR_TEST);
+    draw_scene(tissue, opt);
+    glFinish();  // OSMesa copies the whole frame into rgba_
+    const std::size_t npx = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+    const std::uint8_t* __restrict src = rgba_.data();
+    std::uint8_t* __restrict dst = out.data;
+    for (std::size_t i = 0; i < npx; ++i) {
+      dst[3 * i] = src[4 * i];
+      dst[3 * i + 1] = src[4 * i + 1];
+      dst[3 * i + 2] = src[4 * i + 2];
+    }
+    return hal::Status::ok();
+  }
+  // The scissor limits the clear and every fragment to the region; the
+  // rasteriser computes each pixel from the primitive's plane equations alone,
+  // so a pixel inside comes out as in the whole frame. GL's window y is up.
+  glEnable(GL_SCISSOR_TEST);
+  // One pass per region, not one over their bounding box: measured 2x
+  // cheaper on c1 (docs/simulation.md), as the box of two windows far apart
+  // is mostly tissue no one looks at. Geometry is sent twice; it is small.
+  for (int k = 0; k < n; ++k) {
+    const PixelRect& r = regions[static_cast<std::size_t>(k)];
+    glScissor(r.x, h - (r.y + r.height), r.width, r.height);
+    draw_scene(tissue, opt);
+  }
+  glDisable(GL_SCISSOR_TEST);
+  // glFinish: OSMesa snapshots its whole colour buffer into rgba_ (a 1.2 MB
+  // copy, measured cheaper than glReadPixels of the regions); then only the
+  // regions' rows are packed into the caller's buffer.
+  glFinish();
+  for (int k = 0; k < n; ++k) {
+    const PixelRect& r = regions[static_cast<std::size_t>(k)];
+    for (int y = r.y; y < r.y + r.height; ++y) {
+      const std::size_t row =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(r.x);
+      const std::uint8_t* __restrict src = rgba_.data() + 4 * row;
+      std::uint8_t* __restrict dst = out.data + 3 * row;
+      for (int i = 0; i < r.width; ++i) {
+        dst[3 * i] = src[4 * i];
+        dst[3 * i + 1] = src[4 * i + 1];
+        dst[3 * i + 2] = src[4 * i + 2];
+      }
+    }
+  }
+  return hal::Status::ok();
+}
+
+// One pass over the scene: clear (inside the scissor when it is on), then
+// draw. Everything it sets is set again on the next pass (draw_idps changes
+// the matrices).
+void Renderer::draw_scene(const Tissue& tissue, const RenderOptions& opt) noexcept {
   glClearColor(0.12F, 0.10F, 0.10F, 1.0F);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
@@ -150,19 +226,11 @@ hal::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
   draw_markers(tissue);
   draw_graspers(tissue);
   if (opt.draw_idps) draw_idps(opt);
-  glFinish();
-  const std::size_t npx = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-  const std::uint8_t* __restrict src = rgba_.data();
-  std::uint8_t* __restrict dst = out.data;
-  for (std::size_t i = 0; i < npx; ++i) {
-    dst[3 * i] = src[4 * i];
-    dst[3 * i + 1] = src[4 * i + 1];
-    dst[3 * i + 2] = src[4 * i + 2];
-  }
-  return hal::Status::ok();
 }
 
-void Renderer::draw_tissue(const Tissue& t, const RenderOptions& opt) noexcept {
+// The deformed mesh's vertices and normals, once per frame (a frame drawn in
+// two regions draws the same arrays twice).
+void Renderer::load_tissue(const Tissue& t) noexcept {
   const int nx = t.nx(), ny = t.ny();
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
@@ -176,6 +244,9 @@ void Renderer::draw_tissue(const Tissue& t, const RenderOptions& opt) noexcept {
       normal_[m + 1] = static_cast<float>(n.y);
       normal_[m + 2] = static_cast<float>(n.z);
     }
+}
+
+void Renderer::draw_tissue(const Tissue&, const RenderOptions& opt) noexcept {
   glEnable(GL_LIGHTING);
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);

@@ -23,3 +23,11 @@ tissueq_test(test_run_sim LABEL integration TIMEOUT 600 SOURCES test_run_sim.cpp
 target_compile_definitions(test_run_sim PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
   TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_run_sim tissueq)
+
+# Region-of-interest rendering: the same train.csv, weights and test summary
+# as whole frames (c1 and c4, short budget).
+tissueq_test(test_roi_identity LABEL integration TIMEOUT 600 SOURCES test_roi_identity.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_roi_identity PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+add_dependencies(test_roi_identity tissueq)

@@ -6,7 +6,16 @@ SimCamera::SimCamera(const SimPlant& plant, const hal::Clock& clock)
     : plant_(plant), clock_(clock), renderer_(plant.scene()) {}
 
 hal::Status SimCamera::grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept {
-  const hal::Status st = renderer_.render(plant_.tissue(), buf, sim::RenderOptions{});
+  return grab_regions(buf, info, {}, 0);
+}
+
+hal::Status SimCamera::grab_regions(
+    hal::FrameBuffer& buf, hal::FrameInfo& info,
+    const std::array<sim::PixelRect, sim::kMaxRenderRegions>& regions, int count) noexcept {
+  sim::RenderOptions opt;
+  opt.regions = regions;
+  opt.region_count = count;
+  const hal::Status st = renderer_.render(plant_.tissue(), buf, opt);
   if (!st.is_ok()) return st;
   info.stamp_ns = clock_.now_ns();
   info.sequence = ++sequence_;

@@ -137,6 +137,39 @@ TEST(HalSim, CameraRendersThePlant) {
   EXPECT_EQ(cam.grab(small, info), hal::Status::error(hal::Reason::kInvalidArgument));
 }
 
+TEST(HalSim, CameraGrabsRegionsOnly) {
+  SimPlant plant(c1());
+  hal::SimClock clock;
+  SimCamera cam(plant, clock);
+  std::vector<std::uint8_t> whole(640 * 480 * 3), part(640 * 480 * 3, 7);
+  hal::FrameBuffer fw{whole.data(), 0, 0, whole.size()}, fp{part.data(), 0, 0, part.size()};
+  hal::FrameInfo info;
+  ASSERT_TRUE(cam.grab(fw, info).is_ok());
+  // A 40 x 30 window at (100, 200): those bytes as in the whole frame, the
+  // rest as they were; a frame like any other (sequence 2).
+  ASSERT_TRUE(cam.grab_regions(fp, info, {{{100, 200, 40, 30}, {}}}, 1).is_ok());
+  EXPECT_EQ(info.sequence, 2u);
+  EXPECT_EQ(fp.width, 640);
+  int inside_wrong = 0, outside_written = 0;
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < 640; ++u)
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t i =
+            3 * (static_cast<std::size_t>(v) * 640 + static_cast<std::size_t>(u)) +
+            static_cast<std::size_t>(c);
+        const bool in = u >= 100 && u < 140 && v >= 200 && v < 230;
+        if (in && part[i] != whole[i]) ++inside_wrong;
+        if (!in && part[i] != 7) ++outside_written;
+      }
+  EXPECT_EQ(inside_wrong, 0);
+  EXPECT_EQ(outside_written, 0);
+  // A bad count: refused, nothing counted.
+  EXPECT_EQ(cam.grab_regions(fp, info, {}, 3), hal::Status::error(hal::Reason::kInvalidArgument));
+  ASSERT_TRUE(cam.grab_regions(fp, info, {}, 0).is_ok());
+  EXPECT_EQ(info.sequence, 3u);
+  EXPECT_EQ(part, whole);  // count 0: the whole frame
+}
+
 TEST(HalSim, CyclePathDoesNotAllocate) {
   SimPlant plant(c1());
   hal::SimClock clock;

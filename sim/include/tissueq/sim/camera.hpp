@@ -55,11 +55,34 @@ class PinholeCamera {
 inline constexpr std::array<std::uint8_t, 3> kMarkerRgb{0, 220, 0};
 inline constexpr std::array<std::uint8_t, 3> kIdpRgb{255, 40, 40};
 
+// A rectangle of pixels in image coordinates: columns [x, x + width), rows
+// [y, y + height), row 0 at the top (hal::FrameBuffer's order).
+struct PixelRect {
+  int x = 0;
+  int y = 0;
+  int width = 0;
+  int height = 0;
+};
+
+// At most this many regions per frame: the tracker searches at most two windows.
+inline constexpr int kMaxRenderRegions = 2;
+
 struct RenderOptions {
   bool draw_grid = true;  // darker lines every 2 nodes, to show the deformation
   // IDPs drawn as red rings: for frames shown to people only, never for the tracker.
   bool draw_idps = false;
   std::array<Pixel, kTargets> idps{};
+  // Region-of-interest rendering (a real camera's analogue is a sensor AOI):
+  // with region_count > 0, only regions[0, region_count) are drawn and written
+  // into the caller's buffer; every other byte of it is left as it was (stale
+  // from an earlier frame, or whatever the caller put there). Inside a region
+  // the pixels are byte-identical to a whole-frame render of the same state
+  // (tests/unit/sim/test_render_roi.cpp). Each rect is clipped to the image;
+  // one with nothing left (outside the image, width or height <= 0) is skipped.
+  // region_count 0 (the default): the whole frame. Outside [0, 2]: render()
+  // fails with kInvalidArgument and writes nothing.
+  std::array<PixelRect, kMaxRenderRegions> regions{};
+  int region_count = 0;
 };
 
 // The off-screen renderer. OSMesa (Mesa's software GL, no display, no GPU)
@@ -85,10 +108,13 @@ class Renderer {
   bool ok() const noexcept;
   const PinholeCamera& camera() const noexcept { return camera_; }
 
-  // Draws the tissue's current state into `out` (width/height set by the call).
-  // ok: a frame is in out. error(kInvalidArgument): out.capacity is too small,
-  // or the tissue is not the scene's grid. error(kNotConfigured): no context.
-  // error(kIoError): OSMesa refused the buffer.
+  // Draws the tissue's current state into `out` (width/height set by the call),
+  // the whole frame or only opt.regions (see RenderOptions).
+  // ok: a frame (or its regions) is in out. error(kInvalidArgument): out.capacity
+  // is too small for the whole frame (also with regions), the tissue is not the
+  // scene's grid, or opt.region_count is outside [0, kMaxRenderRegions]; out is
+  // untouched. error(kNotConfigured): no context. error(kIoError): OSMesa
+  // refused the buffer.
   hal::Status render(const Tissue& tissue, hal::FrameBuffer& out,
                      const RenderOptions& opt = {}) noexcept;
 
@@ -103,6 +129,8 @@ class Renderer {
 
  private:
   struct Gl;
+  void load_tissue(const Tissue& tissue) noexcept;
+  void draw_scene(const Tissue& tissue, const RenderOptions& opt) noexcept;
   void draw_tissue(const Tissue& tissue, const RenderOptions& opt) noexcept;
   void draw_markers(const Tissue& tissue) noexcept;
   void draw_graspers(const Tissue& tissue) noexcept;

@@ -3,6 +3,7 @@
 // current state with OSMesa (sim::Renderer) from the scene's camera. Tracker
 // frames never show the IDPs. Not real-time (a few ms per frame); see
 // sim_plant.hpp for which thread may call grab().
+#include <array>
 #include <cstdint>
 
 #include "tissueq/hal/camera.hpp"
@@ -25,6 +26,18 @@ class SimCamera final : public hal::Camera {
   // info.sequence counts from 1. error(kInvalidArgument): buf too small.
   // error(kNotConfigured): no OSMesa context. error(kIoError): OSMesa failed.
   hal::Status grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept override;
+
+  // grab() drawing only `regions[0, count)` of the frame (clipped to the image,
+  // empty ones skipped; count 0: the whole frame). A real camera's analogue is
+  // a sensor area of interest (AOI) set per frame: fewer pixels read out, the
+  // same pixels where it reads. Bytes of buf outside the regions are left as
+  // they were; inside, they are byte-identical to grab()'s frame of the same
+  // state. Same returns as grab(), plus error(kInvalidArgument) for a count
+  // outside [0, sim::kMaxRenderRegions] (nothing written, sequence unchanged).
+  // Not real-time (as grab()).
+  hal::Status grab_regions(hal::FrameBuffer& buf, hal::FrameInfo& info,
+                           const std::array<sim::PixelRect, sim::kMaxRenderRegions>& regions,
+                           int count) noexcept;
 
   // The ground truth the learner never sees (for tests, logs and plots).
   const sim::Renderer& renderer() const noexcept { return renderer_; }
