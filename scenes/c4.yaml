@@ -1,5 +1,10 @@
 # C4 (paper Fig. 4, CASE II): the C1 setup seen by a camera moved to the
 # -x side: the robot x axis now points up the image, y to the left.
+# The instrument ports moved with the camera, as a surgeon places them: the
+# shafts enter lateral to the camera (grasper 1 from -y, image right; grasper 2
+# from +y, image left), as C1's enter lateral to its camera. With C1's ports
+# (shafts along -x / +x) grasper 1's shaft pointed at this camera's lens and
+# covered TTP 2 (docs/reproduction.md, "C4's instrument ports").
 name: c4
 tissue:
   nodes: [25, 25, 1]          # the paper's 25 x 25 x 1 GEL sheet
@@ -11,8 +16,8 @@ tissue:
   damping: 20                 # k_dpos, 1/s: settles within an action's 0.2 s
   fixed: lateral
 graspers:                     # jaws hold 3 x 3 nodes; the TGP follows ~78 %
-  - { node: [9, 12],  spring_n_per_m: 60 }
-  - { node: [15, 12], spring_n_per_m: 60 }
+  - { node: [9, 12],  spring_n_per_m: 60, shaft_azimuth_deg: -90 }
+  - { node: [15, 12], spring_n_per_m: 60, shaft_azimuth_deg: 90 }
 targets:
   - { node: [9, 9],   radius_m: 0.002 }
   - { node: [13, 15], radius_m: 0.002 }

@@ -13,6 +13,12 @@ namespace {
 // rest (a cap on tissue strain), inside the scene's workspace box.
 constexpr double kMaxStretchM = 0.016;
 constexpr double kErrorScalePx = 50.0;
+// K of the learning rate's K / (K + n): 500 makes the rate fall to a quarter
+// of its start over the 2000 actions (3000: to 60 %). Late in training most
+// moves are greedy, both graspers' moves are chosen from the same error, and
+// a high rate lets the positive TD targets pile credit onto whichever grasper
+// greedy moved (docs/reproduction.md, "Learning rate K").
+constexpr double kLearningRateK = 500.0;
 constexpr double kMinAreaFraction = 0.45;
 constexpr double kMinFillRatio = 0.5;
 
@@ -167,7 +173,9 @@ control::ControllerConfig SimSession::controller_config(bool train) const {
   c.shaper = control::limits_for_move(c.step_m, c.move_s, period_s);
   c.observation_timeout_ns = 1'000'000'000;
   c.retreat_on_occlusion = tuning_.retreat > 0;  // measured worse on c1: off by default
-  c.mask_refused_moves = tuning_.action_mask > 0;
+  // On by default: a move the stretch cap or workspace would refuse is neither
+  // chosen nor valued (docs/reproduction.md, "Move mask").
+  c.mask_refused_moves = tuning_.action_mask != 0;
   return c;
 }
 
@@ -196,6 +204,7 @@ learning::LearnerConfig learner_config_for(const sim::Scene& scene, std::uint64_
   // larger errors met while exploring from diverging (docs/reproduction.md).
   cfg.features.error_scale_px = kErrorScalePx;
   if (tuning.error_scale_px > 0) cfg.features.error_scale_px = tuning.error_scale_px;
+  cfg.learning_rate.k = kLearningRateK;
   if (tuning.lr_gain > 0) cfg.learning_rate.gain = tuning.lr_gain;
   if (tuning.lr_k > 0) cfg.learning_rate.k = tuning.lr_k;
   cfg.normalized_step = tuning.normalized_step != 0;

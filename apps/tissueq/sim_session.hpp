@@ -48,7 +48,7 @@ struct SessionTuning {
   double min_fill_ratio = 0.0;     // tracker: least roundness of a TTP blob
   int retreat = -1;                // undo a move that hid a TTP: -1 default (off), 0 off, 1 on
   int stop_prior = -1;   // w_17 starts at success_reward / (1 - gamma): -1 default (on), 0 off
-  int action_mask = -1;  // offer only the moves safety lets a grasper make: -1 default, 0, 1
+  int action_mask = -1;  // offer only the moves safety leaves whole: -1 default (on), 0 off, 1 on
   // Render whole frames even when no frame sink looks at them (by default only
   // the tracker's search windows are rendered then; same results, faster).
   bool full_frames = false;
