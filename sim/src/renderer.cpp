@@ -161,6 +161,7 @@ hal::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
     }
     return hal::Status::ok();
   }
+  if (n == 0) return hal::Status::ok();  // every region empty: nothing to draw
   // The scissor limits the clear and every fragment to the region; the
   // rasteriser computes each pixel from the primitive's plane equations alone,
   // so a pixel inside comes out as in the whole frame. GL's window y is up.

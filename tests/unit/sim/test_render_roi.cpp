@@ -93,6 +93,7 @@ TEST_P(RegionRender, RegionsAreByteIdenticalToTheWholeFrameAndTheRestUntouched) 
   Renderer ref(s), r(s);
   ASSERT_TRUE(r.ok());
   drive_to_goal(s, t);  // a deformed sheet
+  Frame before_jaw(s);  // state 0's frame: where state 1 differs, the jaw is drawn
   for (int state = 0; state < 3; ++state) {
     if (state == 1) {
       // Grasper 0's jaw straight above TTP 0: an instrument edge across the marker.
@@ -102,8 +103,12 @@ TEST_P(RegionRender, RegionsAreByteIdenticalToTheWholeFrameAndTheRestUntouched) 
     }
     if (state == 2)
       for (int i = 0; i < 200; ++i) t.step();  // the sheet follows the moved jaw
-    Frame full(s), scratch(s);
+    Frame full(s), scratch(s), no_grid(s);
     ASSERT_TRUE(ref.render(t, full.fb).is_ok());
+    RenderOptions plain;
+    plain.draw_grid = false;
+    ASSERT_TRUE(ref.render(t, no_grid.fb, plain).is_ok());
+    if (state == 0) before_jaw.px = full.px;
     // Around both TTPs (what training renders), then a corner across the
     // background and the sheet's edge, then a rect overhanging the image.
     const std::vector<std::vector<PixelRect>> cases = {
@@ -111,7 +116,7 @@ TEST_P(RegionRender, RegionsAreByteIdenticalToTheWholeFrameAndTheRestUntouched) 
         {{0, 0, full.w / 3, full.h / 3}, {full.w / 3, full.h / 2, full.w / 2, full.h / 2}},
         {{full.w - 37, full.h - 41, 100, 100}},
     };
-    int background = 0, marker = 0;
+    int background = 0, marker = 0, grid = 0, jaw = 0;
     for (std::size_t c = 0; c < cases.size(); ++c) {
       RenderOptions o;
       o.region_count = static_cast<int>(cases[c].size());
@@ -135,6 +140,16 @@ TEST_P(RegionRender, RegionsAreByteIdenticalToTheWholeFrameAndTheRestUntouched) 
       EXPECT_EQ(cmp.outside_written, 0) << GetParam() << " state " << state << " case " << c;
       background += cmp.background;
       marker += cmp.marker;
+      for (const PixelRect& x : clipped)
+        for (int v = x.y; v < x.y + x.height; ++v)
+          for (int u = x.x; u < x.x + x.width; ++u) {
+            grid += std::memcmp(full.at(u, v), no_grid.at(u, v), 3) != 0 ? 1 : 0;
+            jaw += state == 1 && std::memcmp(full.at(u, v), before_jaw.at(u, v), 3) != 0 ? 1 : 0;
+          }
+    }
+    EXPECT_GT(grid, 100) << GetParam() << " state " << state;  // grid-line pixels compared
+    if (state == 1) {
+      EXPECT_GT(jaw, 100) << GetParam();  // instrument pixels compared
     }
     // The comparison covered the clear colour and the markers, not only tissue.
     EXPECT_GT(background, 100) << GetParam() << " state " << state;
