@@ -132,9 +132,15 @@ hal::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
     return hal::Status::error(hal::Reason::kInvalidArgument);
   if (opt.region_count < 0 || opt.region_count > kMaxRenderRegions)
     return hal::Status::error(hal::Reason::kInvalidArgument);
-  if (!OSMesaMakeCurrent(gl_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, w, h))
-    return hal::Status::error(hal::Reason::kIoError);
-  OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as hal::FrameBuffer
+  // Already current on this thread (always bound to rgba_ by this code):
+  // skip the call, ~18 us a frame measured in training. The current context
+  // is per thread, so a renderer moved to another thread, or another
+  // renderer's context made current here, still goes through MakeCurrent.
+  if (OSMesaGetCurrentContext() != gl_->ctx) {
+    if (!OSMesaMakeCurrent(gl_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, w, h))
+      return hal::Status::error(hal::Reason::kIoError);
+    OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as hal::FrameBuffer
+  }
   out.width = w;
   out.height = h;
   load_tissue(tissue);
