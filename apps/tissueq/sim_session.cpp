@@ -131,9 +131,9 @@ hal::Status SimSession::advance(std::int64_t dt_ns) noexcept {
     const int n = sink_ || tuning_.full_frames
                       ? 0
                       : render_regions(*tracker_, frame_.width, frame_.height, regions);
-    if (n > 0) ++region_frames_;
     if (camera_.grab_regions(frame_, info, regions, n).is_ok()) {
       ++frames_;
+      if (n > 0) ++region_frames_;
       if (!tracker_->track(frame_, info, obs).is_ok()) ++tracker_errors_;
       mailbox_.publish(obs);
       if (sink_) sink_(frame_, obs);
