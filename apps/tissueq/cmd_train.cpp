@@ -15,6 +15,7 @@
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/control/lockstep_executor.hpp"
 #include "tissueq/learning/policy_file.hpp"
+#include "tissueq/sim/camera.hpp"
 #include "tissueq/sim/scene_io.hpp"
 
 namespace tissueq::cli {
@@ -43,6 +44,9 @@ int run_train(const TrainOptions& o) {
   const std::filesystem::path out(o.out);
   install_interrupt_handler();
 
+  // Region frames (the default here: no frame sink) rasterise faster on this
+  // thread than handed to llvmpipe's workers; before the first OSMesa context.
+  if (!o.tuning.full_frames) sim::prefer_inline_rasteriser();
   const auto t0 = std::chrono::steady_clock::now();
   SimSession session(scene, o.tuning);
   learning::QLearner learner(learner_config_for(scene, o.seed, o.tuning));

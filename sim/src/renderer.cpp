@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 #include "tissueq/sim/camera.hpp"
@@ -86,6 +87,11 @@ bool clip_to_image(const PixelRect& r, int w, int h, PixelRect& out) noexcept {
 }
 
 }  // namespace
+
+bool prefer_inline_rasteriser() noexcept {
+  if (std::getenv("LP_NUM_THREADS") != nullptr) return false;  // the user's choice wins
+  return ::setenv("LP_NUM_THREADS", "0", 0) == 0;
+}
 
 Renderer::Renderer(const Scene& scene)
     : scene_(scene), camera_(scene.camera), gl_(std::make_unique<Gl>()) {

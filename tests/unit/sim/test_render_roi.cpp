@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -268,6 +269,23 @@ TEST(RegionRender, AWholeFrameAfterRegionsIsUnchanged) {
   ASSERT_TRUE(r.render(t, roi.fb, o).is_ok());
   ASSERT_TRUE(r.render(t, b.fb).is_ok());
   EXPECT_EQ(a.px, b.px);
+}
+
+TEST(RasteriserThreads, SetsZeroOnlyWhenTheUserHasNot) {
+  const char* was = std::getenv("LP_NUM_THREADS");
+  const std::string saved = was != nullptr ? was : "";
+  ::setenv("LP_NUM_THREADS", "3", 1);
+  EXPECT_FALSE(prefer_inline_rasteriser());
+  EXPECT_STREQ(std::getenv("LP_NUM_THREADS"), "3");  // the user's value stays
+  ::unsetenv("LP_NUM_THREADS");
+  EXPECT_TRUE(prefer_inline_rasteriser());
+  ASSERT_NE(std::getenv("LP_NUM_THREADS"), nullptr);
+  EXPECT_STREQ(std::getenv("LP_NUM_THREADS"), "0");
+  if (was != nullptr) {
+    ::setenv("LP_NUM_THREADS", saved.c_str(), 1);
+  } else {
+    ::unsetenv("LP_NUM_THREADS");
+  }
 }
 
 }  // namespace

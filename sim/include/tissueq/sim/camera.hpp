@@ -85,6 +85,15 @@ struct RenderOptions {
   int region_count = 0;
 };
 
+// Asks llvmpipe to rasterise on the calling thread (LP_NUM_THREADS=0) unless
+// the user has set LP_NUM_THREADS. For region frames (two ~110 px windows) the
+// hand-off to its worker threads costs more than the split saves: training
+// runs measured 3-5 % faster (docs/simulation.md). Mesa reads the variable
+// once, when the process's first OSMesa context is made, so call this before
+// the first Renderer; later calls change nothing. Returns true when it set the
+// variable. Not thread-safe (setenv): call from main() before threads start.
+bool prefer_inline_rasteriser() noexcept;
+
 // The off-screen renderer. OSMesa (Mesa's software GL, no display, no GPU)
 // draws into the caller's RGB buffer: the shaded tissue surface (normals from
 // the deformed mesh), the TTP markers as green discs that deform with the
