@@ -120,7 +120,12 @@ Renderer::Renderer(const Scene& scene)
 }
 
 Renderer::~Renderer() {
-  if (gl_ && gl_->ctx != nullptr) OSMesaDestroyContext(gl_->ctx);
+  if (gl_ && gl_->ctx != nullptr) {
+    // Unbind first: a later renderer's context could reuse this address, and
+    // render() skips MakeCurrent for a context that looks current.
+    if (OSMesaGetCurrentContext() == gl_->ctx) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+    OSMesaDestroyContext(gl_->ctx);
+  }
 }
 
 bool Renderer::ok() const noexcept {

@@ -271,6 +271,26 @@ TEST(RegionRender, AWholeFrameAfterRegionsIsUnchanged) {
   EXPECT_EQ(a.px, b.px);
 }
 
+TEST(RegionRender, ARendererMadeAfterAnotherIsDestroyedDrawsItsOwnFrames) {
+  // render() skips MakeCurrent for a context already current on the thread;
+  // a renderer made after one is destroyed (maybe at the same address) must
+  // still bind its own buffer.
+  const Scene s = scene("c2.yaml");
+  Tissue t(s);
+  drive_to_goal(s, t);
+  Frame want(s), got(s);
+  {
+    Renderer first(s);
+    ASSERT_TRUE(first.render(t, want.fb).is_ok());
+  }
+  for (int i = 0; i < 3; ++i) {
+    Renderer next(s);
+    std::fill(got.px.begin(), got.px.end(), kSentinel);
+    ASSERT_TRUE(next.render(t, got.fb).is_ok());
+    EXPECT_EQ(got.px, want.px) << i;
+  }
+}
+
 TEST(RasteriserThreads, SetsZeroOnlyWhenTheUserHasNot) {
   const char* was = std::getenv("LP_NUM_THREADS");
   const std::string saved = was != nullptr ? was : "";
