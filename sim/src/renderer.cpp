@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 #include "tissueq/sim/camera.hpp"
@@ -86,6 +87,11 @@ bool clip_to_image(const PixelRect& r, int w, int h, PixelRect& out) noexcept {
 
 }  // namespace
 
+bool prefer_inline_rasteriser() noexcept {
+  if (std::getenv("LP_NUM_THREADS") != nullptr) return false;  // the user's choice wins
+  return ::setenv("LP_NUM_THREADS", "0", 0) == 0;
+}
+
 Renderer::Renderer(const Scene& scene)
     : scene_(scene), camera_(scene.camera), gl_(std::make_unique<Gl>()) {
   // RGBA: Mesa's gallium OSMesa does not pack 3-byte RGB correctly; frames are
@@ -113,7 +119,12 @@ Renderer::Renderer(const Scene& scene)
 }
 
 Renderer::~Renderer() {
-  if (gl_ && gl_->ctx != nullptr) OSMesaDestroyContext(gl_->ctx);
+  if (gl_ && gl_->ctx != nullptr) {
+    // Unbind first: a later renderer's context could reuse this address, and
+    // render() skips MakeCurrent for a context that looks current.
+    if (OSMesaGetCurrentContext() == gl_->ctx) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+    OSMesaDestroyContext(gl_->ctx);
+  }
 }
 
 bool Renderer::ok() const noexcept {
@@ -131,9 +142,15 @@ hal::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
     return hal::Status::error(hal::Reason::kInvalidArgument);
   if (opt.region_count < 0 || opt.region_count > kMaxRenderRegions)
     return hal::Status::error(hal::Reason::kInvalidArgument);
-  if (!OSMesaMakeCurrent(gl_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, w, h))
-    return hal::Status::error(hal::Reason::kIoError);
-  OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as hal::FrameBuffer
+  // Already current on this thread (always bound to rgba_ by this code):
+  // skip the call, ~18 us a frame measured in training. The current context
+  // is per thread, so a renderer moved to another thread, or another
+  // renderer's context made current here, still goes through MakeCurrent.
+  if (OSMesaGetCurrentContext() != gl_->ctx) {
+    if (!OSMesaMakeCurrent(gl_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, w, h))
+      return hal::Status::error(hal::Reason::kIoError);
+    OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as hal::FrameBuffer
+  }
   out.width = w;
   out.height = h;
   load_tissue(tissue);
@@ -160,6 +177,7 @@ hal::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
     }
     return hal::Status::ok();
   }
+  if (n == 0) return hal::Status::ok();  // every region empty: nothing to draw
   // The scissor limits the clear and every fragment to the region; the
   // rasteriser computes each pixel from the primitive's plane equations alone,
   // so a pixel inside comes out as in the whole frame. GL's window y is up.
