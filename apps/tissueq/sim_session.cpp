@@ -13,12 +13,13 @@ namespace {
 // rest (a cap on tissue strain), inside the scene's workspace box.
 constexpr double kMaxStretchM = 0.016;
 constexpr double kErrorScalePx = 50.0;
-// K of the learning rate's K / (K + n): 500 makes the rate fall to a quarter
+// K of the learning rate's K / (K + n): 1000 makes the rate fall to a third
 // of its start over the 2000 actions (3000: to 60 %). Late in training most
 // moves are greedy, both graspers' moves are chosen from the same error, and
 // a high rate lets the positive TD targets pile credit onto whichever grasper
-// greedy moved (docs/reproduction.md, "Learning rate K").
-constexpr double kLearningRateK = 500.0;
+// greedy moved. Chosen among 3000, 1000, 500 on seeds 1-20 (79, 77 of 80 for
+// 1000, 500; docs/reproduction.md, "Learning-rate K").
+constexpr double kLearningRateK = 1000.0;
 constexpr double kMinAreaFraction = 0.45;
 constexpr double kMinFillRatio = 0.5;
 
