@@ -5,6 +5,10 @@
 // canerrsim). Each must end in a safe stop within its bound, with the reason on
 // stderr / summary.json and a non-zero exit; candump records the bus, and no
 // RPDO1 setpoint of an enabled axis may step further than the shaper allows.
+// The run-time cases use a copy of the config that tolerates 50 missed TPDOs
+// (500 ms, the config's heartbeat timeout) instead of 5, so that a VM stall
+// before the injection does not stop the run on another drive first; a stop
+// that the can log proves stall-caused runs the case once more (docs/hal_can.md).
 //   test_hil_run_faults POLICY.json [gtest flags]      (hil-run-faults.sh)
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -24,6 +28,7 @@
 #include <vector>
 
 #include "hil_support.hpp"
+#include "run_fault_log.hpp"
 #include "tissueq/firmware_if/codec.hpp"
 
 namespace fi = tissueq::firmware_if;
@@ -34,58 +39,31 @@ namespace {
 
 std::string g_policy;
 
-// robot-vcan.yaml: 10 ms period, 500 ms heartbeat timeout, 5 TPDO misses
-// tolerated, 1 count = 1 um. Checked against the file in Bounds().
+// robot-vcan.yaml: 10 ms period, 500 ms heartbeat timeout (20 ms producer),
+// 5 TPDO misses tolerated, 1 count = 1 um. Checked against the file in Bounds().
 constexpr double kPeriodMs = 10.0;
 constexpr double kHeartbeatTimeoutMs = 500.0;
-constexpr int kMaxMissedTpdo = 5;
+constexpr double kHeartbeatPeriodMs = 20.0;
+constexpr int kShippedMissedTpdo = 5;
+// The run-time cases' copy (stall_tolerant_config): 50 misses, i.e. 500 ms at
+// 10 ms, the same time the config already gives a silent heartbeat. At 5 (50
+// ms) one stall of the emulator's vCPU before the injection stopped the
+// TPDO-loss case on node 1 (every drive missed 6 in a row) instead of node 4;
+// the EMCY, bus-off and heartbeat cases wait for their fault with the same
+// exposure. The closed loop (test_hil_run) uses 50 for the same reason.
+constexpr int kMaxMissedTpdo = 50;
 // The VM (qemu TCG on a shared host) stalls the whole guest by up to ~400 ms.
 double slack_ms() {
   return std::getenv("TISSUEQ_IN_VM") != nullptr ? 500.0 : 50.0;
 }
 
-struct Frame {
-  std::uint64_t t_us = 0;
-  std::uint32_t id = 0;
-  bool error = false;
-  std::vector<std::uint8_t> data;
-};
-
-// candump -L / can-utils log lines.
-std::vector<Frame> parse_log(const std::string& path) {
-  std::vector<Frame> v;
-  std::ifstream in(path);
-  static const std::regex re(R"(\((\d+)\.(\d{6})\) \S+ ([0-9A-F]{3}|[0-9A-F]{8})#([0-9A-F]*))");
-  for (std::string l; std::getline(in, l);) {
-    std::smatch m;
-    if (!std::regex_match(l, m, re)) continue;
-    Frame f;
-    f.t_us = std::stoull(m[1]) * 1000000ull + std::stoull(m[2]);
-    f.id = static_cast<std::uint32_t>(std::stoul(m[3], nullptr, 16));
-    if (m[3].length() == 8 && (f.id & 0x20000000u) != 0) {
-      f.error = true;
-      f.id &= 0x1FFFFFFFu;
-    }
-    const std::string d = m[4];
-    for (std::size_t i = 0; i + 1 < d.size(); i += 2)
-      f.data.push_back(static_cast<std::uint8_t>(std::stoul(d.substr(i, 2), nullptr, 16)));
-    v.push_back(f);
-  }
-  return v;
-}
-
-bool is_rpdo1(const Frame& f) {
-  return !f.error && f.id > 0x200 && f.id <= 0x27F && f.data.size() == 6;
-}
-std::uint16_t controlword(const Frame& f) {
-  return static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8));
-}
-std::int32_t target(const Frame& f) {
-  return static_cast<std::int32_t>(static_cast<std::uint32_t>(f.data[2]) |
-                                   (static_cast<std::uint32_t>(f.data[3]) << 8) |
-                                   (static_cast<std::uint32_t>(f.data[4]) << 16) |
-                                   (static_cast<std::uint32_t>(f.data[5]) << 24));
-}
+using Frame = tissueq::hil::LogFrame;
+using tissueq::hil::controlword;
+using tissueq::hil::first_quick_stop;
+using tissueq::hil::is_rpdo1;
+using tissueq::hil::parse_log;
+using tissueq::hil::Silence;
+using tissueq::hil::target;
 
 // The shaper's largest step per cycle, in counts: limits_for_move(step_m,
 // move_s, period) has max speed 1.25 x 2 x step_m / move_s; one period of it,
@@ -129,13 +107,6 @@ double check_setpoint_steps(const std::vector<Frame>& bus) {
   return worst;
 }
 
-// The first quick stop (RPDO1 controlword 0x0002) on the bus; 0 if none.
-std::uint64_t first_quick_stop(const std::vector<Frame>& bus) {
-  for (const Frame& f : bus)
-    if (is_rpdo1(f) && controlword(f) == fi::controlword::kQuickStop) return f.t_us;
-  return 0;
-}
-
 struct Outcome {
   int rc = -1;
   std::string out;  // stdout + stderr of tissueq run
@@ -144,6 +115,32 @@ struct Outcome {
   bool can_log = false;  // bus is the run's --can-log (else candump's)
   double wall_s = 0;
 };
+
+// The fault a run-time case expects (node -1: any).
+struct Expected {
+  const char* reason;
+  int node;
+};
+// True when `o` stopped on another fault than `e` and the can log proves a
+// VM stall caused it: the stop is missing_feedback (or heartbeat_lost) and
+// every drive had been silent for the tolerated misses (or the heartbeat
+// timeout, less two producer periods) when it came. Anything else that
+// differs from `e` is the controller's error and fails the case.
+bool stall_caused(const Outcome& o, const Expected& e) {
+  if (!o.summary.is_object() || !o.summary.contains("fault") || !o.summary.at("fault").is_object())
+    return false;
+  const nlohmann::json& f = o.summary.at("fault");
+  const std::string reason = f.value("reason", "");
+  const int node =
+      f.contains("node") && f.at("node").is_number_integer() ? f.at("node").get<int>() : -1;
+  if (reason == e.reason && (e.node < 0 || node == e.node)) return false;
+  const std::uint64_t stop = first_quick_stop(o.bus);
+  if (stop == 0) return false;
+  const Silence s = tissueq::hil::silence_before(o.bus, stop);
+  if (reason == "missing_feedback") return s.syncs >= kMaxMissedTpdo;
+  if (reason == "heartbeat_lost") return s.ms >= kHeartbeatTimeoutMs - 2 * kHeartbeatPeriodMs;
+  return false;
+}
 
 class HilRunFaults : public ::testing::Test {
  protected:
@@ -156,14 +153,60 @@ class HilRunFaults : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
+    if (!HasFailure()) {
+      fs::remove_all(dir_);
+      fs::remove_all(stalled_dir());
+    }
   }
   std::string path(const char* name) const { return (dir_ / name).string(); }
+  fs::path stalled_dir() const { return dir_.string() + "-stalled"; }
+
+  // configs/robot-vcan.yaml with max_missed_tpdo 50 instead of 5 (and the
+  // scene by absolute path): everything else, the 500 ms heartbeat timeout
+  // included, as shipped.
+  std::string stall_tolerant_config() const {
+    std::string y =
+        tissueq::hil::read_text(std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml");
+    auto replace = [&y](const std::string& from, const std::string& to) {
+      const auto at = y.find(from);
+      EXPECT_NE(at, std::string::npos) << from;
+      if (at != std::string::npos) y.replace(at, from.size(), to);
+    };
+    replace("scene: ../scenes/c1.yaml",
+            std::string("scene: ") + TISSUEQ_SOURCE_DIR + "/scenes/c1.yaml");
+    replace("max_missed_tpdo: " + std::to_string(kShippedMissedTpdo),
+            "max_missed_tpdo: " + std::to_string(kMaxMissedTpdo));
+    const std::string p = path("robot-vcan-stall-tolerant.yaml");
+    std::ofstream(p) << y;
+    return p;
+  }
+  static std::string shipped_config() {
+    return std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml";
+  }
+
+  // run() on the stall-tolerant config; once more if the first stop was
+  // stall-caused (its files kept in <dir>-stalled). The second outcome is the
+  // one checked, whatever it is: two stalls in a row fail the case.
+  template <class F>
+  Outcome run_time_case(const Expected& e, const std::vector<std::string>& faults, F&& during) {
+    Outcome o = run(stall_tolerant_config(), faults, during);
+    if (!stall_caused(o, e)) return o;
+    const Silence s = tissueq::hil::silence_before(o.bus, first_quick_stop(o.bus));
+    std::printf(
+        "VM stall: stopped on %s instead of %s, after every drive was silent for %.1f ms (%d "
+        "SYNCs, %d tolerated); the case runs once more\n",
+        o.summary["fault"].dump().c_str(), e.reason, s.ms, s.syncs, kMaxMissedTpdo);
+    fs::remove_all(stalled_dir());
+    fs::rename(dir_, stalled_dir());
+    fs::create_directories(dir_);
+    return run(stall_tolerant_config(), faults, during);
+  }
 
   // Runs the emulator with `faults`, candump and `tissueq run`; `during` is
   // called once the run prints "running at" (or never, if start-up fails).
   template <class F>
-  Outcome run(const std::vector<std::string>& faults, F&& during, int timeout_s = 600) {
+  Outcome run(const std::string& config, const std::vector<std::string>& faults, F&& during,
+              int timeout_s = 600) {
     Outcome o;
     tissueq::hil::Master m;
     Proc dump({"candump", "-L", "-r", "4194304", "vcan0,0:0,#FFFFFFFF"}, path("bus.log"));
@@ -182,9 +225,8 @@ class HilRunFaults : public ::testing::Test {
       emu_argv.insert(emu_argv.begin(), {"/usr/bin/chrt", "-f", "70"});
     Proc emu(emu_argv, "", path("emu.log"));
     const auto t0 = std::chrono::steady_clock::now();
-    Proc tq({TISSUEQ_BIN, "run", "--config",
-             std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml", "--policy", g_policy,
-             "--out", path("out"), "--can-log", path("can.log")},
+    Proc tq({TISSUEQ_BIN, "run", "--config", config, "--policy", g_policy, "--out", path("out"),
+             "--can-log", path("can.log")},
             path("run.out"), path("run.err"));
     bool called = false;
     for (int i = 0; i < timeout_s * 10; ++i) {
@@ -243,6 +285,17 @@ class HilRunFaults : public ::testing::Test {
     EXPECT_EQ(stopped.size(), 4u) << "quick stop not sent to every axis";
     std::printf("largest setpoint step: %.0f counts (shaper limit %.0f)\n",
                 check_setpoint_steps(o.bus), max_step_counts());
+    // The stall figures: how long every drive was silent (the emulator not
+    // running) right before the stop, and at most while the run ran.
+    const std::uint64_t stop = first_quick_stop(o.bus);
+    if (stop != 0) {
+      const Silence at = tissueq::hil::silence_before(o.bus, stop);
+      const Silence most = tissueq::hil::longest_silence(o.bus, stop);
+      std::printf(
+          "all drives silent: %.1f ms (%d SYNCs) before the stop, longest %.1f ms (%d SYNCs) "
+          "while running; %d missed TPDOs tolerated\n",
+          at.ms, at.syncs, most.ms, most.syncs, kMaxMissedTpdo);
+    }
   }
   // A refused start-up: exit 1, one line naming the drive, no axis ever
   // commanded to move (no 0x000F RPDO1 to `node`).
@@ -275,12 +328,48 @@ TEST(HilRunFaultsConfig, BoundsMatchRobotVcan) {
       tissueq::hil::read_text(std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml");
   EXPECT_NE(y.find("period_us: 10000"), std::string::npos);
   EXPECT_NE(y.find("heartbeat_timeout_us: 500000"), std::string::npos);
-  EXPECT_NE(y.find("max_missed_tpdo: 5"), std::string::npos);
+  EXPECT_NE(y.find("max_missed_tpdo: " + std::to_string(kShippedMissedTpdo)), std::string::npos);
+  EXPECT_NE(y.find("heartbeat_ms: 20"), std::string::npos);
   EXPECT_NE(y.find("counts_per_m: 1000000"), std::string::npos);
 }
 
+// The stall evidence on a hand-written log: SYNCs every 10 ms, the four drives
+// answer the first two, then only the master talks for six cycles, then a
+// heartbeat of node 2 ends the silence; a quick stop follows two SYNCs later.
+TEST(HilRunFaultsLog, SilenceCountsTheSyncsSinceTheLastDriveFrame) {
+  std::string log = "(100.000000) vcan0 201#0F0000000000\n";  // enable operation: running
+  auto at = [](int ms) {
+    char b[32];
+    std::snprintf(b, sizeof b, "(%d.%06d) vcan0 ", 100 + ms / 1000, (ms % 1000) * 1000);
+    return std::string(b);
+  };
+  for (int c = 0; c < 10; ++c) {
+    log += at(10 * c) + "080#\n";  // SYNC
+    if (c < 2)
+      for (int n = 1; n <= 4; ++n)
+        log += at(10 * c + 1) + "18" + std::to_string(n) + "#270600000000\n";
+    log += at(10 * c + 2) + "77F#05\n";      // the master's heartbeat is no drive frame
+    if (c == 7) log += at(75) + "702#05\n";  // node 2's heartbeat, 75 ms
+  }
+  log += at(95) + "201#020000000000\n";  // quick stop, 95 ms
+  const auto bus = tissueq::hil::parse_log_text(log);
+  ASSERT_EQ(bus.size(), 1u + 10u + 8u + 10u + 2u);
+  const std::uint64_t stop = first_quick_stop(bus);
+  EXPECT_EQ(stop, 100095000u);
+  // Silence before the stop: 75 -> 95 ms, SYNCs at 80 and 90.
+  const Silence end = tissueq::hil::silence_before(bus, stop);
+  EXPECT_NEAR(end.ms, 20.0, 1e-9);
+  EXPECT_EQ(end.syncs, 2);
+  // Longest: after node 4's TPDO at 11 ms up to the heartbeat at 75 ms, SYNCs
+  // at 20, 30, 40, 50, 60, 70.
+  const Silence most = tissueq::hil::longest_silence(bus, stop);
+  EXPECT_EQ(most.syncs, 6);
+  EXPECT_NEAR(most.ms, 61.0, 1e-9);  // 11 -> 72 ms, the last frame before the heartbeat
+}
+
 TEST_F(HilRunFaults, HeartbeatLossStopsWithinTheTimeoutPlusOnePeriod) {
-  const Outcome o = run({"--fault", "heartbeat-stop:3"}, [](tissueq::hil::Master&) {});
+  const Outcome o = run_time_case({"heartbeat_lost", 3}, {"--fault", "heartbeat-stop:3"},
+                                  [](tissueq::hil::Master&) {});
   std::uint64_t last_hb = 0;
   for (const Frame& f : o.bus)
     if (f.id == 0x703) last_hb = f.t_us;
@@ -303,7 +392,8 @@ TEST_F(HilRunFaults, HeartbeatLossStopsWithinTheTimeoutPlusOnePeriod) {
 }
 
 TEST_F(HilRunFaults, EmcyStopsInTheNextCycle) {
-  const Outcome o = run({"--fault", "emcy:2:0x5530:100"}, [](tissueq::hil::Master&) {});
+  const Outcome o = run_time_case({"device_fault", 2}, {"--fault", "emcy:2:0x5530:100"},
+                                  [](tissueq::hil::Master&) {});
   expect_run_time_stop(o, "device_fault", 2);
   EXPECT_EQ(o.summary["fault"]["emcy"], "0x5530");
   std::uint64_t emcy = 0;
@@ -319,7 +409,8 @@ TEST_F(HilRunFaults, EmcyStopsInTheNextCycle) {
 }
 
 TEST_F(HilRunFaults, DriveInFaultAtStartIsRefusedNamingIt) {
-  const Outcome o = run({"--fault", "fault-at-start:1:0x7500"}, [](tissueq::hil::Master&) {});
+  const Outcome o =
+      run(shipped_config(), {"--fault", "fault-at-start:1:0x7500"}, [](tissueq::hil::Master&) {});
   // The EMCY 0x7500 left at power-on, before tissueq run listened: the
   // failure line names the drive and its state, and the last EMCY it saw
   // (0x0000 here; reading 0x603F would name the code: not done).
@@ -328,7 +419,9 @@ TEST_F(HilRunFaults, DriveInFaultAtStartIsRefusedNamingIt) {
 }
 
 TEST_F(HilRunFaults, TpdosLostAtRunTimeStopAfterTheToleratedCycles) {
-  const Outcome o = run({"--fault", "drop-tpdo:4:1:300"}, [](tissueq::hil::Master&) {});
+  // Node 4's TPDOs stop after 300 SYNCs in operation enabled (3 s).
+  const Outcome o = run_time_case({"missing_feedback", 4}, {"--fault", "drop-tpdo:4:1:300"},
+                                  [](tissueq::hil::Master&) {});
   // Exit 4: without TPDOs node 4 cannot confirm the shutdown either.
   expect_run_time_stop(o, "missing_feedback", 4, 4);
   std::uint64_t last_tpdo = 0;
@@ -336,20 +429,26 @@ TEST_F(HilRunFaults, TpdosLostAtRunTimeStopAfterTheToleratedCycles) {
     if (f.id == 0x184) last_tpdo = f.t_us;
   const std::uint64_t stop = first_quick_stop(o.bus);
   ASSERT_GT(stop, last_tpdo);
+  // The (kMaxMissedTpdo + 1)-th cycle without it is the stop (+1: the SYNC's
+  // TPDO arrives in the next cycle); the executor never runs cycles back to
+  // back, so the tolerated misses take at least kMaxMissedTpdo periods.
   const double bound = (kMaxMissedTpdo + 2) * kPeriodMs + slack_ms();
   const double ms = static_cast<double>(stop - last_tpdo) / 1000.0;
   report_ms("last TPDO1 of node 4 -> quick stop", ms, bound);
+  std::printf("not before %.1f ms (%d tolerated misses)\n", kMaxMissedTpdo * kPeriodMs,
+              kMaxMissedTpdo);
   EXPECT_LE(ms, bound);
+  EXPECT_GE(ms, kMaxMissedTpdo * kPeriodMs);
 }
 
 TEST_F(HilRunFaults, MalformedFramesAreRefusedNamingTheDrive) {
-  const Outcome o = run({"--fault", "malformed:1"}, [](tissueq::hil::Master&) {});
+  const Outcome o = run(shipped_config(), {"--fault", "malformed:1"}, [](tissueq::hil::Master&) {});
   expect_startup_refused(o, 1, "");
 }
 
 TEST_F(HilRunFaults, BusOffErrorFrameStopsInTheNextCycle) {
   std::uint64_t injected = 0;
-  const Outcome o = run({}, [&](tissueq::hil::Master& m) {
+  const Outcome o = run_time_case({"bus_off", -1}, {}, [&](tissueq::hil::Master& m) {
     std::this_thread::sleep_for(std::chrono::seconds(1));
     fi::CanFrame e;  // what a controller reports on bus-off: class CAN_ERR_BUSOFF
     e.id = 0x040;
@@ -369,6 +468,36 @@ TEST_F(HilRunFaults, BusOffErrorFrameStopsInTheNextCycle) {
   const double ms = static_cast<double>(stop - err) / 1000.0;
   report_ms("bus-off error frame -> quick stop", ms, 2 * kPeriodMs + slack_ms());
   EXPECT_LE(ms, 2 * kPeriodMs + slack_ms());
+}
+
+// The rerun rule on hand-made outcomes: only a missing_feedback / heartbeat
+// stop of another drive, after every drive was silent for the tolerance, is a
+// stall; the expected stop, a short silence, or another reason is not.
+TEST(HilRunFaultsLog, OnlyAStopAfterEveryDriveFellSilentIsAStall) {
+  auto outcome = [](const char* reason, int node, int silent_syncs) {
+    Outcome o;
+    o.summary = {{"fault", {{"reason", reason}, {"node", node}}}};
+    std::string log = "(100.000000) vcan0 201#0F0000000000\n(100.001000) vcan0 181#270600000000\n";
+    for (int c = 1; c <= silent_syncs; ++c) {  // a SYNC every 10 ms from 100.010 s
+      char b[40];
+      std::snprintf(b, sizeof b, "(%d.%06d) vcan0 080#\n", 100 + c / 100, (c % 100) * 10000);
+      log += b;
+    }
+    log += "(110.000000) vcan0 201#020000000000\n";  // the quick stop
+    o.bus = tissueq::hil::parse_log_text(log);
+    return o;
+  };
+  const Expected tpdo4{"missing_feedback", 4};
+  EXPECT_TRUE(stall_caused(outcome("missing_feedback", 1, kMaxMissedTpdo), tpdo4));
+  EXPECT_FALSE(stall_caused(outcome("missing_feedback", 1, kMaxMissedTpdo - 1), tpdo4));
+  EXPECT_FALSE(stall_caused(outcome("missing_feedback", 4, kMaxMissedTpdo + 5), tpdo4));
+  EXPECT_FALSE(stall_caused(outcome("following_error", 1, kMaxMissedTpdo + 5), tpdo4));
+  EXPECT_FALSE(stall_caused(outcome("device_fault", 1, kMaxMissedTpdo + 5), tpdo4));
+  // heartbeat_lost: by time; the log's silence runs from 100.001 to 110 s.
+  EXPECT_TRUE(stall_caused(outcome("heartbeat_lost", 2, 3), Expected{"device_fault", 2}));
+  const Outcome none = outcome("missing_feedback", 1, 0);
+  EXPECT_FALSE(stall_caused(Outcome{}, tpdo4));
+  EXPECT_FALSE(stall_caused(none, tpdo4));
 }
 
 int main(int argc, char** argv) {
