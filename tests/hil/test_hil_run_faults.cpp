@@ -292,9 +292,9 @@ class HilRunFaults : public ::testing::Test {
       const Silence at = tissueq::hil::silence_before(o.bus, stop);
       const Silence most = tissueq::hil::longest_silence(o.bus, stop);
       std::printf(
-          "all drives silent: %.1f ms (%d SYNCs) before the stop, longest %.1f ms (%d SYNCs) "
-          "while running; %d missed TPDOs tolerated\n",
-          at.ms, at.syncs, most.ms, most.syncs, kMaxMissedTpdo);
+          "all drives silent: %.1f ms (%d SYNCs) before the stop; while running at most %d "
+          "SYNCs in a row (%.1f ms) without a frame of any drive; %d missed TPDOs tolerated\n",
+          at.ms, at.syncs, most.syncs, most.ms, kMaxMissedTpdo);
     }
   }
   // A refused start-up: exit 1, one line naming the drive, no axis ever
