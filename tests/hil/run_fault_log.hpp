@@ -2,6 +2,7 @@
 // The bus witness of test_hil_run_faults: can-utils log lines (the run's
 // --can-log, or candump -L) parsed into frames, the RPDO1 fields, and the
 // evidence of a VM stall: how long every drive was silent before a stop.
+#include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <regex>
@@ -131,6 +132,30 @@ inline Silence longest_silence(const std::vector<LogFrame>& bus, std::uint64_t u
     const Silence end = silence_before(bus, until_us);
     if (end.syncs > best.syncs || (end.syncs == best.syncs && end.ms > best.ms)) best = end;
   }
+  return best;
+}
+
+// The longest gap between consecutive SYNCs (one per controller cycle; the
+// quick stop at `until_us` closes the last one) from the first enable-operation
+// RPDO1 up to `until_us`, in ms: how long the controller ran no cycle. The
+// executor never sleeps more than a period, so a gap far beyond it is the
+// controller's thread (its vCPU, a page fault over 9p) not running. 0 if none.
+inline double longest_sync_gap(const std::vector<LogFrame>& bus, std::uint64_t until_us) {
+  double best = 0;
+  std::uint64_t last = 0;
+  bool running = false;
+  for (const LogFrame& f : bus) {
+    if (f.t_us >= until_us) break;
+    if (!running) {
+      running = is_rpdo1(f) && controlword(f) == firmware_if::controlword::kEnableOperation;
+      continue;
+    }
+    if (!is_sync(f)) continue;
+    if (last != 0) best = std::max(best, static_cast<double>(f.t_us - last) / 1000.0);
+    last = f.t_us;
+  }
+  if (last != 0 && until_us > last)
+    best = std::max(best, static_cast<double>(until_us - last) / 1000.0);
   return best;
 }
 

@@ -14,6 +14,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -44,6 +45,9 @@ std::string g_policy;
 constexpr double kPeriodMs = 10.0;
 constexpr double kHeartbeatTimeoutMs = 500.0;
 constexpr double kHeartbeatPeriodMs = 20.0;
+// The master's heartbeat (CanArmConfig default; the run config has no field):
+// the drives' consumer time is heartbeat_timeout_us.
+constexpr double kMasterHeartbeatMs = 10.0;
 constexpr int kShippedMissedTpdo = 5;
 // The run-time cases' copy (stall_tolerant_config): 50 misses, i.e. 500 ms at
 // 10 ms, the same time the config already gives a silent heartbeat. At 5 (50
@@ -116,30 +120,35 @@ struct Outcome {
   double wall_s = 0;
 };
 
-// The fault a run-time case expects (node -1: any).
-struct Expected {
-  const char* reason;
-  int node;
-};
-// True when `o` stopped on another fault than `e` and the can log proves a
-// VM stall caused it: the stop is missing_feedback (or heartbeat_lost) and
-// every drive had been silent for the tolerated misses (or the heartbeat
-// timeout, less two producer periods) when it came. Anything else that
-// differs from `e` is the controller's error and fails the case.
-bool stall_caused(const Outcome& o, const Expected& e) {
-  if (!o.summary.is_object() || !o.summary.contains("fault") || !o.summary.at("fault").is_object())
-    return false;
-  const nlohmann::json& f = o.summary.at("fault");
-  const std::string reason = f.value("reason", "");
-  const int node =
-      f.contains("node") && f.at("node").is_number_integer() ? f.at("node").get<int>() : -1;
-  if (reason == e.reason && (e.node < 0 || node == e.node)) return false;
+// The VM stall a run's can log proves, as one line ("" if none): while the
+// arm ran, up to the first quick stop, either every drive was silent for the
+// tolerated misses or nearly the heartbeat timeout (the emulator, which serves
+// all four, did not run: the stop is then missing_feedback / heartbeat_lost of
+// whichever drive comes first), or the controller ran no cycle for nearly the
+// drives' heartbeat consumer time (they then fault with EMCY 0x8130, and every
+// fault bound is late by the gap). Neither can be the injected fault: a
+// heartbeat or TPDO loss silences one drive, never all, and no injection
+// stops the controller's cycle. Such a run tests nothing and runs once more.
+std::string stall_seen(const Outcome& o) {
   const std::uint64_t stop = first_quick_stop(o.bus);
-  if (stop == 0) return false;
-  const Silence s = tissueq::hil::silence_before(o.bus, stop);
-  if (reason == "missing_feedback") return s.syncs >= kMaxMissedTpdo;
-  if (reason == "heartbeat_lost") return s.ms >= kHeartbeatTimeoutMs - 2 * kHeartbeatPeriodMs;
-  return false;
+  if (stop == 0) return "";
+  const Silence s = tissueq::hil::longest_silence(o.bus, stop);
+  const double gap = tissueq::hil::longest_sync_gap(o.bus, stop);
+  char line[200];
+  if (s.syncs >= kMaxMissedTpdo || s.ms >= kHeartbeatTimeoutMs - 2 * kHeartbeatPeriodMs) {
+    std::snprintf(line, sizeof line,
+                  "every drive silent for %.1f ms (%d SYNCs; %d misses tolerated, heartbeat "
+                  "timeout %.0f ms)",
+                  s.ms, s.syncs, kMaxMissedTpdo, kHeartbeatTimeoutMs);
+    return line;
+  }
+  if (gap >= kHeartbeatTimeoutMs - 2 * kMasterHeartbeatMs) {
+    std::snprintf(line, sizeof line,
+                  "no controller cycle for %.1f ms (the drives' heartbeat consumer: %.0f ms)", gap,
+                  kHeartbeatTimeoutMs);
+    return line;
+  }
+  return "";
 }
 
 class HilRunFaults : public ::testing::Test {
@@ -184,18 +193,18 @@ class HilRunFaults : public ::testing::Test {
     return std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml";
   }
 
-  // run() on the stall-tolerant config; once more if the first stop was
-  // stall-caused (its files kept in <dir>-stalled). The second outcome is the
-  // one checked, whatever it is: two stalls in a row fail the case.
+  // run() on the stall-tolerant config; once more if the log proves a VM
+  // stall (stall_seen; the first run's files kept in <dir>-stalled). The second
+  // outcome is the one checked, whatever it is: two stalls in a row fail.
   template <class F>
-  Outcome run_time_case(const Expected& e, const std::vector<std::string>& faults, F&& during) {
+  Outcome run_time_case(const std::vector<std::string>& faults, F&& during) {
     Outcome o = run(stall_tolerant_config(), faults, during);
-    if (!stall_caused(o, e)) return o;
-    const Silence s = tissueq::hil::silence_before(o.bus, first_quick_stop(o.bus));
+    const std::string stall = stall_seen(o);
+    if (stall.empty()) return o;
     std::printf(
-        "VM stall: stopped on %s instead of %s, after every drive was silent for %.1f ms (%d "
-        "SYNCs, %d tolerated); the case runs once more\n",
-        o.summary["fault"].dump().c_str(), e.reason, s.ms, s.syncs, kMaxMissedTpdo);
+        "VM stall proven by the can log: %s; stop %s; the case runs once more\n", stall.c_str(),
+        o.summary.is_object() && o.summary.contains("fault") ? o.summary.at("fault").dump().c_str()
+                                                             : "-");
     fs::remove_all(stalled_dir());
     fs::rename(dir_, stalled_dir());
     fs::create_directories(dir_);
@@ -291,6 +300,8 @@ class HilRunFaults : public ::testing::Test {
     if (stop != 0) {
       const Silence at = tissueq::hil::silence_before(o.bus, stop);
       const Silence most = tissueq::hil::longest_silence(o.bus, stop);
+      std::printf("longest gap between the controller's SYNCs while running: %.1f ms\n",
+                  tissueq::hil::longest_sync_gap(o.bus, stop));
       std::printf(
           "all drives silent: %.1f ms (%d SYNCs) before the stop; while running at most %d "
           "SYNCs in a row (%.1f ms) without a frame of any drive; %d missed TPDOs tolerated\n",
@@ -368,8 +379,7 @@ TEST(HilRunFaultsLog, SilenceCountsTheSyncsSinceTheLastDriveFrame) {
 }
 
 TEST_F(HilRunFaults, HeartbeatLossStopsWithinTheTimeoutPlusOnePeriod) {
-  const Outcome o = run_time_case({"heartbeat_lost", 3}, {"--fault", "heartbeat-stop:3"},
-                                  [](tissueq::hil::Master&) {});
+  const Outcome o = run_time_case({"--fault", "heartbeat-stop:3"}, [](tissueq::hil::Master&) {});
   std::uint64_t last_hb = 0;
   for (const Frame& f : o.bus)
     if (f.id == 0x703) last_hb = f.t_us;
@@ -392,8 +402,7 @@ TEST_F(HilRunFaults, HeartbeatLossStopsWithinTheTimeoutPlusOnePeriod) {
 }
 
 TEST_F(HilRunFaults, EmcyStopsInTheNextCycle) {
-  const Outcome o = run_time_case({"device_fault", 2}, {"--fault", "emcy:2:0x5530:100"},
-                                  [](tissueq::hil::Master&) {});
+  const Outcome o = run_time_case({"--fault", "emcy:2:0x5530:100"}, [](tissueq::hil::Master&) {});
   expect_run_time_stop(o, "device_fault", 2);
   EXPECT_EQ(o.summary["fault"]["emcy"], "0x5530");
   std::uint64_t emcy = 0;
@@ -420,8 +429,7 @@ TEST_F(HilRunFaults, DriveInFaultAtStartIsRefusedNamingIt) {
 
 TEST_F(HilRunFaults, TpdosLostAtRunTimeStopAfterTheToleratedCycles) {
   // Node 4's TPDOs stop after 300 SYNCs in operation enabled (3 s).
-  const Outcome o = run_time_case({"missing_feedback", 4}, {"--fault", "drop-tpdo:4:1:300"},
-                                  [](tissueq::hil::Master&) {});
+  const Outcome o = run_time_case({"--fault", "drop-tpdo:4:1:300"}, [](tissueq::hil::Master&) {});
   // Exit 4: without TPDOs node 4 cannot confirm the shutdown either.
   expect_run_time_stop(o, "missing_feedback", 4, 4);
   std::uint64_t last_tpdo = 0;
@@ -448,7 +456,7 @@ TEST_F(HilRunFaults, MalformedFramesAreRefusedNamingTheDrive) {
 
 TEST_F(HilRunFaults, BusOffErrorFrameStopsInTheNextCycle) {
   std::uint64_t injected = 0;
-  const Outcome o = run_time_case({"bus_off", -1}, {}, [&](tissueq::hil::Master& m) {
+  const Outcome o = run_time_case({}, [&](tissueq::hil::Master& m) {
     std::this_thread::sleep_for(std::chrono::seconds(1));
     fi::CanFrame e;  // what a controller reports on bus-off: class CAN_ERR_BUSOFF
     e.id = 0x040;
@@ -470,34 +478,50 @@ TEST_F(HilRunFaults, BusOffErrorFrameStopsInTheNextCycle) {
   EXPECT_LE(ms, 2 * kPeriodMs + slack_ms());
 }
 
-// The rerun rule on hand-made outcomes: only a missing_feedback / heartbeat
-// stop of another drive, after every drive was silent for the tolerance, is a
-// stall; the expected stop, a short silence, or another reason is not.
-TEST(HilRunFaultsLog, OnlyAStopAfterEveryDriveFellSilentIsAStall) {
-  auto outcome = [](const char* reason, int node, int silent_syncs) {
-    Outcome o;
-    o.summary = {{"fault", {{"reason", reason}, {"node", node}}}};
-    std::string log = "(100.000000) vcan0 201#0F0000000000\n(100.001000) vcan0 181#270600000000\n";
-    for (int c = 1; c <= silent_syncs; ++c) {  // a SYNC every 10 ms from 100.010 s
-      char b[40];
-      std::snprintf(b, sizeof b, "(%d.%06d) vcan0 080#\n", 100 + c / 100, (c % 100) * 10000);
+// The rerun rule on hand-made logs: SYNCs (and the master's heartbeat) every
+// `step_ms` from 100 s, the controller skipping `gap_ms` after SYNC 5, then
+// the quick stop; the drives answer none of them, and send heartbeats every
+// 20 ms only if `alive`. A drive silence of the tolerated misses (or nearly
+// the heartbeat timeout) or a controller gap of nearly the consumer time is a
+// stall; shorter ones, or a log without a stop, are not.
+TEST(HilRunFaultsLog, OnlyASilenceOrGapOfTheToleranceIsAStall) {
+  auto outcome = [](int syncs, long step_ms, long gap_ms, bool alive, bool stop = true) {
+    std::vector<std::pair<long, std::string>> ev = {{0, "201#0F0000000000"},
+                                                    {1, "181#270600000000"}};
+    long t = 0;
+    for (int c = 1; c <= syncs; ++c) {
+      t += step_ms + (c == 6 ? gap_ms : 0);
+      ev.push_back({t, "080#"});
+      ev.push_back({t, "77F#05"});  // the master's heartbeat: no drive frame
+    }
+    if (alive)
+      for (long h = 3; h < t; h += 20) ev.push_back({h, "701#05"});
+    if (stop) ev.push_back({t + 5, "201#020000000000"});
+    std::stable_sort(ev.begin(), ev.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::string log;
+    for (const auto& [ms, frame] : ev) {
+      char b[48];
+      std::snprintf(b, sizeof b, "(%ld.%06ld) vcan0 %s\n", 100 + ms / 1000, (ms % 1000) * 1000,
+                    frame.c_str());
       log += b;
     }
-    log += "(110.000000) vcan0 201#020000000000\n";  // the quick stop
+    Outcome o;
     o.bus = tissueq::hil::parse_log_text(log);
     return o;
   };
-  const Expected tpdo4{"missing_feedback", 4};
-  EXPECT_TRUE(stall_caused(outcome("missing_feedback", 1, kMaxMissedTpdo), tpdo4));
-  EXPECT_FALSE(stall_caused(outcome("missing_feedback", 1, kMaxMissedTpdo - 1), tpdo4));
-  EXPECT_FALSE(stall_caused(outcome("missing_feedback", 4, kMaxMissedTpdo + 5), tpdo4));
-  EXPECT_FALSE(stall_caused(outcome("following_error", 1, kMaxMissedTpdo + 5), tpdo4));
-  EXPECT_FALSE(stall_caused(outcome("device_fault", 1, kMaxMissedTpdo + 5), tpdo4));
-  // heartbeat_lost: by time; the log's silence runs from 100.001 to 110 s.
-  EXPECT_TRUE(stall_caused(outcome("heartbeat_lost", 2, 3), Expected{"device_fault", 2}));
-  const Outcome none = outcome("missing_feedback", 1, 0);
-  EXPECT_FALSE(stall_caused(Outcome{}, tpdo4));
-  EXPECT_FALSE(stall_caused(none, tpdo4));
+  EXPECT_EQ(stall_seen(outcome(kMaxMissedTpdo - 10, 10, 0, false)), "");  // 404 ms, 40 SYNCs
+  EXPECT_NE(stall_seen(outcome(kMaxMissedTpdo, 10, 0, false)).find("every drive silent"),
+            std::string::npos);  // 50 SYNCs
+  EXPECT_NE(stall_seen(outcome(kMaxMissedTpdo, 5, 0, false)).find("every drive silent"),
+            std::string::npos);  // 50 SYNCs in 250 ms
+  EXPECT_NE(stall_seen(outcome(10, 20, 400, false)).find("every drive silent"),
+            std::string::npos);  // 10 SYNCs, 604 ms: the heartbeat timeout
+  EXPECT_EQ(stall_seen(outcome(kMaxMissedTpdo, 10, 0, true)), "");  // the drives' heartbeats
+  EXPECT_NE(stall_seen(outcome(10, 10, 480, true)).find("no controller cycle"),
+            std::string::npos);                           // 490 ms between SYNCs 5 and 6
+  EXPECT_EQ(stall_seen(outcome(10, 10, 400, true)), "");  // 410 ms
+  EXPECT_EQ(stall_seen(outcome(kMaxMissedTpdo + 5, 10, 0, false, false)), "");  // no stop
 }
 
 int main(int argc, char** argv) {
