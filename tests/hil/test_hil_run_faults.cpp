@@ -61,6 +61,13 @@ double slack_ms() {
   return std::getenv("TISSUEQ_IN_VM") != nullptr ? 500.0 : 50.0;
 }
 
+// A controller gap (no cycle) this long is a stall the bounds do not cover:
+// the drives' consumers fire at 500 ms (the master's heartbeat every 10 ms),
+// and a fault seen in a gap longer than the slack is late by more than it.
+double controller_stall_ms() {
+  return std::min(slack_ms(), kHeartbeatTimeoutMs - 2 * kMasterHeartbeatMs);
+}
+
 using Frame = tissueq::hil::LogFrame;
 using tissueq::hil::controlword;
 using tissueq::hil::first_quick_stop;
@@ -125,8 +132,9 @@ struct Outcome {
 // tolerated misses or nearly the heartbeat timeout (the emulator, which serves
 // all four, did not run: the stop is then missing_feedback / heartbeat_lost of
 // whichever drive comes first), or the controller ran no cycle for nearly the
-// drives' heartbeat consumer time (they then fault with EMCY 0x8130, and every
-// fault bound is late by the gap). Neither can be the injected fault: a
+// drives' heartbeat consumer time (they then fault with EMCY 0x8130) or for
+// longer than the bounds' VM slack (a fault seen in that gap is late by it).
+// Neither can be the injected fault: a
 // heartbeat or TPDO loss silences one drive, never all, and no injection
 // stops the controller's cycle. Such a run tests nothing and runs once more.
 std::string stall_seen(const Outcome& o) {
@@ -142,10 +150,11 @@ std::string stall_seen(const Outcome& o) {
                   s.ms, s.syncs, kMaxMissedTpdo, kHeartbeatTimeoutMs);
     return line;
   }
-  if (gap >= kHeartbeatTimeoutMs - 2 * kMasterHeartbeatMs) {
+  if (gap >= controller_stall_ms()) {
     std::snprintf(line, sizeof line,
-                  "no controller cycle for %.1f ms (the drives' heartbeat consumer: %.0f ms)", gap,
-                  kHeartbeatTimeoutMs);
+                  "no controller cycle for %.1f ms (the drives' heartbeat consumer: %.0f ms, "
+                  "slack %.0f ms)",
+                  gap, kHeartbeatTimeoutMs, slack_ms());
     return line;
   }
   return "";
@@ -518,9 +527,11 @@ TEST(HilRunFaultsLog, OnlyASilenceOrGapOfTheToleranceIsAStall) {
   EXPECT_NE(stall_seen(outcome(10, 20, 400, false)).find("every drive silent"),
             std::string::npos);  // 10 SYNCs, 604 ms: the heartbeat timeout
   EXPECT_EQ(stall_seen(outcome(kMaxMissedTpdo, 10, 0, true)), "");  // the drives' heartbeats
-  EXPECT_NE(stall_seen(outcome(10, 10, 480, true)).find("no controller cycle"),
-            std::string::npos);                           // 490 ms between SYNCs 5 and 6
-  EXPECT_EQ(stall_seen(outcome(10, 10, 400, true)), "");  // 410 ms
+  // Between SYNCs 5 and 6: the threshold (480 ms in the VM, 50 natively), and 20 ms less.
+  const auto thr = static_cast<long>(controller_stall_ms());
+  EXPECT_NE(stall_seen(outcome(10, 10, thr - 10, true)).find("no controller cycle"),
+            std::string::npos);
+  EXPECT_EQ(stall_seen(outcome(10, 10, thr - 30, true)), "");
   EXPECT_EQ(stall_seen(outcome(kMaxMissedTpdo + 5, 10, 0, false, false)), "");  // no stop
 }
 
