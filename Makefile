@@ -48,7 +48,10 @@ demo: build
 # test is run once more (--repeat until-pass:2): the HIL cases time faults in a
 # TCG-emulated VM, where a host stall can trip another fault first (seen once
 # in hil_run_faults: a 50 ms stall ended the TPDO-loss case on the wrong node).
-# A test that fails twice still fails the run; both outputs stay in the log.
+# hil_run_faults now rides such stalls itself (50 missed TPDOs tolerated, and a
+# case whose can log proves a stall runs once more: docs/hal_can.md); the
+# repeat stays for hil_can_arm, whose cases still count a stall against 5
+# missed TPDOs (hil_config). A test that fails twice still fails the run.
 test: build tsan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --repeat until-pass:2
 

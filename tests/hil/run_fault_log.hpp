@@ -82,6 +82,24 @@ inline std::uint64_t first_quick_stop(const std::vector<LogFrame>& bus) {
   return 0;
 }
 
+// When the last of the drives 1..4 first said operation enabled in a TPDO1
+// (statusword & 0x6F == 0x27): start-up is done, the cycle starts. 0 if not all did.
+inline std::uint64_t all_enabled(const std::vector<LogFrame>& bus) {
+  std::uint64_t first[5] = {0, 0, 0, 0, 0};
+  for (const LogFrame& f : bus) {
+    if (f.error || f.id < 0x181 || f.id > 0x184 || f.data.size() != 6) continue;
+    const std::uint16_t sw = static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8));
+    const std::uint32_t n = f.id - 0x180;
+    if ((sw & 0x6F) == 0x27 && first[n] == 0) first[n] = f.t_us;
+  }
+  std::uint64_t last = 0;
+  for (int n = 1; n <= 4; ++n) {
+    if (first[n] == 0) return 0;
+    last = std::max(last, first[n]);
+  }
+  return last;
+}
+
 // A stretch in which no drive sent anything while the controller kept its
 // cycle: `ms` long, `syncs` SYNCs sent in it (each a cycle whose TPDO1s every
 // drive missed). The emulator serves all four drives from one process, so a

@@ -376,6 +376,8 @@ TEST(HilRunFaultsLog, SilenceCountsTheSyncsSinceTheLastDriveFrame) {
   ASSERT_EQ(bus.size(), 1u + 10u + 8u + 10u + 2u);
   const std::uint64_t stop = first_quick_stop(bus);
   EXPECT_EQ(stop, 100095000u);
+  // Statusword 0x0627 is operation enabled: all four said so at 1 ms.
+  EXPECT_EQ(tissueq::hil::all_enabled(bus), 100001000u);
   // Silence before the stop: 75 -> 95 ms, SYNCs at 80 and 90.
   const Silence end = tissueq::hil::silence_before(bus, stop);
   EXPECT_NEAR(end.ms, 20.0, 1e-9);
@@ -403,11 +405,23 @@ TEST_F(HilRunFaults, HeartbeatLossStopsWithinTheTimeoutPlusOnePeriod) {
   expect_run_time_stop(o, "heartbeat_lost", 3, 4);
   EXPECT_NE(o.out.find("shutdown not acknowledged"), std::string::npos) << o.out;
   ASSERT_NE(stop, 0u);
+  ASSERT_NE(last_hb, 0u);
+  // Node 3's last 0x703 is its boot-up, during start-up; the master
+  // supervises heartbeats from its first cycle on (CanMaster::read_cycle), not
+  // during the SDO set-up and enable. When start-up after that boot-up took
+  // longer than the timeout (1.06 s once, TCG on a loaded host), the first
+  // cycle is the stop: the bound runs from the later of the two.
+  const std::uint64_t enabled = tissueq::hil::all_enabled(o.bus);
+  ASSERT_NE(enabled, 0u) << "no TPDO1 says operation enabled for every drive";
   const double ms = static_cast<double>(stop - last_hb) / 1000.0;
-  report_ms("heartbeat loss: last heartbeat of node 3 -> quick stop", ms,
-            kHeartbeatTimeoutMs + kPeriodMs + slack_ms());
+  const double from =
+      std::max(kHeartbeatTimeoutMs, static_cast<double>(enabled - last_hb) / 1000.0);
+  const double bound = from + kPeriodMs + slack_ms();
+  report_ms("heartbeat loss: last heartbeat of node 3 -> quick stop", ms, bound);
+  std::printf("arm enabled %.1f ms after it; not before %.1f ms (the timeout)\n",
+              static_cast<double>(enabled - last_hb) / 1000.0, kHeartbeatTimeoutMs);
   EXPECT_GE(ms, kHeartbeatTimeoutMs);
-  EXPECT_LE(ms, kHeartbeatTimeoutMs + kPeriodMs + slack_ms());
+  EXPECT_LE(ms, bound);
 }
 
 TEST_F(HilRunFaults, EmcyStopsInTheNextCycle) {
