@@ -451,8 +451,10 @@ TEST_F(HilRunFaults, DriveInFaultAtStartIsRefusedNamingIt) {
 }
 
 TEST_F(HilRunFaults, TpdosLostAtRunTimeStopAfterTheToleratedCycles) {
-  // Node 4's TPDOs stop after 300 SYNCs in operation enabled (3 s).
-  const Outcome o = run_time_case({"--fault", "drop-tpdo:4:1:300"}, [](tissueq::hil::Master&) {});
+  // Node 4's TPDOs stop after 100 SYNCs in operation enabled (1 s); the stop
+  // comes 51 cycles later. (300 with 50 tolerated: on an idle host C1 once
+  // succeeded after 327 cycles, before the 51st miss.)
+  const Outcome o = run_time_case({"--fault", "drop-tpdo:4:1:100"}, [](tissueq::hil::Master&) {});
   // Exit 4: without TPDOs node 4 cannot confirm the shutdown either.
   expect_run_time_stop(o, "missing_feedback", 4, 4);
   std::uint64_t last_tpdo = 0;
