@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -197,40 +198,37 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
       static_cast<std::size_t>(s.camera.resolution[0] * s.camera.resolution[1] * 3));
   hal::FrameBuffer frame{px.data(), 0, 0, px.size()};
   (void)renderer.render(tissue, frame);  // first frame: Mesa's set-up
-  std::vector<double> ms, cpu_ms;
-  for (int r = 0; r < o.rounds; ++r) {
-    const auto t0 = Clock::now();
-    const double c0 = cpu_s(CLOCK_PROCESS_CPUTIME_ID);
-    for (int f = 0; f < o.frames; ++f) {
-      tissue.step();
-      if (!renderer.render(tissue, frame).is_ok())
-        throw std::runtime_error("bench sim: render failed");
+  // Per frame: one plant step, then a render with the options `frame_options`
+  // gives; the medians over rounds of wall and process CPU milliseconds.
+  auto time_renders = [&](auto frame_options) {
+    std::vector<double> ms, cpu_ms;
+    for (int r = 0; r < o.rounds; ++r) {
+      const auto t0 = Clock::now();
+      const double c0 = cpu_s(CLOCK_PROCESS_CPUTIME_ID);
+      for (int f = 0; f < o.frames; ++f) {
+        tissue.step();
+        if (!renderer.render(tissue, frame, frame_options()).is_ok())
+          throw std::runtime_error("bench sim: render failed");
+      }
+      ms.push_back(seconds_since(t0) * 1e3 / o.frames);
+      cpu_ms.push_back((cpu_s(CLOCK_PROCESS_CPUTIME_ID) - c0) * 1e3 / o.frames);
     }
-    ms.push_back(seconds_since(t0) * 1e3 / o.frames);
-    cpu_ms.push_back((cpu_s(CLOCK_PROCESS_CPUTIME_ID) - c0) * 1e3 / o.frames);
-  }
+    return std::array<double, 2>{median(ms), median(cpu_ms)};
+  };
+  const auto whole = time_renders([] { return sim::RenderOptions{}; });
   // Region-of-interest frames, as training renders them: two 100 x 100
   // windows centred on the TTPs (the tracker's gates are about this size).
-  std::vector<double> roi_ms, roi_cpu_ms;
-  for (int r = 0; r < o.rounds; ++r) {
-    const auto t0 = Clock::now();
-    const double c0 = cpu_s(CLOCK_PROCESS_CPUTIME_ID);
-    for (int f = 0; f < o.frames; ++f) {
-      tissue.step();
-      sim::RenderOptions roi;
-      roi.region_count = sim::kTargets;
-      for (int k = 0; k < sim::kTargets; ++k) {
-        const sim::Pixel c = renderer.ttp_pixel(tissue, k);
-        roi.regions[static_cast<std::size_t>(k)] = {static_cast<int>(std::lround(c.u)) - 50,
-                                                    static_cast<int>(std::lround(c.v)) - 50, 100,
-                                                    100};
-      }
-      if (!renderer.render(tissue, frame, roi).is_ok())
-        throw std::runtime_error("bench sim: region render failed");
+  const auto roi = time_renders([&] {
+    sim::RenderOptions opt;
+    opt.region_count = sim::kTargets;
+    for (int k = 0; k < sim::kTargets; ++k) {
+      const sim::Pixel c = renderer.ttp_pixel(tissue, k);
+      opt.regions[static_cast<std::size_t>(k)] = {static_cast<int>(std::lround(c.u)) - 50,
+                                                  static_cast<int>(std::lround(c.v)) - 50, 100,
+                                                  100};
     }
-    roi_ms.push_back(seconds_since(t0) * 1e3 / o.frames);
-    roi_cpu_ms.push_back((cpu_s(CLOCK_PROCESS_CPUTIME_ID) - c0) * 1e3 / o.frames);
-  }
+    return opt;
+  });
   const double step_us = median(us);
   return {{"nodes", {n, n, 1}},
           {"links", tissue.link_count()},
@@ -244,10 +242,10 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
           {"aos_reference_step_cpu_us", median(ref_cpu_us)},
           {"speedup_over_aos", median(ref_us) / step_us},
           {"ns_per_node_step", 1e3 * step_us / (n * n)},
-          {"render_ms", median(ms)},
-          {"render_cpu_ms", median(cpu_ms)},
-          {"render_roi_ms", median(roi_ms)},
-          {"render_roi_cpu_ms", median(roi_cpu_ms)},
+          {"render_ms", whole[0]},
+          {"render_cpu_ms", whole[1]},
+          {"render_roi_ms", roi[0]},
+          {"render_roi_cpu_ms", roi[1]},
           {"resolution", {s.camera.resolution[0], s.camera.resolution[1]}}};
 }
 

@@ -82,22 +82,26 @@ void SafetySupervisor::latch(hal::Reason why) noexcept {
   }
 }
 
-hal::Vec2 SafetySupervisor::limited(int k, hal::Vec2 p) const noexcept {
-  (void)clamp_to_radius(lim_.rest[k], lim_.max_stretch_m, p);
+hal::Vec2 SafetySupervisor::pull(int k, hal::Vec2 p, bool& stretched, bool& boxed) const noexcept {
+  // Stretch: pull back onto the circle around the rest point.
+  stretched = clamp_to_radius(lim_.rest[k], lim_.max_stretch_m, p);
+  // Workspace box.
   const Box& b = lim_.workspace[k];
-  return {std::clamp(p.x, b.min.x, b.max.x), std::clamp(p.y, b.min.y, b.max.y)};
+  const hal::Vec2 q{std::clamp(p.x, b.min.x, b.max.x), std::clamp(p.y, b.min.y, b.max.y)};
+  boxed = q.x != p.x || q.y != p.y;
+  return q;
+}
+
+hal::Vec2 SafetySupervisor::limited(int k, hal::Vec2 p) const noexcept {
+  bool stretched = false, boxed = false;
+  return pull(k, p, stretched, boxed);
 }
 
 hal::Vec2 SafetySupervisor::limit_target(int k, hal::Vec2 p) noexcept {
-  // Stretch: pull back onto the circle around the rest point.
-  if (clamp_to_radius(lim_.rest[k], lim_.max_stretch_m, p)) ++counters_.stretch_clamps;
-  // Workspace box.
-  const Box& b = lim_.workspace[k];
-  const hal::Vec2 boxed{std::clamp(p.x, b.min.x, b.max.x), std::clamp(p.y, b.min.y, b.max.y)};
-  if (boxed.x != p.x || boxed.y != p.y) {
-    p = boxed;
-    ++counters_.workspace_clamps;
-  }
+  bool stretched = false, boxed = false;
+  p = pull(k, p, stretched, boxed);
+  if (stretched) ++counters_.stretch_clamps;
+  if (boxed) ++counters_.workspace_clamps;
   return p;
 }
 

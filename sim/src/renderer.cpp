@@ -156,6 +156,7 @@ hal::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
   load_tissue(tissue);
   glViewport(0, 0, w, h);
 
+  // The whole frame is one region drawn without a scissor.
   std::array<PixelRect, kMaxRenderRegions> regions{};
   int n = 0;
   for (int k = 0; k < opt.region_count; ++k) {
@@ -163,37 +164,25 @@ hal::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
                       regions[static_cast<std::size_t>(n)]))
       ++n;
   }
-  if (opt.region_count == 0) {
-    glDisable(GL_SCISSOR_TEST);
-    draw_scene(tissue, opt);
-    glFinish();  // OSMesa copies the whole frame into rgba_
-    const std::size_t npx = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-    const std::uint8_t* __restrict src = rgba_.data();
-    std::uint8_t* __restrict dst = out.data;
-    for (std::size_t i = 0; i < npx; ++i) {
-      dst[3 * i] = src[4 * i];
-      dst[3 * i + 1] = src[4 * i + 1];
-      dst[3 * i + 2] = src[4 * i + 2];
-    }
-    return hal::Status::ok();
-  }
+  const bool scissor = opt.region_count > 0;
+  if (!scissor) regions[static_cast<std::size_t>(n++)] = {0, 0, w, h};
   if (n == 0) return hal::Status::ok();  // every region empty: nothing to draw
   // The scissor limits the clear and every fragment to the region; the
   // rasteriser computes each pixel from the primitive's plane equations alone,
   // so a pixel inside comes out as in the whole frame. GL's window y is up.
-  glEnable(GL_SCISSOR_TEST);
   // One pass per region, not one over their bounding box: measured 2x
   // cheaper on c1 (docs/simulation.md), as the box of two windows far apart
   // is mostly tissue no one looks at. Geometry is sent twice; it is small.
+  if (scissor) glEnable(GL_SCISSOR_TEST);
   for (int k = 0; k < n; ++k) {
     const PixelRect& r = regions[static_cast<std::size_t>(k)];
-    glScissor(r.x, h - (r.y + r.height), r.width, r.height);
+    if (scissor) glScissor(r.x, h - (r.y + r.height), r.width, r.height);
     draw_scene(tissue, opt);
   }
   glDisable(GL_SCISSOR_TEST);
   // glFinish: OSMesa snapshots its whole colour buffer into rgba_ (a 1.2 MB
   // copy, measured cheaper than glReadPixels of the regions); then only the
-  // regions' rows are packed into the caller's buffer.
+  // regions' rows are packed into the caller's RGB buffer.
   glFinish();
   for (int k = 0; k < n; ++k) {
     const PixelRect& r = regions[static_cast<std::size_t>(k)];
@@ -239,7 +228,7 @@ void Renderer::draw_scene(const Tissue& tissue, const RenderOptions& opt) noexce
   glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
   glShadeModel(GL_SMOOTH);
 
-  draw_tissue(tissue, opt);
+  draw_tissue(opt);
   draw_markers(tissue);
   draw_graspers(tissue);
   if (opt.draw_idps) draw_idps(opt);
@@ -263,7 +252,7 @@ void Renderer::load_tissue(const Tissue& t) noexcept {
     }
 }
 
-void Renderer::draw_tissue(const Tissue&, const RenderOptions& opt) noexcept {
+void Renderer::draw_tissue(const RenderOptions& opt) noexcept {
   glEnable(GL_LIGHTING);
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);

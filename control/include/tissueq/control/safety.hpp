@@ -90,6 +90,9 @@ class SafetySupervisor {
   const SafetyLimits& limits() const noexcept { return lim_; }
 
  private:
+  // Stretch circle, then workspace box; says which of them moved p.
+  hal::Vec2 pull(int k, hal::Vec2 p, bool& stretched, bool& boxed) const noexcept;
+
   SafetyLimits lim_;
   SafetyCounters counters_;
   hal::ArmCommand last_;

@@ -140,7 +140,7 @@ class Renderer {
   struct Gl;
   void load_tissue(const Tissue& tissue) noexcept;
   void draw_scene(const Tissue& tissue, const RenderOptions& opt) noexcept;
-  void draw_tissue(const Tissue& tissue, const RenderOptions& opt) noexcept;
+  void draw_tissue(const RenderOptions& opt) noexcept;  // the arrays load_tissue() filled
   void draw_markers(const Tissue& tissue) noexcept;
   void draw_graspers(const Tissue& tissue) noexcept;
   void draw_idps(const RenderOptions& opt) noexcept;
