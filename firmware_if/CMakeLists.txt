@@ -10,6 +10,10 @@ tissueq_library(firmware_if CORE
     src/bus_load.cpp
     src/object_dictionary.cpp
     src/drive.cpp
+    src/drive_od.cpp
+    src/personality.cpp
+    src/pdo_layout.cpp
+    src/sdo_abort.cpp
     src/drive_pdo.cpp
     src/master.cpp
     src/axis_supervisor.cpp)

@@ -7,70 +7,8 @@
 
 namespace tissueq::firmware_if {
 
-namespace {
-constexpr std::uint32_t u32(std::int32_t v) noexcept {
-  return static_cast<std::uint32_t>(v);
-}
-}  // namespace
-
-Drive::Drive(const DriveConfig& cfg) noexcept : cfg_(cfg), pos_(cfg.initial_position) {}
-
-void Drive::build_dictionary() noexcept {
-  const std::uint8_t n = cfg_.node;
-  od_.clear();
-  // Device type: profile 402 in the low 16 bits, 0x0002 = servo drive.
-  od_.add(od::kDeviceType, 0, 32, Access::kReadOnly, 0x00020000u | od::kDeviceProfile402);
-  od_.add(od::kErrorRegister, 0, 8, Access::kReadOnly, 0);
-  od_.add(od::kConsumerHeartbeat, 0, 8, Access::kReadOnly, 1);
-  od_.add(od::kConsumerHeartbeat, 1, 32, Access::kReadWrite, 0);  // (node << 16) | ms
-  od_.add(od::kProducerHeartbeat, 0, 16, Access::kReadWrite, cfg_.heartbeat_ms);
-  od_.add(od::kIdentity, 0, 8, Access::kReadOnly, 4);
-  od_.add(od::kIdentity, 1, 32, Access::kReadOnly, cfg_.vendor_id);
-  od_.add(od::kIdentity, 2, 32, Access::kReadOnly, cfg_.product_code);
-  od_.add(od::kIdentity, 3, 32, Access::kReadOnly, cfg_.revision);
-  od_.add(od::kIdentity, 4, 32, Access::kReadOnly, n);  // serial number
-  for (std::uint16_t p = 0; p < 4; ++p) {
-    // CiA 301 defaults: PDO1 valid, PDO2..4 disabled; default COB-IDs; type 255.
-    const std::uint32_t invalid = p == 0 ? 0 : od::kPdoInvalid;
-    od_.add(od::kRpdoComm + p, 0, 8, Access::kReadOnly, 2);
-    od_.add(od::kRpdoComm + p, 1, 32, Access::kReadWrite, invalid | (cob::rpdo(p + 1) + n));
-    od_.add(od::kRpdoComm + p, 2, 8, Access::kReadWrite, 255);
-    od_.add(od::kTpdoComm + p, 0, 8, Access::kReadOnly, 2);
-    od_.add(od::kTpdoComm + p, 1, 32, Access::kReadWrite, invalid | (cob::tpdo(p + 1) + n));
-    od_.add(od::kTpdoComm + p, 2, 8, Access::kReadWrite, 1);
-    od_.add(od::kRpdoMapping + p, 0, 8, Access::kReadWrite, 0);
-    od_.add(od::kTpdoMapping + p, 0, 8, Access::kReadWrite, 0);
-    for (std::uint8_t s = 1; s <= 8; ++s) {
-      od_.add(od::kRpdoMapping + p, s, 32, Access::kReadWrite, 0);
-      od_.add(od::kTpdoMapping + p, s, 32, Access::kReadWrite, 0);
-    }
-  }
-  // Power-on mapping = the default CSP mapping (the master re-writes it anyway).
-  od_.set(od::kRpdoMapping, 0, 2);
-  od_.set(od::kRpdoMapping, 1, od::map_entry(od::kControlword, 0, 16));
-  od_.set(od::kRpdoMapping, 2, od::map_entry(od::kTargetPosition, 0, 32));
-  od_.set(od::kRpdoComm, 2, 1);
-  od_.set(od::kTpdoMapping, 0, 2);
-  od_.set(od::kTpdoMapping, 1, od::map_entry(od::kStatusword, 0, 16));
-  od_.set(od::kTpdoMapping, 2, od::map_entry(od::kPositionActual, 0, 32));
-  const auto pos = u32(static_cast<std::int32_t>(pos_));
-  od_.add(od::kControlword, 0, 16, Access::kReadWrite, 0, Mappable::kRpdo);
-  od_.add(od::kStatusword, 0, 16, Access::kReadOnly, 0, Mappable::kTpdo);
-  od_.add(od::kModesOfOperation, 0, 8, Access::kReadWrite, 0, Mappable::kRpdo);
-  od_.add(od::kModesDisplay, 0, 8, Access::kReadOnly, 0, Mappable::kTpdo);
-  od_.add(od::kPositionActual, 0, 32, Access::kReadOnly, pos, Mappable::kTpdo);
-  od_.add(od::kFollowingErrorWindow, 0, 32, Access::kReadWrite, cfg_.following_error_window);
-  od_.add(od::kVelocityActual, 0, 32, Access::kReadOnly, 0, Mappable::kTpdo);
-  od_.add(od::kTargetPosition, 0, 32, Access::kReadWrite, pos, Mappable::kRpdo);
-  od_.add(od::kSoftwareLimits, 0, 8, Access::kReadOnly, 2);
-  od_.add(od::kSoftwareLimits, 1, 32, Access::kReadWrite, 0);  // min = max = 0: no limits
-  od_.add(od::kSoftwareLimits, 2, 32, Access::kReadWrite, 0);
-  od_.add(od::kMaxMotorSpeed, 0, 32, Access::kReadWrite, cfg_.max_speed);
-  od_.add(od::kInterpolationPeriod, 0, 8, Access::kReadOnly, 2);
-  od_.add(od::kInterpolationPeriod, 1, 8, Access::kReadWrite, 1);  // 1 x 10^-3 s
-  od_.add(od::kInterpolationPeriod, 2, 8, Access::kReadWrite, u32(-3));
-  od_.add(od::kMaxAcceleration, 0, 32, Access::kReadWrite, cfg_.max_acceleration);
-}
+Drive::Drive(const DriveConfig& cfg) noexcept
+    : cfg_(cfg), traits_(traits_of(cfg.personality)), pos_(cfg.initial_position) {}
 
 void Drive::power_on(std::uint64_t now_us, Outbox& out) noexcept {
   now_us_ = now_us;
@@ -80,7 +18,9 @@ void Drive::power_on(std::uint64_t now_us, Outbox& out) noexcept {
   last_cw_ = 0;
   following_error_ = limit_active_ = false;
   consumer_seen_ = consumer_lost_ = false;
-  error_reset_pending_ = false;
+  error_reset_pending_ = reset_armed_ = seg_active_ = false;
+  last_sync_us_ = 0;
+  sync_dt_us_ = 0;
   syncs_enabled_ = tpdo_count_ = syncs_in_op_ = 0;
   tpdo_sync_count_ = {};
   rpdo_pending_ = {};
@@ -91,6 +31,9 @@ void Drive::power_on(std::uint64_t now_us, Outbox& out) noexcept {
   state_ = next_state(state_, DriveCommand::kNone, false);  // T1: self-test done
   publish();
   if (faults_.fault_at_start != 0) raise_fault(faults_.fault_at_start, out);  // injected
+  // boots-in-fault: a power stage not ready at power-on (statusword 0x0218);
+  // unlike the injection above, one proper fault reset clears it.
+  if (traits_.boots_in_fault && faults_.fault_at_start == 0) raise_fault(kBootFaultEmcy, out);
   const std::uint16_t hb = static_cast<std::uint16_t>(od_.get(od::kProducerHeartbeat, 0));
   next_heartbeat_us_ = now_us + 1000ull * hb;
 }
@@ -192,6 +135,7 @@ void Drive::on_sdo(const CanFrame& f, Outbox& out) noexcept {
   resp.sub = req.sub;
   resp.command = SdoCommand::kAbort;
   if (r == Result::kBadLength || r == Result::kNotCanopen || r == Result::kWrongId) return;
+  if (on_segmented(f, out)) return;
   if (r == Result::kOk && req.command == SdoCommand::kAbort) return;  // client gave up
   if (r != Result::kOk) {
     resp.value = abort_code::kCommandSpecifier;
@@ -200,6 +144,7 @@ void Drive::on_sdo(const CanFrame& f, Outbox& out) noexcept {
   } else if (OdEntry* e = od_.find(req.index, req.sub); e == nullptr) {
     resp.value = od_.has_index(req.index) ? abort_code::kNoSubIndex : abort_code::kNoObject;
   } else if (req.command == SdoCommand::kUploadRequest) {
+    seg_active_ = false;
     if (e->access == Access::kWriteOnly) {
       resp.value = abort_code::kWriteOnly;
     } else {

@@ -39,7 +39,14 @@ std::uint32_t Drive::check_mapping_entry(bool rpdo, std::uint32_t entry) const n
   return 0;
 }
 
-std::uint32_t Drive::write_object(OdEntry& e, std::uint32_t value) noexcept {
+std::uint32_t Drive::write_pdo_object(OdEntry& e, std::uint32_t value) noexcept {
+  // strict-remap: no PDO communication / mapping change while operational.
+  if (traits_.strict_remap && nmt_ == NmtState::kOperational && (e.sub == 1 || is_mapping(e.index)))
+    return abort_code::kDeviceState;
+  // strict-remap answers a wrong order with "unsupported access" (Copley,
+  // CANopenNode); the full drive with "device state" (docs/protocol.md).
+  const std::uint32_t order =
+      traits_.strict_remap ? abort_code::kUnsupportedAccess : abort_code::kDeviceState;
   if (is_comm(e.index)) {
     const bool rpdo = e.index < od::kTpdoComm;
     if (e.sub == 1) {
@@ -62,12 +69,12 @@ std::uint32_t Drive::write_object(OdEntry& e, std::uint32_t value) noexcept {
       const bool ok = (value >= 1 && value <= 240) || (rpdo && (value == 254 || value == 255));
       if (!ok) return abort_code::kValueRange;
     }
-  } else if (is_mapping(e.index)) {
+  } else {
     const bool rpdo = e.index < od::kTpdoMapping;
     const auto comm = static_cast<std::uint16_t>(e.index - 0x200);
     // CiA 301 re-mapping: the PDO must be disabled (COB-ID bit 31) and, for the
-    // entries, sub 0 must be 0 first. Refused with "device state" otherwise.
-    if (pdo_valid(od_, comm)) return abort_code::kDeviceState;
+    // entries, sub 0 must be 0 first.
+    if (pdo_valid(od_, comm)) return order;
     if (e.sub == 0) {
       if (value > 8) return abort_code::kValueRange;
       std::uint32_t total = 0;
@@ -78,16 +85,28 @@ std::uint32_t Drive::write_object(OdEntry& e, std::uint32_t value) noexcept {
       }
       if (total > 64) return abort_code::kPdoTooLong;
     } else {
-      if (od_.get(e.index, 0) != 0) return abort_code::kDeviceState;
+      if (od_.get(e.index, 0) != 0) return order;
       if (value != 0 && check_mapping_entry(rpdo, value) != 0) return abort_code::kNotMappable;
     }
+  }
+  return 0;
+}
+
+std::uint32_t Drive::write_object(OdEntry& e, std::uint32_t value) noexcept {
+  if (is_comm(e.index) || is_mapping(e.index)) {
+    if (const std::uint32_t code = write_pdo_object(e, value); code != 0) return code;
   } else if (e.index == od::kModesOfOperation) {
-    if (s8(value) != od::kModeCsp) return abort_code::kValueRange;  // CSP only
+    // CSP only; no-csp accepts the modes its 0x6502 names (pp, pv, hm, ip) but
+    // refuses CSP. Its motor model only moves in CSP, so those modes hold still.
+    const std::int8_t m = s8(value);
+    const bool ok = traits_.csp ? m == od::kModeCsp : (m == 1 || m == 3 || m == 6 || m == 7);
+    if (!ok) return abort_code::kValueRange;
     od_.set(od::kModesDisplay, 0, value);
   } else if (e.index == od::kInterpolationPeriod && e.sub == 2) {
     if (s8(value) < -6 || s8(value) > -1) return abort_code::kValueRange;
   } else if (e.index == od::kInterpolationPeriod && e.sub == 1) {
     if (value == 0) return abort_code::kValueTooLow;
+    if (traits_.ms_period && value > 100) return abort_code::kValueTooHigh;  // 1..100 ms
   } else if (e.index == od::kMaxMotorSpeed || e.index == od::kMaxAcceleration) {
     if (value == 0) return abort_code::kValueTooLow;
   }
@@ -98,8 +117,26 @@ std::uint32_t Drive::write_object(OdEntry& e, std::uint32_t value) noexcept {
 }
 
 void Drive::apply_controlword(std::uint16_t cw) noexcept {
-  const DriveCommand c = decode_command(cw, last_cw_);
+  DriveCommand c = decode_command(cw, last_cw_);
   last_cw_ = cw;
+  if (traits_.boots_in_fault && state_ == DriveState::kFault) {
+    // Technosoft-like: the reset acts only once bit 7 has been high for 1 ms
+    // after its rising edge (a shorter pulse is missed).
+    if (c == DriveCommand::kFaultReset) {
+      reset_armed_ = true;
+      reset_edge_us_ = now_us_;
+      c = DriveCommand::kNone;
+    } else if ((cw & controlword::kFaultReset) == 0) {
+      reset_armed_ = false;
+    } else if (reset_armed_ && now_us_ >= reset_edge_us_ + 1000) {
+      reset_armed_ = false;
+      c = DriveCommand::kFaultReset;
+    }
+    if (c != DriveCommand::kFaultReset) {
+      publish();
+      return;
+    }
+  }
   const DriveState before = state_;
   if (c == DriveCommand::kFaultReset && state_ == DriveState::kFault &&
       faults_.fault_at_start != 0) {
@@ -189,12 +226,24 @@ void Drive::send_tpdo(int n, std::uint64_t now_us, Outbox& out) noexcept {
   ++tpdos_sent_;
 }
 
+void Drive::check_sync_period(Outbox& out) noexcept {
+  // ms-period: a sync timeout when the interpolation period 0x60C2 (ms here)
+  // is not the SYNC period 0x1006 (us) the master announced.
+  if (!traits_.ms_period || state_ != DriveState::kOperationEnabled) return;
+  if (od_.get(od::kSyncPeriod, 0) != 1000u * od_.get(od::kInterpolationPeriod, 1))
+    raise_fault(emcy_code::kCommunication, out);
+}
+
 void Drive::on_sync(std::uint64_t now_us, Outbox& out) noexcept {
+  if (last_sync_us_ != 0 && now_us > last_sync_us_)
+    sync_dt_us_ = static_cast<std::uint32_t>(now_us - last_sync_us_);
+  last_sync_us_ = now_us;
   const bool was_enabled = state_ == DriveState::kOperationEnabled;
   for (int n = 1; n <= 4; ++n) {
     const auto comm = static_cast<std::uint16_t>(od::kRpdoComm + n - 1);
     if (pdo_valid(od_, comm) && od_.get(comm, 2) <= 240) apply_rpdo(n);
   }
+  check_sync_period(out);
   step_motor(out);
   if (was_enabled && state_ == DriveState::kOperationEnabled) ++syncs_in_op_;
   // Injected EMCY: N SYNCs in operation enabled pass normally, the next faults.
@@ -216,14 +265,19 @@ void Drive::on_sync(std::uint64_t now_us, Outbox& out) noexcept {
 }
 
 double Drive::period_s() const noexcept {
-  const double v = od_.get(od::kInterpolationPeriod, 1);
-  return v * std::pow(10.0, s8(od_.get(od::kInterpolationPeriod, 2)));
+  if (traits_.interpolation_period) {
+    const double v = od_.get(od::kInterpolationPeriod, 1);
+    return v * std::pow(10.0, s8(od_.get(od::kInterpolationPeriod, 2)));
+  }
+  // No 0x60C2: interpolate over the SYNC period (the measured SYNC interval;
+  // 1 ms until two SYNCs were seen).
+  return sync_dt_us_ != 0 ? sync_dt_us_ * 1e-6 : 1e-3;
 }
 
 void Drive::step_motor(Outbox& out) noexcept {
   const double dt = period_s();
-  const double vmax = od_.get(od::kMaxMotorSpeed, 0);
-  const double amax = od_.get(od::kMaxAcceleration, 0);
+  const double vmax = traits_.limits ? od_.get(od::kMaxMotorSpeed, 0) : cfg_.max_speed;
+  const double amax = traits_.limits ? od_.get(od::kMaxAcceleration, 0) : cfg_.max_acceleration;
   const bool csp = s8(od_.get(od::kModesDisplay, 0)) == od::kModeCsp;
   double target = pos_;
   limit_active_ = false;
@@ -260,7 +314,8 @@ void Drive::step_motor(Outbox& out) noexcept {
     state_ = next_state(state_, DriveCommand::kNone, true);
   }
   if (state_ == DriveState::kOperationEnabled && csp) {
-    const std::uint32_t window = od_.get(od::kFollowingErrorWindow, 0);
+    const std::uint32_t window =
+        traits_.limits ? od_.get(od::kFollowingErrorWindow, 0) : cfg_.following_error_window;
     const double fe = std::fabs(target - pos_);
     if (window != 0xFFFFFFFFu && fe > window) {
       following_error_ = true;
@@ -272,6 +327,7 @@ void Drive::step_motor(Outbox& out) noexcept {
 
 std::uint16_t Drive::statusword() const noexcept {
   std::uint16_t sw = encode_state(state_) | statusword::kRemote;
+  if (traits_.boots_in_fault && state_ == DriveState::kFault) sw |= statusword::kVoltageEnabled;
   if (state_ == DriveState::kReadyToSwitchOn || state_ == DriveState::kSwitchedOn ||
       state_ == DriveState::kOperationEnabled || state_ == DriveState::kQuickStopActive) {
     sw |= statusword::kVoltageEnabled;

@@ -10,6 +10,10 @@ namespace tissueq::firmware_if {
 namespace od {
 inline constexpr std::uint16_t kDeviceType = 0x1000;
 inline constexpr std::uint16_t kErrorRegister = 0x1001;
+inline constexpr std::uint16_t kSyncPeriod = 0x1006;  // communication cycle period, us
+inline constexpr std::uint16_t kDeviceName = 0x1008;  // visible string
+inline constexpr std::uint16_t kGuardTime = 0x100C;   // node guarding, ms
+inline constexpr std::uint16_t kLifeTimeFactor = 0x100D;
 inline constexpr std::uint16_t kConsumerHeartbeat = 0x1016;
 inline constexpr std::uint16_t kProducerHeartbeat = 0x1017;
 inline constexpr std::uint16_t kIdentity = 0x1018;
@@ -29,6 +33,9 @@ inline constexpr std::uint16_t kSoftwareLimits = 0x607D;  // sub 1 min, sub 2 ma
 inline constexpr std::uint16_t kMaxMotorSpeed = 0x6080;
 inline constexpr std::uint16_t kInterpolationPeriod = 0x60C2;  // sub 1 value, sub 2 exp
 inline constexpr std::uint16_t kMaxAcceleration = 0x60C5;
+inline constexpr std::uint16_t kSupportedModes = 0x6502;  // bit 7: CSP
+inline constexpr std::uint32_t kModeBitCsp = 1u << 7;
+inline constexpr std::uint32_t kPdoNoRtr = 0x40000000u;     // COB-ID bit 30 (TPDO: no RTR)
 inline constexpr std::uint32_t kDeviceProfile402 = 0x0192;  // 0x1000 low 16 bits
 inline constexpr std::uint32_t kPdoInvalid = 0x80000000u;   // COB-ID bit 31
 inline constexpr std::uint32_t kPdoExtended = 0x20000000u;  // COB-ID bit 29

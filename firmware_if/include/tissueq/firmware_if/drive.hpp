@@ -19,6 +19,7 @@
 #include "tissueq/firmware_if/codec.hpp"
 #include "tissueq/firmware_if/frame.hpp"
 #include "tissueq/firmware_if/object_dictionary.hpp"
+#include "tissueq/firmware_if/personality.hpp"
 
 namespace tissueq::firmware_if {
 
@@ -44,15 +45,16 @@ class Outbox {
 };
 
 struct DriveConfig {
-  std::uint8_t node = 1;                        // 1..127
-  std::int32_t initial_position = 0;            // counts
-  std::uint16_t heartbeat_ms = 0;               // 0x1017 default (0 = off, CiA 301 default)
-  std::uint32_t max_speed = 200000;             // 0x6080, counts/s
-  std::uint32_t max_acceleration = 4000000;     // 0x60C5, counts/s^2
-  std::uint32_t following_error_window = 2000;  // 0x6065, counts (0xFFFFFFFF = off)
-  std::uint32_t vendor_id = 0x00000000;         // 0x1018:1 (no CiA vendor id: emulator)
-  std::uint32_t product_code = 0x54510402;      // 0x1018:2 "TQ" 402
-  std::uint32_t revision = 0x00010000;          // 0x1018:3
+  std::uint8_t node = 1;                         // 1..127
+  std::int32_t initial_position = 0;             // counts
+  std::uint16_t heartbeat_ms = 0;                // 0x1017 default (0 = off, CiA 301 default)
+  std::uint32_t max_speed = 200000;              // 0x6080, counts/s
+  std::uint32_t max_acceleration = 4000000;      // 0x60C5, counts/s^2
+  std::uint32_t following_error_window = 2000;   // 0x6065, counts (0xFFFFFFFF = off)
+  std::uint32_t vendor_id = 0x00000000;          // 0x1018:1 (no CiA vendor id: emulator)
+  std::uint32_t product_code = 0x54510402;       // 0x1018:2 "TQ" 402
+  std::uint32_t revision = 0x00010000;           // 0x1018:3
+  Personality personality = Personality::kFull;  // personality.hpp
 };
 
 // Faults a test can switch on (set_faults) to see the master react.
@@ -98,6 +100,7 @@ class Drive {
   double velocity() const noexcept { return vel_; }
   const ObjectDictionary& od() const noexcept { return od_; }
   std::uint32_t tpdos_sent() const noexcept { return tpdos_sent_; }
+  const Traits& traits() const noexcept { return traits_; }
 
  private:
   void build_dictionary() noexcept;
@@ -106,6 +109,11 @@ class Drive {
   void on_nmt(const CanFrame& f, std::uint64_t now_us, Outbox& out) noexcept;
   void on_sync(std::uint64_t now_us, Outbox& out) noexcept;
   void on_sdo(const CanFrame& f, Outbox& out) noexcept;
+  // The segmented upload of 0x1008 (personalities with a device name); true
+  // when `f` was part of it (answered in `out`).
+  bool on_segmented(const CanFrame& f, Outbox& out) noexcept;
+  std::uint32_t write_pdo_object(OdEntry& e, std::uint32_t value) noexcept;  // 0 = accepted
+  void check_sync_period(Outbox& out) noexcept;  // ms-period: 0x1006 vs 0x60C2
   void on_rpdo(int n, const CanFrame& f, Outbox& out) noexcept;
   void apply_rpdo(int n) noexcept;
   void send_tpdo(int n, std::uint64_t now_us, Outbox& out) noexcept;
@@ -119,6 +127,7 @@ class Drive {
   double period_s() const noexcept;
 
   DriveConfig cfg_;
+  Traits traits_{};
   FaultPlan faults_{};
   ObjectDictionary od_{};
   NmtState nmt_ = NmtState::kBootUp;
@@ -134,6 +143,13 @@ class Drive {
   bool consumer_seen_ = false;
   bool consumer_lost_ = false;
   bool error_reset_pending_ = false;
+  bool reset_armed_ = false;         // boots-in-fault: bit 7 rose at reset_edge_us_
+  std::uint64_t reset_edge_us_ = 0;  //   and must be held 1 ms before the reset acts
+  bool seg_active_ = false;          // segmented upload of 0x1008 in progress
+  std::uint8_t seg_toggle_ = 0;
+  std::uint8_t seg_pos_ = 0;
+  std::uint64_t last_sync_us_ = 0;  // SYNC interval: the period when 0x60C2 is absent
+  std::uint32_t sync_dt_us_ = 0;
   std::uint32_t syncs_enabled_ = 0;
   std::uint32_t syncs_in_op_ = 0;  // SYNCs seen in operation enabled since power-on
   std::uint32_t tpdo_count_ = 0;

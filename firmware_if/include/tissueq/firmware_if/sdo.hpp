@@ -33,6 +33,16 @@ inline constexpr std::uint32_t kGeneral = 0x08000000;
 inline constexpr std::uint32_t kDeviceState = 0x08000022;  // not in the present state
 }  // namespace abort_code
 
+// The CiA 301 (table 22) meaning of an SDO abort code, e.g. 0x06090011 ->
+// "sub-index does not exist"; "unknown abort code" for codes outside the table
+// (vendor codes). A static string; real-time safe.
+const char* abort_text(std::uint32_t code) noexcept;
+// True for the codes that say the object or sub-index is not there
+// (0x06020000, 0x06090011): what an optional object's absence looks like.
+constexpr bool is_absent(std::uint32_t code) noexcept {
+  return code == abort_code::kNoObject || code == abort_code::kNoSubIndex;
+}
+
 enum class SdoCommand : std::uint8_t {
   kDownloadRequest,   // client writes `size` bytes of `value`  (ccs 1, e=1, s=1)
   kDownloadResponse,  // server confirms a write                (scs 3)
