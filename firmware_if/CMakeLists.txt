@@ -13,6 +13,7 @@ tissueq_library(firmware_if CORE
     src/drive_od.cpp
     src/personality.cpp
     src/pdo_layout.cpp
+    src/pdo_reader.cpp
     src/sdo_abort.cpp
     src/drive_pdo.cpp
     src/master.cpp

@@ -24,9 +24,22 @@ void AxisSupervisor::configure(std::uint8_t node, std::uint32_t heartbeat_timeou
   node_ = node;
   max_missed_ = max_missed;
   heartbeat_.configure(node, heartbeat_timeout_us);
+  layout_ = default_tpdo1(node);
 }
 
 void AxisSupervisor::on_frame(const CanFrame& f, std::uint64_t now_us) noexcept {
+  if (node_ != 0 && f.id == layout_.cob_id && f.flags == 0) {
+    // The feedback PDO (whatever its number and COB-ID).
+    CspFeedback fb;
+    if (decode_csp_tpdo(layout_, f, fb) == Result::kOk) {
+      fb.node = node_;
+      feedback_ = fb;
+      has_feedback_ = fresh_ = true;
+    } else {
+      ++malformed_;
+    }
+    return;
+  }
   const FrameClass c = classify(f);
   if (c.node != node_ || node_ == 0) return;
   switch (c.kind) {
@@ -42,17 +55,6 @@ void AxisSupervisor::on_frame(const CanFrame& f, std::uint64_t now_us) noexcept 
       }
       break;
     }
-    case FrameKind::kTpdo:
-      if (c.pdo == 1) {
-        CspFeedback fb;
-        if (decode_tpdo1(f, fb) == Result::kOk) {
-          feedback_ = fb;
-          has_feedback_ = fresh_ = true;
-        } else {
-          ++malformed_;
-        }
-      }
-      break;
     default:
       break;
   }

@@ -121,7 +121,9 @@ std::size_t build_csp_setup(std::uint8_t node, const CspSetup& c, SdoStep* out,
 
 void SdoSequencer::start(std::uint8_t node, const SdoStep* steps, std::size_t n) noexcept {
   steps_ = steps;
-  count_ = steps != nullptr && n <= 64 ? n : 0;
+  count_ = steps != nullptr && n <= kMaxSteps ? n : 0;
+  outcome_.fill(StepOutcome::kPending);
+  value_.fill(0);
   index_ = 0;
   node_ = node;
   client_.reset();
@@ -139,16 +141,34 @@ SdoSequencer::State SdoSequencer::step(const CanFrame* rx, std::uint64_t now_us,
       return state_;
     case SdoClient::State::kDone: {
       const SdoStep& s = steps_[index_];
+      value_[index_] = client_.value();
       if (!s.write && (client_.value() & s.expect_mask) != s.expect) {
         state_ = State::kFailed;
         return state_;
       }
+      outcome_[index_] = StepOutcome::kDone;
       ++index_;
       client_.reset();
       break;
     }
     case SdoClient::State::kIdle:
       break;
+    case SdoClient::State::kAborted: {
+      const SdoStep& s = steps_[index_];
+      const std::uint32_t a = client_.abort_code();
+      const bool refused = a == abort_code::kReadOnly || a == abort_code::kUnsupportedAccess ||
+                           a == abort_code::kValueRange || a == abort_code::kValueTooHigh ||
+                           a == abort_code::kValueTooLow;
+      if ((s.flags & step_flag::kOptional) != 0 && is_absent(a)) {
+        skip(StepOutcome::kAbsent);
+      } else if ((s.flags & step_flag::kRefusalOk) != 0 && refused) {
+        skip(StepOutcome::kRefused);
+      } else {
+        state_ = State::kFailed;
+        return state_;
+      }
+      break;
+    }
     default:
       state_ = State::kFailed;
       return state_;
@@ -166,6 +186,16 @@ SdoSequencer::State SdoSequencer::step(const CanFrame* rx, std::uint64_t now_us,
   }
   send = true;
   return state_;
+}
+
+void SdoSequencer::skip(StepOutcome why) noexcept {
+  const std::uint8_t group = steps_[index_].group;
+  value_[index_] = client_.abort_code();
+  outcome_[index_++] = why;
+  client_.reset();
+  if (group == 0) return;
+  for (; index_ < count_ && steps_[index_].group == group; ++index_)
+    outcome_[index_] = StepOutcome::kSkipped;
 }
 
 // ---- HeartbeatMonitor ----

@@ -8,6 +8,7 @@
 #include "tissueq/firmware_if/cia402.hpp"
 #include "tissueq/firmware_if/codec.hpp"
 #include "tissueq/firmware_if/master.hpp"
+#include "tissueq/firmware_if/pdo_layout.hpp"
 
 namespace tissueq::firmware_if {
 
@@ -23,10 +24,15 @@ const char* to_string(AxisHealth h) noexcept;
 class AxisSupervisor {
  public:
   // `max_missed`: consecutive cycles without TPDO1 that are tolerated (0 = none).
+  // The feedback TPDO is TPDO1 in the default layout until set_feedback_layout().
   void configure(std::uint8_t node, std::uint32_t heartbeat_timeout_us,
                  std::uint8_t max_missed) noexcept;
-  // Feed every received frame; frames of other nodes are ignored. A TPDO1 of
-  // this node that does not decode counts as no feedback (and in malformed()).
+  // The feedback PDO as the drive maps it (its COB-ID, statusword and position
+  // actual offsets). Set-up only.
+  void set_feedback_layout(const PdoLayout& l) noexcept { layout_ = l; }
+  const PdoLayout& feedback_layout() const noexcept { return layout_; }
+  // Feed every received frame; frames of other nodes are ignored. A feedback
+  // TPDO of this node that does not decode counts as no feedback (and in malformed()).
   void on_frame(const CanFrame& f, std::uint64_t now_us) noexcept;
   // Call once per servo cycle after the TPDO window; the worst problem, in the
   // order EMCY, drive fault, heartbeat lost, missing feedback.
@@ -46,6 +52,7 @@ class AxisSupervisor {
   std::uint8_t node_ = 0;
   std::uint8_t max_missed_ = 0;
   HeartbeatMonitor heartbeat_{};
+  PdoLayout layout_{};
   CspFeedback feedback_{};
   bool has_feedback_ = false;
   bool fresh_ = false;

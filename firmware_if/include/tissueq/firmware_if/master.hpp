@@ -6,6 +6,7 @@
 // in through on_frame() and go out as return values; nothing blocks, allocates
 // or throws. Every call is bounded and real-time safe. NMT, SYNC, RPDO encoding
 // and TPDO/heartbeat/EMCY decoding are the codec functions in codec.hpp.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -60,8 +61,18 @@ class SdoClient {
   std::uint32_t abort_ = 0;
 };
 
+// How a step's abort is taken (SdoStep::flags). Without flags every abort fails
+// the plan.
+namespace step_flag {
+inline constexpr std::uint8_t kOptional = 0x01;   // absent (0x06020000 / 0x06090011): skipped
+inline constexpr std::uint8_t kRefusalOk = 0x02;  // read-only (0x06010002), unsupported access
+                                                  // or value refused (0x0609003x): skipped
+}  // namespace step_flag
+
 // One step of a configuration plan: a write, or a read that must satisfy
-// (value & expect_mask) == expect.
+// (value & expect_mask) == expect. A step skipped under its flags with
+// group != 0 skips the plan's later steps of the same group too (a PDO's
+// re-mapping stops at its first refused write).
 struct SdoStep {
   bool write = true;
   std::uint16_t index = 0;
@@ -70,6 +81,17 @@ struct SdoStep {
   std::uint32_t value = 0;
   std::uint32_t expect_mask = 0;
   std::uint32_t expect = 0;
+  std::uint8_t flags = 0;
+  std::uint8_t group = 0;
+};
+
+// What became of one step of a plan.
+enum class StepOutcome : std::uint8_t {
+  kPending,  // not reached (or the plan failed at it)
+  kDone,     // written / read (value() holds a read's value)
+  kAbsent,   // optional object not there: skipped
+  kRefused,  // refused under kRefusalOk: skipped
+  kSkipped,  // skipped with its group
 };
 
 struct CspSetup {
@@ -105,9 +127,19 @@ class SdoSequencer {
   std::size_t failed_step() const noexcept { return index_; }  // when kFailed
   std::uint32_t abort_code() const noexcept { return client_.abort_code(); }
   SdoClient::State client_state() const noexcept { return client_.state(); }
+  // Per step i < n of the plan: its outcome, the value a read returned, the
+  // abort code of a skipped step.
+  StepOutcome outcome(std::size_t i) const noexcept {
+    return i < kMaxSteps ? outcome_[i] : StepOutcome::kPending;
+  }
+  std::uint32_t value(std::size_t i) const noexcept { return i < kMaxSteps ? value_[i] : 0; }
+  static constexpr std::size_t kMaxSteps = 64;
 
  private:
+  void skip(StepOutcome why) noexcept;
   SdoClient client_;
+  std::array<StepOutcome, kMaxSteps> outcome_{};
+  std::array<std::uint32_t, kMaxSteps> value_{};
   const SdoStep* steps_ = nullptr;
   std::size_t count_ = 0;
   std::size_t index_ = 0;
