@@ -8,6 +8,9 @@ tissueq_library(hal_can CORE
     src/axis_config.cpp
     src/can_master.cpp
     src/can_master_cycle.cpp
+    src/can_master_startup.cpp
+    src/can_master_pdo.cpp
+    src/can_master_text.cpp
     src/can_arm.cpp
   DEPS tissueq::hal tissueq::firmware_if tissueq::firmware_if_socketcan tissueq::control)
 

@@ -29,13 +29,6 @@ bool encode_period(std::uint32_t period_us, std::uint8_t& value, std::int8_t& ex
   return true;
 }
 
-constexpr struct {
-  std::uint16_t index;
-  std::uint8_t sub;
-} kIdentity[4] = {{fi::od::kDeviceType, 0},
-                  {fi::od::kIdentity, 1},
-                  {fi::od::kIdentity, 2},
-                  {fi::od::kIdentity, 3}};
 }  // namespace
 
 const char* to_string(CanMaster::Phase p) noexcept {
@@ -48,6 +41,8 @@ const char* to_string(CanMaster::Phase p) noexcept {
       return "identity";
     case CanMaster::Phase::kConfigure:
       return "configure";
+    case CanMaster::Phase::kMapping:
+      return "mapping";
     case CanMaster::Phase::kEnable:
       return "enable";
     case CanMaster::Phase::kRunning:
@@ -73,41 +68,15 @@ hal::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
   if (!encode_period(cfg.period_us, pv, pe))
     return hal::Status::error(hal::Reason::kInvalidArgument);
   cfg_ = cfg;
+  period_value_ = pv;
+  period_exponent_ = pe;
   for (std::size_t a = 0; a < hal::kAxes; ++a) {
     const AxisConfig& ax = cfg_.axes[a];
     sup_[a].configure(ax.node, cfg_.heartbeat_timeout_us, cfg_.max_missed_tpdo);
     sdo_[a] = fi::SdoClient(cfg_.sdo_timeout_us);
     seq_[a] = fi::SdoSequencer(cfg_.sdo_timeout_us);
-    fi::CspSetup s;
-    s.heartbeat_ms = cfg_.heartbeat_ms;
-    s.period_value = pv;
-    s.period_exponent = pe;
-    s.following_error_window = cfg_.following_error_window;
-    if (cfg_.master_heartbeat_ms != 0) {
-      s.master_node = cfg_.master_node;
-      s.master_heartbeat_timeout_ms = consumer_time_ms(cfg_);
-    }
-    limit_counts(ax, s.limit_min, s.limit_max);
-    fi::SdoStep* p = plan_[a].data();
-    std::size_t n = fi::build_csp_setup(ax.node, s, p, kPlanCap);
-    // Read every configured value back (the plan's writes are confirmed, but a
-    // drive may clamp or ignore a value and still confirm).
-    auto r = [&](std::uint16_t i, std::uint8_t sub, std::uint32_t mask, std::uint32_t want) {
-      p[n++] = fi::SdoStep{false, i, sub, 0, 0, mask, want};
-    };
-    r(fi::od::kProducerHeartbeat, 0, 0xFFFF, cfg_.heartbeat_ms);
-    r(fi::od::kConsumerHeartbeat, 1, 0xFFFFFFFFu,
-      cfg_.master_heartbeat_ms != 0
-          ? (static_cast<std::uint32_t>(cfg_.master_node) << 16) | consumer_time_ms(cfg_)
-          : 0u);
-    r(fi::od::kInterpolationPeriod, 1, 0xFF, pv);
-    r(fi::od::kInterpolationPeriod, 2, 0xFF, static_cast<std::uint8_t>(pe));
-    r(fi::od::kFollowingErrorWindow, 0, 0xFFFFFFFFu, cfg_.following_error_window);
-    r(fi::od::kSoftwareLimits, 1, 0xFFFFFFFFu, static_cast<std::uint32_t>(s.limit_min));
-    r(fi::od::kSoftwareLimits, 2, 0xFFFFFFFFu, static_cast<std::uint32_t>(s.limit_max));
-    r(fi::od::kRpdoComm, 2, 0xFF, 1);
-    r(fi::od::kTpdoComm, 2, 0xFF, 1);
-    plan_len_[a] = n;
+    pdo_reader_[a] = fi::PdoReader(cfg_.sdo_timeout_us);
+    rx_layout_[a] = fi::default_rpdo1(ax.node);  // until the start-up reads the mapping back
   }
   configured_ = true;
   return hal::Status::ok();
@@ -132,9 +101,10 @@ void CanMaster::on_frame(const fi::CanFrame& f, std::uint64_t now_us) noexcept {
   }
   const fi::FrameClass c = fi::classify(f);
   const int a = axis_of(c.node);
+  const bool feedback = c.kind == fi::FrameKind::kTpdo && a >= 0 &&
+                        f.id == sup_[static_cast<std::size_t>(a)].feedback_layout().cob_id;
   const bool from_drive = c.kind == fi::FrameKind::kHeartbeat || c.kind == fi::FrameKind::kEmcy ||
-                          (c.kind == fi::FrameKind::kTpdo && c.pdo == 1) ||
-                          c.kind == fi::FrameKind::kSdoResponse;
+                          feedback || c.kind == fi::FrameKind::kSdoResponse;
   if (!from_drive || a < 0) {
     ++counters_.unknown_frames;
     return;
@@ -154,7 +124,7 @@ void CanMaster::on_frame(const fi::CanFrame& f, std::uint64_t now_us) noexcept {
       break;
     }
     case fi::FrameKind::kTpdo:
-      if (f.len != 6) ++counters_.malformed;
+      if (f.len != sup_[ax].feedback_layout().len) ++counters_.malformed;
       break;
     default:  // SDO response: kept for this step's transfer of that node
       if (f.len != 8) {
@@ -219,6 +189,9 @@ CanMaster::Phase CanMaster::step(std::uint64_t now_us, fi::Outbox& out) noexcept
     case Phase::kConfigure:
       step_configure(now_us, out);
       break;
+    case Phase::kMapping:
+      step_mapping(now_us, out);
+      break;
     case Phase::kEnable:
       step_enable(now_us, out);
       break;
@@ -240,6 +213,16 @@ void CanMaster::step_boot(std::uint64_t now_us, fi::Outbox& out) noexcept {
   for (std::size_t a = 0; a < hal::kAxes; ++a)
     if (!sup_[a].heartbeat().seen() && missing < 0) missing = static_cast<int>(a);
   if (missing < 0) {
+    // Configuration only in pre-operational (CiA 301 PDO rules; a drive still
+    // operational from an earlier run refuses re-mapping), then the probe.
+    for (std::size_t a = 0; a < hal::kAxes; ++a) {
+      fi::CanFrame f;
+      if (fi::encode_nmt({fi::NmtCommand::kEnterPreOperational, cfg_.axes[a].node}, f) ==
+          fi::Result::kOk)
+        out.push(f);
+      build_probe(a);
+    }
+    start_all(plan_, plan_len_);
     phase_ = Phase::kIdentity;
     return;
   }
@@ -261,81 +244,6 @@ void CanMaster::step_boot(std::uint64_t now_us, fi::Outbox& out) noexcept {
         out.push(f);
     }
   }
-}
-
-void CanMaster::step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept {
-  bool all = true;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
-    if (ident_step_[a] >= 4) continue;
-    all = false;
-    fi::SdoClient& c = sdo_[a];
-    if (sdo_rx_valid_[a]) c.on_frame(sdo_rx_[a]);
-    fi::CanFrame tx;
-    bool send = false;
-    c.on_tick(now_us, tx, send);
-    if (send) out.push(tx);
-    switch (c.state()) {
-      case fi::SdoClient::State::kIdle: {
-        const auto& id = kIdentity[ident_step_[a]];
-        if (c.read(cfg_.axes[a].node, id.index, id.sub, now_us, tx) == fi::Result::kOk)
-          out.push(tx);
-        break;
-      }
-      case fi::SdoClient::State::kBusy:
-        break;
-      case fi::SdoClient::State::kDone: {
-        std::uint32_t* dst[4] = {&ident_[a].device_type, &ident_[a].vendor_id,
-                                 &ident_[a].product_code, &ident_[a].revision};
-        *dst[ident_step_[a]] = c.value();
-        if (ident_step_[a] == 0 && (c.value() & 0xFFFFu) != fi::od::kDeviceProfile402) {
-          fail("start-up: 0x1000 is not a CiA 402 drive", a, hal::Reason::kProtocol);
-          return;
-        }
-        ++ident_step_[a];
-        c.reset();
-        break;
-      }
-      default:
-        fail("start-up: identity read (0x1000/0x1018) failed", a, hal::Reason::kProtocol);
-        return;
-    }
-  }
-  if (all) {
-    for (std::size_t a = 0; a < hal::kAxes; ++a)
-      seq_[a].start(cfg_.axes[a].node, plan_[a].data(), plan_len_[a]);
-    phase_ = Phase::kConfigure;
-    step_configure(now_us, out);
-  }
-}
-
-void CanMaster::step_configure(std::uint64_t now_us, fi::Outbox& out) noexcept {
-  bool running = false;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
-    fi::CanFrame tx;
-    bool send = false;
-    const auto s = seq_[a].step(sdo_rx_valid_[a] ? &sdo_rx_[a] : nullptr, now_us, tx, send);
-    if (send) out.push(tx);
-    if (s == fi::SdoSequencer::State::kFailed) {
-      const fi::SdoStep& st = plan_[a][seq_[a].failed_step()];
-      char what[96];
-      std::snprintf(what, sizeof what, "start-up: SDO %s 0x%04X:%u failed (abort 0x%08X)",
-                    st.write ? "write" : "read-back", static_cast<unsigned>(st.index),
-                    static_cast<unsigned>(st.sub), static_cast<unsigned>(seq_[a].abort_code()));
-      fail(what, a, hal::Reason::kProtocol);
-      return;
-    }
-    running |= s == fi::SdoSequencer::State::kRunning;
-  }
-  if (running) return;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
-    fi::CanFrame f;
-    if (fi::encode_nmt({fi::NmtCommand::kStart, cfg_.axes[a].node}, f) == fi::Result::kOk)
-      out.push(f);
-  }
-  sync(out);  // the first TPDOs carry the actual positions the enable starts from
-  phase_ = Phase::kEnable;
-  phase_start_us_ = now_us;
-  deadline_us_ = now_us + cfg_.enable_timeout_us;
 }
 
 void CanMaster::step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept {
@@ -373,7 +281,7 @@ void CanMaster::step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept {
       if (first_off < 0) first_off = static_cast<int>(a);
     }
     fi::CanFrame f;
-    if (fi::encode_rpdo1({cfg_.axes[a].node, cw, hold_[a]}, f) == fi::Result::kOk) out.push(f);
+    if (fi::encode_csp_rpdo(rx_layout_[a], cw, hold_[a], f) == fi::Result::kOk) out.push(f);
   }
   if (all) {
     for (auto& s : sup_) s.clear();  // a start-up EMCY that a reset cleared is history

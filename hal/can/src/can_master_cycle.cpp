@@ -33,7 +33,7 @@ void CanMaster::sync(fi::Outbox& out) noexcept {
 void CanMaster::queue_all(std::uint16_t controlword, fi::Outbox& out) noexcept {
   for (std::size_t a = 0; a < hal::kAxes; ++a) {
     fi::CanFrame f;
-    if (fi::encode_rpdo1({cfg_.axes[a].node, controlword, hold_[a]}, f) == fi::Result::kOk)
+    if (fi::encode_csp_rpdo(rx_layout_[a], controlword, hold_[a], f) == fi::Result::kOk)
       out.push(f);
   }
   sync(out);
@@ -132,7 +132,7 @@ hal::Status CanMaster::write_cycle(const hal::ArmCommand& cmd, fi::Outbox& out) 
   }
   for (std::size_t a = 0; a < hal::kAxes; ++a) {
     fi::CanFrame f;
-    if (fi::encode_rpdo1({cfg_.axes[a].node, fi::controlword::kEnableOperation, counts[a]}, f) ==
+    if (fi::encode_csp_rpdo(rx_layout_[a], fi::controlword::kEnableOperation, counts[a], f) ==
         fi::Result::kOk)
       out.push(f);
   }
@@ -187,7 +187,8 @@ void CanMaster::step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept {
       return;
     } else {
       for (std::size_t a = 0; a < hal::kAxes && pending < 0; ++a)
-        if (sdo_[a].state() != fi::SdoClient::State::kDone) pending = static_cast<int>(a);
+        if (interop_[a].consumer_heartbeat && sdo_[a].state() != fi::SdoClient::State::kDone)
+          pending = static_cast<int>(a);
     }
   }
   if (shutdown_stage_ == 3) {
@@ -232,6 +233,7 @@ bool CanMaster::step_consumer_off(std::uint64_t now_us, fi::Outbox& out) noexcep
     bool send = false;
     c.on_tick(now_us, tx, send);
     if (send) out.push(tx);
+    if (!interop_[a].consumer_heartbeat) continue;  // no 0x1016: nothing to switch off
     if (!consumer_off_sent_[a]) {
       consumer_off_sent_[a] = true;
       if (c.write(cfg_.axes[a].node, fi::od::kConsumerHeartbeat, 1, 0, 4, now_us, tx) ==

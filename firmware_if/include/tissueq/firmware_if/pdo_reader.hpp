@@ -46,9 +46,9 @@ class PdoReader {
   SdoClient client_;
   std::array<PdoInfo, 8> pdos_{};  // RPDO1..4, TPDO1..4
   std::uint8_t node_ = 0;
-  std::uint8_t pdo_ = 0;    // 0..7
-  bool mapping_ = false;    // reading the mapping object (else communication)
-  std::uint8_t sub_ = 1;    // sub-index being read
+  std::uint8_t pdo_ = 0;  // 0..7
+  bool mapping_ = false;  // reading the mapping object (else communication)
+  std::uint8_t sub_ = 1;  // sub-index being read
   State state_ = State::kIdle;
 };
 

@@ -7,11 +7,21 @@
 // Pure, noexcept, no allocation; the conversions are real-time safe.
 #include <array>
 #include <cstdint>
+#include <optional>
 
 #include "tissueq/hal/status.hpp"
 #include "tissueq/hal/types.hpp"
 
 namespace tissueq::hal_can {
+
+// Identity values a deployer may pin per axis (0x1018:1..3). Unset fields are
+// not compared; by default nothing is (CiA 301 makes 0x1018:2..4 optional and
+// masters that compare them by default refuse conformant drives).
+struct IdentityExpect {
+  std::optional<std::uint32_t> vendor_id;     // 0x1018:1
+  std::optional<std::uint32_t> product_code;  // 0x1018:2 (must then exist)
+  std::optional<std::uint32_t> revision;      // 0x1018:3 (must then exist)
+};
 
 struct AxisConfig {
   std::uint8_t node = 0;           // CANopen node id 1..127
@@ -20,6 +30,7 @@ struct AxisConfig {
   std::int32_t offset_counts = 0;  // drive counts at 0 m
   double min_m = -0.05;            // travel of the axis in the base frame, metres
   double max_m = 0.05;             //   (min_m < max_m); also written to 0x607D
+  IdentityExpect expect{};         // start-up refuses a drive whose identity differs
 };
 
 struct CanArmConfig {
@@ -48,12 +59,21 @@ struct CanArmConfig {
   // the arm). master_heartbeat_ms = 0: off (no heartbeat, 0x1016:1 = 0).
   // 0x7F: the highest node id, clear of the drives' ids (which start at 1).
   std::uint8_t master_node = 0x7F;
-  std::uint16_t master_heartbeat_ms = 10;          // producer period
+  std::uint16_t master_heartbeat_ms = 10;  // producer period
   // The drives' consumer time, ms; 0 (default): the same as the master's own
   // heartbeat_timeout_us (rounded up to ms): both sides then tolerate the same
   // silence of the other, and a configuration made for a slow bus or host
   // (larger heartbeat timeout) is tolerant in both directions.
   std::uint16_t master_heartbeat_timeout_ms = 0;
+  // A drive without 0x60C2 (interpolation time period; optional in CiA 402)
+  // interpolates over the SYNC period alone. false: such a drive is refused at
+  // start-up, naming this field; true: accepted, said in interop_text().
+  bool allow_sync_only = false;
+  // true: every drive must supervise the master's heartbeat (0x1016 consumer),
+  // a drive without 0x1016 is refused at start-up. false (default): such a
+  // drive runs without it (said in interop_text()); it then keeps its last
+  // target if the controller dies, until its own fault handling acts.
+  bool require_drive_supervision = false;
 };
 
 // The consumer time written to the drives' 0x1016:1, ms: master_heartbeat_timeout_ms,

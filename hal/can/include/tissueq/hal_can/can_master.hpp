@@ -22,6 +22,8 @@
 #include "tissueq/firmware_if/axis_supervisor.hpp"
 #include "tissueq/firmware_if/drive.hpp"  // Outbox
 #include "tissueq/firmware_if/master.hpp"
+#include "tissueq/firmware_if/pdo_layout.hpp"
+#include "tissueq/firmware_if/pdo_reader.hpp"
 #include "tissueq/hal/status.hpp"
 #include "tissueq/hal/types.hpp"
 #include "tissueq/hal_can/axis_config.hpp"
@@ -30,12 +32,30 @@ namespace tissueq::hal_can {
 
 namespace fi = tissueq::firmware_if;
 
-// Identity read from 0x1000 and 0x1018:1..3 at start-up.
+// Identity read from 0x1000 and 0x1018:1..4 at start-up (2..4 are optional in
+// CiA 301: has_* says whether the drive has them).
 struct DriveIdentity {
   std::uint32_t device_type = 0;
   std::uint32_t vendor_id = 0;
   std::uint32_t product_code = 0;
   std::uint32_t revision = 0;
+  std::uint32_t serial = 0;
+  bool has_product_code = false;
+  bool has_revision = false;
+  bool has_serial = false;
+};
+
+// What start-up found out about a drive's optional objects and PDOs.
+struct DriveInterop {
+  bool consumer_heartbeat = false;    // 0x1016: the drive supervises the master
+  bool interpolation_period = false;  // 0x60C2 (else SYNC only)
+  std::int8_t period_exponent = 0;    //   0x60C2:2 in force
+  bool modes_object = false;          // 0x6502
+  std::uint32_t supported_modes = 0;
+  bool sync_period = false;                           // 0x1006 present (written = period)
+  std::uint8_t rpdo = 0, tpdo = 0;                    // the PDO numbers the cycle uses
+  bool rpdo_remapped = false, tpdo_remapped = false;  // false: used as mapped
+  std::uint32_t remap_refusal = 0;                    // abort of the first refused remap write
 };
 
 // The first fault seen (latched until a new start-up).
@@ -64,6 +84,7 @@ class CanMaster {
     kWaitBoot,   // waiting for every node's boot-up or heartbeat
     kIdentity,   // reading 0x1000, 0x1018:1..3
     kConfigure,  // SDO plan (CSP, PDO mapping, heartbeat, period, window, limits, read-back)
+    kMapping,    // PDO set read back, the cycle's PDOs chosen, their type / enable set
     kEnable,     // NMT start sent; CiA 402 enable with target = actual
     kRunning,    // every axis Operation enabled; cycle calls allowed
     kFailSafe,   // a fault was seen: quick stop commanded, holding
@@ -71,7 +92,7 @@ class CanMaster {
     kOff,        // shutdown acknowledged by every drive
     kFailed,     // start-up or shutdown failed; failure_text() says why
   };
-  static constexpr std::size_t kPlanCap = fi::kCspSetupSteps + 9;
+  static constexpr std::size_t kPlanCap = 48;
 
   // ok, or error(kInvalidArgument) (see validate()). Resets everything.
   hal::Status configure(const CanArmConfig& cfg) noexcept;
@@ -115,8 +136,22 @@ class CanMaster {
   const BusCounters& counters() const noexcept { return counters_; }
   BusCounters& counters() noexcept { return counters_; }
   const DriveIdentity& identity(std::size_t axis) const noexcept { return ident_[axis]; }
+  const DriveInterop& interop(std::size_t axis) const noexcept { return interop_[axis]; }
+  // The cycle's PDO layouts of an axis (as read back from the drive).
+  const fi::PdoLayout& command_layout(std::size_t axis) const noexcept { return rx_layout_[axis]; }
+  const fi::PdoLayout& feedback_layout(std::size_t axis) const noexcept {
+    return sup_[axis].feedback_layout();
+  }
+  // One status line about an axis after start-up (identity values, PDOs used,
+  // optional objects absent and what that means), e.g. "node 1: vendor
+  // 0x00000000 product - revision -; RPDO1 re-mapped, TPDO1 re-mapped; no
+  // 0x1016: this drive does not supervise the master's heartbeat; no 0x60C2:
+  // SYNC period only". Not real-time (snprintf); never allocates.
+  void describe_interop(std::size_t axis, char* buf, std::size_t n) const noexcept;
   const fi::AxisSupervisor& supervisor(std::size_t axis) const noexcept { return sup_[axis]; }
-  // One line naming the failed phase, drive id, state and last EMCY; "" if none.
+  // One line naming the failed phase, the node, the object as index:sub, the
+  // SDO abort code with its CiA 301 meaning, what to change (a config field or
+  // a drive setting), then the drive's state and last EMCY; "" if none.
   const char* failure_text() const noexcept { return failure_; }
   // Why kFailed: kTimeout (boot-up, enable, shutdown acks), kProtocol (identity,
   // SDO plan or read-back), kDeviceFault (stays in fault), kNotConfigured.
@@ -130,6 +165,22 @@ class CanMaster {
   void step_boot(std::uint64_t now_us, fi::Outbox& out) noexcept;
   void step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept;
   void step_configure(std::uint64_t now_us, fi::Outbox& out) noexcept;
+  void step_mapping(std::uint64_t now_us, fi::Outbox& out) noexcept;
+  bool step_finish(std::uint64_t now_us, fi::Outbox& out) noexcept;  // true: all done
+  void build_probe(std::size_t a) noexcept;
+  bool take_probe(std::size_t a) noexcept;  // false: refused (fail() called)
+  void build_plan(std::size_t a) noexcept;
+  bool choose_pdos(std::size_t a) noexcept;  // false: fail() called
+  void build_finish(std::size_t a, const fi::PdoInfo& rx, const fi::PdoInfo& tx) noexcept;
+  void start_all(const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes>& plans,
+                 const std::array<std::size_t, hal::kAxes>& lens) noexcept;
+  // A failed SDO step: node, object, abort code and text, phase, what to change.
+  void fail_sdo(const char* phase, std::size_t a, const fi::SdoStep& st,
+                const fi::SdoSequencer& seq) noexcept;
+  void fail_sdo_code(const char* phase, std::size_t a, const fi::SdoStep& st, std::uint32_t code,
+                     bool mismatch, std::uint32_t got = 0) noexcept;
+  void fail_object(const char* phase, std::size_t a, std::uint16_t index, std::uint8_t sub,
+                   const char* what, const char* change) noexcept;
   void step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept;
   void step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept;
   bool step_consumer_off(std::uint64_t now_us, fi::Outbox& out) noexcept;  // true: all done
@@ -150,8 +201,16 @@ class CanMaster {
   std::array<fi::SdoSequencer, hal::kAxes> seq_;
   std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes> plan_{};
   std::array<std::size_t, hal::kAxes> plan_len_{};
-  std::array<std::uint8_t, hal::kAxes> ident_step_{};
+  std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes> finish_{};
+  std::array<std::size_t, hal::kAxes> finish_len_{};
+  std::array<fi::PdoReader, hal::kAxes> pdo_reader_;
+  bool finishing_ = false;  // kMapping: the finish plans run
+  std::uint8_t period_value_ = 0;
+  std::int8_t period_exponent_ = 0;
+  std::array<std::uint8_t, hal::kAxes> period_values_{};  // 0x60C2:1 per drive
   std::array<DriveIdentity, hal::kAxes> ident_{};
+  std::array<DriveInterop, hal::kAxes> interop_{};
+  std::array<fi::PdoLayout, hal::kAxes> rx_layout_{};
   std::array<fi::EnableSequencer, hal::kAxes> en_{};
   std::array<std::uint32_t, hal::kAxes> reset_cycles_{};  // cycles since the fault reset
   std::array<bool, hal::kAxes> reset_used_{};
@@ -169,7 +228,7 @@ class CanMaster {
   FaultRecord fault_{};
   BusCounters counters_{};
   hal::Reason failure_reason_ = hal::Reason::kNone;
-  char failure_[160] = {};
+  char failure_[512] = {};
 };
 
 const char* to_string(CanMaster::Phase p) noexcept;

@@ -1,0 +1,273 @@
+// CanMaster start-up after the boot-up: identity and probe of the optional
+// objects, the SDO configuration plan, the PDO set read back and the cycle's
+// PDOs chosen (docs/hal_can.md "Drive personalities and interop").
+#include <cstdio>
+
+#include "tissueq/hal_can/can_master.hpp"
+
+namespace tissueq::hal_can {
+
+namespace {
+namespace od = fi::od;
+namespace flag = fi::step_flag;
+constexpr std::uint8_t kOpt = flag::kOptional;
+constexpr std::uint8_t kRefOk = flag::kRefusalOk;
+
+// The probe plan (identity first: its failures name the identity objects).
+enum Probe : std::uint8_t {
+  kPDeviceType,
+  kPVendor,
+  kPProduct,
+  kPRevision,
+  kPSerial,
+  kPModes,
+  kPConsumer,
+  kPExponentWrite,
+  kPExponent,
+  kPSyncPeriod,
+  kProbeSteps
+};
+
+fi::SdoStep rd(std::uint16_t i, std::uint8_t s, std::uint8_t flags = 0) noexcept {
+  return fi::SdoStep{false, i, s, 0, 0, 0, 0, flags, 0};
+}
+fi::SdoStep wr(std::uint16_t i, std::uint8_t s, std::uint8_t size, std::uint32_t v,
+               std::uint8_t flags = 0, std::uint8_t group = 0) noexcept {
+  return fi::SdoStep{true, i, s, size, v, 0, 0, flags, group};
+}
+fi::SdoStep check(std::uint16_t i, std::uint8_t s, std::uint32_t mask, std::uint32_t want,
+                  std::uint8_t flags = 0) noexcept {
+  return fi::SdoStep{false, i, s, 0, 0, mask, want, flags, 0};
+}
+bool done(const fi::SdoSequencer& q, std::size_t i) noexcept {
+  return q.outcome(i) == fi::StepOutcome::kDone;
+}
+}  // namespace
+
+void CanMaster::start_all(const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes>& plans,
+                          const std::array<std::size_t, hal::kAxes>& lens) noexcept {
+  for (std::size_t a = 0; a < hal::kAxes; ++a)
+    seq_[a].start(cfg_.axes[a].node, plans[a].data(), lens[a]);
+}
+
+void CanMaster::build_probe(std::size_t a) noexcept {
+  fi::SdoStep* p = plan_[a].data();
+  p[kPDeviceType] = check(od::kDeviceType, 0, 0xFFFF, od::kDeviceProfile402);
+  p[kPVendor] = rd(od::kIdentity, 1);  // CiA 301 mandatory
+  p[kPProduct] = rd(od::kIdentity, 2, kOpt);
+  p[kPRevision] = rd(od::kIdentity, 3, kOpt);
+  p[kPSerial] = rd(od::kIdentity, 4, kOpt);
+  p[kPModes] = rd(od::kSupportedModes, 0, kOpt);
+  p[kPConsumer] = rd(od::kConsumerHeartbeat, 0, kOpt);
+  // The exponent first: a drive with a fixed one (ms units) refuses the write
+  // and the read-back says which exponent 0x60C2:1 must be given in.
+  p[kPExponentWrite] = wr(od::kInterpolationPeriod, 2, 1,
+                          static_cast<std::uint8_t>(period_exponent_), kOpt | kRefOk);
+  p[kPExponent] = rd(od::kInterpolationPeriod, 2, kOpt);
+  p[kPSyncPeriod] = rd(od::kSyncPeriod, 0, kOpt);
+  plan_len_[a] = kProbeSteps;
+}
+
+void CanMaster::step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  bool running = false;
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    fi::CanFrame tx;
+    bool send = false;
+    const auto s = seq_[a].step(sdo_rx_valid_[a] ? &sdo_rx_[a] : nullptr, now_us, tx, send);
+    if (send) out.push(tx);
+    if (s == fi::SdoSequencer::State::kFailed) {
+      fail_sdo("identity", a, plan_[a][seq_[a].failed_step()], seq_[a]);
+      return;
+    }
+    running |= s == fi::SdoSequencer::State::kRunning;
+  }
+  if (running) return;
+  for (std::size_t a = 0; a < hal::kAxes; ++a)
+    if (!take_probe(a)) return;
+  for (std::size_t a = 0; a < hal::kAxes; ++a) build_plan(a);
+  start_all(plan_, plan_len_);
+  phase_ = Phase::kConfigure;
+  step_configure(now_us, out);
+}
+
+// The probe's answers: identity (compared only where the config asks), CSP
+// support, heartbeat consumer, interpolation period. false: refused.
+bool CanMaster::take_probe(std::size_t a) noexcept {
+  const fi::SdoSequencer& q = seq_[a];
+  DriveIdentity& id = ident_[a];
+  DriveInterop& io = interop_[a];
+  id.device_type = q.value(kPDeviceType);
+  id.vendor_id = q.value(kPVendor);
+  id.has_product_code = done(q, kPProduct);
+  id.has_revision = done(q, kPRevision);
+  id.has_serial = done(q, kPSerial);
+  id.product_code = id.has_product_code ? q.value(kPProduct) : 0;
+  id.revision = id.has_revision ? q.value(kPRevision) : 0;
+  id.serial = id.has_serial ? q.value(kPSerial) : 0;
+  io.modes_object = done(q, kPModes);
+  io.supported_modes = io.modes_object ? q.value(kPModes) : 0;
+  io.consumer_heartbeat = done(q, kPConsumer);
+  io.interpolation_period = done(q, kPExponent);
+  io.period_exponent = static_cast<std::int8_t>(q.value(kPExponent) & 0xFF);
+  io.sync_period = done(q, kPSyncPeriod);
+  const IdentityExpect& e = cfg_.axes[a].expect;
+  char what[200];
+  char change[160];
+  const struct {
+    const std::optional<std::uint32_t>& want;
+    bool has;
+    std::uint32_t got;
+    std::uint8_t sub;
+    const char* field;
+  } pins[3] = {{e.vendor_id, true, id.vendor_id, 1, "vendor_id"},
+               {e.product_code, id.has_product_code, id.product_code, 2, "product_code"},
+               {e.revision, id.has_revision, id.revision, 3, "revision"}};
+  for (const auto& p : pins) {
+    if (!p.want || (p.has && p.got == *p.want)) continue;
+    if (p.has)
+      std::snprintf(what, sizeof what, "= 0x%08X, expected 0x%08X", static_cast<unsigned>(p.got),
+                    static_cast<unsigned>(*p.want));
+    else
+      std::snprintf(what, sizeof what, "absent (the drive has no such identity entry)");
+    std::snprintf(change, sizeof change, "arm.axes[%zu].expect.%s (or the drive on node %u)", a,
+                  p.field, static_cast<unsigned>(cfg_.axes[a].node));
+    fail_object("identity", a, od::kIdentity, p.sub, what, change);
+    return false;
+  }
+  if (io.modes_object && (io.supported_modes & od::kModeBitCsp) == 0) {
+    std::snprintf(what, sizeof what,
+                  "= 0x%08X has no CSP bit (bit 7): the drive cannot run cyclic synchronous "
+                  "position mode (0x6060 = 8)",
+                  static_cast<unsigned>(io.supported_modes));
+    std::snprintf(change, sizeof change,
+                  "a drive or firmware with CSP for arm.axes[%zu] (tissueq runs CiA 402 axes in "
+                  "CSP only)",
+                  a);
+    fail_object("identity", a, od::kSupportedModes, 0, what, change);
+    return false;
+  }
+  if (!io.consumer_heartbeat && cfg_.require_drive_supervision) {
+    fail_object("identity", a, od::kConsumerHeartbeat, 0,
+                "absent: the drive cannot supervise the master's heartbeat",
+                "arm.require_drive_supervision: false (the drive then runs unsupervised), or a "
+                "drive with 0x1016");
+    return false;
+  }
+  if (!io.interpolation_period && !cfg_.allow_sync_only) {
+    fail_object("identity", a, od::kInterpolationPeriod, 2,
+                "absent: the drive has no interpolation time period",
+                "arm.allow_sync_only: true (the drive interpolates over the SYNC period), or a "
+                "drive with 0x60C2");
+    return false;
+  }
+  if (io.interpolation_period) {
+    // The period as value x 10^exponent s in the exponent the drive keeps.
+    std::uint64_t v = cfg_.period_us;
+    int ex = io.period_exponent + 6;
+    for (; ex > 0 && v % 10 == 0; --ex) v /= 10;
+    for (; ex < 0 && v <= 255; ++ex) v *= 10;
+    if (ex != 0 || v == 0 || v > 255) {
+      std::snprintf(what, sizeof what,
+                    "= %d is fixed: a period of %u us is no whole value x 10^%d s in 1..255",
+                    io.period_exponent, static_cast<unsigned>(cfg_.period_us), io.period_exponent);
+      fail_object("identity", a, od::kInterpolationPeriod, 2, what,
+                  "arm.period_us to a period the drive's unit expresses");
+      return false;
+    }
+    period_values_[a] = static_cast<std::uint8_t>(v);
+  }
+  return true;
+}
+
+// The SDO configuration plan, from what the probe found: PDO1 re-mapping per
+// CiA 301 (disable, sub 0 = 0, entries, sub 0 = 2, type 1, enable; a refused
+// write ends that PDO's group: its mapping is then used as the drive has it),
+// heartbeat, guarding off, CSP, period, window, limits, then the read-backs.
+void CanMaster::build_plan(std::size_t a) noexcept {
+  const std::uint8_t node = cfg_.axes[a].node;
+  const DriveInterop& io = interop_[a];
+  fi::SdoStep* p = plan_[a].data();
+  std::size_t n = 0;
+  struct PdoPlan {
+    std::uint16_t comm, map;
+    std::uint32_t cob, e1, e2;
+  };
+  const PdoPlan pdos[2] = {
+      {od::kRpdoComm, od::kRpdoMapping, fi::cob::kRpdo1 + node,
+       od::map_entry(od::kControlword, 0, 16), od::map_entry(od::kTargetPosition, 0, 32)},
+      {od::kTpdoComm, od::kTpdoMapping, fi::cob::kTpdo1 + node,
+       od::map_entry(od::kStatusword, 0, 16), od::map_entry(od::kPositionActual, 0, 32)}};
+  std::uint8_t group = 1;
+  for (const PdoPlan& q : pdos) {
+    p[n++] = wr(q.comm, 1, 4, od::kPdoInvalid | q.cob, kRefOk, group);  // disable
+    p[n++] = wr(q.map, 0, 1, 0, kRefOk, group);                         // mapping off
+    p[n++] = wr(q.map, 1, 4, q.e1, kRefOk, group);
+    p[n++] = wr(q.map, 2, 4, q.e2, kRefOk, group);
+    p[n++] = wr(q.map, 0, 1, 2, kRefOk, group);       // mapping on, 2 entries
+    p[n++] = wr(q.comm, 2, 1, 1, kRefOk, group);      // transmission type 1: every SYNC
+    p[n++] = wr(q.comm, 1, 4, q.cob, kRefOk, group);  // enable
+    ++group;
+  }
+  std::int32_t lo = 0, hi = 0;
+  limit_counts(cfg_.axes[a], lo, hi);
+  const bool master_hb = cfg_.master_heartbeat_ms != 0;
+  const std::uint32_t consumer =
+      master_hb ? (static_cast<std::uint32_t>(cfg_.master_node) << 16) | consumer_time_ms(cfg_)
+                : 0u;
+  p[n++] = wr(od::kProducerHeartbeat, 0, 2, cfg_.heartbeat_ms);
+  if (io.consumer_heartbeat) p[n++] = wr(od::kConsumerHeartbeat, 1, 4, consumer);
+  p[n++] = wr(od::kGuardTime, 0, 2, 0, kOpt);  // heartbeat, not guarding
+  p[n++] = wr(od::kLifeTimeFactor, 0, 1, 0, kOpt);
+  p[n++] = wr(od::kModesOfOperation, 0, 1, static_cast<std::uint8_t>(od::kModeCsp));
+  p[n++] = check(od::kModesDisplay, 0, 0xFF, static_cast<std::uint8_t>(od::kModeCsp));
+  if (io.interpolation_period) p[n++] = wr(od::kInterpolationPeriod, 1, 1, period_values_[a]);
+  if (io.sync_period) p[n++] = wr(od::kSyncPeriod, 0, 4, cfg_.period_us);
+  p[n++] = wr(od::kFollowingErrorWindow, 0, 4, cfg_.following_error_window, kOpt);
+  p[n++] = wr(od::kSoftwareLimits, 1, 4, static_cast<std::uint32_t>(lo), kOpt);
+  p[n++] = wr(od::kSoftwareLimits, 2, 4, static_cast<std::uint32_t>(hi), kOpt);
+  // Read every configured value back (a drive may clamp or ignore a value and
+  // still confirm the write).
+  p[n++] = check(od::kProducerHeartbeat, 0, 0xFFFF, cfg_.heartbeat_ms);
+  if (io.consumer_heartbeat) p[n++] = check(od::kConsumerHeartbeat, 1, 0xFFFFFFFFu, consumer);
+  if (io.interpolation_period) {
+    p[n++] = check(od::kInterpolationPeriod, 1, 0xFF, period_values_[a]);
+    p[n++] =
+        check(od::kInterpolationPeriod, 2, 0xFF, static_cast<std::uint8_t>(io.period_exponent));
+  }
+  if (io.sync_period) p[n++] = check(od::kSyncPeriod, 0, 0xFFFFFFFFu, cfg_.period_us);
+  p[n++] = check(od::kFollowingErrorWindow, 0, 0xFFFFFFFFu, cfg_.following_error_window, kOpt);
+  p[n++] = check(od::kSoftwareLimits, 1, 0xFFFFFFFFu, static_cast<std::uint32_t>(lo), kOpt);
+  p[n++] = check(od::kSoftwareLimits, 2, 0xFFFFFFFFu, static_cast<std::uint32_t>(hi), kOpt);
+  plan_len_[a] = n;
+}
+
+void CanMaster::step_configure(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  bool running = false;
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    fi::CanFrame tx;
+    bool send = false;
+    const auto s = seq_[a].step(sdo_rx_valid_[a] ? &sdo_rx_[a] : nullptr, now_us, tx, send);
+    if (send) out.push(tx);
+    if (s == fi::SdoSequencer::State::kFailed) {
+      fail_sdo("configure", a, plan_[a][seq_[a].failed_step()], seq_[a]);
+      return;
+    }
+    running |= s == fi::SdoSequencer::State::kRunning;
+  }
+  if (running) return;
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    // Which PDO1 re-mapping went through (all 7 steps of its group done).
+    const fi::SdoSequencer& q = seq_[a];
+    DriveInterop& io = interop_[a];
+    io.rpdo_remapped = done(q, 6);
+    io.tpdo_remapped = done(q, 13);
+    for (std::size_t i = 0; i < 14 && io.remap_refusal == 0; ++i)
+      if (q.outcome(i) == fi::StepOutcome::kRefused) io.remap_refusal = q.value(i);
+    pdo_reader_[a].start(cfg_.axes[a].node);
+  }
+  finishing_ = false;
+  phase_ = Phase::kMapping;
+  step_mapping(now_us, out);
+}
+
+}  // namespace tissueq::hal_can
