@@ -1,6 +1,7 @@
 tissueq_test(test_hal_can
   SOURCES test_axis_config.cpp test_can_master.cpp test_can_master_faults.cpp
-          test_can_master_heartbeat.cpp
+          test_can_master_heartbeat.cpp test_can_master_interop.cpp
+          test_can_master_refusals.cpp
   DEPS tissueq::hal_can tissueq::firmware_if tissueq_alloc_guard)
 tissueq_test(test_hal_can_log
   SOURCES test_can_log.cpp

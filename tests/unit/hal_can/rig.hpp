@@ -20,9 +20,18 @@ struct Rig {
   CanArmConfig cfg;
   std::function<void()> each_period;  // test hook (fault injection)
 
-  explicit Rig(std::array<std::int32_t, 4> initial = {1000, -2000, 3000, 0})
-      : drives{fi::Drive{{1, initial[0]}}, fi::Drive{{2, initial[1]}}, fi::Drive{{3, initial[2]}},
-               fi::Drive{{4, initial[3]}}} {
+  static fi::DriveConfig drive(std::uint8_t node, std::int32_t pos, fi::Personality p) {
+    fi::DriveConfig c;
+    c.node = node;
+    c.initial_position = pos;
+    c.personality = p;
+    return c;
+  }
+  explicit Rig(std::array<std::int32_t, 4> initial = {1000, -2000, 3000, 0},
+               std::array<fi::Personality, 4> p = {fi::Personality::kFull, fi::Personality::kFull,
+                                                   fi::Personality::kFull, fi::Personality::kFull})
+      : drives{fi::Drive{drive(1, initial[0], p[0])}, fi::Drive{drive(2, initial[1], p[1])},
+               fi::Drive{drive(3, initial[2], p[2])}, fi::Drive{drive(4, initial[3], p[3])}} {
     bus.rx.reserve(4096);
     for (auto& d : drives) bus.drives.push_back(&d);
   }
@@ -61,8 +70,11 @@ struct Rig {
     m.begin_shutdown(bus.now_us);
     return run(max_periods, CanMaster::Phase::kOff);
   }
+  int periods = 0;  // periods the last startup() / shutdown() / run() took
   CanMaster::Phase run(int max_periods, CanMaster::Phase goal) {
+    periods = 0;
     for (int i = 0; i < max_periods; ++i) {
+      ++periods;
       if (each_period) each_period();
       feed();
       fi::Outbox o;
