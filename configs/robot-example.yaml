@@ -39,6 +39,13 @@ arm:
   master_node: 127               # 1..127, not a drive's id
   master_heartbeat_ms: 10        # 0 turns the master's heartbeat off
   master_heartbeat_timeout_ms: 0 # the drives' consumer time; 0: same as heartbeat_timeout_us
+  # Drives differ (docs/hal_can.md "Drive personalities and interop"):
+  # allow_sync_only: a drive without 0x60C2 (interpolation time period) runs on
+  #   the SYNC period alone; false refuses it at start-up, naming this field.
+  # require_drive_supervision: true refuses a drive without 0x1016 (it could not
+  #   stop itself when this PC dies); false runs it and says so at start-up.
+  allow_sync_only: false
+  require_drive_supervision: false
   # One entry per axis, in this order: grasper 1 x, grasper 1 y, grasper 2 x,
   # grasper 2 y (robot base frame, metres). For each:
   #   node           CANopen node id (1..127)
@@ -46,6 +53,9 @@ arm:
   #   sign           +1 or -1: the drive's positive direction vs. the base-frame axis
   #   offset_counts  drive counts at 0 m:  counts = offset_counts + sign * metres * counts_per_m
   #   min_m, max_m   travel of the axis (also written to the drive, 0x607D)
+  #   expect         optional {vendor_id, product_code, revision} (0x1018:1..3,
+  #                  decimal or 0x hex): start-up refuses another drive; fields
+  #                  left out, and the whole map by default, are not compared
   # The graspers must stand at the scene's rest points (the grasped nodes'
   # positions) when the run starts: an episode refuses to start when an arm is
   # farther than the safety stretch cap (16 mm) from them.

@@ -24,6 +24,9 @@ arm:
   boot_timeout_us: 20000000
   enable_timeout_us: 5000000
   shutdown_timeout_us: 5000000
+  # The emulator's minimal and write-only-mode personalities have no 0x60C2
+  # (tissueq-drive-emu --profile, docs/hal_can.md): they run on the SYNC period.
+  allow_sync_only: true
   # The emulated drives boot at 0 counts; the offsets put 0 counts at the
   # graspers' rest points of scenes/c1.yaml (grasped nodes (9, 12) and
   # (15, 12) at 4 mm spacing: (36, 48) mm and (60, 48) mm), 1 count = 1 um.

@@ -45,7 +45,8 @@ void log_emcy(const fi::CanFrame& f, const std::vector<fi::Drive>& drives) {
 }
 
 int run(const std::string& iface, const std::vector<std::uint8_t>& nodes,
-        const std::map<std::uint8_t, fi::FaultPlan>& plans, const fi::DriveConfig& base,
+        const std::map<std::uint8_t, fi::FaultPlan>& plans,
+        const std::map<std::uint8_t, fi::Personality>& profiles, const fi::DriveConfig& base,
         double seconds) {
   fi::SocketCan bus;
   if (!bus.open(iface.c_str())) throw std::runtime_error("--iface " + iface + ": " + bus.error());
@@ -54,6 +55,7 @@ int run(const std::string& iface, const std::vector<std::uint8_t>& nodes,
   for (std::uint8_t n : nodes) {
     fi::DriveConfig c = base;
     c.node = n;
+    c.personality = profiles.at(n);
     drives.emplace_back(c);
     drives.back().set_faults(plans.at(n));
   }
@@ -73,8 +75,12 @@ int run(const std::string& iface, const std::vector<std::uint8_t>& nodes,
   const std::uint64_t start = fi::realtime_us();
   for (fi::Drive& d : drives) d.power_on(start, out);
   flush();
-  std::fprintf(stderr, "tissueq-drive-emu: %zu drive(s) on %s ready\n", drives.size(),
-               iface.c_str());
+  std::string who;
+  for (const fi::Drive& d : drives)
+    who += (who.empty() ? "" : ", ") + std::to_string(d.node()) + ":" +
+           fi::to_string(profiles.at(d.node()));
+  std::fprintf(stderr, "tissueq-drive-emu: %zu drive(s) on %s ready (%s)\n", drives.size(),
+               iface.c_str(), who.c_str());
   const std::uint64_t end = seconds > 0 ? start + static_cast<std::uint64_t>(seconds * 1e6) : 0;
   while (g_stop == 0) {
     std::uint64_t now = fi::realtime_us();
@@ -117,6 +123,7 @@ int main(int argc, char** argv) {
   std::string iface;
   std::string nodes_text = "1-4";
   std::vector<std::string> faults;
+  std::vector<std::string> profile_specs;
   fi::DriveConfig base;
   base.heartbeat_ms = 100;
   double seconds = 0;
@@ -126,6 +133,10 @@ int main(int argc, char** argv) {
                  "inject a fault (repeatable): heartbeat-stop:N, emcy:N:CODE[:SYNCS], "
                  "sdo-abort:N[:INDEX[:CODE]], drop-tpdo:N:K[:SYNCS], delay-tpdo:N:US, malformed:N, "
                  "fault-at-start:N:CODE");
+  app.add_option("--profile", profile_specs,
+                 "drive personality (repeatable): NAME for every node, or N:NAME[,N:NAME...]; "
+                 "names: " +
+                     tissueq::drive_emu::personality_names() + " (default full)");
   app.add_option("--heartbeat-ms", base.heartbeat_ms, "power-on heartbeat period 0x1017 (0 = off)")
       ->capture_default_str();
   app.add_option("--position", base.initial_position, "initial position, counts")
@@ -146,10 +157,13 @@ int main(int argc, char** argv) {
     std::map<std::uint8_t, fi::FaultPlan> plans;
     for (std::uint8_t n : nodes) plans[n] = fi::FaultPlan{};
     for (const std::string& s : faults) tissueq::drive_emu::apply_fault(s, plans);
+    std::map<std::uint8_t, fi::Personality> profiles;
+    for (std::uint8_t n : nodes) profiles[n] = fi::Personality::kFull;
+    for (const std::string& s : profile_specs) tissueq::drive_emu::apply_profile(s, profiles);
     if (base.max_speed == 0 || base.max_acceleration == 0) {
       throw UsageError("--max-speed/--max-accel: must be > 0");
     }
-    return run(iface, nodes, plans, base, seconds);
+    return run(iface, nodes, plans, profiles, base, seconds);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "tissueq-drive-emu: %s\n", e.what());
     return 2;

@@ -107,4 +107,37 @@ void apply_fault(const std::string& spec, std::map<std::uint8_t, firmware_if::Fa
   }
 }
 
+std::string personality_names() {
+  std::string s;
+  for (int i = 0; i < static_cast<int>(firmware_if::Personality::kCount); ++i) {
+    if (i != 0) s += ", ";
+    s += firmware_if::to_string(static_cast<firmware_if::Personality>(i));
+  }
+  return s;
+}
+
+void apply_profile(const std::string& spec,
+                   std::map<std::uint8_t, firmware_if::Personality>& profiles) {
+  const std::string what = "--profile " + spec;
+  auto personality = [&](const std::string& name) {
+    firmware_if::Personality p{};
+    if (!firmware_if::parse_personality(name.c_str(), p))
+      throw UsageError(what + ": unknown personality '" + name + "' (" + personality_names() + ")");
+    return p;
+  };
+  if (spec.find(':') == std::string::npos) {
+    const firmware_if::Personality p = personality(spec);
+    for (auto& [node, q] : profiles) q = p;
+    return;
+  }
+  for (const std::string& part : split(spec, ',')) {
+    const auto colon = part.find(':');
+    if (colon == std::string::npos)
+      throw UsageError(what + ": expected N:NAME, got '" + part + "'");
+    const std::uint8_t node = node_id(part.substr(0, colon), what);
+    if (profiles.find(node) == profiles.end()) throw UsageError(what + ": node is not in --nodes");
+    profiles[node] = personality(part.substr(colon + 1));
+  }
+}
+
 }  // namespace tissueq::drive_emu

@@ -27,4 +27,16 @@ std::vector<std::uint8_t> parse_nodes(const std::string& text);
 //   malformed:N                 TPDO1 cut to 3 bytes, heartbeats 2 bytes long
 void apply_fault(const std::string& spec, std::map<std::uint8_t, firmware_if::FaultPlan>& plans);
 
+// One --profile spec applied to the personalities of the nodes in `profiles`
+// (every node of --nodes is a key; default full):
+//   NAME                  every node gets personality NAME
+//   N:NAME[,N:NAME...]    node N gets NAME (e.g. 1:minimal,2:strict-remap)
+// NAME is one of firmware_if::to_string(Personality): full, minimal,
+// fixed-mapping, strict-remap, boots-in-fault, no-csp, heartbeat-at-boot,
+// write-only-mode, ms-period. Specs apply in order (later ones win).
+void apply_profile(const std::string& spec,
+                   std::map<std::uint8_t, firmware_if::Personality>& profiles);
+// "full, minimal, ..." (for help and error texts).
+std::string personality_names();
+
 }  // namespace tissueq::drive_emu

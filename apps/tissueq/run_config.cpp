@@ -132,7 +132,7 @@ constexpr std::int64_t kI32Min = std::numeric_limits<std::int32_t>::min();
 constexpr std::int64_t kI32Max = std::numeric_limits<std::int32_t>::max();
 
 void Parser::parse_axis(const YAML::Node& n, const std::string& f, hal_can::AxisConfig& ax) {
-  only_keys(n, f, {"node", "counts_per_m", "sign", "offset_counts", "min_m", "max_m"});
+  only_keys(n, f, {"node", "counts_per_m", "sign", "offset_counts", "min_m", "max_m", "expect"});
   ax.node =
       static_cast<std::uint8_t>(integer(child(n, "node", f + ".node", true), f + ".node", 1, 127));
   opt(n, "counts_per_m", f + ".counts_per_m", [&](const YAML::Node& v, const std::string& g) {
@@ -151,14 +151,40 @@ void Parser::parse_axis(const YAML::Node& n, const std::string& f, hal_can::Axis
   opt(n, "max_m", f + ".max_m",
       [&](const YAML::Node& v, const std::string& g) { ax.max_m = number(v, g); });
   if (ax.min_m >= ax.max_m) fail(n, f, "min_m must be below max_m");
+  // expect: {vendor_id, product_code, revision}, each optional: the identity
+  // the start-up compares (never by default).
+  opt(n, "expect", f + ".expect", [&](const YAML::Node& e, const std::string& g) {
+    if (!e.IsMap()) fail(e, g, "expected a map {vendor_id, product_code, revision}");
+    only_keys(e, g, {"vendor_id", "product_code", "revision"});
+    auto id = [&](const char* key, std::optional<std::uint32_t>& dst) {
+      opt(e, key, g + "." + key, [&](const YAML::Node& v, const std::string& h) {
+        // Decimal or 0x-hex (identity values are written in hex in EDS files).
+        const std::string t = v.IsScalar() ? v.Scalar() : "";
+        std::size_t used = 0;
+        unsigned long long x = 0;
+        try {
+          x = std::stoull(t, &used, 0);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (t.empty() || used != t.size() || t[0] == '-' || x > 0xFFFFFFFFull)
+          fail(v, h, "expected a 32-bit unsigned number (decimal or 0x hex), got '" + t + "'");
+        dst = static_cast<std::uint32_t>(x);
+      });
+    };
+    id("vendor_id", ax.expect.vendor_id);
+    id("product_code", ax.expect.product_code);
+    id("revision", ax.expect.revision);
+  });
 }
 
 void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
-  only_keys(n, "arm",
-            {"backend", "iface", "bitrate", "period_us", "heartbeat_ms", "heartbeat_timeout_us",
-             "max_missed_tpdo", "following_error_window", "sdo_timeout_us", "boot_timeout_us",
-             "enable_timeout_us", "shutdown_timeout_us", "master_node", "master_heartbeat_ms",
-             "master_heartbeat_timeout_ms", "axes"});
+  only_keys(
+      n, "arm",
+      {"backend", "iface", "bitrate", "period_us", "heartbeat_ms", "heartbeat_timeout_us",
+       "max_missed_tpdo", "following_error_window", "sdo_timeout_us", "boot_timeout_us",
+       "enable_timeout_us", "shutdown_timeout_us", "master_node", "master_heartbeat_ms",
+       "master_heartbeat_timeout_ms", "allow_sync_only", "require_drive_supervision", "axes"});
   const YAML::Node b = child(n, "backend", "arm.backend", true);
   const std::string kind = text(b, "arm.backend");
   if (kind == "sim") {
@@ -197,6 +223,12 @@ void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
   });
   u32("master_heartbeat_ms", 0, c.master_heartbeat_ms);
   u32("master_heartbeat_timeout_ms", 0, c.master_heartbeat_timeout_ms);
+  opt(n, "allow_sync_only", "arm.allow_sync_only",
+      [&](const YAML::Node& v, const std::string& g) { c.allow_sync_only = boolean(v, g); });
+  opt(n, "require_drive_supervision", "arm.require_drive_supervision",
+      [&](const YAML::Node& v, const std::string& g) {
+        c.require_drive_supervision = boolean(v, g);
+      });
   if (c.heartbeat_timeout_us <= static_cast<std::uint32_t>(c.heartbeat_ms) * 1000U)
     fail(child(n, "heartbeat_timeout_us", "arm.heartbeat_timeout_us", false).IsDefined()
              ? n["heartbeat_timeout_us"]

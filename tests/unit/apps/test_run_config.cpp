@@ -185,3 +185,30 @@ TEST(RunConfig, MissingFileIsOneLine) {
     EXPECT_STREQ(e.what(), "/nonexistent/run.yaml:0: (file): cannot be read");
   }
 }
+
+TEST(RunConfig, InteropFields) {
+  std::string t = kCanArm;
+  t.replace(t.find("{ node: 2 }"), 11,
+            "{ node: 2, expect: { vendor_id: 0x000000FB, product_code: 1234 } }");
+  t.replace(t.find("  axes:"), 7,
+            "  allow_sync_only: true\n  require_drive_supervision: true\n"
+            "  axes:");
+  const auto c = parse_run_config(t, "/cfg/ok.yaml");
+  EXPECT_TRUE(c.arm.can.allow_sync_only);
+  EXPECT_TRUE(c.arm.can.require_drive_supervision);
+  EXPECT_EQ(c.arm.can.axes[1].expect.vendor_id, 0xFBu);
+  EXPECT_EQ(c.arm.can.axes[1].expect.product_code, 1234u);
+  EXPECT_FALSE(c.arm.can.axes[1].expect.revision.has_value());
+  EXPECT_FALSE(c.arm.can.axes[0].expect.vendor_id.has_value());  // never by default
+  const auto d = parse_run_config(kCanArm, "/cfg/ok.yaml");
+  EXPECT_FALSE(d.arm.can.allow_sync_only);
+  EXPECT_FALSE(d.arm.can.require_drive_supervision);
+  t = kCanArm;
+  t.replace(t.find("{ node: 3 }"), 11, "{ node: 3, expect: { serial: 1 } }");
+  EXPECT_EQ(error_of(t), "/cfg/bad.yaml:9: arm.axes[2].expect.serial: unknown field");
+  t = kCanArm;
+  t.replace(t.find("{ node: 3 }"), 11, "{ node: 3, expect: { revision: 0x1FFFFFFFF } }");
+  EXPECT_EQ(error_of(t),
+            "/cfg/bad.yaml:9: arm.axes[2].expect.revision: expected a 32-bit unsigned number "
+            "(decimal or 0x hex), got '0x1FFFFFFFF'");
+}

@@ -67,3 +67,27 @@ TEST(DriveEmuOptions, RunTimeTpdoLossAndFaultAtStart) {
   EXPECT_THROW(apply_fault("fault-at-start:1:0", p), UsageError);
   EXPECT_THROW(apply_fault("drop-tpdo:1:1:2:3", p), UsageError);
 }
+
+TEST(DriveEmuOptions, ProfileSpecs) {
+  using fi::Personality;
+  using tissueq::drive_emu::apply_profile;
+  std::map<std::uint8_t, Personality> p{
+      {1, Personality::kFull}, {2, Personality::kFull}, {3, Personality::kFull}};
+  apply_profile("minimal", p);
+  for (const auto& [n, q] : p) EXPECT_EQ(q, Personality::kMinimal) << int(n);
+  apply_profile("1:strict-remap,3:no-csp", p);
+  EXPECT_EQ(p[1], Personality::kStrictRemap);
+  EXPECT_EQ(p[2], Personality::kMinimal);
+  EXPECT_EQ(p[3], Personality::kNoCsp);
+  apply_profile("2:fixed-mapping", p);
+  EXPECT_EQ(p[2], Personality::kFixedMapping);
+  EXPECT_THROW(apply_profile("epos4", p), UsageError);
+  EXPECT_THROW(apply_profile("4:minimal", p), UsageError);  // not in --nodes
+  EXPECT_THROW(apply_profile("1:bogus", p), UsageError);
+  EXPECT_THROW(apply_profile("1:minimal,2", p), UsageError);
+  try {
+    apply_profile("x", p);
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("ms-period"), std::string::npos) << e.what();
+  }
+}
