@@ -23,7 +23,8 @@ tissueq_warnings(tissueq_plot)
 # `tissueq run`'s configuration loader and the cross-thread sim plant, in a
 # library so that the unit tests link them (tests/unit/apps).
 find_package(yaml-cpp REQUIRED)
-add_library(tissueq_run STATIC tissueq/run_config.cpp tissueq/plant_link.cpp)
+add_library(tissueq_run STATIC tissueq/run_config.cpp tissueq/run_config_names.cpp
+  tissueq/plant_link.cpp)
 add_library(tissueq::run ALIAS tissueq_run)
 target_include_directories(tissueq_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
 target_link_libraries(tissueq_run PUBLIC tissueq::hal_can tissueq::hal_sim tissueq::control

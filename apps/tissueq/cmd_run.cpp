@@ -90,6 +90,16 @@ std::unique_ptr<hal::Camera> open_camera(const RunConfig& cfg, PlantThread* plan
   return cam;  // a device: frames come at its own rate, stamped on CLOCK_MONOTONIC
 }
 
+// What start-up found per drive: identity, the PDOs used, optional objects
+// absent (e.g. no 0x1016: the drive does not supervise this controller).
+void print_interop(const hal_can::CanArm& arm) {
+  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    char line[320];
+    arm.master().describe_interop(a, line, sizeof line);
+    std::fprintf(stderr, "run: arm %s\n", line);
+  }
+}
+
 int run_run(const RunOptions& o) {
   const RunConfig cfg = load_run_config(o.config);
   sim::Scene scene = sim::load_scene(cfg.scene);
@@ -239,15 +249,7 @@ int run_run(const RunOptions& o) {
     if (can_arm) can_arm->set_frame_log(nullptr);
     throw std::runtime_error(o.config + ": arm start-up failed: " + why);
   }
-  if (can_arm) {
-    // What start-up found per drive: identity, the PDOs used, optional objects
-    // absent (e.g. no 0x1016: the drive does not supervise this controller).
-    for (std::size_t a = 0; a < hal::kAxes; ++a) {
-      char line[320];
-      can_arm->master().describe_interop(a, line, sizeof line);
-      std::fprintf(stderr, "run: arm %s\n", line);
-    }
-  }
+  if (can_arm) print_interop(*can_arm);
   if (plant) plant->start();
   (void)vision.start();
   // Scripts wait for this line before they interrupt a run.

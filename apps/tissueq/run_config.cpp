@@ -11,29 +11,10 @@
 #include <limits>
 #include <sstream>
 
+#include "run_config_ids.hpp"
 #include "tissueq/firmware_if/bus_load.hpp"
 
 namespace tissueq::cli {
-
-const char* to_string(ArmBackend b) noexcept {
-  return b == ArmBackend::kCan ? "can" : "sim";
-}
-const char* to_string(CameraBackend b) noexcept {
-  switch (b) {
-    case CameraBackend::kSim:
-      return "sim";
-    case CameraBackend::kV4l2:
-      return "v4l2";
-    case CameraBackend::kVideo:
-      return "video";
-    case CameraBackend::kImages:
-      return "images";
-  }
-  return "?";
-}
-const char* to_string(PolicyMode m) noexcept {
-  return m == PolicyMode::kTrain ? "train" : "greedy";
-}
 
 namespace {
 
@@ -151,25 +132,18 @@ void Parser::parse_axis(const YAML::Node& n, const std::string& f, hal_can::Axis
   opt(n, "max_m", f + ".max_m",
       [&](const YAML::Node& v, const std::string& g) { ax.max_m = number(v, g); });
   if (ax.min_m >= ax.max_m) fail(n, f, "min_m must be below max_m");
-  // expect: {vendor_id, product_code, revision}, each optional: the identity
-  // the start-up compares (never by default).
+  // expect: {vendor_id, product_code, revision}, each optional (never by default).
   opt(n, "expect", f + ".expect", [&](const YAML::Node& e, const std::string& g) {
     if (!e.IsMap()) fail(e, g, "expected a map {vendor_id, product_code, revision}");
     only_keys(e, g, {"vendor_id", "product_code", "revision"});
     auto id = [&](const char* key, std::optional<std::uint32_t>& dst) {
       opt(e, key, g + "." + key, [&](const YAML::Node& v, const std::string& h) {
-        // Decimal or 0x-hex (identity values are written in hex in EDS files).
-        const std::string t = v.IsScalar() ? v.Scalar() : "";
-        std::size_t used = 0;
-        unsigned long long x = 0;
-        try {
-          x = std::stoull(t, &used, 0);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (t.empty() || used != t.size() || t[0] == '-' || x > 0xFFFFFFFFull)
-          fail(v, h, "expected a 32-bit unsigned number (decimal or 0x hex), got '" + t + "'");
-        dst = static_cast<std::uint32_t>(x);
+        std::uint32_t x = 0;
+        if (!v.IsScalar() || !parse_u32_id(v.Scalar(), x))
+          fail(v, h,
+               "expected a 32-bit unsigned number (decimal or 0x hex), got '" +
+                   (v.IsScalar() ? v.Scalar() : std::string()) + "'");
+        dst = x;
       });
     };
     id("vendor_id", ax.expect.vendor_id);

@@ -4,14 +4,21 @@
 
 namespace tissueq::firmware_if {
 
-void PdoReader::start(std::uint8_t node) noexcept {
+void PdoReader::start(std::uint8_t node, std::uint8_t mask) noexcept {
   pdos_ = {};
   node_ = node;
+  mask_ = mask;
   pdo_ = 0;
   mapping_ = false;
   sub_ = 1;
   client_.reset();
   state_ = State::kRunning;
+  skip_unread();
+}
+
+void PdoReader::skip_unread() noexcept {
+  while (pdo_ < pdos_.size() && (mask_ & (1u << pdo_)) == 0) ++pdo_;
+  if (pdo_ >= pdos_.size()) state_ = State::kDone;
 }
 
 std::uint16_t PdoReader::index() const noexcept {
@@ -40,7 +47,7 @@ void PdoReader::advance() noexcept {
   ++pdo_;
   mapping_ = false;
   sub_ = 1;
-  if (pdo_ >= pdos_.size()) state_ = State::kDone;
+  skip_unread();
 }
 
 PdoReader::State PdoReader::step(const CanFrame* rx, std::uint64_t now_us, CanFrame& tx,

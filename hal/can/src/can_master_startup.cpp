@@ -90,26 +90,9 @@ void CanMaster::step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept {
   step_configure(now_us, out);
 }
 
-// The probe's answers: identity (compared only where the config asks), CSP
-// support, heartbeat consumer, interpolation period. false: refused.
-bool CanMaster::take_probe(std::size_t a) noexcept {
-  const fi::SdoSequencer& q = seq_[a];
-  DriveIdentity& id = ident_[a];
-  DriveInterop& io = interop_[a];
-  id.device_type = q.value(kPDeviceType);
-  id.vendor_id = q.value(kPVendor);
-  id.has_product_code = done(q, kPProduct);
-  id.has_revision = done(q, kPRevision);
-  id.has_serial = done(q, kPSerial);
-  id.product_code = id.has_product_code ? q.value(kPProduct) : 0;
-  id.revision = id.has_revision ? q.value(kPRevision) : 0;
-  id.serial = id.has_serial ? q.value(kPSerial) : 0;
-  io.modes_object = done(q, kPModes);
-  io.supported_modes = io.modes_object ? q.value(kPModes) : 0;
-  io.consumer_heartbeat = done(q, kPConsumer);
-  io.interpolation_period = done(q, kPExponent);
-  io.period_exponent = static_cast<std::int8_t>(q.value(kPExponent) & 0xFF);
-  io.sync_period = done(q, kPSyncPeriod);
+// The identity pins of the config (arm.axes[].expect); false: refused.
+bool CanMaster::check_expect(std::size_t a) noexcept {
+  const DriveIdentity& id = ident_[a];
   const IdentityExpect& e = cfg_.axes[a].expect;
   char what[200];
   char change[160];
@@ -134,6 +117,32 @@ bool CanMaster::take_probe(std::size_t a) noexcept {
     fail_object("identity", a, od::kIdentity, p.sub, what, change);
     return false;
   }
+  return true;
+}
+
+// The probe's answers: identity (compared only where the config asks), CSP
+// support, heartbeat consumer, interpolation period. false: refused.
+bool CanMaster::take_probe(std::size_t a) noexcept {
+  const fi::SdoSequencer& q = seq_[a];
+  DriveIdentity& id = ident_[a];
+  DriveInterop& io = interop_[a];
+  id.device_type = q.value(kPDeviceType);
+  id.vendor_id = q.value(kPVendor);
+  id.has_product_code = done(q, kPProduct);
+  id.has_revision = done(q, kPRevision);
+  id.has_serial = done(q, kPSerial);
+  id.product_code = id.has_product_code ? q.value(kPProduct) : 0;
+  id.revision = id.has_revision ? q.value(kPRevision) : 0;
+  id.serial = id.has_serial ? q.value(kPSerial) : 0;
+  io.modes_object = done(q, kPModes);
+  io.supported_modes = io.modes_object ? q.value(kPModes) : 0;
+  io.consumer_heartbeat = done(q, kPConsumer);
+  io.interpolation_period = done(q, kPExponent);
+  io.period_exponent = static_cast<std::int8_t>(q.value(kPExponent) & 0xFF);
+  io.sync_period = done(q, kPSyncPeriod);
+  if (!check_expect(a)) return false;
+  char what[200];
+  char change[160];
   if (io.modes_object && (io.supported_modes & od::kModeBitCsp) == 0) {
     std::snprintf(what, sizeof what,
                   "= 0x%08X has no CSP bit (bit 7): the drive cannot run cyclic synchronous "
@@ -263,7 +272,11 @@ void CanMaster::step_configure(std::uint64_t now_us, fi::Outbox& out) noexcept {
     io.tpdo_remapped = done(q, 13);
     for (std::size_t i = 0; i < 14 && io.remap_refusal == 0; ++i)
       if (q.outcome(i) == fi::StepOutcome::kRefused) io.remap_refusal = q.value(i);
-    pdo_reader_[a].start(cfg_.axes[a].node);
+    // A PDO1 re-mapped is read back alone; otherwise every PDO of that
+    // direction is read to find one whose mapping carries the cycle.
+    const std::uint8_t mask = static_cast<std::uint8_t>((io.rpdo_remapped ? 0x01 : 0x0F) |
+                                                        (io.tpdo_remapped ? 0x10 : 0xF0));
+    pdo_reader_[a].start(cfg_.axes[a].node, mask);
   }
   finishing_ = false;
   phase_ = Phase::kMapping;

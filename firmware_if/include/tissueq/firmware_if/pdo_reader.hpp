@@ -27,7 +27,9 @@ class PdoReader {
  public:
   enum class State : std::uint8_t { kIdle, kRunning, kDone, kFailed };
   explicit PdoReader(std::uint32_t timeout_us = 100000) noexcept : client_(timeout_us) {}
-  void start(std::uint8_t node) noexcept;
+  // Reads the PDOs whose bit is set in `mask` (bit 0..3 RPDO1..4, bit 4..7
+  // TPDO1..4); the others stay absent.
+  void start(std::uint8_t node, std::uint8_t mask = 0xFF) noexcept;
   // As SdoSequencer::step: feed the node's SDO answer (or nullptr), send `tx`
   // when `send` comes back true.
   State step(const CanFrame* rx, std::uint64_t now_us, CanFrame& tx, bool& send) noexcept;
@@ -43,12 +45,14 @@ class PdoReader {
  private:
   std::uint16_t index() const noexcept;  // the object of the current read
   void advance() noexcept;
+  void skip_unread() noexcept;  // past the PDOs outside the mask
   SdoClient client_;
   std::array<PdoInfo, 8> pdos_{};  // RPDO1..4, TPDO1..4
   std::uint8_t node_ = 0;
-  std::uint8_t pdo_ = 0;  // 0..7
-  bool mapping_ = false;  // reading the mapping object (else communication)
-  std::uint8_t sub_ = 1;  // sub-index being read
+  std::uint8_t mask_ = 0xFF;  // PDOs to read (bit 0..3 RPDO1..4, 4..7 TPDO1..4)
+  std::uint8_t pdo_ = 0;      // 0..7
+  bool mapping_ = false;      // reading the mapping object (else communication)
+  std::uint8_t sub_ = 1;      // sub-index being read
   State state_ = State::kIdle;
 };
 

@@ -168,7 +168,8 @@ class CanMaster {
   void step_mapping(std::uint64_t now_us, fi::Outbox& out) noexcept;
   bool step_finish(std::uint64_t now_us, fi::Outbox& out) noexcept;  // true: all done
   void build_probe(std::size_t a) noexcept;
-  bool take_probe(std::size_t a) noexcept;  // false: refused (fail() called)
+  bool take_probe(std::size_t a) noexcept;    // false: refused (fail() called)
+  bool check_expect(std::size_t a) noexcept;  // false: refused (fail() called)
   void build_plan(std::size_t a) noexcept;
   bool choose_pdos(std::size_t a) noexcept;  // false: fail() called
   void build_finish(std::size_t a, const fi::PdoInfo& rx, const fi::PdoInfo& tx) noexcept;
