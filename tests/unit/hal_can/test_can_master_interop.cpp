@@ -38,8 +38,12 @@ std::unique_ptr<Rig> running(fi::Personality p, hal::ArmState& st) {
 
 TEST_P(Interop, StartsEnablesFollowsARampAndShutsDown) {
   auto r = make_rig(all(GetParam()));
+  r->record = true;
   ASSERT_EQ(r->startup(), Phase::kRunning) << r->m.failure_text();
   const int startup = r->periods;
+  int sdo = 0;  // SDO requests to node 1 during the start-up
+  for (const auto& s : r->sent) sdo += s.frame.id == 0x601 ? 1 : 0;
+  r->record = false;
   for (std::size_t a = 0; a < 4; ++a) {
     EXPECT_EQ(r->drives[a].state(), fi::DriveState::kOperationEnabled) << a;
     EXPECT_EQ(r->drives[a].nmt_state(), fi::NmtState::kOperational) << a;
@@ -61,11 +65,11 @@ TEST_P(Interop, StartsEnablesFollowsARampAndShutsDown) {
   }
   char line[300];
   r->m.describe_interop(0, line, sizeof line);
-  std::printf(
-      "[interop] %s: start-up %d periods (%.1f ms at %u us), ramp lag max %d counts, "
-      "shutdown %d periods; %s\n",
-      fi::to_string(GetParam()), startup, startup * r->cfg.period_us / 1000.0,
-      static_cast<unsigned>(r->cfg.period_us), static_cast<int>(lag), r->periods, line);
+  std::printf("[interop] %s: start-up %d periods (%.1f ms at %u us, %d SDO requests to node 1), "
+              "ramp lag max %d counts, shutdown %d periods; %s\n",
+              fi::to_string(GetParam()), startup, startup * r->cfg.period_us / 1000.0,
+              static_cast<unsigned>(r->cfg.period_us), sdo, static_cast<int>(lag), r->periods,
+              line);
 }
 
 TEST_P(Interop, HeartbeatLossOfOneDriveFailsSafeWithinTheBound) {

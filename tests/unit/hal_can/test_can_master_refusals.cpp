@@ -179,3 +179,20 @@ TEST(CanMasterRefusals, MixedBusOfFourPersonalitiesRunsAndShutsDown) {
       "periods (%.1f ms), ramp lag max %d counts\n",
       startup, startup * r->cfg.period_us / 1000.0, static_cast<int>(lag));
 }
+
+TEST(CanMasterRefusals, AFixedMappingWithoutTheFeedbackIsRefusedNamingThePdo) {
+  auto r = make_rig(all(P::kFixedMapping));
+  fi::FaultPlan p;  // node 2 has no TPDO3: TPDO1 6041, TPDO2 6041+6061, TPDO4 6041+606C
+  p.abort_sdo = true;
+  p.abort_index = 0x1802;
+  p.abort_code = 0x06020000;
+  r->drives[1].set_faults(p);
+  ASSERT_EQ(r->startup(), Phase::kFailed);
+  EXPECT_EQ(std::string(r->m.failure_text()),
+            "start-up (mapping): node 2 object 0x1A00:0 (TPDO mapping) no TPDO carries "
+            "statusword 0x6041 + position actual 0x6064 (re-mapping of TPDO1 refused: abort "
+            "0x06010002 (attempt to write a read only object)); the drive maps: TPDO1 [6041] "
+            "TPDO2 off [6041 6061] TPDO4 off [6041 606C]; change: map 0x6041 and 0x6064 into one "
+            "TPDO on the drive (its tool or DCF), or allow re-mapping of TPDO1: drive 2 state "
+            "no_feedback statusword 0x0000 last EMCY 0x0000");
+}
