@@ -8,7 +8,7 @@
 // The run-time cases use a copy of the config that tolerates 50 missed TPDOs
 // (500 ms, the config's heartbeat timeout) instead of 5, so that a VM stall
 // before the injection does not stop the run on another drive first; a stop
-// that the can log proves stall-caused runs the case once more (docs/hal_can.md).
+// that the can log proves stall-caused runs the case once more (docs/hal_can_faults.md).
 //   test_hil_run_faults POLICY.json [gtest flags]      (hil-run-faults.sh)
 #include <gtest/gtest.h>
 #include <signal.h>

@@ -82,7 +82,7 @@ class CanMaster {
   enum class Phase : std::uint8_t {
     kIdle,       // not started
     kWaitBoot,   // waiting for every node's boot-up or heartbeat
-    kIdentity,   // reading 0x1000, 0x1018:1..3
+    kIdentity,   // NMT pre-operational, then the probe: 0x1000, 0x1018, optional objects
     kConfigure,  // SDO plan (CSP, PDO mapping, heartbeat, period, window, limits, read-back)
     kMapping,    // PDO set read back, the cycle's PDOs chosen, their type / enable set
     kEnable,     // NMT start sent; CiA 402 enable with target = actual
