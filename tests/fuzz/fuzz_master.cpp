@@ -16,6 +16,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   fi::SdoSequencer seq(1000);
   seq.start(1, plan.data(), plan.size());
+  // The same plan with the tolerant flags of hal_can's start-up: every step
+  // optional / refusal-tolerated, the PDO steps grouped (1..7, 8..14).
+  std::array<fi::SdoStep, fi::kCspSetupSteps> tolerant = plan;
+  for (std::size_t i = 0; i < tolerant.size(); ++i) {
+    tolerant[i].flags = fi::step_flag::kOptional | fi::step_flag::kRefusalOk;
+    tolerant[i].group = i >= 1 && i <= 7 ? 1 : (i >= 8 && i <= 14 ? 2 : 0);
+  }
+  fi::SdoSequencer tol(1000);
+  tol.start(1, tolerant.data(), tolerant.size());
   fi::HeartbeatMonitor hb;
   hb.configure(1, 5000);
   fi::EnableSequencer en;
@@ -32,6 +41,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     now += data[off + 1] * 20u;
     const auto st = seq.step(&f, now, tx, send);
     if (send && tx.id != 0x601) std::abort();  // requests only ever go to node 1
+    const auto tt = tol.step(&f, now, tx, send);
+    if (send && tx.id != 0x601) std::abort();
+    for (std::size_t i = 1; i < tolerant.size(); ++i) {
+      // A step skipped with its group follows a skipped step of that group.
+      if (tol.outcome(i) == fi::StepOutcome::kSkipped &&
+          (tolerant[i].group == 0 || tolerant[i - 1].group != tolerant[i].group ||
+           tol.outcome(i - 1) == fi::StepOutcome::kDone ||
+           tol.outcome(i - 1) == fi::StepOutcome::kPending))
+        std::abort();
+    }
+    if (tt == fi::SdoSequencer::State::kFailed && tol.failed_step() >= tolerant.size())
+      std::abort();
     if (st == fi::SdoSequencer::State::kFailed && seq.failed_step() >= plan.size()) std::abort();
     (void)hb.on_frame(f, now);
     (void)hb.lost(now);
