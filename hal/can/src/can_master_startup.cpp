@@ -204,7 +204,9 @@ void CanMaster::build_plan(std::size_t a) noexcept {
   const PdoPlan pdos[2] = {
       {od::kRpdoComm, od::kRpdoMapping, fi::cob::kRpdo1 + node,
        od::map_entry(od::kControlword, 0, 16), od::map_entry(od::kTargetPosition, 0, 32)},
-      {od::kTpdoComm, od::kTpdoMapping, fi::cob::kTpdo1 + node,
+      // TPDO1 with bit 30 (no RTR): never requested by RTR here, and drives
+      // without RTR support (EPOS4: 0x40000180 + n) refuse an id without it.
+      {od::kTpdoComm, od::kTpdoMapping, od::kPdoNoRtr | (fi::cob::kTpdo1 + node),
        od::map_entry(od::kStatusword, 0, 16), od::map_entry(od::kPositionActual, 0, 32)}};
   std::uint8_t group = 1;
   for (const PdoPlan& q : pdos) {

@@ -47,6 +47,11 @@ TEST_P(Interop, StartsEnablesFollowsARampAndShutsDown) {
   for (std::size_t a = 0; a < 4; ++a) {
     EXPECT_EQ(r->drives[a].state(), fi::DriveState::kOperationEnabled) << a;
     EXPECT_EQ(r->drives[a].nmt_state(), fi::NmtState::kOperational) << a;
+    // The feedback TPDO: valid, no RTR (bit 30), sent on every SYNC.
+    const std::uint16_t comm = static_cast<std::uint16_t>(0x1800 + r->m.interop(a).tpdo - 1);
+    EXPECT_EQ(r->drives[a].od().get(comm, 1) & 0xC00007FFu,
+              0x40000000u | r->m.feedback_layout(a).cob_id);
+    EXPECT_EQ(r->drives[a].od().get(comm, 2), 1u);
   }
   // Enabling moved nothing (the boots-in-fault reset included).
   EXPECT_EQ(r->drives[0].position(), 1000);
@@ -65,11 +70,11 @@ TEST_P(Interop, StartsEnablesFollowsARampAndShutsDown) {
   }
   char line[300];
   r->m.describe_interop(0, line, sizeof line);
-  std::printf("[interop] %s: start-up %d periods (%.1f ms at %u us, %d SDO requests to node 1), "
-              "ramp lag max %d counts, shutdown %d periods; %s\n",
-              fi::to_string(GetParam()), startup, startup * r->cfg.period_us / 1000.0,
-              static_cast<unsigned>(r->cfg.period_us), sdo, static_cast<int>(lag), r->periods,
-              line);
+  std::printf(
+      "[interop] %s: start-up %d periods (%.1f ms at %u us, %d SDO requests to node 1), "
+      "ramp lag max %d counts, shutdown %d periods; %s\n",
+      fi::to_string(GetParam()), startup, startup * r->cfg.period_us / 1000.0,
+      static_cast<unsigned>(r->cfg.period_us), sdo, static_cast<int>(lag), r->periods, line);
 }
 
 TEST_P(Interop, HeartbeatLossOfOneDriveFailsSafeWithinTheBound) {
