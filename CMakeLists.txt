@@ -27,8 +27,10 @@ if(TISSUEQ_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
 
-# Dependencies point down only: apps -> control -> learning, hal -> sim, firmware_if.
-foreach(dir learning firmware_if sim hal control apps)
+# Dependencies point down only (docs/architecture.md; tests/layering/check-layers.sh
+# fails the build's tests when an #include points up):
+#   apps -> system -> control -> vision, learning, hal -> sim, firmware_if -> rt
+foreach(dir rt learning firmware_if sim hal vision control system apps)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

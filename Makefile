@@ -57,8 +57,8 @@ test: build tsan
 
 tsan: deps
 	cmake --preset tsan >/dev/null
-	cmake --build --preset tsan -j $(JOBS) --target test_control_primitives
-	ctest --preset tsan -R test_control_primitives
+	cmake --build --preset tsan -j $(JOBS) --target test_rt_primitives
+	ctest --preset tsan -R test_rt_primitives
 
 # Libraries, headers, binaries and the CMake package (find_package(tissueq)).
 PREFIX ?= /usr/local

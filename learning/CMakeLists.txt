@@ -7,7 +7,7 @@ tissueq_library(learning CORE
     src/core_headers.cpp
     src/q_learner.cpp
     src/toy_plant.cpp
-  DEPS Eigen3::Eigen)
+  DEPS Eigen3::Eigen tissueq::rt)
 
 # tissueq::learning_io — policy.json reading and writing. Not core: it wraps
 # nlohmann-json (which throws) and the file system.

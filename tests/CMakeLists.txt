@@ -4,7 +4,7 @@ target_include_directories(tissueq_alloc_guard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 tissueq_warnings(tissueq_alloc_guard)
 
 # Every folder below adds its own tests; folders appear as the modules land.
-foreach(dir unit integration hil fuzz bench)
+foreach(dir unit integration hil fuzz bench layering)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -29,8 +29,8 @@ learning::BroydenConfig broyden_config(double success_reward) noexcept {
 }  // namespace
 
 BaselineTask::BaselineTask(Baseline kind, std::uint64_t seed, hal::Arm& arm,
-                           control::LatestMailbox<control::Observation>& obs,
-                           control::EpisodeHooks& hooks, double success_reward) noexcept
+                           rt::LatestMailbox<rt::Observation>& obs, control::EpisodeHooks& hooks,
+                           double success_reward) noexcept
     : kind_(kind),
       arm_(arm),
       obs_(obs),
@@ -39,29 +39,29 @@ BaselineTask::BaselineTask(Baseline kind, std::uint64_t seed, hal::Arm& arm,
       random_(seed),
       broyden_(broyden_config(success_reward)) {}
 
-hal::Status BaselineTask::configure(const control::ControllerConfig& cfg,
-                                    const control::SafetyLimits& limits) noexcept {
+rt::Status BaselineTask::configure(const control::ControllerConfig& cfg,
+                                   const control::SafetyLimits& limits) noexcept {
   if (cfg.test_actions <= 0 || !(cfg.move_s > 0) || cfg.settle_s < 0)
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+    return rt::Status::error(rt::Reason::kInvalidArgument);
   if (!mapper_.configure(cfg.step_m).is_ok() || !shaper_.configure(cfg.shaper).is_ok() ||
       limits.max_step_m < shaper_.max_step_m())
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+    return rt::Status::error(rt::Reason::kInvalidArgument);
   control::SafetyLimits lim = limits;
   lim.observation_timeout_ns = cfg.observation_timeout_ns;
-  if (!safety_.configure(lim).is_ok()) return hal::Status::error(hal::Reason::kInvalidArgument);
+  if (!safety_.configure(lim).is_ok()) return rt::Status::error(rt::Reason::kInvalidArgument);
   safety_.reset(limits.rest);
   cfg_ = cfg;
   sum_ = {};
   phase_ = control::Phase::kStartEpisode;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
-void BaselineTask::decide(const control::Observation& o, std::int64_t now) noexcept {
+void BaselineTask::decide(const rt::Observation& o, std::int64_t now) noexcept {
   learning::State s;
-  for (int k = 0; k < control::kTtps; ++k) {
+  for (int k = 0; k < rt::kTtps; ++k) {
     if (o.ttp[k].valid) last_ttp_[k] = {o.ttp[k].u, o.ttp[k].v};
-    s.t[k] = {last_ttp_[k].x, last_ttp_[k].y};
-    s.d[k] = {cfg_.idp_px[k].x, cfg_.idp_px[k].y};
+    s.t[k] = {last_ttp_[k].u, last_ttp_[k].v};
+    s.d[k] = {cfg_.idp_px[k].u, cfg_.idp_px[k].v};
   }
   const bool valid = o.all_valid();
   if (!valid) ++sum_.occluded;
@@ -84,7 +84,7 @@ void BaselineTask::decide(const control::Observation& o, std::int64_t now) noexc
   }
   control::GrasperTargets next{};
   (void)mapper_.apply(moves_of(a), targets_, next);
-  for (int k = 0; k < hal::kGraspers; ++k) {
+  for (int k = 0; k < rt::kGraspers; ++k) {
     const hal::Vec2 p = safety_.limit_target(k, next[k]);
     dq_prev_(2 * k) = (p.x - targets_[k].x) / cfg_.step_m;
     dq_prev_(2 * k + 1) = (p.y - targets_[k].y) / cfg_.step_m;
@@ -99,13 +99,13 @@ void BaselineTask::decide(const control::Observation& o, std::int64_t now) noexc
   phase_ = control::Phase::kMoving;
 }
 
-control::CycleOutcome BaselineTask::cycle(const control::CycleContext& ctx) noexcept {
+rt::CycleOutcome BaselineTask::cycle(const rt::CycleContext& ctx) noexcept {
   const std::int64_t now = ctx.now_ns;
-  const hal::Status arm_status = arm_.read(arm_state_);
+  const rt::Status arm_status = arm_.read(arm_state_);
   switch (phase_) {
     case control::Phase::kStartEpisode: {
       control::GrasperTargets start{};
-      const hal::Status st = hooks_.begin_episode(0, start);
+      const rt::Status st = hooks_.begin_episode(0, start);
       if (!st.is_ok()) {
         sum_.status = st;
         phase_ = control::Phase::kFailed;
@@ -120,7 +120,7 @@ control::CycleOutcome BaselineTask::cycle(const control::CycleContext& ctx) noex
       break;
     }
     case control::Phase::kAwaitObservation: {
-      control::Observation o;
+      rt::Observation o;
       if (obs_.take(o) && o.sequence != last_sequence_ && o.frame_stamp_ns >= not_before_ns_) {
         last_sequence_ = o.sequence;
         decide(o, now);
@@ -146,20 +146,20 @@ control::CycleOutcome BaselineTask::cycle(const control::CycleContext& ctx) noex
   }
   if (phase_ == control::Phase::kFailed) {
     (void)arm_.quick_stop();
-    return control::CycleOutcome::kDeactivate;
+    return rt::CycleOutcome::kDeactivate;
   }
   hal::ArmCommand wanted;
   wanted.position_m = shaper_.step();
   hal::ArmCommand cmd;
-  const hal::Status st = safety_.filter(wanted, arm_status, arm_state_, -1, cmd);
+  const rt::Status st = safety_.filter(wanted, arm_status, arm_state_, -1, cmd);
   if (st.is_fail_safe() || arm_.write(cmd).is_fail_safe()) {
     (void)arm_.quick_stop();
-    sum_.status = st.is_fail_safe() ? st : hal::Status::fail_safe(hal::Reason::kDeviceFault);
+    sum_.status = st.is_fail_safe() ? st : rt::Status::fail_safe(rt::Reason::kDeviceFault);
     phase_ = control::Phase::kFailed;
-    return control::CycleOutcome::kDeactivate;
+    return rt::CycleOutcome::kDeactivate;
   }
-  return phase_ == control::Phase::kDone ? control::CycleOutcome::kFinished
-                                         : control::CycleOutcome::kContinue;
+  return phase_ == control::Phase::kDone ? rt::CycleOutcome::kFinished
+                                         : rt::CycleOutcome::kContinue;
 }
 
 }  // namespace tissueq::cli

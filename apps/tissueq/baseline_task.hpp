@@ -12,14 +12,14 @@
 
 #include "tissueq/control/action_mapper.hpp"
 #include "tissueq/control/controller.hpp"
-#include "tissueq/control/cycle.hpp"
-#include "tissueq/control/mailbox.hpp"
-#include "tissueq/control/observation.hpp"
 #include "tissueq/control/safety.hpp"
 #include "tissueq/control/setpoint_shaper.hpp"
 #include "tissueq/hal/arm.hpp"
 #include "tissueq/learning/broyden_servo.hpp"
 #include "tissueq/learning/random_policy.hpp"
+#include "tissueq/rt/cycle.hpp"
+#include "tissueq/rt/mailbox.hpp"
+#include "tissueq/rt/observation.hpp"
 
 namespace tissueq::cli {
 
@@ -32,27 +32,27 @@ struct BaselineSummary {
   double initial_error_px = 0.0;
   double final_error_px = 0.0;
   std::uint64_t occluded = 0;
-  hal::Status status;
+  rt::Status status;
 };
 
-class BaselineTask final : public control::CycleTask {
+class BaselineTask final : public rt::CycleTask {
  public:
   BaselineTask(Baseline kind, std::uint64_t seed, hal::Arm& arm,
-               control::LatestMailbox<control::Observation>& obs, control::EpisodeHooks& hooks,
+               rt::LatestMailbox<rt::Observation>& obs, control::EpisodeHooks& hooks,
                double success_reward) noexcept;
 
   // ok, or error(kInvalidArgument) when the config or limits are unusable.
-  hal::Status configure(const control::ControllerConfig& cfg,
-                        const control::SafetyLimits& limits) noexcept;
-  control::CycleOutcome cycle(const control::CycleContext& ctx) noexcept override;
+  rt::Status configure(const control::ControllerConfig& cfg,
+                       const control::SafetyLimits& limits) noexcept;
+  rt::CycleOutcome cycle(const rt::CycleContext& ctx) noexcept override;
   const BaselineSummary& summary() const noexcept { return sum_; }
 
  private:
-  void decide(const control::Observation& o, std::int64_t now) noexcept;
+  void decide(const rt::Observation& o, std::int64_t now) noexcept;
 
   Baseline kind_;
   hal::Arm& arm_;
-  control::LatestMailbox<control::Observation>& obs_;
+  rt::LatestMailbox<rt::Observation>& obs_;
   control::EpisodeHooks& hooks_;
   double success_reward_;
   learning::RandomPolicy random_;
@@ -70,7 +70,7 @@ class BaselineTask final : public control::CycleTask {
   learning::Vec4 dq_prev_ = learning::Vec4::Zero();
   bool prev_valid_ = false;
   bool have_prev_ = false;
-  std::array<hal::Vec2, control::kTtps> last_ttp_{};
+  std::array<rt::Pixel, rt::kTtps> last_ttp_{};
   hal::ArmState arm_state_;
   control::GrasperTargets targets_{};
 };

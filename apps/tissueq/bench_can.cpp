@@ -156,14 +156,14 @@ int run_in_process(const CanBenchOptions& o) {
     const std::uint64_t c0 = thread_cpu_ns();
     for (const fi::CanFrame& f : bus.rx) m.on_frame(f, bus.now_us);
     fi::Outbox tx;
-    const hal::Status r = m.read_cycle(bus.now_us, st, tx);
+    const rt::Status r = m.read_cycle(bus.now_us, st, tx);
     if (i == 0) cmd.position_m = st.position_m;
     fi::Outbox out;
-    const hal::Status w = m.write_cycle(cmd, out);
+    const rt::Status w = m.write_cycle(cmd, out);
     const std::uint64_t c1 = thread_cpu_ns();
     if (!r || !w)
       throw std::runtime_error(std::string("bench can: cycle ") + std::to_string(i) + ": " +
-                               hal::to_string(r.reason));
+                               rt::to_string(r.reason));
     if (i > 0) cpu_us.push_back(static_cast<double>(c1 - c0) / 1000.0);
     bus.rx.clear();
     bus.send(tx);  // the master heartbeat, when due
@@ -203,9 +203,9 @@ int run_can(const CanBenchOptions& o) {
   hal_can::CanArm arm;
   if (!arm.configure(o.iface.c_str(), cfg))
     throw std::runtime_error(std::string("bench can: ") + arm.last_error());
-  const hal::Status en = arm.enable();
+  const rt::Status en = arm.enable();
   if (!en)
-    throw std::runtime_error(std::string("bench can: start-up: ") + hal::to_string(en.reason) +
+    throw std::runtime_error(std::string("bench can: start-up: ") + rt::to_string(en.reason) +
                              ": " + arm.last_error());
   hal::ArmState st;
   hal::ArmCommand cmd;
@@ -237,9 +237,9 @@ int run_can(const CanBenchOptions& o) {
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
     }
     const std::uint64_t c0 = thread_cpu_ns();
-    const hal::Status r = arm.read(st);
+    const rt::Status r = arm.read(st);
     if (i == 0) cmd.position_m = st.position_m;  // hold where the axes are
-    const hal::Status w = arm.write(cmd);
+    const rt::Status w = arm.write(cmd);
     const std::uint64_t c1 = thread_cpu_ns();
     if (r.is_fail_safe() || w.is_fail_safe()) {
       char buf[192];
@@ -251,7 +251,7 @@ int run_can(const CanBenchOptions& o) {
     if (i > 0) cpu_us.push_back(static_cast<double>(c1 - c0) / 1000.0);
     drain_sniffer();
   }
-  const hal::Status off = arm.disable();
+  const rt::Status off = arm.disable();
   if (!stop_reason.empty())
     throw std::runtime_error("bench can: fail-safe after " + std::to_string(cpu_us.size()) +
                              " cycles: " + stop_reason);

@@ -32,14 +32,14 @@ struct LoopOptions {
 
 // A fixed, representative load: the learner's decision (Q for 25 actions over
 // 17 features, an argmax, one TD step) `reps` times per cycle.
-class LoadTask final : public control::CycleTask {
+class LoadTask final : public rt::CycleTask {
  public:
   explicit LoadTask(int reps) : reps_(reps) {
     for (int a = 0; a < 25; ++a)
       for (int i = 0; i < 17; ++i) f_(a, i) = std::sin(0.1 * (a * 17 + i));
     w_.setConstant(0.01);
   }
-  control::CycleOutcome cycle(const control::CycleContext& ctx) noexcept override {
+  rt::CycleOutcome cycle(const rt::CycleContext& ctx) noexcept override {
     for (int r = 0; r < reps_; ++r) {
       const Eigen::Matrix<double, 25, 1> q = f_ * w_;
       Eigen::Index best = 0;
@@ -48,7 +48,7 @@ class LoadTask final : public control::CycleTask {
       w_ += (1e-6 * td) * f_.row(best).transpose();
     }
     sink_ = w_.sum();
-    return control::CycleOutcome::kContinue;
+    return rt::CycleOutcome::kContinue;
   }
   double sink() const { return sink_; }
 
@@ -91,8 +91,8 @@ int run_loop(const LoopOptions& o) {
   ct.mlock = !o.no_mlock;
   ct.seconds = round_s;
 
-  control::LatencyHistogram wake;
-  control::LatencyHistogram compute;
+  rt::LatencyHistogram wake;
+  rt::LatencyHistogram compute;
   std::uint64_t cycles = 0;
   std::uint64_t overruns = 0;
   std::uint64_t skipped = 0;
@@ -103,11 +103,11 @@ int run_loop(const LoopOptions& o) {
     LoadTask task(o.load);
     control::RealtimeExecutor ex(cfg);
     auto res = std::make_unique<control::RealtimeResult>();
-    const hal::Status st = ex.run(task, *res);
+    const rt::Status st = ex.run(task, *res);
     grants = res->grants;
     if (!st.is_ok()) {
       char buf[512];
-      throw std::runtime_error(std::string("realtime executor: ") + hal::to_string(st.reason) +
+      throw std::runtime_error(std::string("realtime executor: ") + rt::to_string(st.reason) +
                                ": " + control::describe_grants(cfg, grants, buf, sizeof(buf)));
     }
     if (r == 0 && !grants.all_requested_granted(cfg)) {

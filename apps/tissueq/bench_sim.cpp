@@ -220,8 +220,8 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
   // windows centred on the TTPs (the tracker's gates are about this size).
   const auto roi = time_renders([&] {
     sim::RenderOptions opt;
-    opt.region_count = sim::kTargets;
-    for (int k = 0; k < sim::kTargets; ++k) {
+    opt.region_count = rt::kTtps;
+    for (int k = 0; k < rt::kTtps; ++k) {
       const sim::Pixel c = renderer.ttp_pixel(tissue, k);
       opt.regions[static_cast<std::size_t>(k)] = {static_cast<int>(std::lround(c.u)) - 50,
                                                   static_cast<int>(std::lround(c.v)) - 50, 100,

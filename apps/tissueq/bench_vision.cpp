@@ -17,15 +17,15 @@
 #include "commands.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
-#include "tissueq/control/vision/bare_pipeline.hpp"
-#include "tissueq/control/vision/synthetic_frames.hpp"
-#include "tissueq/control/vision/ttp_tracker.hpp"
+#include "tissueq/vision/bare_pipeline.hpp"
+#include "tissueq/vision/synthetic_frames.hpp"
+#include "tissueq/vision/ttp_tracker.hpp"
 
 namespace tissueq::cli {
 
 namespace {
 
-using namespace control::vision;
+using namespace vision;
 
 struct VisionBenchOptions {
   int frames = 600;
@@ -74,12 +74,12 @@ nlohmann::json run_mode(SearchMode mode, int frames, apps::ProgressBar& bar, int
     fb.capacity = rgb.total() * rgb.elemSize();
     hal::FrameInfo info;
     info.sequence = static_cast<std::uint64_t>(k) + 1;
-    control::Observation obs;
+    rt::Observation obs;
     std::array<SearchRect, 2> rects{};
     int nrects = 0;
     auto time_ours = [&] {
       const auto a = clock::now();
-      const hal::Status st = tracker.track(fb, info, obs);
+      const rt::Status st = tracker.track(fb, info, obs);
       const auto b = clock::now();
       if (!st.is_ok())
         throw std::runtime_error(std::string("bench vision: ") + tracker.last_error());

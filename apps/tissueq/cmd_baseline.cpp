@@ -42,13 +42,13 @@ int run_baseline(const BaselineOptions& o) {
   bool partial = false;
   for (;;) {
     r = ex.run(task, 2000);
-    if (r.outcome != control::CycleOutcome::kContinue) break;
+    if (r.outcome != rt::CycleOutcome::kContinue) break;
     if (interrupted()) {
       partial = true;
       break;
     }
   }
-  const bool failed = r.outcome == control::CycleOutcome::kDeactivate;
+  const bool failed = r.outcome == rt::CycleOutcome::kDeactivate;
   partial = partial || failed;
   const BaselineSummary& s = task.summary();
   nlohmann::json j = {
@@ -66,11 +66,11 @@ int run_baseline(const BaselineOptions& o) {
       {"partial", partial},
       {"git_revision", git_revision()},
   };
-  if (failed) j["fail_safe_reason"] = hal::to_string(s.status.reason);
+  if (failed) j["fail_safe_reason"] = rt::to_string(s.status.reason);
   apps::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
   if (failed)
     throw std::runtime_error(o.scene + ": baseline stopped by a safe stop (" +
-                             hal::to_string(s.status.reason) + ")");
+                             rt::to_string(s.status.reason) + ")");
   return partial ? 130 : 0;
 }
 

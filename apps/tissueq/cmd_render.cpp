@@ -41,15 +41,15 @@ int run_render(const RenderCmdOptions& o) {
   const auto idp = sim::desired_pixels(scene);
   ro.idps = idp;
   // Visibility is judged on a clean frame (the IDP rings would cover markers).
-  hal::Status st = renderer.render(tissue, frame, ro);
-  if (!st.is_ok()) throw std::runtime_error(std::string("render: ") + hal::to_string(st.reason));
-  std::array<bool, sim::kTargets> visible{};
-  for (int t = 0; t < sim::kTargets; ++t)
+  rt::Status st = renderer.render(tissue, frame, ro);
+  if (!st.is_ok()) throw std::runtime_error(std::string("render: ") + rt::to_string(st.reason));
+  std::array<bool, rt::kTtps> visible{};
+  for (int t = 0; t < rt::kTtps; ++t)
     visible[static_cast<std::size_t>(t)] = renderer.ttp_visible(tissue, frame, t);
   if (o.idps) {
     ro.draw_idps = true;
     st = renderer.render(tissue, frame, ro);
-    if (!st.is_ok()) throw std::runtime_error(std::string("render: ") + hal::to_string(st.reason));
+    if (!st.is_ok()) throw std::runtime_error(std::string("render: ") + rt::to_string(st.reason));
   }
 
   cv::Mat rgb(h, w, CV_8UC3, pixels.data()), bgr;
@@ -62,7 +62,7 @@ int run_render(const RenderCmdOptions& o) {
   j["ttp"] = nlohmann::json::array();
   j["visible"] = nlohmann::json::array();
   j["idp"] = nlohmann::json::array();
-  for (int t = 0; t < sim::kTargets; ++t) {
+  for (int t = 0; t < rt::kTtps; ++t) {
     const sim::Pixel p = renderer.ttp_pixel(tissue, t);
     j["ttp"].push_back({p.u, p.v});
     j["visible"].push_back(visible[static_cast<std::size_t>(t)]);

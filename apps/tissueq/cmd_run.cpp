@@ -29,7 +29,6 @@
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/control/realtime_executor.hpp"
-#include "tissueq/control/vision/vision_loop.hpp"
 #include "tissueq/firmware_if/bus_load.hpp"
 #include "tissueq/hal/video/image_sequence_camera.hpp"
 #include "tissueq/hal/video/video_capture_camera.hpp"
@@ -37,6 +36,7 @@
 #include "tissueq/hal_can/can_log_writer.hpp"
 #include "tissueq/learning/policy_file.hpp"
 #include "tissueq/sim/scene_io.hpp"
+#include "tissueq/vision/vision_loop.hpp"
 
 namespace tissueq::cli {
 
@@ -162,13 +162,12 @@ int run_run(const RunOptions& o) {
                              " images, the camera gives " + std::to_string(camera->width()) + "x" +
                              std::to_string(camera->height()));
   }
-  control::vision::TrackerConfig tc;
+  vision::TrackerConfig tc;
   tc.assign.min_area_fraction = cfg.tracker.min_area_fraction;
   tc.assign.min_fill_fraction = cfg.tracker.min_fill_fraction;
   tc.assign.has_initial = true;
-  for (std::size_t t = 0; t < 2; ++t)
-    tc.assign.initial_px[t] = {cc.initial_ttp_px[t].x, cc.initial_ttp_px[t].y};
-  control::vision::TtpTracker tracker(tc);
+  for (std::size_t t = 0; t < 2; ++t) tc.assign.initial_px[t] = cc.initial_ttp_px[t];
+  vision::TtpTracker tracker(tc);
   if (!tracker.configure(camera->width(), camera->height()).is_ok())
     throw std::runtime_error(o.config + ": tracker: " + tracker.last_error());
   if (cfg.camera.backend == CameraBackend::kSim) {
@@ -182,8 +181,8 @@ int run_run(const RunOptions& o) {
     hal::FrameInfo fi;
     (void)camera->grab(fb, fi);
   }
-  control::LatestMailbox<control::Observation> observations;
-  control::vision::VisionLoop vision(*camera, tracker, observations);
+  rt::LatestMailbox<rt::Observation> observations;
+  vision::VisionLoop vision(*camera, tracker, observations);
 
   std::unique_ptr<hal_can::CanArm> can_arm;
   std::unique_ptr<hal_can::FrameLog> frame_log;  // 256 KiB: on the heap
@@ -230,10 +229,10 @@ int run_run(const RunOptions& o) {
   rep.scene = &scene;
   rep.policy_path = policy_path;
   const auto t0 = std::chrono::steady_clock::now();
-  const hal::Status enabled = arm->enable();  // CAN: boot-up, SDO set-up, CiA 402 enable
+  const rt::Status enabled = arm->enable();  // CAN: boot-up, SDO set-up, CiA 402 enable
   rep.startup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!enabled.is_ok()) {
-    const std::string why = can ? can_arm->last_error() : hal::to_string(enabled.reason);
+    const std::string why = can ? can_arm->last_error() : rt::to_string(enabled.reason);
     (void)arm->disable();
     g_executor.store(nullptr);
     if (can_arm) can_arm->set_frame_log(nullptr);
@@ -247,7 +246,7 @@ int run_run(const RunOptions& o) {
   std::fflush(stdout);
 
   control::RealtimeResult result;
-  hal::Status ran = hal::Status::ok();
+  rt::Status ran = rt::Status::ok();
   std::atomic<bool> done{false};
   const auto t_run = std::chrono::steady_clock::now();
   std::thread waiter([&] {
@@ -277,7 +276,7 @@ int run_run(const RunOptions& o) {
   waiter.join();
   g_executor.store(nullptr);
   // Shut the drives down first: nothing is sent to them between here and disable().
-  const hal::Status off = arm->disable();
+  const rt::Status off = arm->disable();
   rep.run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
   if (log_writer) {
     can_arm->set_frame_log(nullptr);
@@ -310,7 +309,7 @@ int run_run(const RunOptions& o) {
     rep.can = &can_arm->master();
     if (!off.is_ok()) rep.shutdown_error = can_arm->last_error();
   } else if (!off.is_ok()) {
-    rep.shutdown_error = hal::to_string(off.reason);
+    rep.shutdown_error = rt::to_string(off.reason);
   }
   if (train && !rep.partial() && !ctl.summary().diverged) {
     learning::save_policy(

@@ -68,7 +68,7 @@ int run_test(const TestOptions& o) {
   if (!o.no_video) {
     frames = std::make_unique<EpisodeFrames>(out / "episode.avi", res[0], res[1], idp);
     session.set_frame_sink(
-        [&, n = 0](const hal::FrameBuffer& f, const control::Observation& obs) mutable {
+        [&, n = 0](const hal::FrameBuffer& f, const rt::Observation& obs) mutable {
           learning::State s;
           for (int k = 0; k < 2; ++k) {
             s.t[k] = {obs.ttp[k].u, obs.ttp[k].v};
@@ -91,14 +91,14 @@ int run_test(const TestOptions& o) {
     control::DecisionRecord rec;
     while (records->pop(rec)) rows.push_back(rec);
     bar.update(rows.empty() ? 0 : static_cast<std::uint64_t>(rows.back().index));
-    if (r.outcome != control::CycleOutcome::kContinue) break;
+    if (r.outcome != rt::CycleOutcome::kContinue) break;
     if (interrupted()) {
       partial = true;
       break;
     }
   }
   bar.finish();
-  const bool failed = r.outcome == control::CycleOutcome::kDeactivate;
+  const bool failed = r.outcome == rt::CycleOutcome::kDeactivate;
   partial = partial || failed;
   const auto& sum = ctl.summary();
   const double success_error_px = learning::error_norm_of_reward(lc.features.success_reward);
@@ -111,7 +111,7 @@ int run_test(const TestOptions& o) {
   // true projections at the end (the tracked final_error_px is what the
   // controller judged by; a partly hidden marker biases it).
   double true_err2 = 0.0;
-  for (int t = 0; t < sim::kTargets; ++t) {
+  for (int t = 0; t < rt::kTtps; ++t) {
     const sim::Pixel p = session.camera().renderer().ttp_pixel(session.plant().tissue(), t);
     const sim::Pixel d = session.idps()[static_cast<std::size_t>(t)];
     true_err2 += (p.u - d.u) * (p.u - d.u) + (p.v - d.v) * (p.v - d.v);
@@ -124,7 +124,7 @@ int run_test(const TestOptions& o) {
       {"git_revision", git_revision()},
   };
   j.update(episode_summary_json(sum, rows, success_error_px, partial));
-  if (failed) j["fail_safe_reason"] = hal::to_string(sum.status.reason);
+  if (failed) j["fail_safe_reason"] = rt::to_string(sum.status.reason);
   apps::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
   if (!o.quiet) {
     std::printf("test %s: final error %.1f px, %s after %d actions; results in %s\n",
@@ -133,7 +133,7 @@ int run_test(const TestOptions& o) {
   }
   if (failed) {
     throw std::runtime_error(o.scene + ": test stopped by a safe stop (" +
-                             hal::to_string(sum.status.reason) + ")");
+                             rt::to_string(sum.status.reason) + ")");
   }
   return partial ? 130 : 0;
 }

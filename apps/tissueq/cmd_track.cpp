@@ -19,19 +19,19 @@
 #include "commands.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
-#include "tissueq/control/vision/ttp_tracker.hpp"
 #include "tissueq/hal/video/image_sequence_camera.hpp"
 #include "tissueq/hal/video/open_video_source.hpp"
 #include "tissueq/sim/camera.hpp"
 #include "tissueq/sim/scene_io.hpp"
 #include "tissueq/sim/tissue.hpp"
+#include "tissueq/vision/ttp_tracker.hpp"
 
 namespace tissueq::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-using control::vision::TrackerConfig;
+using vision::TrackerConfig;
 
 struct TrackOptions {
   std::string input;
@@ -99,9 +99,9 @@ TrackerConfig load_scene(const std::string& file) {
     if (v["centre"]) {
       const auto c = field<std::string>(v["centre"], file, "vision.centre");
       if (c == "min_enclosing_circle") {
-        cfg.centre = control::vision::CentreMethod::kMinEnclosingCircle;
+        cfg.centre = vision::CentreMethod::kMinEnclosingCircle;
       } else if (c == "centroid") {
-        cfg.centre = control::vision::CentreMethod::kCentroid;
+        cfg.centre = vision::CentreMethod::kCentroid;
       } else {
         throw std::runtime_error(file + ": vision.centre: min_enclosing_circle or centroid");
       }
@@ -112,16 +112,16 @@ TrackerConfig load_scene(const std::string& file) {
       cfg.assign.has_initial = true;
       for (std::size_t i = 0; i < 2; ++i)
         for (std::size_t k = 0; k < 2; ++k)
-          cfg.assign.initial_px[i][k] = field<double>(p[i][k], file, "vision.initial_px");
+          (k == 0 ? cfg.assign.initial_px[i].u : cfg.assign.initial_px[i].v) =
+              field<double>(p[i][k], file, "vision.initial_px");
     }
   }
-  if (const char* bad = control::vision::validate(cfg))
-    throw std::runtime_error(file + ": vision: " + bad);
+  if (const char* bad = vision::validate(cfg)) throw std::runtime_error(file + ": vision: " + bad);
   return cfg;
 }
 
-void draw_overlay(const hal::FrameBuffer& fb, const control::Observation& o,
-                  const control::vision::TtpTracker& t, cv::Mat& bgr) {
+void draw_overlay(const hal::FrameBuffer& fb, const rt::Observation& o, const vision::TtpTracker& t,
+                  cv::Mat& bgr) {
   const cv::Mat rgb(fb.height, fb.width, CV_8UC3, fb.data);
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   for (int r = 0; r < t.search_rect_count(); ++r) {
@@ -129,7 +129,7 @@ void draw_overlay(const hal::FrameBuffer& fb, const control::Observation& o,
     cv::rectangle(bgr, cv::Rect(s.x, s.y, s.width, s.height), cv::Scalar(255, 200, 0), 1);
   }
   for (unsigned i = 0; i < 2; ++i) {
-    const control::TtpObservation& p = o.ttp[i];
+    const rt::TtpObservation& p = o.ttp[i];
     const cv::Scalar colour = p.valid ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255);
     const double radius = p.area_px > 0 ? std::sqrt(p.area_px / CV_PI) : 8.0;
     const cv::Point c(static_cast<int>(std::lround(p.u * 16)),
@@ -139,7 +139,7 @@ void draw_overlay(const hal::FrameBuffer& fb, const control::Observation& o,
         bgr, cv::Point(static_cast<int>(std::lround(p.u)), static_cast<int>(std::lround(p.v))),
         colour, cv::MARKER_CROSS, 6, 1);
     std::string label = std::to_string(i + 1);
-    if (!p.valid) label += std::string(" ") + control::to_string(p.why);
+    if (!p.valid) label += std::string(" ") + rt::to_string(p.why);
     cv::putText(bgr, label,
                 cv::Point(static_cast<int>(p.u + radius + 5), static_cast<int>(p.v - radius)),
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
@@ -163,7 +163,7 @@ int run_track(const TrackOptions& o) {
   apps::ensure_dir(out);
   if (!o.no_overlay) apps::ensure_dir(out / "overlay");
 
-  control::vision::TtpTracker tracker(cfg);
+  vision::TtpTracker tracker(cfg);
   std::vector<std::uint8_t> pixels(static_cast<std::size_t>(cam.width()) *
                                    static_cast<std::size_t>(cam.height()) * 3U);
   std::ostringstream csv;
@@ -182,12 +182,12 @@ int run_track(const TrackOptions& o) {
     fb.data = pixels.data();
     fb.capacity = pixels.size();
     hal::FrameInfo info;
-    const hal::Status g = cam.grab(fb, info);
-    if (g.reason == hal::Reason::kEndOfStream) break;
+    const rt::Status g = cam.grab(fb, info);
+    if (g.reason == rt::Reason::kEndOfStream) break;
     if (!g.is_ok()) {
       ++camera_failures;
       std::fprintf(stderr, "tissueq: warning: %s: frame %ld: %s\n", o.input.c_str(), frames + 1,
-                   hal::to_string(g.reason));
+                   rt::to_string(g.reason));
       if (++consecutive >= o.max_failures) {
         end_reason = "camera stopped delivering (" + std::to_string(consecutive) + " failures)";
         break;
@@ -195,8 +195,8 @@ int run_track(const TrackOptions& o) {
       continue;
     }
     consecutive = 0;
-    control::Observation obs;
-    const hal::Status t = tracker.track(fb, info, obs);
+    rt::Observation obs;
+    const rt::Status t = tracker.track(fb, info, obs);
     if (!t.is_ok()) {
       ++refused;
       std::fprintf(stderr, "tissueq: warning: %s: %s\n", o.input.c_str(), tracker.last_error());
@@ -207,11 +207,11 @@ int run_track(const TrackOptions& o) {
       const auto& p = obs.ttp[i];
       char row[128];
       std::snprintf(row, sizeof row, ",%.3f,%.3f,%d,%s", p.u, p.v, p.valid ? 1 : 0,
-                    control::to_string(p.why));
+                    rt::to_string(p.why));
       csv << row;
       if (p.valid) ++valid[i];
     }
-    csv << ',' << obs.frame_stamp_ns << ',' << hal::to_string(obs.frame_error) << '\n';
+    csv << ',' << obs.frame_stamp_ns << ',' << rt::to_string(obs.frame_error) << '\n';
     if (!o.no_overlay && t.is_ok()) {
       draw_overlay(fb, obs, tracker, overlay);
       char name[32];

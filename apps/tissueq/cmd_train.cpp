@@ -73,7 +73,7 @@ int run_train(const TrainOptions& o) {
     std::snprintf(note, sizeof(note), "ep %d R %.3f", ctl.episode() + 1,
                   rows.empty() ? 0.0 : rows.back().reward);
     bar.update(rows.size(), note);
-    if (r.outcome != control::CycleOutcome::kContinue) break;
+    if (r.outcome != rt::CycleOutcome::kContinue) break;
     if (interrupted()) {
       partial = true;
       break;
@@ -83,7 +83,7 @@ int run_train(const TrainOptions& o) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& sum = ctl.summary();
-  const bool failed = r.outcome == control::CycleOutcome::kDeactivate;
+  const bool failed = r.outcome == rt::CycleOutcome::kDeactivate;
   partial = partial || failed || records->dropped() > 0;
 
   apps::write_file_atomic(out / "train.csv", decisions_csv(rows));
@@ -127,7 +127,7 @@ int run_train(const TrainOptions& o) {
       {"policy", usable ? (out / "policy.json").string() : std::string()},
       {"git_revision", git_revision()},
   };
-  if (failed) j["fail_safe_reason"] = hal::to_string(sum.status.reason);
+  if (failed) j["fail_safe_reason"] = rt::to_string(sum.status.reason);
   apps::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
   if (!o.quiet) {
     std::printf("trained %s seed %llu: %zu actions in %.1f s, occluded %llu; results in %s\n",
@@ -136,7 +136,7 @@ int run_train(const TrainOptions& o) {
   }
   if (failed) {
     throw std::runtime_error(o.scene + ": training stopped by a safe stop (" +
-                             hal::to_string(sum.status.reason) + "); partial results in " + o.out);
+                             rt::to_string(sum.status.reason) + "); partial results in " + o.out);
   }
   if (sum.diverged) throw std::runtime_error(o.scene + ": the weights diverged; no policy written");
   return partial ? 130 : 0;

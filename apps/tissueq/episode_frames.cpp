@@ -38,7 +38,7 @@ EpisodeFrames::~EpisodeFrames() {
   }
 }
 
-void EpisodeFrames::add(const hal::FrameBuffer& frame, const control::Observation& obs,
+void EpisodeFrames::add(const hal::FrameBuffer& frame, const rt::Observation& obs,
                         const std::string& caption) {
   const cv::Mat rgb(frame.height, frame.width, CV_8UC3, frame.data);
   cv::Mat img;

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "tissueq/control/observation.hpp"
 #include "tissueq/hal/camera.hpp"
+#include "tissueq/rt/observation.hpp"
 
 namespace cv {
 class Mat;
@@ -26,8 +26,7 @@ class EpisodeFrames {
   ~EpisodeFrames();
 
   // Adds one frame (RGB) with its observation; `caption` is drawn on it.
-  void add(const hal::FrameBuffer& frame, const control::Observation& obs,
-           const std::string& caption);
+  void add(const hal::FrameBuffer& frame, const rt::Observation& obs, const std::string& caption);
   // Closes the video into place and writes the strip of `panels` frames.
   void finish(const std::filesystem::path& strip, int panels = 4);
   std::size_t count() const noexcept;

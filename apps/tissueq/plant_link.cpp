@@ -36,7 +36,7 @@ PlantThread::~PlantThread() {
   stop();
 }
 
-std::array<hal::Vec2, hal::kGraspers> PlantThread::home() const noexcept {
+std::array<hal::Vec2, rt::kGraspers> PlantThread::home() const noexcept {
   return {plant_.tissue().grasper_home(0), plant_.tissue().grasper_home(1)};
 }
 
@@ -150,30 +150,30 @@ PlantStats PlantThread::stats() const {
 SimLinkArm::SimLinkArm(PlantThread& plant, std::int64_t stale_ns) noexcept
     : plant_(plant), stale_ns_(stale_ns) {}
 
-hal::Status SimLinkArm::enable() noexcept {
+rt::Status SimLinkArm::enable() noexcept {
   enabled_ = true;
   quick_stopped_ = false;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
-hal::Status SimLinkArm::disable() noexcept {
+rt::Status SimLinkArm::disable() noexcept {
   enabled_ = false;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
-hal::Status SimLinkArm::quick_stop() noexcept {
+rt::Status SimLinkArm::quick_stop() noexcept {
   quick_stopped_ = true;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
-hal::Status SimLinkArm::read(hal::ArmState& out) noexcept {
+rt::Status SimLinkArm::read(hal::ArmState& out) noexcept {
   hal::ArmState st;
   const bool fresh = plant_.plant_states().take(st);
   if (fresh) {
     last_ = st;
     have_state_ = true;
   }
-  if (!have_state_) return hal::Status::error(hal::Reason::kNotEnabled);
+  if (!have_state_) return rt::Status::error(rt::Reason::kNotEnabled);
   out = last_;
   bool fault = false;
   for (auto& a : out.axes) {
@@ -181,29 +181,29 @@ hal::Status SimLinkArm::read(hal::ArmState& out) noexcept {
     a.enabled = a.enabled && enabled_;
     fault = fault || a.fault;
   }
-  if (fault) return hal::Status::fail_safe(hal::Reason::kDeviceFault);
+  if (fault) return rt::Status::fail_safe(rt::Reason::kDeviceFault);
   if (clock_.now_ns() - last_.stamp_ns > stale_ns_)
-    return hal::Status::error(hal::Reason::kMissingFeedback);
-  return hal::Status::ok();
+    return rt::Status::error(rt::Reason::kMissingFeedback);
+  return rt::Status::ok();
 }
 
-hal::Status SimLinkArm::write(const hal::ArmCommand& cmd) noexcept {
-  if (!enabled_ || quick_stopped_) return hal::Status::error(hal::Reason::kNotEnabled);
+rt::Status SimLinkArm::write(const hal::ArmCommand& cmd) noexcept {
+  if (!enabled_ || quick_stopped_) return rt::Status::error(rt::Reason::kNotEnabled);
   const auto& w = plant_.scene().workspace;
   for (const hal::Vec2& p : cmd.position_m) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
-      return hal::Status::error(hal::Reason::kInvalidArgument);
+      return rt::Status::error(rt::Reason::kInvalidArgument);
     if (p.x < w.min_m[0] || p.x > w.max_m[0] || p.y < w.min_m[1] || p.y > w.max_m[1])
-      return hal::Status::error(hal::Reason::kOutOfRange);
+      return rt::Status::error(rt::Reason::kOutOfRange);
   }
   plant_.commands().publish(cmd);
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
 // ---- ArmStateTap ----
 
-hal::Status ArmStateTap::read(hal::ArmState& out) noexcept {
-  const hal::Status st = inner_.read(out);
+rt::Status ArmStateTap::read(hal::ArmState& out) noexcept {
+  const rt::Status st = inner_.read(out);
   last_ = out;
   has_state_ = true;
   if (out_ != nullptr) out_->publish(out);
@@ -223,7 +223,7 @@ PlantCamera::PlantCamera(PlantThread& plant, double fps)
   }
 }
 
-hal::Status PlantCamera::grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept {
+rt::Status PlantCamera::grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept {
   if (!lowered_ && sequence_ > 0) {  // the vision thread (the first grab is the warm-up)
     lower_this_thread();
     lowered_ = true;
@@ -237,16 +237,16 @@ hal::Status PlantCamera::grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexc
     std::int64_t stamp = 0;
     std::uint64_t epoch = 0;
     if (plant_.snapshot(snapshot_, stamp, epoch)) {
-      const hal::Status st = renderer_.render(snapshot_, buf, sim::RenderOptions{});
+      const rt::Status st = renderer_.render(snapshot_, buf, sim::RenderOptions{});
       if (!st.is_ok()) return st;
       // A reset requested while rendering: this frame shows the old episode.
       if (plant_.requested_epoch() == epoch) {
         info.stamp_ns = stamp;
         info.sequence = ++sequence_;
-        return hal::Status::ok();
+        return rt::Status::ok();
       }
     }
-    if (clock_.now_ns() > give_up) return hal::Status::error(hal::Reason::kTimeout);
+    if (clock_.now_ns() > give_up) return rt::Status::error(rt::Reason::kTimeout);
     (void)clock_.sleep_until(clock_.now_ns() + 1'000'000);
   }
 }
@@ -256,12 +256,12 @@ hal::Status PlantCamera::grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexc
 PacedCamera::PacedCamera(std::unique_ptr<hal::Camera> inner, double fps)
     : inner_(std::move(inner)), frame_ns_(static_cast<std::int64_t>(std::llround(1e9 / fps))) {}
 
-hal::Status PacedCamera::grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept {
+rt::Status PacedCamera::grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept {
   const std::int64_t now = clock_.now_ns();
   if (next_ns_ == 0 || now - next_ns_ > frame_ns_) next_ns_ = now;
   (void)clock_.sleep_until(next_ns_);
   next_ns_ += frame_ns_;
-  const hal::Status st = inner_->grab(buf, info);
+  const rt::Status st = inner_->grab(buf, info);
   if (st.is_ok()) info.stamp_ns = clock_.now_ns();
   return st;
 }

@@ -31,12 +31,12 @@
 #include <mutex>
 #include <thread>
 
-#include "tissueq/control/mailbox.hpp"
 #include "tissueq/hal/arm.hpp"
 #include "tissueq/hal/camera.hpp"
-#include "tissueq/hal/clock.hpp"
 #include "tissueq/hal_sim/sim_arm.hpp"
 #include "tissueq/hal_sim/sim_plant.hpp"
+#include "tissueq/rt/clock.hpp"
+#include "tissueq/rt/mailbox.hpp"
 #include "tissueq/sim/camera.hpp"
 #include "tissueq/sim/scene.hpp"
 
@@ -72,10 +72,10 @@ class PlantThread {
   void stop();   // joins; idempotent
 
   // RT side, wait-free. arm sim: SimLinkArm publishes commands and takes states.
-  control::LatestMailbox<hal::ArmCommand>& commands() noexcept { return commands_; }
-  control::LatestMailbox<hal::ArmState>& plant_states() noexcept { return plant_states_; }
+  rt::LatestMailbox<hal::ArmCommand>& commands() noexcept { return commands_; }
+  rt::LatestMailbox<hal::ArmState>& plant_states() noexcept { return plant_states_; }
   // RT side, wait-free. arm can: the tap publishes the CAN arm's states here.
-  control::LatestMailbox<hal::ArmState>& arm_states() noexcept { return arm_states_; }
+  rt::LatestMailbox<hal::ArmState>& arm_states() noexcept { return arm_states_; }
   // RT side, wait-free: reset the plant to rest at its next step.
   void request_reset() noexcept { reset_requested_.fetch_add(1, std::memory_order_acq_rel); }
 
@@ -89,7 +89,7 @@ class PlantThread {
 
   const sim::Scene& scene() const noexcept { return plant_.scene(); }
   // Home (rest) positions of the graspers.
-  std::array<hal::Vec2, hal::kGraspers> home() const noexcept;
+  std::array<hal::Vec2, rt::kGraspers> home() const noexcept;
   PlantStats stats() const;
   // One plant iteration at wall time now_ns (the thread's body; public for tests
   // that step it by hand while the thread is not running).
@@ -100,7 +100,7 @@ class PlantThread {
   bool behind(std::int64_t now_ns) const;
 
   hal_sim::SimPlant plant_;
-  hal::MonotonicClock clock_;
+  rt::MonotonicClock clock_;
   hal_sim::SimArm sim_arm_;
   GrasperSource source_;
   std::int64_t max_catch_up_ns_;
@@ -111,9 +111,9 @@ class PlantThread {
   PlantStats stats_;       // under mu_
   std::uint64_t reset_done_ = 0;
   std::atomic<std::uint64_t> reset_requested_{0};
-  control::LatestMailbox<hal::ArmCommand> commands_;
-  control::LatestMailbox<hal::ArmState> plant_states_;
-  control::LatestMailbox<hal::ArmState> arm_states_;
+  rt::LatestMailbox<hal::ArmCommand> commands_;
+  rt::LatestMailbox<hal::ArmState> plant_states_;
+  rt::LatestMailbox<hal::ArmState> arm_states_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
@@ -124,21 +124,21 @@ class SimLinkArm final : public hal::Arm {
   // `stale_ns`: no plant state for this long makes read() error(kMissingFeedback).
   explicit SimLinkArm(PlantThread& plant, std::int64_t stale_ns = 100'000'000) noexcept;
   // ok; the plant's graspers are ideal servos (no start-up).
-  hal::Status enable() noexcept override;
-  hal::Status disable() noexcept override;
+  rt::Status enable() noexcept override;
+  rt::Status disable() noexcept override;
   // ok: nothing more is sent, so the graspers hold where they are.
-  hal::Status quick_stop() noexcept override;
+  rt::Status quick_stop() noexcept override;
   // ok: the plant's newest state (feedback_fresh when it arrived this cycle).
   // error(kNotEnabled): no state yet. error(kMissingFeedback): none for stale_ns.
   // fail_safe(kDeviceFault): the plant failed (its axes report fault).
-  hal::Status read(hal::ArmState& out) noexcept override;
+  rt::Status read(hal::ArmState& out) noexcept override;
   // ok: published to the plant. error(kNotEnabled | kInvalidArgument (non-finite)
   // | kOutOfRange (outside the scene's workspace)): nothing sent.
-  hal::Status write(const hal::ArmCommand& cmd) noexcept override;
+  rt::Status write(const hal::ArmCommand& cmd) noexcept override;
 
  private:
   PlantThread& plant_;
-  hal::MonotonicClock clock_;
+  rt::MonotonicClock clock_;
   std::int64_t stale_ns_;
   hal::ArmState last_{};
   bool have_state_ = false;
@@ -151,20 +151,20 @@ class SimLinkArm final : public hal::Arm {
 // as the inner arm is; not thread-safe beyond that (one thread owns it).
 class ArmStateTap final : public hal::Arm {
  public:
-  ArmStateTap(hal::Arm& inner, control::LatestMailbox<hal::ArmState>* out) noexcept
+  ArmStateTap(hal::Arm& inner, rt::LatestMailbox<hal::ArmState>* out) noexcept
       : inner_(inner), out_(out) {}
-  hal::Status enable() noexcept override { return inner_.enable(); }
-  hal::Status disable() noexcept override { return inner_.disable(); }
-  hal::Status quick_stop() noexcept override { return inner_.quick_stop(); }
-  hal::Status read(hal::ArmState& out) noexcept override;
-  hal::Status write(const hal::ArmCommand& cmd) noexcept override { return inner_.write(cmd); }
+  rt::Status enable() noexcept override { return inner_.enable(); }
+  rt::Status disable() noexcept override { return inner_.disable(); }
+  rt::Status quick_stop() noexcept override { return inner_.quick_stop(); }
+  rt::Status read(hal::ArmState& out) noexcept override;
+  rt::Status write(const hal::ArmCommand& cmd) noexcept override { return inner_.write(cmd); }
   // The state the last read() filled (for the cycle's own use, e.g. the episode start).
   const hal::ArmState& last() const noexcept { return last_; }
   bool has_state() const noexcept { return has_state_; }
 
  private:
   hal::Arm& inner_;
-  control::LatestMailbox<hal::ArmState>* out_;
+  rt::LatestMailbox<hal::ArmState>* out_;
   hal::ArmState last_{};
   bool has_state_ = false;
 };
@@ -182,14 +182,14 @@ class PlantCamera final : public hal::Camera {
   int height() const noexcept override { return renderer_.camera().height(); }
   // ok: a frame; error(kTimeout): no snapshot within 200 ms (plant resetting);
   // errors of sim::Renderer::render otherwise.
-  hal::Status grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept override;
+  rt::Status grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept override;
   const sim::Renderer& renderer() const noexcept { return renderer_; }
 
  private:
   PlantThread& plant_;
   std::int64_t frame_ns_;
   std::int64_t next_ns_ = 0;
-  hal::MonotonicClock clock_;
+  rt::MonotonicClock clock_;
   sim::Tissue snapshot_;
   sim::Renderer renderer_;
   std::uint64_t sequence_ = 0;
@@ -204,13 +204,13 @@ class PacedCamera final : public hal::Camera {
   PacedCamera(std::unique_ptr<hal::Camera> inner, double fps);
   int width() const noexcept override { return inner_->width(); }
   int height() const noexcept override { return inner_->height(); }
-  hal::Status grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept override;
+  rt::Status grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept override;
 
  private:
   std::unique_ptr<hal::Camera> inner_;
   std::int64_t frame_ns_;
   std::int64_t next_ns_ = 0;
-  hal::MonotonicClock clock_;
+  rt::MonotonicClock clock_;
 };
 
 }  // namespace tissueq::cli

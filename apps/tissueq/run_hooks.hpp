@@ -24,21 +24,21 @@ class RunHooks final : public control::EpisodeHooks {
   RunHooks(PlantThread* plant, const ArmStateTap* tap, const control::SafetyLimits& limits) noexcept
       : plant_(plant), tap_(tap), limits_(limits) {}
 
-  hal::Status begin_episode(int, control::GrasperTargets& start) noexcept override {
+  rt::Status begin_episode(int, control::GrasperTargets& start) noexcept override {
     if (tap_ == nullptr) {
       if (plant_ != nullptr) plant_->request_reset();
       start = limits_.rest;
-      return hal::Status::ok();
+      return rt::Status::ok();
     }
-    if (!tap_->has_state()) return hal::Status::error(hal::Reason::kNotEnabled);
-    for (int k = 0; k < hal::kGraspers; ++k) {
+    if (!tap_->has_state()) return rt::Status::error(rt::Reason::kNotEnabled);
+    for (int k = 0; k < rt::kGraspers; ++k) {
       const auto i = static_cast<std::size_t>(k);
       const hal::Vec2 p = tap_->last().position_m[i];
       const double d = std::hypot(p.x - limits_.rest[i].x, p.y - limits_.rest[i].y);
-      if (!(d <= limits_.max_stretch_m)) return hal::Status::error(hal::Reason::kOutOfRange);
+      if (!(d <= limits_.max_stretch_m)) return rt::Status::error(rt::Reason::kOutOfRange);
       start[i] = p;
     }
-    return hal::Status::ok();
+    return rt::Status::ok();
   }
   void request_observation(std::int64_t) noexcept override {}
 

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "tissueq/apps/plot.hpp"
-#include "tissueq/control/observation.hpp"
+#include "tissueq/rt/observation.hpp"
 
 #include "tissueq_git_revision.hpp"  // generated at build time (cmake/GitRevision.cmake)
 
@@ -64,8 +64,8 @@ std::string decisions_csv(const std::vector<control::DecisionRecord>& rows) {
         r.td_error, r.action, r.next_action, r.updated ? 1 : 0, r.explored ? 1 : 0, r.ttp_px[0],
         r.ttp_px[1], r.ttp_px[2], r.ttp_px[3], r.grasper_m[0].x, r.grasper_m[0].y, r.grasper_m[1].x,
         r.grasper_m[1].y, static_cast<double>(r.t_ns) * 1e-9,
-        control::to_string(static_cast<control::TtpInvalid>(r.ttp_why[0])),
-        control::to_string(static_cast<control::TtpInvalid>(r.ttp_why[1])));
+        rt::to_string(static_cast<rt::TtpInvalid>(r.ttp_why[0])),
+        rt::to_string(static_cast<rt::TtpInvalid>(r.ttp_why[1])));
     out << buf;
   }
   return out.str();

@@ -11,7 +11,7 @@ namespace tissueq::cli {
 
 namespace {
 
-nlohmann::json latency_us(const control::LatencyHistogram& h) {
+nlohmann::json latency_us(const rt::LatencyHistogram& h) {
   return {{"p50", static_cast<double>(h.quantile(0.5)) * 1e-3},
           {"p99", static_cast<double>(h.quantile(0.99)) * 1e-3},
           {"max", static_cast<double>(h.max()) * 1e-3},
@@ -36,14 +36,14 @@ nlohmann::json realtime_json(const RunReport& r) {
 }
 
 nlohmann::json fault_json(const RunReport& r, std::string& text) {
-  if (r.can != nullptr && r.can->fault().reason != hal::Reason::kNone) {
+  if (r.can != nullptr && r.can->fault().reason != rt::Reason::kNone) {
     char buf[192];
     r.can->describe_fault(buf, sizeof buf);
     text = buf;
     const hal_can::FaultRecord& f = r.can->fault();
     char emcy[8];
     std::snprintf(emcy, sizeof emcy, "0x%04X", f.emcy_code);
-    return {{"reason", hal::to_string(f.reason)},
+    return {{"reason", rt::to_string(f.reason)},
             {"node", f.node},
             {"time_us", f.time_us},
             {"emcy", emcy},
@@ -51,8 +51,8 @@ nlohmann::json fault_json(const RunReport& r, std::string& text) {
             {"text", text}};
   }
   if (r.fail_safe()) {
-    text = std::string("fault ") + hal::to_string(r.summary->status.reason);
-    return {{"reason", hal::to_string(r.summary->status.reason)}, {"text", text}};
+    text = std::string("fault ") + rt::to_string(r.summary->status.reason);
+    return {{"reason", rt::to_string(r.summary->status.reason)}, {"text", text}};
   }
   return nullptr;
 }
@@ -60,7 +60,7 @@ nlohmann::json fault_json(const RunReport& r, std::string& text) {
 }  // namespace
 
 bool RunReport::fail_safe() const noexcept {
-  return result != nullptr && result->outcome == control::CycleOutcome::kDeactivate;
+  return result != nullptr && result->outcome == rt::CycleOutcome::kDeactivate;
 }
 
 int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool quiet) {
@@ -138,7 +138,7 @@ int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool
   if (!r.ran.is_ok()) {
     char grants[256];
     control::describe_grants(*r.rt_config, r.result->grants, grants, sizeof grants);
-    std::fprintf(stderr, "tissueq: run: realtime executor: %s (%s)\n", hal::to_string(r.ran.reason),
+    std::fprintf(stderr, "tissueq: run: realtime executor: %s (%s)\n", rt::to_string(r.ran.reason),
                  grants);
   }
   if (r.fail_safe()) std::fprintf(stderr, "tissueq: run: fail-safe stop: %s\n", fault_text.c_str());

@@ -15,9 +15,9 @@
 #include "run_config.hpp"
 #include "tissueq/control/controller.hpp"
 #include "tissueq/control/realtime_executor.hpp"
-#include "tissueq/control/vision/vision_loop.hpp"
 #include "tissueq/hal_can/can_master.hpp"
 #include "tissueq/sim/scene.hpp"
+#include "tissueq/vision/vision_loop.hpp"
 
 namespace tissueq::cli {
 
@@ -29,12 +29,12 @@ struct RunReport {
   const sim::Scene* scene = nullptr;
   std::string policy_path;
   std::vector<control::DecisionRecord> rows;
-  hal::Status ran;  // RealtimeExecutor::run's status
+  rt::Status ran;  // RealtimeExecutor::run's status
   const control::RealtimeResult* result = nullptr;
   const control::RealtimeConfig* rt_config = nullptr;
   const control::ControllerSummary* summary = nullptr;
   const control::SafetyCounters* safety = nullptr;
-  control::vision::VisionStats vision;
+  vision::VisionStats vision;
   PlantStats plant;
   bool has_plant = false;
   const hal_can::CanMaster* can = nullptr;  // arm can

@@ -25,9 +25,9 @@ constexpr double kMinFillRatio = 0.5;
 
 // The tracker is told where the TTPs are in the first image, as a surgeon
 // would click them: the rest configuration's true projections.
-control::vision::TrackerConfig tracker_config(const std::array<std::array<double, 2>, 2>& at,
-                                              const SessionTuning& t) {
-  control::vision::TrackerConfig cfg;
+vision::TrackerConfig tracker_config(const std::array<rt::Pixel, rt::kTtps>& at,
+                                     const SessionTuning& t) {
+  vision::TrackerConfig cfg;
   // The camera looks at the sheet obliquely: a TTP far from it (c2's TTP 2)
   // images as a blob of about half the usual area and less round, which the
   // tracker's defaults (0.75, 0.8) flagged as hidden in 1984 of 2010 views of
@@ -47,14 +47,14 @@ control::vision::TrackerConfig tracker_config(const std::array<std::array<double
 // kernel / 2 outside the rect), plus one pixel of margin (the renderer clips
 // them to the image). 0 (render the whole frame) while the tracker searches
 // the whole frame anyway (no tracks yet, after a reset, or kFullFrame mode).
-int render_regions(const control::vision::TtpTracker& tracker, int width, int height,
+int render_regions(const vision::TtpTracker& tracker, int width, int height,
                    std::array<sim::PixelRect, sim::kMaxRenderRegions>& out) noexcept {
-  std::array<control::vision::SearchRect, 2> rects{};
+  std::array<vision::SearchRect, 2> rects{};
   const int n = tracker.plan_search(rects);
   const int grow = tracker.config().blur_kernel / 2 + 1;
   static_assert(sim::kMaxRenderRegions >= 2, "the tracker searches up to two rects");
   for (int k = 0; k < n; ++k) {
-    const control::vision::SearchRect& r = rects[static_cast<std::size_t>(k)];
+    const vision::SearchRect& r = rects[static_cast<std::size_t>(k)];
     if (r.x - grow <= 0 && r.y - grow <= 0 && r.x + r.width + grow >= width &&
         r.y + r.height + grow >= height)
       return 0;
@@ -96,12 +96,11 @@ SimSession::SimSession(const sim::Scene& scene, const SessionTuning& tuning)
   }
   idps_ = sim::desired_pixels(scene_);
   plant_.reset();
-  for (int t = 0; t < sim::kTargets; ++t) {
+  for (int t = 0; t < rt::kTtps; ++t) {
     const sim::Pixel p = camera_.renderer().ttp_pixel(plant_.tissue(), t);
-    initial_ttp_px_[static_cast<std::size_t>(t)] = {p.u, p.v};
+    initial_ttp_px_[static_cast<std::size_t>(t)] = p;
   }
-  tracker_ =
-      std::make_unique<control::vision::TtpTracker>(tracker_config(initial_ttp_px_, tuning_));
+  tracker_ = std::make_unique<vision::TtpTracker>(tracker_config(initial_ttp_px_, tuning_));
   const int w = camera_.width();
   const int h = camera_.height();
   if (!tracker_->configure(w, h).is_ok()) {
@@ -116,27 +115,27 @@ SimSession::SimSession(const sim::Scene& scene, const SessionTuning& tuning)
     throw std::runtime_error(scene_.source + ": sim arm refused to enable");
 }
 
-std::array<hal::Vec2, hal::kGraspers> SimSession::home() const noexcept {
+std::array<hal::Vec2, rt::kGraspers> SimSession::home() const noexcept {
   return {plant_.tissue().grasper_home(0), plant_.tissue().grasper_home(1)};
 }
 
-hal::Status SimSession::begin_episode(int, control::GrasperTargets& start) noexcept {
+rt::Status SimSession::begin_episode(int, control::GrasperTargets& start) noexcept {
   plant_.reset();
   tracker_->reset();
   start = home();
   pending_ = false;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
 void SimSession::request_observation(std::int64_t) noexcept {
   pending_ = true;
 }
 
-hal::Status SimSession::advance(std::int64_t dt_ns) noexcept {
+rt::Status SimSession::advance(std::int64_t dt_ns) noexcept {
   if (pending_) {
     pending_ = false;
     hal::FrameInfo info;
-    control::Observation obs;
+    rt::Observation obs;
     std::array<sim::PixelRect, sim::kMaxRenderRegions> regions{};
     const int n = sink_ || tuning_.full_frames
                       ? 0
@@ -162,14 +161,8 @@ control::ControllerConfig SimSession::controller_config(bool train) const {
   c.step_m = scene_.actions.step_m;
   c.move_s = scene_.actions.move_s;
   c.settle_s = scene_.actions.settle_s;
-  for (int t = 0; t < control::kTtps; ++t) {
-    c.idp_px[static_cast<std::size_t>(t)] = {idps_[static_cast<std::size_t>(t)].u,
-                                             idps_[static_cast<std::size_t>(t)].v};
-  }
-  for (int t = 0; t < control::kTtps; ++t) {
-    const auto& p = initial_ttp_px_[static_cast<std::size_t>(t)];
-    c.initial_ttp_px[static_cast<std::size_t>(t)] = {p[0], p[1]};
-  }
+  c.idp_px = idps_;
+  c.initial_ttp_px = initial_ttp_px_;
   const double period_s = static_cast<double>(plant_.step_ns()) * 1e-9;
   c.shaper = control::limits_for_move(c.step_m, c.move_s, period_s);
   c.observation_timeout_ns = 1'000'000'000;
@@ -183,7 +176,7 @@ control::ControllerConfig SimSession::controller_config(bool train) const {
 control::SafetyLimits SimSession::safety_limits() const {
   control::SafetyLimits l;
   const auto rest = home();
-  for (int k = 0; k < hal::kGraspers; ++k) {
+  for (int k = 0; k < rt::kGraspers; ++k) {
     l.rest[static_cast<std::size_t>(k)] = rest[static_cast<std::size_t>(k)];
     l.workspace[static_cast<std::size_t>(k)].min = {scene_.workspace.min_m[0],
                                                     scene_.workspace.min_m[1]};

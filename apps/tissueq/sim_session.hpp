@@ -20,20 +20,19 @@
 #include <vector>
 
 #include "tissueq/control/controller.hpp"
-#include "tissueq/control/mailbox.hpp"
-#include "tissueq/control/vision/ttp_tracker.hpp"
-#include "tissueq/hal/clock.hpp"
 #include "tissueq/hal_sim/sim_arm.hpp"
 #include "tissueq/hal_sim/sim_camera.hpp"
 #include "tissueq/hal_sim/sim_plant.hpp"
 #include "tissueq/learning/q_learner.hpp"
+#include "tissueq/rt/clock.hpp"
+#include "tissueq/rt/mailbox.hpp"
 #include "tissueq/sim/scene.hpp"
+#include "tissueq/vision/ttp_tracker.hpp"
 
 namespace tissueq::cli {
 
 // A frame the tracker saw, for people: called after each tracked frame.
-using FrameSink =
-    std::function<void(const hal::FrameBuffer& frame, const control::Observation& obs)>;
+using FrameSink = std::function<void(const hal::FrameBuffer& frame, const rt::Observation& obs)>;
 
 // Overrides of the closed loop's tuning for experiments (0: the default).
 // Every default is documented in docs/reproduction.md with the measurement
@@ -57,32 +56,32 @@ struct SessionTuning {
 // Adds --error-scale, --lr-gain, --max-stretch-mm to a command.
 void add_tuning_options(CLI::App* sub, SessionTuning& t);
 
-class SimSession final : public control::EpisodeHooks, public control::SimulatedTime {
+class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime {
  public:
   // Builds everything for `scene` (allocates, creates the OSMesa context).
   // Throws std::runtime_error naming the scene file when the renderer or the
   // tracker cannot start.
   explicit SimSession(const sim::Scene& scene, const SessionTuning& tuning = {});
 
-  hal::Status begin_episode(int episode, control::GrasperTargets& start) noexcept override;
+  rt::Status begin_episode(int episode, control::GrasperTargets& start) noexcept override;
   void request_observation(std::int64_t not_before_ns) noexcept override;
-  hal::Status advance(std::int64_t dt_ns) noexcept override;
+  rt::Status advance(std::int64_t dt_ns) noexcept override;
 
   // A sink sees whole frames: with one set, every frame is rendered whole.
   void set_frame_sink(FrameSink sink) { sink_ = std::move(sink); }
 
-  hal::SimClock& clock() noexcept { return clock_; }
+  rt::SimClock& clock() noexcept { return clock_; }
   hal::Arm& arm() noexcept { return arm_; }
-  control::LatestMailbox<control::Observation>& mailbox() noexcept { return mailbox_; }
+  rt::LatestMailbox<rt::Observation>& mailbox() noexcept { return mailbox_; }
   const sim::Scene& scene() const noexcept { return scene_; }
   const hal_sim::SimPlant& plant() const noexcept { return plant_; }
   const hal_sim::SimCamera& camera() const noexcept { return camera_; }
-  const std::array<sim::Pixel, sim::kTargets>& idps() const noexcept { return idps_; }
+  const std::array<sim::Pixel, rt::kTtps>& idps() const noexcept { return idps_; }
   std::uint64_t frames() const noexcept { return frames_; }
   std::uint64_t tracker_errors() const noexcept { return tracker_errors_; }
   // Frames rendered as regions (the rest were whole).
   std::uint64_t region_frames() const noexcept { return region_frames_; }
-  std::array<hal::Vec2, hal::kGraspers> home() const noexcept;
+  std::array<hal::Vec2, rt::kGraspers> home() const noexcept;
 
   // The controller's configuration and safety limits for this scene.
   control::ControllerConfig controller_config(bool train) const;
@@ -91,14 +90,14 @@ class SimSession final : public control::EpisodeHooks, public control::Simulated
  private:
   sim::Scene scene_;
   SessionTuning tuning_;
-  hal::SimClock clock_;
+  rt::SimClock clock_;
   hal_sim::SimPlant plant_;
   hal_sim::SimArm arm_;
   hal_sim::SimCamera camera_;
-  std::unique_ptr<control::vision::TtpTracker> tracker_;  // made once the TTPs are seen
-  control::LatestMailbox<control::Observation> mailbox_;
-  std::array<sim::Pixel, sim::kTargets> idps_{};
-  std::array<std::array<double, 2>, 2> initial_ttp_px_{};
+  std::unique_ptr<vision::TtpTracker> tracker_;  // made once the TTPs are seen
+  rt::LatestMailbox<rt::Observation> mailbox_;
+  std::array<sim::Pixel, rt::kTtps> idps_{};
+  std::array<rt::Pixel, rt::kTtps> initial_ttp_px_{};
   std::vector<std::uint8_t> pixels_;
   hal::FrameBuffer frame_;
   FrameSink sink_;

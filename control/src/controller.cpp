@@ -22,46 +22,45 @@ ActionMoves moves_of(int action) noexcept {
 
 }  // namespace
 
-hal::Status Controller::configure(const ControllerConfig& cfg,
-                                  const SafetyLimits& limits) noexcept {
+rt::Status Controller::configure(const ControllerConfig& cfg, const SafetyLimits& limits) noexcept {
   const bool counts_ok = cfg.episodes > 0 && cfg.actions_per_episode > 0 && cfg.test_actions > 0;
   const bool times_ok = cfg.move_s > 0 && cfg.settle_s >= 0 && cfg.observation_timeout_ns > 0;
-  if (!counts_ok || !times_ok) return hal::Status::error(hal::Reason::kInvalidArgument);
+  if (!counts_ok || !times_ok) return rt::Status::error(rt::Reason::kInvalidArgument);
   if (!mapper_.configure(cfg.step_m).is_ok())
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+    return rt::Status::error(rt::Reason::kInvalidArgument);
   if (!shaper_.configure(cfg.shaper).is_ok())
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+    return rt::Status::error(rt::Reason::kInvalidArgument);
   // The supervisor's step limit must let the shaped setpoints through.
   if (limits.max_step_m < shaper_.max_step_m())
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+    return rt::Status::error(rt::Reason::kInvalidArgument);
   SafetyLimits lim = limits;
   lim.observation_timeout_ns = cfg.observation_timeout_ns;  // one watchdog, set here
-  if (!safety_.configure(lim).is_ok()) return hal::Status::error(hal::Reason::kInvalidArgument);
+  if (!safety_.configure(lim).is_ok()) return rt::Status::error(rt::Reason::kInvalidArgument);
   cfg_ = cfg;
   safety_.reset(limits.rest);
   learner_.set_mode(cfg.train ? learning::Mode::kTrain : learning::Mode::kGreedyTest);
   summary_ = {};
   phase_ = Phase::kStartEpisode;
   episode_ = 0;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
-learning::State Controller::state_from(const Observation& o) noexcept {
+learning::State Controller::state_from(const rt::Observation& o) noexcept {
   learning::State s;
-  for (int k = 0; k < kTtps; ++k) {
+  for (int k = 0; k < rt::kTtps; ++k) {
     // An invalid TTP keeps its last known position: the choice of the next
     // action goes on (the paper: vision is restored by the policy's own
     // actions); only the weight update is halted.
     if (o.ttp[k].valid) last_ttp_[k] = {o.ttp[k].u, o.ttp[k].v};
-    s.t[k] = {last_ttp_[k].x, last_ttp_[k].y};
-    s.d[k] = {cfg_.idp_px[k].x, cfg_.idp_px[k].y};
+    s.t[k] = {last_ttp_[k].u, last_ttp_[k].v};
+    s.d[k] = {cfg_.idp_px[k].u, cfg_.idp_px[k].v};
   }
   return s;
 }
 
 void Controller::start_episode(std::int64_t now) noexcept {
   GrasperTargets start{};
-  const hal::Status st = hooks_.begin_episode(episode_, start);
+  const rt::Status st = hooks_.begin_episode(episode_, start);
   if (!st.is_ok()) {
     summary_.status = st;
     phase_ = Phase::kFailed;
@@ -85,7 +84,7 @@ learning::MoveMask Controller::allowed_moves() const noexcept {
   learning::MoveMask mask;
   if (!cfg_.mask_refused_moves) return mask;
   const double step = mapper_.step_m();
-  for (int k = 0; k < hal::kGraspers; ++k) {
+  for (int k = 0; k < rt::kGraspers; ++k) {
     std::uint8_t bits = 1U;  // still
     for (int m = 1; m < learning::kMoves; ++m) {
       const auto& c = learning::kMoveComponents[static_cast<std::size_t>(m)];
@@ -100,7 +99,7 @@ learning::MoveMask Controller::allowed_moves() const noexcept {
   return mask;
 }
 
-bool Controller::decide(const Observation& o, std::int64_t now) noexcept {
+bool Controller::decide(const rt::Observation& o, std::int64_t now) noexcept {
   const learning::State s = state_from(o);
   const learning::MoveMask mask = allowed_moves();
   const bool valid = o.all_valid();
@@ -176,7 +175,7 @@ bool Controller::decide(const Observation& o, std::int64_t now) noexcept {
   (void)mapper_.apply(moves_of(d.action), targets_, next);  // d.action is always a valid index
   // Aim only where the supervisor lets the graspers go: a target beyond a limit
   // would make later moves back do nothing (a state the learner cannot see).
-  for (int k = 0; k < hal::kGraspers; ++k) targets_[k] = safety_.limit_target(k, next[k]);
+  for (int k = 0; k < rt::kGraspers; ++k) targets_[k] = safety_.limit_target(k, next[k]);
   shaper_.set_target(targets_);
   s_prev_ = s;
   a_prev_ = d.action;
@@ -188,16 +187,16 @@ bool Controller::decide(const Observation& o, std::int64_t now) noexcept {
   return true;
 }
 
-CycleOutcome Controller::cycle(const CycleContext& ctx) noexcept {
+rt::CycleOutcome Controller::cycle(const rt::CycleContext& ctx) noexcept {
   const std::int64_t now = ctx.now_ns;
-  const hal::Status arm_status = arm_.read(arm_state_);
+  const rt::Status arm_status = arm_.read(arm_state_);
 
   switch (phase_) {
     case Phase::kStartEpisode:
       start_episode(now);
       break;
     case Phase::kAwaitObservation: {
-      Observation o;
+      rt::Observation o;
       if (obs_.take(o) && o.sequence != last_sequence_ && o.frame_stamp_ns >= not_before_ns_) {
         last_sequence_ = o.sequence;
         decide(o, now);
@@ -225,32 +224,32 @@ CycleOutcome Controller::cycle(const CycleContext& ctx) noexcept {
 
   if (phase_ == Phase::kFailed) {
     (void)arm_.quick_stop();
-    return CycleOutcome::kDeactivate;
+    return rt::CycleOutcome::kDeactivate;
   }
   hal::ArmCommand wanted;
   wanted.position_m = shaper_.step();
   const std::int64_t age = phase_ == Phase::kAwaitObservation ? now - wait_since_ns_ : -1;
   hal::ArmCommand cmd;
-  hal::Status st = safety_.filter(wanted, arm_status, arm_state_, age, cmd);
-  if (st.reason == hal::Reason::kStale) {
+  rt::Status st = safety_.filter(wanted, arm_status, arm_state_, age, cmd);
+  if (st.reason == rt::Reason::kStale) {
     // No fresh observation for the whole timeout: the camera is gone.
-    safety_.latch(hal::Reason::kStale);
+    safety_.latch(rt::Reason::kStale);
     st = safety_.filter(wanted, arm_status, arm_state_, age, cmd);
   }
   if (st.is_fail_safe()) {
     (void)arm_.quick_stop();
     summary_.status = st;
     phase_ = Phase::kFailed;
-    return CycleOutcome::kDeactivate;
+    return rt::CycleOutcome::kDeactivate;
   }
-  const hal::Status wst = arm_.write(cmd);
+  const rt::Status wst = arm_.write(cmd);
   if (wst.is_fail_safe()) {
     (void)arm_.quick_stop();
     summary_.status = wst;
     phase_ = Phase::kFailed;
-    return CycleOutcome::kDeactivate;
+    return rt::CycleOutcome::kDeactivate;
   }
-  return phase_ == Phase::kDone ? CycleOutcome::kFinished : CycleOutcome::kContinue;
+  return phase_ == Phase::kDone ? rt::CycleOutcome::kFinished : rt::CycleOutcome::kContinue;
 }
 
 }  // namespace tissueq::control

@@ -2,21 +2,21 @@
 
 namespace tissueq::control {
 
-LockstepResult LockstepExecutor::run(CycleTask& task, std::uint64_t max_cycles) noexcept {
+LockstepResult LockstepExecutor::run(rt::CycleTask& task, std::uint64_t max_cycles) noexcept {
   LockstepResult r;
   for (std::uint64_t n = 0; n < max_cycles; ++n) {
-    const CycleContext ctx{clock_.now_ns(), period_ns_, index_++};
+    const rt::CycleContext ctx{clock_.now_ns(), period_ns_, index_++};
     r.outcome = task.cycle(ctx);
     ++r.cycles;
     if (plant_ != nullptr) {
-      const hal::Status s = plant_->advance(period_ns_);
+      const rt::Status s = plant_->advance(period_ns_);
       if (!s.is_ok()) {
         r.status = s;
-        r.outcome = CycleOutcome::kDeactivate;
+        r.outcome = rt::CycleOutcome::kDeactivate;
       }
     }
     clock_.advance(period_ns_);
-    if (r.outcome != CycleOutcome::kContinue) break;
+    if (r.outcome != rt::CycleOutcome::kContinue) break;
   }
   r.end_ns = clock_.now_ns();
   return r;

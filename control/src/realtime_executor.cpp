@@ -42,9 +42,9 @@ __attribute__((noinline)) void prefault_stack() noexcept {
 
 }  // namespace
 
-hal::Status RealtimeExecutor::run(CycleTask& task, RealtimeResult& out) noexcept {
+rt::Status RealtimeExecutor::run(rt::CycleTask& task, RealtimeResult& out) noexcept {
   if (cfg_.period_ns <= 0 || cfg_.priority < 0 || cfg_.priority > 99) {
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+    return rt::Status::error(rt::Reason::kInvalidArgument);
   }
   out = RealtimeResult{};
   task_ = &task;
@@ -91,7 +91,7 @@ hal::Status RealtimeExecutor::run(CycleTask& task, RealtimeResult& out) noexcept
   if (rc == 0) pthread_join(th, nullptr);
   if (dma_fd >= 0) close(dma_fd);
   if (out.grants.memory_locked) munlockall();
-  return rc == 0 ? out.status : hal::Status::error(hal::Reason::kIoError);
+  return rc == 0 ? out.status : rt::Status::error(rt::Reason::kIoError);
 }
 
 void* RealtimeExecutor::thread_main(void* self) noexcept {
@@ -121,7 +121,7 @@ void RealtimeExecutor::loop() noexcept {
     }
   }
   if (cfg_.require_realtime && !out.grants.all_requested_granted(cfg_)) {
-    out.status = hal::Status::error(hal::Reason::kPermission);
+    out.status = rt::Status::error(rt::Reason::kPermission);
     return;
   }
   prefault_stack();
@@ -135,12 +135,12 @@ void RealtimeExecutor::loop() noexcept {
     sleep_until(next);
     const std::int64_t woke = now_ns();
     st.wakeup.record(woke - next);
-    const CycleContext ctx{next, period, st.cycles};
-    const CycleOutcome outcome = task_->cycle(ctx);
+    const rt::CycleContext ctx{next, period, st.cycles};
+    const rt::CycleOutcome outcome = task_->cycle(ctx);
     const std::int64_t done = now_ns();
     st.compute.record(done - woke);
     ++st.cycles;
-    if (outcome != CycleOutcome::kContinue) {
+    if (outcome != rt::CycleOutcome::kContinue) {
       out.outcome = outcome;
       break;
     }

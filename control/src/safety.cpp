@@ -14,13 +14,13 @@ bool finite(const hal::ArmCommand& c) noexcept {
   return true;
 }
 
-hal::Reason arm_fault_reason(hal::Status arm_status, const hal::ArmState& arm) noexcept {
+rt::Reason arm_fault_reason(rt::Status arm_status, const hal::ArmState& arm) noexcept {
   if (arm_status.is_fail_safe()) return arm_status.reason;
   for (const auto& ax : arm.axes) {
-    if (ax.fault) return hal::Reason::kDeviceFault;
-    if (ax.following_error) return hal::Reason::kFollowingError;
+    if (ax.fault) return rt::Reason::kDeviceFault;
+    if (ax.following_error) return rt::Reason::kFollowingError;
   }
-  return hal::Reason::kNone;
+  return rt::Reason::kNone;
 }
 
 // Pulls p onto the circle of `radius` around `centre` when it lies outside;
@@ -38,10 +38,10 @@ bool clamp_to_radius(hal::Vec2 centre, double radius, hal::Vec2& p) noexcept {
 
 }  // namespace
 
-SafetyLimits limits_around(const std::array<hal::Vec2, hal::kGraspers>& rest, double half_box_m,
+SafetyLimits limits_around(const std::array<hal::Vec2, rt::kGraspers>& rest, double half_box_m,
                            double stretch_m, double max_step_m) noexcept {
   SafetyLimits l;
-  for (int k = 0; k < hal::kGraspers; ++k) {
+  for (int k = 0; k < rt::kGraspers; ++k) {
     l.rest[k] = rest[k];
     l.workspace[k].min = {rest[k].x - half_box_m, rest[k].y - half_box_m};
     l.workspace[k].max = {rest[k].x + half_box_m, rest[k].y + half_box_m};
@@ -51,30 +51,30 @@ SafetyLimits limits_around(const std::array<hal::Vec2, hal::kGraspers>& rest, do
   return l;
 }
 
-hal::Status SafetySupervisor::configure(const SafetyLimits& l) noexcept {
+rt::Status SafetySupervisor::configure(const SafetyLimits& l) noexcept {
   if (!(l.max_stretch_m > 0.0) || !(l.max_step_m > 0.0) || l.observation_timeout_ns <= 0) {
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+    return rt::Status::error(rt::Reason::kInvalidArgument);
   }
-  for (int k = 0; k < hal::kGraspers; ++k) {
+  for (int k = 0; k < rt::kGraspers; ++k) {
     const Box& b = l.workspace[k];
     const hal::Vec2 r = l.rest[k];
     if (!(b.min.x < b.max.x) || !(b.min.y < b.max.y) || r.x < b.min.x || r.x > b.max.x ||
         r.y < b.min.y || r.y > b.max.y) {
-      return hal::Status::error(hal::Reason::kInvalidArgument);
+      return rt::Status::error(rt::Reason::kInvalidArgument);
     }
   }
   lim_ = l;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
-void SafetySupervisor::reset(const std::array<hal::Vec2, hal::kGraspers>& at) noexcept {
+void SafetySupervisor::reset(const std::array<hal::Vec2, rt::kGraspers>& at) noexcept {
   last_.position_m = at;
   counters_ = {};
   latched_ = false;
-  latch_reason_ = hal::Reason::kNone;
+  latch_reason_ = rt::Reason::kNone;
 }
 
-void SafetySupervisor::latch(hal::Reason why) noexcept {
+void SafetySupervisor::latch(rt::Reason why) noexcept {
   if (!latched_) {
     latched_ = true;
     latch_reason_ = why;
@@ -105,29 +105,29 @@ hal::Vec2 SafetySupervisor::limit_target(int k, hal::Vec2 p) noexcept {
   return p;
 }
 
-hal::Status SafetySupervisor::filter(const hal::ArmCommand& wanted, hal::Status arm_status,
-                                     const hal::ArmState& arm, std::int64_t observation_age_ns,
-                                     hal::ArmCommand& out) noexcept {
-  const hal::Reason fault = arm_fault_reason(arm_status, arm);
-  if (fault != hal::Reason::kNone) latch(fault);
-  if (!latched_ && !finite(wanted)) latch(hal::Reason::kInvalidArgument);
+rt::Status SafetySupervisor::filter(const hal::ArmCommand& wanted, rt::Status arm_status,
+                                    const hal::ArmState& arm, std::int64_t observation_age_ns,
+                                    hal::ArmCommand& out) noexcept {
+  const rt::Reason fault = arm_fault_reason(arm_status, arm);
+  if (fault != rt::Reason::kNone) latch(fault);
+  if (!latched_ && !finite(wanted)) latch(rt::Reason::kInvalidArgument);
   if (latched_) {
     out = last_;
-    return hal::Status::fail_safe(latch_reason_);
+    return rt::Status::fail_safe(latch_reason_);
   }
   if (observation_age_ns > lim_.observation_timeout_ns) {
     ++counters_.stale_holds;
     out = last_;
-    return hal::Status::error(hal::Reason::kStale);
+    return rt::Status::error(rt::Reason::kStale);
   }
-  for (int k = 0; k < hal::kGraspers; ++k) {
+  for (int k = 0; k < rt::kGraspers; ++k) {
     hal::Vec2 p = limit_target(k, wanted.position_m[k]);
     // Step: at most max_step_m from the last command, along the same direction.
     if (clamp_to_radius(last_.position_m[k], lim_.max_step_m, p)) ++counters_.step_limits;
     out.position_m[k] = p;
   }
   last_ = out;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
 }  // namespace tissueq::control

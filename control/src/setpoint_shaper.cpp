@@ -49,23 +49,23 @@ ShaperLimits limits_for_move(double step_m, double move_s, double period_s,
   return l;
 }
 
-hal::Status SetpointShaper::configure(const ShaperLimits& l) noexcept {
+rt::Status SetpointShaper::configure(const ShaperLimits& l) noexcept {
   const auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
   if (!positive(l.max_speed_m_s) || !positive(l.max_accel_m_s2) || !positive(l.period_s)) {
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+    return rt::Status::error(rt::Reason::kInvalidArgument);
   }
   lim_ = l;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
-void SetpointShaper::reset(const std::array<hal::Vec2, hal::kGraspers>& at) noexcept {
+void SetpointShaper::reset(const std::array<hal::Vec2, rt::kGraspers>& at) noexcept {
   pos_ = at;
   target_ = at;
   vel_ = {};
 }
 
-const std::array<hal::Vec2, hal::kGraspers>& SetpointShaper::step() noexcept {
-  for (int k = 0; k < hal::kGraspers; ++k) {
+const std::array<hal::Vec2, rt::kGraspers>& SetpointShaper::step() noexcept {
+  for (int k = 0; k < rt::kGraspers; ++k) {
     step_axis(pos_[k].x, vel_[k].x, target_[k].x, lim_);
     step_axis(pos_[k].y, vel_[k].y, target_[k].y, lim_);
   }
@@ -73,7 +73,7 @@ const std::array<hal::Vec2, hal::kGraspers>& SetpointShaper::step() noexcept {
 }
 
 bool SetpointShaper::settled() const noexcept {
-  for (int k = 0; k < hal::kGraspers; ++k) {
+  for (int k = 0; k < rt::kGraspers; ++k) {
     if (std::fabs(pos_[k].x - target_[k].x) > kEps || std::fabs(pos_[k].y - target_[k].y) > kEps ||
         vel_[k].x != 0.0 || vel_[k].y != 0.0) {
       return false;

@@ -2,14 +2,13 @@
 # CanMaster is the pure part (frames in, frames out, time as an argument) and is
 # what the unit tests drive against firmware_if::Drive; CanArm is the thin
 # SocketCAN shell around it (non-blocking CAN_RAW, kernel filters, error frames).
-# tissueq::control for the header-only LogRing of the frame log (frame_log.hpp).
 tissueq_library(hal_can CORE
   SOURCES
     src/axis_config.cpp
     src/can_master.cpp
     src/can_master_cycle.cpp
     src/can_arm.cpp
-  DEPS tissueq::hal tissueq::firmware_if tissueq::firmware_if_socketcan tissueq::control)
+  DEPS tissueq::hal tissueq::firmware_if tissueq::firmware_if_socketcan)
 
 # tissueq::hal_can_log — the non-real-time writer of the frame log (a thread,
 # stdio, exceptions): can-utils log files for `--can-log`. Not core.

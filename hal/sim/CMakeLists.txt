@@ -1,5 +1,5 @@
 # tissueq::hal_sim — Arm and Camera backends over the simulated plant (sim/),
-# and the plant as control::SimulatedTime for the lockstep executor. The cycle
+# and the plant as rt::SimulatedTime for the lockstep executor. The cycle
 # path (advance, read, write, quick_stop) is real-time safe; building and
 # grab() (OSMesa rendering) are not.
 tissueq_library(hal_sim CORE
@@ -7,4 +7,4 @@ tissueq_library(hal_sim CORE
     src/sim_plant.cpp
     src/sim_arm.cpp
     src/sim_camera.cpp
-  DEPS tissueq::hal tissueq::sim tissueq::control)
+  DEPS tissueq::hal tissueq::sim)

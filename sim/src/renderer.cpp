@@ -131,24 +131,24 @@ bool Renderer::ok() const noexcept {
   return gl_ && gl_->ctx != nullptr;
 }
 
-hal::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
-                             const RenderOptions& opt) noexcept {
-  if (!ok()) return hal::Status::error(hal::Reason::kNotConfigured);
+rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
+                            const RenderOptions& opt) noexcept {
+  if (!ok()) return rt::Status::error(rt::Reason::kNotConfigured);
   const int w = camera_.width(), h = camera_.height();
   if (out.data == nullptr ||
       out.capacity < static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3U)
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+    return rt::Status::error(rt::Reason::kInvalidArgument);
   if (tissue.nx() != scene_.tissue.nodes[0] || tissue.ny() != scene_.tissue.nodes[1])
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+    return rt::Status::error(rt::Reason::kInvalidArgument);
   if (opt.region_count < 0 || opt.region_count > kMaxRenderRegions)
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+    return rt::Status::error(rt::Reason::kInvalidArgument);
   // Already current on this thread (always bound to rgba_ by this code):
   // skip the call, ~18 us a frame measured in training. The current context
   // is per thread, so a renderer moved to another thread, or another
   // renderer's context made current here, still goes through MakeCurrent.
   if (OSMesaGetCurrentContext() != gl_->ctx) {
     if (!OSMesaMakeCurrent(gl_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, w, h))
-      return hal::Status::error(hal::Reason::kIoError);
+      return rt::Status::error(rt::Reason::kIoError);
     OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as hal::FrameBuffer
   }
   out.width = w;
@@ -166,7 +166,7 @@ hal::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
   }
   const bool scissor = opt.region_count > 0;
   if (!scissor) regions[static_cast<std::size_t>(n++)] = {0, 0, w, h};
-  if (n == 0) return hal::Status::ok();  // every region empty: nothing to draw
+  if (n == 0) return rt::Status::ok();  // every region empty: nothing to draw
   // The scissor limits the clear and every fragment to the region; the
   // rasteriser computes each pixel from the primitive's plane equations alone,
   // so a pixel inside comes out as in the whole frame. GL's window y is up.
@@ -198,7 +198,7 @@ hal::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
       }
     }
   }
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
 // One pass over the scene: clear (inside the scissor when it is on), then
@@ -280,7 +280,7 @@ void Renderer::draw_tissue(const RenderOptions& opt) noexcept {
 void Renderer::draw_markers(const Tissue& t) noexcept {
   glDisable(GL_LIGHTING);
   glColor3ub(kMarkerRgb[0], kMarkerRgb[1], kMarkerRgb[2]);
-  for (int k = 0; k < kTargets; ++k) {
+  for (int k = 0; k < rt::kTtps; ++k) {
     const double r = scene_.targets[static_cast<std::size_t>(k)].radius_m;
     const Vec3 c = t.ttp_position(k);
     const Vec3 n = surface_normal(t, t.ttp_node(k) % t.nx(), t.ttp_node(k) / t.nx() % t.ny());
@@ -311,7 +311,7 @@ void Renderer::draw_graspers(const Tissue& t) noexcept {
   glColor3f(0.62F, 0.63F, 0.66F);
   const double r = scene_.workspace.grasper_radius_m;
   const double hgt = scene_.workspace.grasper_height_m;
-  for (int g = 0; g < kGraspers; ++g) {
+  for (int g = 0; g < rt::kGraspers; ++g) {
     const hal::Vec2 p = t.grasper_positions()[static_cast<std::size_t>(g)];
     const double top = t.rest_position(t.tgp_node(g)).z;  // the surface's rest height
     const Vec3 a{p.x, p.y, top + kJawBottom_m}, b{p.x, p.y, top + hgt};

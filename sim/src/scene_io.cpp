@@ -129,9 +129,9 @@ Scene Parser::parse(const YAML::Node& root) {
   }
 
   const YAML::Node gl = child(root, "graspers", "graspers", true);
-  if (!gl.IsSequence() || gl.size() != kGraspers)
+  if (!gl.IsSequence() || gl.size() != rt::kGraspers)
     fail(gl, "graspers", "expected a list of 2 graspers");
-  for (std::size_t g = 0; g < kGraspers; ++g) {
+  for (std::size_t g = 0; g < rt::kGraspers; ++g) {
     const std::string f = "graspers[" + std::to_string(g) + "]";
     lines_[f] = gl[g].Mark().line + 1;
     only_keys(
@@ -149,9 +149,9 @@ Scene Parser::parse(const YAML::Node& root) {
   }
 
   const YAML::Node tl = child(root, "targets", "targets", true);
-  if (!tl.IsSequence() || tl.size() != kTargets)
+  if (!tl.IsSequence() || tl.size() != rt::kTtps)
     fail(tl, "targets", "expected a list of 2 targets");
-  for (std::size_t i = 0; i < kTargets; ++i) {
+  for (std::size_t i = 0; i < rt::kTtps; ++i) {
     const std::string f = "targets[" + std::to_string(i) + "]";
     lines_[f] = tl[i].Mark().line + 1;
     only_keys(tl[i], f, {"node", "radius_m"});

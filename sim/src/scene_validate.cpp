@@ -78,7 +78,7 @@ void Checker::run() const {
       fail(f, b);
     }
   };
-  for (int g = 0; g < kGraspers; ++g) {
+  for (int g = 0; g < rt::kGraspers; ++g) {
     const std::string f = "graspers[" + std::to_string(g) + "]";
     on_grid(s_.graspers[static_cast<std::size_t>(g)].node, f + ".node");
     positive(s_.graspers[static_cast<std::size_t>(g)].spring_n_per_m, 1e5, f + ".spring_n_per_m",
@@ -104,8 +104,8 @@ void Checker::run() const {
         a.node != b.node)
       fail("graspers[1].node", "its jaws overlap those of graspers[0]");
   }
-  for (int g = 0; g < kGraspers; ++g)
-    for (int i = 0; i < kTargets; ++i) {
+  for (int g = 0; g < rt::kGraspers; ++g)
+    for (int i = 0; i < rt::kTtps; ++i) {
       const auto& gs = s_.graspers[static_cast<std::size_t>(g)];
       const auto& tn = s_.targets[static_cast<std::size_t>(i)].node;
       if (tn != gs.node && std::abs(tn[0] - gs.node[0]) <= gs.jaw_radius_nodes &&
@@ -113,7 +113,7 @@ void Checker::run() const {
         fail("targets[" + std::to_string(i) + "].node",
              "lies inside the jaws of graspers[" + std::to_string(g) + "]");
     }
-  for (int i = 0; i < kTargets; ++i) {
+  for (int i = 0; i < rt::kTtps; ++i) {
     const std::string f = "targets[" + std::to_string(i) + "]";
     on_grid(s_.targets[static_cast<std::size_t>(i)].node, f + ".node");
     positive(s_.targets[static_cast<std::size_t>(i)].radius_m, 2.0 * t.spacing_m, f + ".radius_m",
@@ -122,8 +122,8 @@ void Checker::run() const {
   if (s_.graspers[0].node == s_.graspers[1].node)
     fail("graspers[1].node", "same node as graspers[0]");
   if (s_.targets[0].node == s_.targets[1].node) fail("targets[1].node", "same node as targets[0]");
-  for (int g = 0; g < kGraspers; ++g)
-    for (int i = 0; i < kTargets; ++i)
+  for (int g = 0; g < rt::kGraspers; ++g)
+    for (int i = 0; i < rt::kTtps; ++i)
       if (s_.graspers[static_cast<std::size_t>(g)].node ==
           s_.targets[static_cast<std::size_t>(i)].node)
         fail("targets[" + std::to_string(i) + "].node",
@@ -151,7 +151,7 @@ void Checker::run() const {
   auto inside = [&](double x, double y) {
     return x >= w.min_m[0] && x <= w.max_m[0] && y >= w.min_m[1] && y <= w.max_m[1];
   };
-  for (int g = 0; g < kGraspers; ++g) {
+  for (int g = 0; g < rt::kGraspers; ++g) {
     const auto& n = s_.graspers[static_cast<std::size_t>(g)].node;
     const double x = n[0] * t.spacing_m, y = n[1] * t.spacing_m;
     if (!inside(x, y))
@@ -185,7 +185,7 @@ void Checker::run() const {
   const double cosang = std::fabs(fx * c.up[0] + fy * c.up[1] + fz * c.up[2]) / (fl * ul);
   if (cosang > 0.999) fail("camera.up", "is parallel to the viewing direction");
   if (!s_.desired.from_offsets)
-    for (int i = 0; i < kTargets; ++i) {
+    for (int i = 0; i < rt::kTtps; ++i) {
       const auto& p = s_.desired.pixels[static_cast<std::size_t>(i)];
       if (p[0] < 0 || p[0] > W - 1 || p[1] < 0 || p[1] > H - 1)
         fail("desired.pixels[" + std::to_string(i) + "]",

@@ -25,7 +25,7 @@ double node_link_stiffness(const TissueSpec& t) {
 }  // namespace
 
 StabilityReport check_stability(const TissueSpec& t,
-                                const std::array<GrasperSpec, kGraspers>& graspers) noexcept {
+                                const std::array<GrasperSpec, rt::kGraspers>& graspers) noexcept {
   StabilityReport r;
   double kg = 0.0;
   for (const auto& g : graspers) kg = std::max(kg, g.spring_n_per_m);
@@ -80,7 +80,7 @@ Tissue::Tissue(const Scene& scene)
   add_family(2, 0, 0, kb);
   add_family(0, 2, 0, kb);
   add_family(0, 0, 2, kb);
-  for (int g = 0; g < kGraspers; ++g) {
+  for (int g = 0; g < rt::kGraspers; ++g) {
     const auto& gs = scene.graspers[static_cast<std::size_t>(g)];
     const auto ug = static_cast<std::size_t>(g);
     tgp_node_[ug] = node_index(gs.node[0], gs.node[1], 0);
@@ -95,7 +95,7 @@ Tissue::Tissue(const Scene& scene)
     patch_count_[ug] = count;
     grasp_k_[ug] = static_cast<Real>(gs.spring_n_per_m / count);
   }
-  for (int t = 0; t < kTargets; ++t) {
+  for (int t = 0; t < rt::kTtps; ++t) {
     const auto& ts = scene.targets[static_cast<std::size_t>(t)];
     ttp_node_[static_cast<std::size_t>(t)] = node_index(ts.node[0], ts.node[1], 0);
   }
@@ -129,7 +129,7 @@ void Tissue::add_family(int di, int dj, int dk, double stiffness) {
 
 void Tissue::reset() noexcept {
   for (auto* a : {&ux_, &uy_, &uz_, &vx_, &vy_, &vz_}) std::fill(a->begin(), a->end(), Real{0});
-  for (int g = 0; g < kGraspers; ++g) grasper_[static_cast<std::size_t>(g)] = grasper_home(g);
+  for (int g = 0; g < rt::kGraspers; ++g) grasper_[static_cast<std::size_t>(g)] = grasper_home(g);
   steps_ = 0;
 }
 
@@ -138,7 +138,7 @@ hal::Vec2 Tissue::grasper_home(int g) const noexcept {
   return {x0_[m], y0_[m]};
 }
 
-void Tissue::set_grasper_positions(const std::array<hal::Vec2, kGraspers>& p) noexcept {
+void Tissue::set_grasper_positions(const std::array<hal::Vec2, rt::kGraspers>& p) noexcept {
   grasper_ = p;
 }
 
@@ -227,7 +227,7 @@ void Tissue::substep(Real h) noexcept {
                 f.rest, tx_.data(), ty_.data(), tz_.data(), fx_.data(), fy_.data(), fz_.data());
     react(len, f.offset, tx_.data(), ty_.data(), tz_.data(), fx_.data(), fy_.data(), fz_.data());
   }
-  for (std::size_t g = 0; g < kGraspers; ++g) {
+  for (std::size_t g = 0; g < rt::kGraspers; ++g) {
     const Real kg = grasp_k_[g];
     const auto c = static_cast<std::size_t>(tgp_node_[g]);
     const auto& p = grasper_[g];
@@ -296,7 +296,7 @@ double Tissue::potential_energy() const noexcept {
       e += 0.5 * f.k[a] * d * d;
     }
   }
-  for (std::size_t g = 0; g < kGraspers; ++g) {
+  for (std::size_t g = 0; g < rt::kGraspers; ++g) {
     const auto c = static_cast<std::size_t>(tgp_node_[g]);
     for (int q = 0; q < patch_count_[g]; ++q) {
       const auto m = static_cast<std::size_t>(patch_[g][static_cast<std::size_t>(q)]);

@@ -21,6 +21,7 @@ void on_signal(int) {
 
 int main(int argc, char** argv) {
   namespace hal = tissueq::hal;
+  namespace rt = tissueq::rt;
   using tissueq::hal_can::CanArm;
   if (argc != 4) {
     std::fprintf(stderr, "usage: %s IFACE HB_MS TIMEOUT_MS\n", argv[0]);
@@ -50,7 +51,7 @@ int main(int argc, char** argv) {
   bool stopped = false;
   std::uint64_t next = CanArm::now_us();
   while (g_stop == 0) {
-    const hal::Status r = arm.read(st);
+    const rt::Status r = arm.read(st);
     if (first) {
       cmd.position_m = st.position_m;
       std::printf("enabled\n");
@@ -59,14 +60,14 @@ int main(int argc, char** argv) {
     }
     if (r.is_fail_safe() && !stopped) {
       stopped = true;
-      std::printf("stopped: %s\n", hal::to_string(r.reason));
+      std::printf("stopped: %s\n", rt::to_string(r.reason));
       std::fflush(stdout);
     }
     (void)arm.write(cmd);
     next += cfg.period_us;
     tissueq::hil::sleep_until(next);
   }
-  const hal::Status off = arm.disable();
+  const rt::Status off = arm.disable();
   std::printf("shutdown: %s %s\n", off ? "ok" : "failed", arm.last_error());
   return off ? 0 : 1;
 }

@@ -38,12 +38,12 @@ inline void sleep_until(std::uint64_t t_us) {
 // may change the command. The index of the first fail-safe read (cycles if none).
 template <class F>
 int servo(hal_can::CanArm& arm, int cycles, hal::ArmState& st, hal::ArmCommand& cmd, F&& on_cycle,
-          hal::Status* first_bad = nullptr) {
+          rt::Status* first_bad = nullptr) {
   std::uint64_t next = hal_can::CanArm::now_us();
   for (int i = 0; i < cycles; ++i) {
     next += arm.master().config().period_us;
     sleep_until(next);
-    const hal::Status r = arm.read(st);
+    const rt::Status r = arm.read(st);
     if (!r && first_bad != nullptr && first_bad->is_ok()) *first_bad = r;
     if (r.is_fail_safe()) return i;
     on_cycle(i, cmd);

@@ -13,6 +13,7 @@
 
 namespace fi = tissueq::firmware_if;
 namespace hal = tissueq::hal;
+namespace rt = tissueq::rt;
 using tissueq::hal_can::CanArm;
 using tissueq::hal_can::CanArmConfig;
 using tissueq::hil::Proc;
@@ -27,7 +28,7 @@ struct Started {
   CanArm arm;
   hal::ArmState st;
   hal::ArmCommand cmd;
-  hal::Status enabled;
+  rt::Status enabled;
   explicit Started(const std::vector<std::string>& faults)
       : emu(tissueq::hil::emulator("1-4", faults)) {
     EXPECT_TRUE(arm.configure(tissueq::hil::kIface, hil_config())) << arm.last_error();
@@ -52,7 +53,7 @@ TEST(HilCanArm, StartupMoveAndCleanShutdown) {
   const hal::ArmCommand start = s.cmd;
   // Grasper 1 +1 mm in x, grasper 2 -0.5 mm in y, ramped at 4 mm/s (40 um per
   // 10 ms cycle), then held.
-  hal::Status bad = hal::Status::ok();
+  rt::Status bad = rt::Status::ok();
   const int n = servo(
       s.arm, 100, s.st, s.cmd,
       [&](int i, hal::ArmCommand& c) {
@@ -61,12 +62,12 @@ TEST(HilCanArm, StartupMoveAndCleanShutdown) {
         c.position_m[1].y = start.position_m[1].y - 0.0005 * f;
       },
       &bad);
-  EXPECT_EQ(n, 100) << hal::to_string(bad.reason);
+  EXPECT_EQ(n, 100) << rt::to_string(bad.reason);
   EXPECT_NEAR(s.st.position_m[0].x, start.position_m[0].x + 0.001, 2e-6);
   EXPECT_NEAR(s.st.position_m[1].y, start.position_m[1].y - 0.0005, 2e-6);
   EXPECT_NEAR(s.st.position_m[0].y, start.position_m[0].y, 2e-6);
   for (const hal::AxisState& ax : s.st.axes) EXPECT_TRUE(ax.enabled);
-  const hal::Status off = s.arm.disable();
+  const rt::Status off = s.arm.disable();
   EXPECT_TRUE(off) << s.arm.last_error();
 }
 
@@ -80,7 +81,7 @@ TEST(HilCanArm, HeartbeatStopEndsInFailSafe) {
     if (i == 0) c.position_m = s.st.position_m;  // hold where the axes are
   });
   EXPECT_LE(n, 51);
-  EXPECT_EQ(s.arm.master().fault().reason, hal::Reason::kHeartbeatLost);
+  EXPECT_EQ(s.arm.master().fault().reason, rt::Reason::kHeartbeatLost);
   EXPECT_EQ(s.arm.master().fault().node, 3);
   EXPECT_TRUE(s.arm.write(s.cmd).is_fail_safe());  // stays stopped
 }
@@ -96,7 +97,7 @@ TEST(HilCanArm, EmcyEndsInFailSafeInTheCycleAfter) {
   const int n = servo(s.arm, 400, s.st, s.cmd, [](int, hal::ArmCommand&) {});
   EXPECT_GE(n, 90);
   EXPECT_LE(n, 104);
-  EXPECT_EQ(s.arm.master().fault().reason, hal::Reason::kDeviceFault);
+  EXPECT_EQ(s.arm.master().fault().reason, rt::Reason::kDeviceFault);
   EXPECT_EQ(s.arm.master().fault().node, 2);
   EXPECT_EQ(s.arm.master().fault().emcy_code, 0x5530);
 }
@@ -117,14 +118,14 @@ TEST(HilCanArm, DrivesGoingSilentEndInMissingFeedback) {
   EXPECT_LE(n - stopped_at, 7);
   // Stopping the emulator waits for it to exit, which under the VM can outlast
   // the heartbeat timeout: then the heartbeat loss is what the next read sees.
-  const hal::Reason r = s.arm.master().fault().reason;
-  EXPECT_TRUE(r == hal::Reason::kMissingFeedback || r == hal::Reason::kHeartbeatLost)
-      << hal::to_string(r);
+  const rt::Reason r = s.arm.master().fault().reason;
+  EXPECT_TRUE(r == rt::Reason::kMissingFeedback || r == rt::Reason::kHeartbeatLost)
+      << rt::to_string(r);
 }
 
 TEST(HilCanArm, DroppedTpdosFailStartupNamingTheDrive) {
   Started s({"--fault", "drop-tpdo:4:1"});
-  EXPECT_EQ(s.enabled, hal::Status::error(hal::Reason::kTimeout));
+  EXPECT_EQ(s.enabled, rt::Status::error(rt::Reason::kTimeout));
   const std::string e = s.arm.last_error();
   EXPECT_NE(e.find("drive 4"), std::string::npos) << e;
   EXPECT_NE(e.find("no_feedback"), std::string::npos) << e;

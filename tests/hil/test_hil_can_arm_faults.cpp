@@ -21,6 +21,7 @@
 
 namespace fi = tissueq::firmware_if;
 namespace hal = tissueq::hal;
+namespace rt = tissueq::rt;
 using tissueq::hal_can::CanArm;
 using tissueq::hal_can::FrameLog;
 using tissueq::hal_can::LoggedFrame;
@@ -86,7 +87,7 @@ struct Rig {
   CanArm arm;
   hal::ArmState st;
   hal::ArmCommand cmd;
-  hal::Status enabled;
+  rt::Status enabled;
   explicit Rig(const std::vector<std::string>& faults, int max_missed_tpdo = 5)
       : emu(tissueq::hil::emulator("1-4", faults)) {
     tissueq::hal_can::CanArmConfig c = tissueq::hil::hil_config();
@@ -110,7 +111,7 @@ struct Rig {
 
 TEST(HilCanArmFaults, DriveInFaultAtStartIsRefusedNamingItAndItsEmcy) {
   Rig r({"--fault", "fault-at-start:1:0x7500"});
-  EXPECT_EQ(r.enabled, hal::Status::error(hal::Reason::kDeviceFault));
+  EXPECT_EQ(r.enabled, rt::Status::error(rt::Reason::kDeviceFault));
   const std::string e = r.arm.last_error();
   std::printf("start-up refused: %s\n", e.c_str());
   EXPECT_NE(e.find("drive 1"), std::string::npos) << e;
@@ -130,7 +131,7 @@ TEST(HilCanArmFaults, TpdosLostAtRunTimeStopAfterTheToleratedCycles) {
   ASSERT_TRUE(r.enabled) << r.arm.last_error();
   const int n = r.ramp(400);
   EXPECT_LT(n, 400);
-  EXPECT_EQ(r.arm.master().fault().reason, hal::Reason::kMissingFeedback);
+  EXPECT_EQ(r.arm.master().fault().reason, rt::Reason::kMissingFeedback);
   EXPECT_EQ(r.arm.master().fault().node, 4);
   const std::vector<LoggedFrame> log = drain(*r.ring);
   std::uint64_t last_tpdo = 0;
@@ -162,7 +163,7 @@ TEST(HilCanArmFaults, BusOffErrorFrameStopsInTheNextCycle) {
     other.send(e);
   });
   EXPECT_LT(n, 400);
-  EXPECT_EQ(r.arm.master().fault().reason, hal::Reason::kBusOff);
+  EXPECT_EQ(r.arm.master().fault().reason, rt::Reason::kBusOff);
   const std::vector<LoggedFrame> log = drain(*r.ring);
   std::uint64_t err = 0;
   for (const LoggedFrame& f : log)
@@ -184,7 +185,7 @@ TEST(HilCanArmFaults, EmcyStopsInTheNextCycleWithTheRampIntact) {
   ASSERT_TRUE(r.enabled) << r.arm.last_error();
   const int n = r.ramp(400);
   EXPECT_LT(n, 400);
-  EXPECT_EQ(r.arm.master().fault().reason, hal::Reason::kDeviceFault);
+  EXPECT_EQ(r.arm.master().fault().reason, rt::Reason::kDeviceFault);
   EXPECT_EQ(r.arm.master().fault().emcy_code, 0x5530);
   const std::vector<LoggedFrame> log = drain(*r.ring);
   std::uint64_t emcy = 0;

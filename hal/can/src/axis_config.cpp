@@ -22,8 +22,8 @@ std::uint16_t consumer_time_ms(const CanArmConfig& c) noexcept {
   return static_cast<std::uint16_t>(ms > 65535u ? 65535u : ms);
 }
 
-hal::Status validate(const CanArmConfig& c) noexcept {
-  const auto bad = hal::Status::error(hal::Reason::kInvalidArgument);
+rt::Status validate(const CanArmConfig& c) noexcept {
+  const auto bad = rt::Status::error(rt::Reason::kInvalidArgument);
   for (std::size_t i = 0; i < c.axes.size(); ++i) {
     const AxisConfig& a = c.axes[i];
     if (a.node < 1 || a.node > 127) return bad;
@@ -53,14 +53,14 @@ hal::Status validate(const CanArmConfig& c) noexcept {
                            static_cast<double>(c.master_heartbeat_ms) / c.bitrate;
     if (load.load + hb_load > firmware_if::kMaxBusLoad) return bad;
   }
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
-hal::Status to_counts(const AxisConfig& a, double metres, std::int32_t& counts) noexcept {
-  if (!std::isfinite(metres)) return hal::Status::error(hal::Reason::kInvalidArgument);
-  if (metres < a.min_m || metres > a.max_m) return hal::Status::error(hal::Reason::kOutOfRange);
+rt::Status to_counts(const AxisConfig& a, double metres, std::int32_t& counts) noexcept {
+  if (!std::isfinite(metres)) return rt::Status::error(rt::Reason::kInvalidArgument);
+  if (metres < a.min_m || metres > a.max_m) return rt::Status::error(rt::Reason::kOutOfRange);
   counts = static_cast<std::int32_t>(raw_counts(a, metres));
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
 double to_metres(const AxisConfig& a, std::int32_t counts) noexcept {

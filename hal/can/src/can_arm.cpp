@@ -24,12 +24,12 @@ const char* CanArm::last_error() const noexcept {
   return io_failed_ ? bus_.error() : "";
 }
 
-hal::Status CanArm::configure(const char* iface, const CanArmConfig& cfg) noexcept {
+rt::Status CanArm::configure(const char* iface, const CanArmConfig& cfg) noexcept {
   configured_ = false;
-  const hal::Status v = master_.configure(cfg);
+  const rt::Status v = master_.configure(cfg);
   if (!v) return v;
   io_failed_ = true;  // until the socket is up, last_error() is the socket's
-  if (!bus_.open(iface)) return hal::Status::error(hal::Reason::kIoError);
+  if (!bus_.open(iface)) return rt::Status::error(rt::Reason::kIoError);
   const int fd = bus_.fd();
   // Our COB-ids only: heartbeat, EMCY, TPDO1 and SDO responses of each node.
   std::array<can_filter, 4 * hal::kAxes> filters{};
@@ -45,11 +45,11 @@ hal::Status CanArm::configure(const char* iface, const CanArmConfig& cfg) noexce
       ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err, sizeof err) < 0 || flags < 0 ||
       ::fcntl(fd, F_SETFL, flags | O_NONBLOCK) < 0) {
     bus_.close();
-    return hal::Status::error(hal::Reason::kIoError);
+    return rt::Status::error(rt::Reason::kIoError);
   }
   io_failed_ = false;
   configured_ = true;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
 void CanArm::log_rx(const fi::CanFrame& f, std::uint64_t stamp_us) noexcept {
@@ -70,7 +70,7 @@ void CanArm::drain() noexcept {
   }
 }
 
-hal::Status CanArm::flush(fi::Outbox& out) noexcept {
+rt::Status CanArm::flush(fi::Outbox& out) noexcept {
   for (std::size_t i = 0; i < out.size(); ++i) {
     if (bus_.send(out[i])) {
       if (log_ != nullptr) (void)log_->push(LoggedFrame{fi::realtime_us(), out[i], true});
@@ -79,15 +79,15 @@ hal::Status CanArm::flush(fi::Outbox& out) noexcept {
     const int e = bus_.last_errno();
     if (e == ENOBUFS || e == EAGAIN) {
       ++master_.counters().back_pressure;
-      return hal::Status::error(hal::Reason::kWouldBlock);
+      return rt::Status::error(rt::Reason::kWouldBlock);
     }
     io_failed_ = true;
-    return hal::Status::error(hal::Reason::kIoError);
+    return rt::Status::error(rt::Reason::kIoError);
   }
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
-hal::Status CanArm::run_until(bool shutdown) noexcept {
+rt::Status CanArm::run_until(bool shutdown) noexcept {
   const std::uint64_t period = master_.config().period_us;
   std::uint64_t next = now_us();
   if (shutdown)
@@ -100,7 +100,7 @@ hal::Status CanArm::run_until(bool shutdown) noexcept {
       fi::CanFrame f;
       std::uint64_t stamp = 0;
       const int r = bus_.receive(f, stamp, static_cast<int>(next - t));
-      if (r < 0) return hal::Status::error(hal::Reason::kIoError);
+      if (r < 0) return rt::Status::error(rt::Reason::kIoError);
       if (r > 0) {
         log_rx(f, stamp);
         master_.on_frame(f, now_us());
@@ -109,48 +109,48 @@ hal::Status CanArm::run_until(bool shutdown) noexcept {
     next += period;
     fi::Outbox out;
     const CanMaster::Phase p = master_.step(now_us(), out);
-    const hal::Status s = flush(out);
-    if (s.reason == hal::Reason::kIoError) return s;
-    if (p == CanMaster::Phase::kFailed) return hal::Status::error(master_.failure_reason());
+    const rt::Status s = flush(out);
+    if (s.reason == rt::Reason::kIoError) return s;
+    if (p == CanMaster::Phase::kFailed) return rt::Status::error(master_.failure_reason());
     if (p == (shutdown ? CanMaster::Phase::kOff : CanMaster::Phase::kRunning))
-      return hal::Status::ok();
+      return rt::Status::ok();
   }
 }
 
-hal::Status CanArm::enable() noexcept {
-  if (!configured_) return hal::Status::error(hal::Reason::kNotConfigured);
+rt::Status CanArm::enable() noexcept {
+  if (!configured_) return rt::Status::error(rt::Reason::kNotConfigured);
   return run_until(false);
 }
 
-hal::Status CanArm::disable() noexcept {
-  if (!configured_) return hal::Status::error(hal::Reason::kNotConfigured);
+rt::Status CanArm::disable() noexcept {
+  if (!configured_) return rt::Status::error(rt::Reason::kNotConfigured);
   return run_until(true);
 }
 
-hal::Status CanArm::quick_stop() noexcept {
-  if (!configured_) return hal::Status::error(hal::Reason::kNotConfigured);
+rt::Status CanArm::quick_stop() noexcept {
+  if (!configured_) return rt::Status::error(rt::Reason::kNotConfigured);
   fi::Outbox out;
   (void)master_.quick_stop(out);
-  const hal::Status s = flush(out);
-  return s ? s : hal::Status::error(hal::Reason::kIoError);
+  const rt::Status s = flush(out);
+  return s ? s : rt::Status::error(rt::Reason::kIoError);
 }
 
-hal::Status CanArm::read(hal::ArmState& out) noexcept {
-  if (!configured_) return hal::Status::error(hal::Reason::kNotConfigured);
+rt::Status CanArm::read(hal::ArmState& out) noexcept {
+  if (!configured_) return rt::Status::error(rt::Reason::kNotConfigured);
   io_failed_ = false;
   drain();
   fi::Outbox tx;
-  const hal::Status s = master_.read_cycle(now_us(), out, tx);
+  const rt::Status s = master_.read_cycle(now_us(), out, tx);
   if (tx.size() != 0) (void)flush(tx);
-  if (!s.is_fail_safe() && io_failed_) return hal::Status::error(hal::Reason::kIoError);
+  if (!s.is_fail_safe() && io_failed_) return rt::Status::error(rt::Reason::kIoError);
   return s;
 }
 
-hal::Status CanArm::write(const hal::ArmCommand& cmd) noexcept {
-  if (!configured_) return hal::Status::error(hal::Reason::kNotConfigured);
+rt::Status CanArm::write(const hal::ArmCommand& cmd) noexcept {
+  if (!configured_) return rt::Status::error(rt::Reason::kNotConfigured);
   fi::Outbox out;
-  const hal::Status s = master_.write_cycle(cmd, out);
-  const hal::Status f = flush(out);
+  const rt::Status s = master_.write_cycle(cmd, out);
+  const rt::Status f = flush(out);
   return s.is_fail_safe() || !s ? s : f;
 }
 

@@ -64,14 +64,13 @@ const char* to_string(CanMaster::Phase p) noexcept {
   return "unknown";
 }
 
-hal::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
+rt::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
   *this = CanMaster{};
-  const hal::Status v = validate(cfg);
+  const rt::Status v = validate(cfg);
   std::uint8_t pv = 0;
   std::int8_t pe = 0;
   if (!v) return v;
-  if (!encode_period(cfg.period_us, pv, pe))
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+  if (!encode_period(cfg.period_us, pv, pe)) return rt::Status::error(rt::Reason::kInvalidArgument);
   cfg_ = cfg;
   for (std::size_t a = 0; a < hal::kAxes; ++a) {
     const AxisConfig& ax = cfg_.axes[a];
@@ -110,7 +109,7 @@ hal::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
     plan_len_[a] = n;
   }
   configured_ = true;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
 int CanMaster::axis_of(std::uint8_t node) const noexcept {
@@ -170,7 +169,7 @@ void CanMaster::on_frame(const fi::CanFrame& f, std::uint64_t now_us) noexcept {
 
 void CanMaster::begin_startup(std::uint64_t now_us) noexcept {
   if (!configured_) {
-    fail("start-up: not configured", 0, hal::Reason::kNotConfigured);
+    fail("start-up: not configured", 0, rt::Reason::kNotConfigured);
     return;
   }
   const CanArmConfig c = cfg_;
@@ -180,7 +179,7 @@ void CanMaster::begin_startup(std::uint64_t now_us) noexcept {
   deadline_us_ = now_us + cfg_.boot_timeout_us;
 }
 
-void CanMaster::fail(const char* what, std::size_t axis, hal::Reason why) noexcept {
+void CanMaster::fail(const char* what, std::size_t axis, rt::Reason why) noexcept {
   failure_reason_ = why;
   const std::uint16_t sw = sup_[axis].has_feedback() ? sup_[axis].feedback().statusword : 0;
   std::snprintf(failure_, sizeof failure_,
@@ -245,7 +244,7 @@ void CanMaster::step_boot(std::uint64_t now_us, fi::Outbox& out) noexcept {
   }
   if (now_us > deadline_us_) {
     fail("start-up: no boot-up or heartbeat", static_cast<std::size_t>(missing),
-         hal::Reason::kTimeout);
+         rt::Reason::kTimeout);
     return;
   }
   // A drive that booted before us and produces no heartbeat (0x1017 = 0, the CiA
@@ -288,7 +287,7 @@ void CanMaster::step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept {
                                  &ident_[a].product_code, &ident_[a].revision};
         *dst[ident_step_[a]] = c.value();
         if (ident_step_[a] == 0 && (c.value() & 0xFFFFu) != fi::od::kDeviceProfile402) {
-          fail("start-up: 0x1000 is not a CiA 402 drive", a, hal::Reason::kProtocol);
+          fail("start-up: 0x1000 is not a CiA 402 drive", a, rt::Reason::kProtocol);
           return;
         }
         ++ident_step_[a];
@@ -296,7 +295,7 @@ void CanMaster::step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept {
         break;
       }
       default:
-        fail("start-up: identity read (0x1000/0x1018) failed", a, hal::Reason::kProtocol);
+        fail("start-up: identity read (0x1000/0x1018) failed", a, rt::Reason::kProtocol);
         return;
     }
   }
@@ -321,7 +320,7 @@ void CanMaster::step_configure(std::uint64_t now_us, fi::Outbox& out) noexcept {
       std::snprintf(what, sizeof what, "start-up: SDO %s 0x%04X:%u failed (abort 0x%08X)",
                     st.write ? "write" : "read-back", static_cast<unsigned>(st.index),
                     static_cast<unsigned>(st.sub), static_cast<unsigned>(seq_[a].abort_code()));
-      fail(what, a, hal::Reason::kProtocol);
+      fail(what, a, rt::Reason::kProtocol);
       return;
     }
     running |= s == fi::SdoSequencer::State::kRunning;
@@ -358,7 +357,7 @@ void CanMaster::step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept {
         reset_used_[a] = true;
         reset_cycles_[a] = 0;
       } else if (++reset_cycles_[a] > cfg_.fault_reset_cycles) {
-        fail("start-up: drive stays in fault after one fault reset", a, hal::Reason::kDeviceFault);
+        fail("start-up: drive stays in fault after one fault reset", a, rt::Reason::kDeviceFault);
         return;
       }
       // Bit 7 stays high while the one reset acts; a later fault gets 0 (no edge).
@@ -384,7 +383,7 @@ void CanMaster::step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept {
   }
   if (now_us > deadline_us_) {
     fail("start-up: CiA 402 enable timed out", static_cast<std::size_t>(first_off),
-         hal::Reason::kTimeout);
+         rt::Reason::kTimeout);
     return;
   }
   sync(out);
@@ -393,7 +392,7 @@ void CanMaster::step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept {
 void CanMaster::describe_fault(char* buf, std::size_t n) const noexcept {
   if (buf == nullptr || n == 0) return;
   std::snprintf(buf, n, "fault %s node %u state %s statusword 0x%04X emcy 0x%04X at %llu us",
-                hal::to_string(fault_.reason), static_cast<unsigned>(fault_.node),
+                rt::to_string(fault_.reason), static_cast<unsigned>(fault_.node),
                 fi::to_string(fault_.state), static_cast<unsigned>(fault_.statusword),
                 static_cast<unsigned>(fault_.emcy_code),
                 static_cast<unsigned long long>(fault_.time_us));

@@ -9,19 +9,19 @@ namespace {
 bool faulted(fi::DriveState s) noexcept {
   return s == fi::DriveState::kFault || s == fi::DriveState::kFaultReactionActive;
 }
-hal::Reason reason_of(fi::AxisHealth h) noexcept {
+rt::Reason reason_of(fi::AxisHealth h) noexcept {
   switch (h) {
     case fi::AxisHealth::kEmcy:
     case fi::AxisHealth::kDriveFault:
-      return hal::Reason::kDeviceFault;
+      return rt::Reason::kDeviceFault;
     case fi::AxisHealth::kHeartbeatLost:
-      return hal::Reason::kHeartbeatLost;
+      return rt::Reason::kHeartbeatLost;
     case fi::AxisHealth::kMissingFeedback:
-      return hal::Reason::kMissingFeedback;
+      return rt::Reason::kMissingFeedback;
     case fi::AxisHealth::kOk:
       break;
   }
-  return hal::Reason::kNone;
+  return rt::Reason::kNone;
 }
 }  // namespace
 
@@ -39,11 +39,11 @@ void CanMaster::queue_all(std::uint16_t controlword, fi::Outbox& out) noexcept {
   sync(out);
 }
 
-void CanMaster::latch(hal::Reason r, std::size_t axis, std::uint64_t now_us) noexcept {
-  if (fault_.reason != hal::Reason::kNone) return;  // the first fault is the one that counts
+void CanMaster::latch(rt::Reason r, std::size_t axis, std::uint64_t now_us) noexcept {
+  if (fault_.reason != rt::Reason::kNone) return;  // the first fault is the one that counts
   fault_.reason = r;
   fault_.time_us = now_us;
-  if (r == hal::Reason::kBusOff) {
+  if (r == rt::Reason::kBusOff) {
     fault_.node = 0;
     return;
   }
@@ -54,17 +54,17 @@ void CanMaster::latch(hal::Reason r, std::size_t axis, std::uint64_t now_us) noe
   fault_.emcy_code = last_emcy_[axis];
 }
 
-hal::Status CanMaster::read_cycle(std::uint64_t now_us, hal::ArmState& out,
-                                  fi::Outbox& tx) noexcept {
+rt::Status CanMaster::read_cycle(std::uint64_t now_us, hal::ArmState& out,
+                                 fi::Outbox& tx) noexcept {
   if (phase_ != Phase::kRunning && phase_ != Phase::kFailSafe)
-    return hal::Status::error(hal::Reason::kNotEnabled);
-  const hal::Status s = evaluate(now_us, out, tx);
+    return rt::Status::error(rt::Reason::kNotEnabled);
+  const rt::Status s = evaluate(now_us, out, tx);
   produce_heartbeat(now_us, tx);  // after a quick stop: the stop goes first on the bus
   return s;
 }
 
-hal::Status CanMaster::evaluate(std::uint64_t now_us, hal::ArmState& out, fi::Outbox& tx) noexcept {
-  hal::Status st = hal::Status::ok();
+rt::Status CanMaster::evaluate(std::uint64_t now_us, hal::ArmState& out, fi::Outbox& tx) noexcept {
+  rt::Status st = rt::Status::ok();
   const bool was_running = phase_ == Phase::kRunning;
   for (std::size_t a = 0; a < hal::kAxes; ++a) {
     fi::AxisSupervisor& s = sup_[a];
@@ -79,26 +79,26 @@ hal::Status CanMaster::evaluate(std::uint64_t now_us, hal::ArmState& out, fi::Ou
     ax.feedback_fresh = fresh;
     ax.device_word = sw;
     if (fresh) hold_[a] = s.feedback().position_actual;
-    hal::Reason r = reason_of(h);
-    if (r == hal::Reason::kNone && fresh) {
+    rt::Reason r = reason_of(h);
+    if (r == rt::Reason::kNone && fresh) {
       if (ax.following_error)
-        r = hal::Reason::kFollowingError;
+        r = rt::Reason::kFollowingError;
       else if (!ax.enabled)
-        r = hal::Reason::kDeviceFault;  // left Operation enabled without an EMCY
+        r = rt::Reason::kDeviceFault;  // left Operation enabled without an EMCY
     }
-    if (r != hal::Reason::kNone) {
+    if (r != rt::Reason::kNone) {
       // Once stopping, drives leaving Operation enabled is the stop, not a fault.
       if (was_running) latch(r, a, now_us);
-      st = hal::worst(st, hal::Status::fail_safe(r));
+      st = rt::worst(st, rt::Status::fail_safe(r));
     } else if (!fresh) {
-      st = hal::worst(st, hal::Status::error(hal::Reason::kMissingFeedback));
+      st = rt::worst(st, rt::Status::error(rt::Reason::kMissingFeedback));
     }
   }
   if (bus_fault_) {
-    if (was_running) latch(hal::Reason::kBusOff, 0, now_us);
-    st = hal::worst(st, hal::Status::fail_safe(hal::Reason::kBusOff));
+    if (was_running) latch(rt::Reason::kBusOff, 0, now_us);
+    st = rt::worst(st, rt::Status::fail_safe(rt::Reason::kBusOff));
   }
-  for (int g = 0; g < hal::kGraspers; ++g) {
+  for (int g = 0; g < rt::kGraspers; ++g) {
     const auto x = static_cast<std::size_t>(2 * g);
     out.position_m[static_cast<std::size_t>(g)] = {to_metres(cfg_.axes[x], hold_[x]),
                                                    to_metres(cfg_.axes[x + 1], hold_[x + 1])};
@@ -106,28 +106,28 @@ hal::Status CanMaster::evaluate(std::uint64_t now_us, hal::ArmState& out, fi::Ou
   out.stamp_ns = static_cast<std::int64_t>(now_us) * 1000;
   if (phase_ == Phase::kFailSafe) {
     // Already stopping: keep reporting, and keep saying why.
-    return hal::Status::fail_safe(fault_.reason != hal::Reason::kNone ? fault_.reason
-                                                                      : hal::Reason::kFaultLatched);
+    return rt::Status::fail_safe(fault_.reason != rt::Reason::kNone ? fault_.reason
+                                                                    : rt::Reason::kFaultLatched);
   }
   if (st.is_fail_safe() && was_running) {
     phase_ = Phase::kFailSafe;
     queue_all(fi::controlword::kQuickStop, tx);  // the stop leaves in this very cycle
-    return hal::Status::fail_safe(fault_.reason);
+    return rt::Status::fail_safe(fault_.reason);
   }
   return st;
 }
 
-hal::Status CanMaster::write_cycle(const hal::ArmCommand& cmd, fi::Outbox& out) noexcept {
+rt::Status CanMaster::write_cycle(const hal::ArmCommand& cmd, fi::Outbox& out) noexcept {
   if (phase_ == Phase::kFailSafe) {
     queue_all(fi::controlword::kQuickStop, out);
-    return hal::Status::fail_safe(fault_.reason != hal::Reason::kNone ? fault_.reason
-                                                                      : hal::Reason::kFaultLatched);
+    return rt::Status::fail_safe(fault_.reason != rt::Reason::kNone ? fault_.reason
+                                                                    : rt::Reason::kFaultLatched);
   }
-  if (phase_ != Phase::kRunning) return hal::Status::error(hal::Reason::kNotEnabled);
+  if (phase_ != Phase::kRunning) return rt::Status::error(rt::Reason::kNotEnabled);
   std::array<std::int32_t, hal::kAxes> counts{};
   for (std::size_t a = 0; a < hal::kAxes; ++a) {
     const hal::Vec2& p = cmd.position_m[a / 2];
-    const hal::Status s = to_counts(cfg_.axes[a], a % 2 == 0 ? p.x : p.y, counts[a]);
+    const rt::Status s = to_counts(cfg_.axes[a], a % 2 == 0 ? p.x : p.y, counts[a]);
     if (!s) return s;  // nothing queued: the drives keep their last target
   }
   for (std::size_t a = 0; a < hal::kAxes; ++a) {
@@ -137,13 +137,13 @@ hal::Status CanMaster::write_cycle(const hal::ArmCommand& cmd, fi::Outbox& out) 
       out.push(f);
   }
   sync(out);
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
-hal::Status CanMaster::quick_stop(fi::Outbox& out) noexcept {
+rt::Status CanMaster::quick_stop(fi::Outbox& out) noexcept {
   queue_all(fi::controlword::kQuickStop, out);
   if (phase_ == Phase::kRunning || phase_ == Phase::kEnable) phase_ = Phase::kFailSafe;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
 void CanMaster::begin_shutdown(std::uint64_t now_us) noexcept {
@@ -215,7 +215,7 @@ void CanMaster::step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept {
         "shutdown: heartbeat consumer off (0x1016:1 = 0) not acknowledged",
         "shutdown: NMT pre-operational not acknowledged"};
     fail(kWhat[shutdown_stage_], pending < 0 ? 0 : static_cast<std::size_t>(pending),
-         hal::Reason::kTimeout);
+         rt::Reason::kTimeout);
     return;
   }
   if (shutdown_stage_ < 3)
@@ -250,7 +250,7 @@ bool CanMaster::step_consumer_off(std::uint64_t now_us, fi::Outbox& out) noexcep
         std::snprintf(what, sizeof what,
                       "shutdown: heartbeat consumer off (0x1016:1 = 0) failed (abort 0x%08X)",
                       static_cast<unsigned>(c.abort_code()));
-        fail(what, a, hal::Reason::kProtocol);
+        fail(what, a, rt::Reason::kProtocol);
         return false;
       }
     }

@@ -4,21 +4,21 @@
 
 namespace tissueq::hal_sim {
 
-hal::Status SimArm::enable() noexcept {
+rt::Status SimArm::enable() noexcept {
   enabled_ = true;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
-hal::Status SimArm::disable() noexcept {
+rt::Status SimArm::disable() noexcept {
   enabled_ = false;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
-hal::Status SimArm::quick_stop() noexcept {
-  return hal::Status::ok();
+rt::Status SimArm::quick_stop() noexcept {
+  return rt::Status::ok();
 }
 
-hal::Status SimArm::read(hal::ArmState& out) noexcept {
+rt::Status SimArm::read(hal::ArmState& out) noexcept {
   out.position_m = plant_.tissue().grasper_positions();
   out.stamp_ns = clock_.now_ns();
   const bool fault = plant_.failed();
@@ -29,21 +29,21 @@ hal::Status SimArm::read(hal::ArmState& out) noexcept {
     a.feedback_fresh = true;
     a.device_word = 0;
   }
-  return fault ? hal::Status::fail_safe(hal::Reason::kDeviceFault) : hal::Status::ok();
+  return fault ? rt::Status::fail_safe(rt::Reason::kDeviceFault) : rt::Status::ok();
 }
 
-hal::Status SimArm::write(const hal::ArmCommand& cmd) noexcept {
-  if (plant_.failed()) return hal::Status::fail_safe(hal::Reason::kDeviceFault);
-  if (!enabled_) return hal::Status::error(hal::Reason::kNotEnabled);
+rt::Status SimArm::write(const hal::ArmCommand& cmd) noexcept {
+  if (plant_.failed()) return rt::Status::fail_safe(rt::Reason::kDeviceFault);
+  if (!enabled_) return rt::Status::error(rt::Reason::kNotEnabled);
   const auto& w = plant_.scene().workspace;
   for (const hal::Vec2& p : cmd.position_m) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
-      return hal::Status::error(hal::Reason::kInvalidArgument);
+      return rt::Status::error(rt::Reason::kInvalidArgument);
     if (p.x < w.min_m[0] || p.x > w.max_m[0] || p.y < w.min_m[1] || p.y > w.max_m[1])
-      return hal::Status::error(hal::Reason::kOutOfRange);
+      return rt::Status::error(rt::Reason::kOutOfRange);
   }
   plant_.tissue().set_grasper_positions(cmd.position_m);
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
 }  // namespace tissueq::hal_sim

@@ -18,20 +18,20 @@ void SimPlant::reset() noexcept {
 bool SimPlant::healthy() noexcept {
   // The grasped and marked nodes every call (a blow-up reaches them within a
   // few steps), the whole state every 64th call.
-  for (int g = 0; g < sim::kGraspers; ++g) {
+  for (int g = 0; g < rt::kGraspers; ++g) {
     const sim::Vec3 p = tissue_.tgp_position(g);
     if (!std::isfinite(p.x + p.y + p.z)) return false;
   }
-  for (int t = 0; t < sim::kTargets; ++t) {
+  for (int t = 0; t < rt::kTtps; ++t) {
     const sim::Vec3 p = tissue_.ttp_position(t);
     if (!std::isfinite(p.x + p.y + p.z)) return false;
   }
   return (advances_ % 64U) != 0 || tissue_.finite();
 }
 
-hal::Status SimPlant::advance(std::int64_t dt_ns) noexcept {
-  if (dt_ns < 0) return hal::Status::error(hal::Reason::kInvalidArgument);
-  if (failed_) return hal::Status::fail_safe(hal::Reason::kOutOfRange);
+rt::Status SimPlant::advance(std::int64_t dt_ns) noexcept {
+  if (dt_ns < 0) return rt::Status::error(rt::Reason::kInvalidArgument);
+  if (failed_) return rt::Status::fail_safe(rt::Reason::kOutOfRange);
   carry_ns_ += dt_ns;
   sim_time_ns_ += dt_ns;
   while (carry_ns_ >= step_ns_) {
@@ -41,9 +41,9 @@ hal::Status SimPlant::advance(std::int64_t dt_ns) noexcept {
   ++advances_;
   if (!healthy()) {
     failed_ = true;
-    return hal::Status::fail_safe(hal::Reason::kOutOfRange);
+    return rt::Status::fail_safe(rt::Reason::kOutOfRange);
   }
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
 }  // namespace tissueq::hal_sim

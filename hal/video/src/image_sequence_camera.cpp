@@ -38,7 +38,7 @@ bool natural_less(const std::string& a, const std::string& b) noexcept {
   return a.size() - i < b.size() - j;
 }
 
-Status ImageSequenceCamera::open(const std::string& dir, double fps) noexcept {
+rt::Status ImageSequenceCamera::open(const std::string& dir, double fps) noexcept {
   try {
     files_.clear();
     next_ = 0;
@@ -47,7 +47,7 @@ Status ImageSequenceCamera::open(const std::string& dir, double fps) noexcept {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) {
       error_ = dir + ": not a folder";
-      return Status::error(Reason::kIoError);
+      return rt::Status::error(rt::Reason::kIoError);
     }
     for (const auto& e : fs::directory_iterator(dir, ec)) {
       std::string ext = e.path().extension().string();
@@ -57,57 +57,57 @@ Status ImageSequenceCamera::open(const std::string& dir, double fps) noexcept {
     }
     if (ec) {
       error_ = dir + ": " + ec.message();
-      return Status::error(Reason::kIoError);
+      return rt::Status::error(rt::Reason::kIoError);
     }
     if (files_.empty()) {
       error_ = dir + ": no .png images";
-      return Status::error(Reason::kIoError);
+      return rt::Status::error(rt::Reason::kIoError);
     }
     std::sort(files_.begin(), files_.end(), natural_less);
     const cv::Mat first = cv::imread(files_.front(), cv::IMREAD_COLOR);
     if (first.empty()) {
       error_ = files_.front() + ": cannot read the image";
-      return Status::error(Reason::kIoError);
+      return rt::Status::error(rt::Reason::kIoError);
     }
     width_ = first.cols;
     height_ = first.rows;
     error_.clear();
-    return Status::ok();
+    return rt::Status::ok();
   } catch (const std::exception& e) {
     error_ = dir + ": " + e.what();
-    return Status::error(Reason::kIoError);
+    return rt::Status::error(rt::Reason::kIoError);
   }
 }
 
-Status ImageSequenceCamera::grab(FrameBuffer& buf, FrameInfo& info) noexcept {
+rt::Status ImageSequenceCamera::grab(FrameBuffer& buf, FrameInfo& info) noexcept {
   try {
-    if (width_ == 0) return Status::error(Reason::kNotConfigured);
+    if (width_ == 0) return rt::Status::error(rt::Reason::kNotConfigured);
     if (next_ >= files_.size()) {
       error_ = "end of the image sequence";
-      return Status::error(Reason::kEndOfStream);
+      return rt::Status::error(rt::Reason::kEndOfStream);
     }
     const std::size_t index = next_++;
     current_ = files_[index];
     const cv::Mat img = cv::imread(current_, cv::IMREAD_COLOR);
     if (img.empty()) {
       error_ = current_ + ": cannot read the image";
-      return Status::error(Reason::kIoError);
+      return rt::Status::error(rt::Reason::kIoError);
     }
     buf.width = img.cols;
     buf.height = img.rows;
     if (buf.data == nullptr || buf.capacity < buf.bytes()) {
       error_ = current_ + ": " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
                " does not fit the frame buffer";
-      return Status::error(Reason::kInvalidArgument);
+      return rt::Status::error(rt::Reason::kInvalidArgument);
     }
     cv::Mat out(img.rows, img.cols, CV_8UC3, buf.data);
     cv::cvtColor(img, out, cv::COLOR_BGR2RGB);
     info.sequence = index + 1;
     info.stamp_ns = static_cast<std::int64_t>(static_cast<double>(index) / fps_ * 1e9);
-    return Status::ok();
+    return rt::Status::ok();
   } catch (const std::exception& e) {
     error_ = current_ + ": " + e.what();
-    return Status::error(Reason::kIoError);
+    return rt::Status::error(rt::Reason::kIoError);
   }
 }
 

@@ -5,7 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "tissueq/hal/clock.hpp"
+#include "tissueq/rt/clock.hpp"
 
 namespace tissueq::hal::video {
 
@@ -14,13 +14,13 @@ struct VideoCaptureCamera::Impl {
   cv::Mat frame;         // as decoded (BGR)
   bool pending = false;  // the frame read by open() is still to be delivered
   double fps = 30.0;
-  MonotonicClock clock;
+  rt::MonotonicClock clock;
 };
 
 VideoCaptureCamera::VideoCaptureCamera() : impl_(std::make_unique<Impl>()) {}
 VideoCaptureCamera::~VideoCaptureCamera() = default;
 
-Status VideoCaptureCamera::open(const std::string& source) noexcept {
+rt::Status VideoCaptureCamera::open(const std::string& source) noexcept {
   try {
     device_ = source.rfind("/dev/video", 0) == 0;
     width_ = height_ = 0;
@@ -28,12 +28,12 @@ Status VideoCaptureCamera::open(const std::string& source) noexcept {
     const bool ok = device_ ? impl_->cap.open(source, cv::CAP_V4L2) : impl_->cap.open(source);
     if (!ok || !impl_->cap.isOpened()) {
       error_ = source + ": cannot open " + (device_ ? "the video device" : "the video file");
-      return Status::error(Reason::kIoError);
+      return rt::Status::error(rt::Reason::kIoError);
     }
     if (!impl_->cap.read(impl_->frame) || impl_->frame.empty()) {
       error_ = source + ": opened but delivered no frame";
       impl_->cap.release();
-      return Status::error(Reason::kIoError);
+      return rt::Status::error(rt::Reason::kIoError);
     }
     const double fps = impl_->cap.get(cv::CAP_PROP_FPS);
     impl_->fps = fps > 0.0 && fps < 1000.0 ? fps : 30.0;
@@ -41,37 +41,37 @@ Status VideoCaptureCamera::open(const std::string& source) noexcept {
     width_ = impl_->frame.cols;
     height_ = impl_->frame.rows;
     error_.clear();
-    return Status::ok();
+    return rt::Status::ok();
   } catch (const std::exception& e) {
     error_ = source + ": " + e.what();
-    return Status::error(Reason::kIoError);
+    return rt::Status::error(rt::Reason::kIoError);
   }
 }
 
-Status VideoCaptureCamera::grab(FrameBuffer& buf, FrameInfo& info) noexcept {
+rt::Status VideoCaptureCamera::grab(FrameBuffer& buf, FrameInfo& info) noexcept {
   try {
-    if (!impl_->cap.isOpened()) return Status::error(Reason::kNotConfigured);
+    if (!impl_->cap.isOpened()) return rt::Status::error(rt::Reason::kNotConfigured);
     if (!impl_->pending) {
       if (!impl_->cap.read(impl_->frame) || impl_->frame.empty()) {
         if (device_) {
           error_ = "video device stopped delivering frames";
-          return Status::error(Reason::kIoError);
+          return rt::Status::error(rt::Reason::kIoError);
         }
         error_ = "end of video file";
-        return Status::error(Reason::kEndOfStream);
+        return rt::Status::error(rt::Reason::kEndOfStream);
       }
     }
     impl_->pending = false;
     const cv::Mat& f = impl_->frame;
     if (f.cols != width_ || f.rows != height_ || f.type() != CV_8UC3) {
       error_ = "the stream changed to " + std::to_string(f.cols) + "x" + std::to_string(f.rows);
-      return Status::error(Reason::kInvalidArgument);
+      return rt::Status::error(rt::Reason::kInvalidArgument);
     }
     buf.width = width_;
     buf.height = height_;
     if (buf.data == nullptr || buf.capacity < buf.bytes()) {
       error_ = "frame buffer too small";
-      return Status::error(Reason::kInvalidArgument);
+      return rt::Status::error(rt::Reason::kInvalidArgument);
     }
     cv::Mat out(height_, width_, CV_8UC3, buf.data);
     cv::cvtColor(f, out, cv::COLOR_BGR2RGB);
@@ -80,10 +80,10 @@ Status VideoCaptureCamera::grab(FrameBuffer& buf, FrameInfo& info) noexcept {
     info.stamp_ns =
         device_ ? impl_->clock.now_ns()
                 : static_cast<std::int64_t>(static_cast<double>(sequence_ - 1) / impl_->fps * 1e9);
-    return Status::ok();
+    return rt::Status::ok();
   } catch (const std::exception& e) {
     error_ = e.what();
-    return Status::error(Reason::kIoError);
+    return rt::Status::error(rt::Reason::kIoError);
   }
 }
 

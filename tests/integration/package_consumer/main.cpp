@@ -6,10 +6,10 @@
 #include "tissueq/learning/q_learner.hpp"
 
 namespace {
-struct Count final : tissueq::control::CycleTask {
+struct Count final : tissueq::rt::CycleTask {
   int n = 0;
-  tissueq::control::CycleOutcome cycle(const tissueq::control::CycleContext&) noexcept override {
-    return ++n == 5 ? tissueq::control::CycleOutcome::kFinished : tissueq::control::CycleOutcome::kContinue;
+  tissueq::rt::CycleOutcome cycle(const tissueq::rt::CycleContext&) noexcept override {
+    return ++n == 5 ? tissueq::rt::CycleOutcome::kFinished : tissueq::rt::CycleOutcome::kContinue;
   }
 };
 }  // namespace
@@ -25,10 +25,11 @@ int main() {
   s.d[0] = {150, 100};
   s.t[1] = s.d[1] = {200, 200};
   const int a = q.greedy(s);
-  hal::SimClock clock;
+  rt::SimClock clock;
   control::LockstepExecutor ex(clock, nullptr, 1000);
   Count task;
   const auto r = ex.run(task, 100);
-  std::printf("greedy action %d, lockstep cycles %llu\n", a, static_cast<unsigned long long>(r.cycles));
+  std::printf("greedy action %d, lockstep cycles %llu\n", a,
+              static_cast<unsigned long long>(r.cycles));
   return (a == learning::action_index(1, 0) && r.cycles == 5) ? 0 : 1;
 }

@@ -13,6 +13,7 @@
 #include "tissueq/sim/scene_io.hpp"
 
 namespace hal = tissueq::hal;
+namespace rt = tissueq::rt;
 using tissueq::cli::ArmStateTap;
 using tissueq::cli::GrasperSource;
 using tissueq::cli::PlantThread;
@@ -25,22 +26,22 @@ tissueq::sim::Scene c1() {
 }
 
 std::int64_t now_ns() {
-  return hal::MonotonicClock{}.now_ns();
+  return rt::MonotonicClock{}.now_ns();
 }
 
 // A stand-in for the CAN arm: reports the positions it is given.
 class FakeArm final : public hal::Arm {
  public:
-  hal::Status enable() noexcept override { return hal::Status::ok(); }
-  hal::Status disable() noexcept override { return hal::Status::ok(); }
-  hal::Status quick_stop() noexcept override { return hal::Status::ok(); }
-  hal::Status read(hal::ArmState& out) noexcept override {
+  rt::Status enable() noexcept override { return rt::Status::ok(); }
+  rt::Status disable() noexcept override { return rt::Status::ok(); }
+  rt::Status quick_stop() noexcept override { return rt::Status::ok(); }
+  rt::Status read(hal::ArmState& out) noexcept override {
     out = state;
     return status;
   }
-  hal::Status write(const hal::ArmCommand&) noexcept override { return hal::Status::ok(); }
+  rt::Status write(const hal::ArmCommand&) noexcept override { return rt::Status::ok(); }
   hal::ArmState state;
-  hal::Status status = hal::Status::ok();
+  rt::Status status = rt::Status::ok();
 };
 
 }  // namespace
@@ -55,7 +56,7 @@ TEST(PlantLink, CommandsReachThePlantAndStatesComeBack) {
   EXPECT_NEAR(st.position_m[0].x, 0.036, 1e-12);  // grasped node (9, 12) at 4 mm
   EXPECT_NEAR(st.position_m[1].x, 0.060, 1e-12);
   hal::ArmCommand cmd;
-  EXPECT_EQ(arm.write(cmd).reason, hal::Reason::kNotEnabled);
+  EXPECT_EQ(arm.write(cmd).reason, rt::Reason::kNotEnabled);
   ASSERT_TRUE(arm.enable().is_ok());
   cmd.position_m = {hal::Vec2{0.037, 0.047}, hal::Vec2{0.059, 0.049}};
   ASSERT_TRUE(arm.write(cmd).is_ok());
@@ -78,9 +79,9 @@ TEST(PlantLink, SimLinkArmRefusesWhatTheSimArmWould) {
   ASSERT_TRUE(arm.enable().is_ok());
   hal::ArmCommand cmd;
   cmd.position_m = {hal::Vec2{0.036, 0.048}, hal::Vec2{NAN, 0.048}};
-  EXPECT_EQ(arm.write(cmd).reason, hal::Reason::kInvalidArgument);
+  EXPECT_EQ(arm.write(cmd).reason, rt::Reason::kInvalidArgument);
   cmd.position_m[1] = {5.0, 0.048};  // far outside the workspace
-  EXPECT_EQ(arm.write(cmd).reason, hal::Reason::kOutOfRange);
+  EXPECT_EQ(arm.write(cmd).reason, rt::Reason::kOutOfRange);
   plant.step_once(now_ns());
   hal::ArmState st;
   EXPECT_TRUE(arm.read(st).is_ok());
@@ -88,7 +89,7 @@ TEST(PlantLink, SimLinkArmRefusesWhatTheSimArmWould) {
   // After a quick stop nothing more is sent: the graspers hold.
   ASSERT_TRUE(arm.quick_stop().is_ok());
   cmd.position_m = {hal::Vec2{0.037, 0.048}, hal::Vec2{0.060, 0.048}};
-  EXPECT_EQ(arm.write(cmd).reason, hal::Reason::kNotEnabled);
+  EXPECT_EQ(arm.write(cmd).reason, rt::Reason::kNotEnabled);
 }
 
 TEST(PlantLink, StaleStatesAreMissingFeedback) {
@@ -99,7 +100,7 @@ TEST(PlantLink, StaleStatesAreMissingFeedback) {
   hal::ArmState st;
   EXPECT_TRUE(arm.read(st).is_ok());
   std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  EXPECT_EQ(arm.read(st).reason, hal::Reason::kMissingFeedback);
+  EXPECT_EQ(arm.read(st).reason, rt::Reason::kMissingFeedback);
   plant.step_once(now_ns());
   EXPECT_TRUE(arm.read(st).is_ok());
 }
@@ -133,8 +134,8 @@ TEST(PlantLink, TheCanArmsStatesMoveTheGraspers) {
   can.state.position_m = {hal::Vec2{0.0365, 0.0475}, hal::Vec2{0.0602, 0.0481}};
   ArmStateTap tap(can, &plant.arm_states());
   hal::ArmState st;
-  can.status = hal::Status::error(hal::Reason::kMissingFeedback);
-  EXPECT_EQ(tap.read(st).reason, hal::Reason::kMissingFeedback);  // passed through
+  can.status = rt::Status::error(rt::Reason::kMissingFeedback);
+  EXPECT_EQ(tap.read(st).reason, rt::Reason::kMissingFeedback);  // passed through
   EXPECT_TRUE(tap.has_state());
   EXPECT_EQ(tap.last().position_m[0].x, 0.0365);
   plant.step_once(now_ns());

@@ -1,6 +1,3 @@
-tissueq_test(test_control_primitives
-  SOURCES test_latency_histogram.cpp test_mailbox.cpp test_log_ring.cpp
-  DEPS tissueq::control Threads::Threads)
 tissueq_test(test_executors
   SOURCES test_lockstep_executor.cpp test_realtime_executor.cpp test_executor_allocations.cpp
   DEPS tissueq::control tissueq_alloc_guard Threads::Threads)

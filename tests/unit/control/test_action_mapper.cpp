@@ -25,8 +25,8 @@ TEST(ActionMapper, RejectsDiagonalOrOutOfRangeMoves) {
   ActionMapper m;
   const GrasperTargets cur{{{0.0, 0.0}, {1.0, 1.0}}};
   GrasperTargets out = cur;
-  EXPECT_EQ(m.apply(ActionMoves{{{1, 1}, {0, 0}}}, cur, out).reason, hal::Reason::kInvalidArgument);
-  EXPECT_EQ(m.apply(ActionMoves{{{0, 0}, {2, 0}}}, cur, out).reason, hal::Reason::kInvalidArgument);
+  EXPECT_EQ(m.apply(ActionMoves{{{1, 1}, {0, 0}}}, cur, out).reason, rt::Reason::kInvalidArgument);
+  EXPECT_EQ(m.apply(ActionMoves{{{0, 0}, {2, 0}}}, cur, out).reason, rt::Reason::kInvalidArgument);
   EXPECT_EQ(out, cur) << "untouched on error";
   EXPECT_FALSE(m.configure(0.0).is_ok());
   EXPECT_FALSE(m.configure(-1.0).is_ok());

@@ -13,8 +13,8 @@
 
 using namespace tissueq;
 using control::Controller;
-using control::CycleOutcome;
-using control::Observation;
+using rt::CycleOutcome;
+using rt::Observation;
 
 namespace {
 
@@ -29,17 +29,17 @@ struct FakeArm final : hal::Arm {
   double max_jump = 0.0;
   bool fail = false;
   bool skip_next = false;  // the write after an episode reset (the plant was reset)
-  hal::Status enable() noexcept override { return hal::Status::ok(); }
-  hal::Status disable() noexcept override { return hal::Status::ok(); }
-  hal::Status quick_stop() noexcept override {
+  rt::Status enable() noexcept override { return rt::Status::ok(); }
+  rt::Status disable() noexcept override { return rt::Status::ok(); }
+  rt::Status quick_stop() noexcept override {
     ++quick_stops;
-    return hal::Status::ok();
+    return rt::Status::ok();
   }
-  hal::Status read(hal::ArmState& out) noexcept override {
+  rt::Status read(hal::ArmState& out) noexcept override {
     out.position_m = last.position_m;
-    return fail ? hal::Status::fail_safe(hal::Reason::kHeartbeatLost) : hal::Status::ok();
+    return fail ? rt::Status::fail_safe(rt::Reason::kHeartbeatLost) : rt::Status::ok();
   }
-  hal::Status write(const hal::ArmCommand& cmd) noexcept override {
+  rt::Status write(const hal::ArmCommand& cmd) noexcept override {
     if (writes > 0 && !skip_next) {
       for (int k = 0; k < 2; ++k) {
         max_jump = std::max(max_jump, std::fabs(cmd.position_m[k].x - last.position_m[k].x));
@@ -49,15 +49,15 @@ struct FakeArm final : hal::Arm {
     skip_next = false;
     last = cmd;
     ++writes;
-    return hal::Status::ok();
+    return rt::Status::ok();
   }
 };
 
 // Pixels = t0 + J * (g - g_start) / step, J a rotated and mirrored coupling.
-struct LinearCamera final : control::EpisodeHooks, control::SimulatedTime {
+struct LinearCamera final : control::EpisodeHooks, rt::SimulatedTime {
   FakeArm* arm = nullptr;
-  hal::SimClock* clock = nullptr;
-  control::LatestMailbox<Observation>* box = nullptr;
+  rt::SimClock* clock = nullptr;
+  rt::LatestMailbox<Observation>* box = nullptr;
   int episodes_begun = 0;
   bool pending = false;
   bool deliver = true;
@@ -66,12 +66,12 @@ struct LinearCamera final : control::EpisodeHooks, control::SimulatedTime {
   double j[4][4] = {{0, 3.0, 0.8, 0}, {3.0, 0, 0, -0.7}, {0.9, 0, 0, 2.8}, {0, -0.6, 3.1, 0}};
   double t0[4] = {300, 200, 340, 260};
 
-  hal::Status begin_episode(int, control::GrasperTargets& start) noexcept override {
+  rt::Status begin_episode(int, control::GrasperTargets& start) noexcept override {
     ++episodes_begun;
     start = kStart;
     arm->last.position_m = kStart;
     arm->skip_next = true;
-    return hal::Status::ok();
+    return rt::Status::ok();
   }
   void request_observation(std::int64_t) noexcept override { pending = true; }
   std::array<double, 4> pixels() const {
@@ -86,7 +86,7 @@ struct LinearCamera final : control::EpisodeHooks, control::SimulatedTime {
     }
     return p;
   }
-  hal::Status advance(std::int64_t) noexcept override {
+  rt::Status advance(std::int64_t) noexcept override {
     if (pending && deliver) {
       pending = false;
       const auto p = pixels();
@@ -94,22 +94,22 @@ struct LinearCamera final : control::EpisodeHooks, control::SimulatedTime {
       o.sequence = ++seq;
       o.frame_stamp_ns = clock->now_ns();
       for (int k = 0; k < 2; ++k) {
-        o.ttp[k] = {p[2 * k], p[2 * k + 1], 50.0, true, control::TtpInvalid::kNone};
+        o.ttp[k] = {p[2 * k], p[2 * k + 1], 50.0, true, rt::TtpInvalid::kNone};
       }
       if (occlude_every > 0 && seq % occlude_every == 0) {
         o.ttp[1].valid = false;
-        o.ttp[1].why = control::TtpInvalid::kTooSmall;
+        o.ttp[1].why = rt::TtpInvalid::kTooSmall;
       }
       box->publish(o);
     }
-    return hal::Status::ok();
+    return rt::Status::ok();
   }
 };
 
 struct Rig {
-  hal::SimClock clock;
+  rt::SimClock clock;
   FakeArm arm;
-  control::LatestMailbox<Observation> box;
+  rt::LatestMailbox<Observation> box;
   LinearCamera cam;
   learning::QLearner learner;
   Controller::Records records;
@@ -286,7 +286,7 @@ TEST(Controller, ArmFailSafeQuickStopsWithinOneCycle) {
   EXPECT_EQ(r.cycles, 1u);
   EXPECT_EQ(rig.arm.quick_stops, 1);
   EXPECT_EQ(rig.arm.writes, writes_before) << "no setpoint after the fault";
-  EXPECT_EQ(rig.ctl->summary().status.reason, hal::Reason::kHeartbeatLost);
+  EXPECT_EQ(rig.ctl->summary().status.reason, rt::Reason::kHeartbeatLost);
   EXPECT_EQ(rig.ctl->phase(), control::Phase::kFailed);
 }
 
@@ -295,7 +295,7 @@ TEST(Controller, NoObservationForTheTimeoutFailsSafe) {
   rig.cam.deliver = false;
   const auto r = rig.run(10'000);
   EXPECT_EQ(r.outcome, CycleOutcome::kDeactivate);
-  EXPECT_EQ(rig.ctl->summary().status.reason, hal::Reason::kStale);
+  EXPECT_EQ(rig.ctl->summary().status.reason, rt::Reason::kStale);
   EXPECT_NEAR(static_cast<double>(r.end_ns), 101e6, 2e6) << "timeout 100 ms";
   EXPECT_EQ(rig.arm.quick_stops, 1);
 }

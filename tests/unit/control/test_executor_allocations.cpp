@@ -7,16 +7,16 @@
 #include <string>
 
 #include "alloc_guard.hpp"
-#include "tissueq/control/latency_histogram.hpp"
 #include "tissueq/control/lockstep_executor.hpp"
-#include "tissueq/control/log_ring.hpp"
-#include "tissueq/control/mailbox.hpp"
-#include "tissueq/control/observation.hpp"
 #include "tissueq/control/realtime_executor.hpp"
+#include "tissueq/rt/latency_histogram.hpp"
+#include "tissueq/rt/log_ring.hpp"
+#include "tissueq/rt/mailbox.hpp"
+#include "tissueq/rt/observation.hpp"
 
 using namespace tissueq;
-using control::CycleContext;
-using control::CycleOutcome;
+using rt::CycleContext;
+using rt::CycleOutcome;
 
 namespace {
 
@@ -26,18 +26,18 @@ struct Record {
 };
 
 // A task that uses what cycle code uses: the mailbox, the ring, a histogram.
-struct SteadyTask final : control::CycleTask {
+struct SteadyTask final : rt::CycleTask {
   std::uint64_t arm_at = 10;
   std::uint64_t end_at = 500;
   std::uint64_t allocations = UINT64_MAX;
   bool leak_on_purpose = false;
-  control::LatestMailbox<control::Observation> mailbox;
-  control::LogRing<Record, 1024> ring;
-  control::LatencyHistogram hist;
-  control::Observation obs;
+  rt::LatestMailbox<rt::Observation> mailbox;
+  rt::LogRing<Record, 1024> ring;
+  rt::LatencyHistogram hist;
+  rt::Observation obs;
   CycleOutcome cycle(const CycleContext& ctx) noexcept override {
     if (ctx.index == arm_at) test::alloc_guard_arm();
-    control::Observation o;
+    rt::Observation o;
     o.sequence = ctx.index;
     mailbox.publish(o);
     mailbox.take(obs);
@@ -84,7 +84,7 @@ TEST(AllocGuard, SeesNewAndMalloc) {
 
 TEST(AllocGuard, CatchesAnAllocationInACycle) {
   if (!test::alloc_guard_sees_malloc()) GTEST_SKIP() << "malloc is owned by the sanitizer";
-  hal::SimClock clock;
+  rt::SimClock clock;
   control::LockstepExecutor ex(clock, nullptr, 1'000'000);
   auto task = std::make_unique<SteadyTask>();
   task->leak_on_purpose = true;
@@ -93,7 +93,7 @@ TEST(AllocGuard, CatchesAnAllocationInACycle) {
 }
 
 TEST(Allocations, NoneInSteadyStateLockstepCycles) {
-  hal::SimClock clock;
+  rt::SimClock clock;
   control::LockstepExecutor ex(clock, nullptr, 1'000'000);
   auto task = std::make_unique<SteadyTask>();
   const auto r = ex.run(*task, 1000);

@@ -6,24 +6,24 @@
 #include "tissueq/control/lockstep_executor.hpp"
 
 using namespace tissueq;
-using control::CycleContext;
-using control::CycleOutcome;
+using rt::CycleContext;
+using rt::CycleOutcome;
 
 namespace {
 
 // A plant whose state is a deterministic function of the times it saw.
-struct CountingPlant final : control::SimulatedTime {
+struct CountingPlant final : rt::SimulatedTime {
   std::int64_t elapsed = 0;
   int fail_at = -1;
   int steps = 0;
-  hal::Status advance(std::int64_t dt) noexcept override {
+  rt::Status advance(std::int64_t dt) noexcept override {
     elapsed += dt;
-    if (++steps == fail_at) return hal::Status::fail_safe(hal::Reason::kOutOfRange);
-    return hal::Status::ok();
+    if (++steps == fail_at) return rt::Status::fail_safe(rt::Reason::kOutOfRange);
+    return rt::Status::ok();
   }
 };
 
-struct RecordingTask final : control::CycleTask {
+struct RecordingTask final : rt::CycleTask {
   std::vector<std::int64_t> times;
   std::uint64_t finish_at = UINT64_MAX;
   CycleOutcome cycle(const CycleContext& ctx) noexcept override {
@@ -35,7 +35,7 @@ struct RecordingTask final : control::CycleTask {
 }  // namespace
 
 TEST(LockstepExecutor, AdvancesThePlantOnePeriodPerCycle) {
-  hal::SimClock clock;
+  rt::SimClock clock;
   CountingPlant plant;
   control::LockstepExecutor ex(clock, &plant, 1'000'000);
   RecordingTask task;
@@ -51,7 +51,7 @@ TEST(LockstepExecutor, AdvancesThePlantOnePeriodPerCycle) {
 }
 
 TEST(LockstepExecutor, StopsWhenTheTaskFinishes) {
-  hal::SimClock clock;
+  rt::SimClock clock;
   control::LockstepExecutor ex(clock, nullptr, 500);
   RecordingTask task;
   task.finish_at = 7;
@@ -66,7 +66,7 @@ TEST(LockstepExecutor, StopsWhenTheTaskFinishes) {
 }
 
 TEST(LockstepExecutor, APlantFailureDeactivates) {
-  hal::SimClock clock;
+  rt::SimClock clock;
   CountingPlant plant;
   plant.fail_at = 4;
   control::LockstepExecutor ex(clock, &plant, 1000);
@@ -79,7 +79,7 @@ TEST(LockstepExecutor, APlantFailureDeactivates) {
 
 TEST(LockstepExecutor, IsDeterministic) {
   auto once = [] {
-    hal::SimClock clock;
+    rt::SimClock clock;
     CountingPlant plant;
     control::LockstepExecutor ex(clock, &plant, 1234);
     RecordingTask task;

@@ -7,11 +7,11 @@
 #include "tissueq/control/realtime_executor.hpp"
 
 using namespace tissueq;
-using control::CycleContext;
-using control::CycleOutcome;
 using control::RealtimeConfig;
 using control::RealtimeExecutor;
 using control::RealtimeResult;
+using rt::CycleContext;
+using rt::CycleOutcome;
 
 namespace {
 
@@ -21,7 +21,7 @@ std::int64_t mono() {
   return ts.tv_sec * 1'000'000'000LL + ts.tv_nsec;
 }
 
-struct Task final : control::CycleTask {
+struct Task final : rt::CycleTask {
   std::uint64_t finish_at = UINT64_MAX;
   std::int64_t busy_ns_at = -1;  // on this cycle index, spin this long
   std::int64_t busy_ns = 0;
@@ -104,7 +104,7 @@ TEST(RealtimeExecutor, AnOverrunSkipsPeriodsInsteadOfBursting) {
 TEST(RealtimeExecutor, StopRequestEndsTheLoop) {
   auto cfg = quiet_config();
   RealtimeExecutor ex(cfg);
-  struct Stopper final : control::CycleTask {
+  struct Stopper final : rt::CycleTask {
     RealtimeExecutor* ex = nullptr;
     CycleOutcome cycle(const CycleContext& ctx) noexcept override {
       if (ctx.index == 9) ex->request_stop();
@@ -122,10 +122,10 @@ TEST(RealtimeExecutor, RejectsBadConfiguration) {
   cfg.period_ns = 0;
   Task task;
   RealtimeResult r;
-  EXPECT_EQ(RealtimeExecutor(cfg).run(task, r).reason, hal::Reason::kInvalidArgument);
+  EXPECT_EQ(RealtimeExecutor(cfg).run(task, r).reason, rt::Reason::kInvalidArgument);
   cfg = quiet_config();
   cfg.priority = 120;
-  EXPECT_EQ(RealtimeExecutor(cfg).run(task, r).reason, hal::Reason::kInvalidArgument);
+  EXPECT_EQ(RealtimeExecutor(cfg).run(task, r).reason, rt::Reason::kInvalidArgument);
 }
 
 TEST(RealtimeExecutor, ReportsWhatWasGrantedAndHonoursRequireRealtime) {
@@ -153,7 +153,7 @@ TEST(RealtimeExecutor, ReportsWhatWasGrantedAndHonoursRequireRealtime) {
     EXPECT_TRUE(st2.is_ok());
     EXPECT_EQ(r2.stats.cycles, 3u);
   } else {
-    EXPECT_EQ(st2.reason, hal::Reason::kPermission);
+    EXPECT_EQ(st2.reason, rt::Reason::kPermission);
     EXPECT_EQ(r2.stats.cycles, 0u);
   }
 }

@@ -9,7 +9,7 @@ using namespace tissueq;
 using control::SafetySupervisor;
 using hal::ArmCommand;
 using hal::ArmState;
-using hal::Status;
+using rt::Status;
 
 namespace {
 
@@ -68,7 +68,7 @@ TEST(Safety, StaleObservationHoldsWithoutLatching) {
   ArmCommand out;
   const auto st = s.filter(at(0.0301, 0.05, 0.066, 0.05), Status::ok(), ArmState{},
                            s.limits().observation_timeout_ns + 1, out);
-  EXPECT_EQ(st, Status::error(hal::Reason::kStale));
+  EXPECT_EQ(st, Status::error(rt::Reason::kStale));
   EXPECT_EQ(out.position_m, kRest);
   EXPECT_FALSE(s.latched());
   EXPECT_EQ(s.counters().stale_holds, 1u);
@@ -81,15 +81,15 @@ TEST(Safety, ArmFaultsLatchAndHoldTheLastSafeSetpoint) {
   ArmCommand out;
   ASSERT_TRUE(s.filter(at(0.0301, 0.05, 0.066, 0.05), Status::ok(), ArmState{}, 0, out).is_ok());
   const ArmCommand safe = out;
-  EXPECT_EQ(s.filter(at(0.0302, 0.05, 0.066, 0.05), Status::fail_safe(hal::Reason::kHeartbeatLost),
+  EXPECT_EQ(s.filter(at(0.0302, 0.05, 0.066, 0.05), Status::fail_safe(rt::Reason::kHeartbeatLost),
                      ArmState{}, 0, out),
-            Status::fail_safe(hal::Reason::kHeartbeatLost));
+            Status::fail_safe(rt::Reason::kHeartbeatLost));
   EXPECT_EQ(out.position_m, safe.position_m);
   // Latched: even a healthy arm keeps holding until reset().
   EXPECT_TRUE(
       s.filter(at(0.0303, 0.05, 0.066, 0.05), Status::ok(), ArmState{}, 0, out).is_fail_safe());
   EXPECT_EQ(out.position_m, safe.position_m);
-  EXPECT_EQ(s.latched_reason(), hal::Reason::kHeartbeatLost);
+  EXPECT_EQ(s.latched_reason(), rt::Reason::kHeartbeatLost);
   EXPECT_EQ(s.counters().faults, 1u);
   s.reset(kRest);
   EXPECT_TRUE(s.filter(at(0.0301, 0.05, 0.066, 0.05), Status::ok(), ArmState{}, 0, out).is_ok());
@@ -101,10 +101,10 @@ TEST(Safety, FaultBitsAndNanSetpointsLatch) {
   ArmState st;
   st.axes[2].following_error = true;
   EXPECT_EQ(s.filter(at(0.03, 0.05, 0.066, 0.05), Status::ok(), st, 0, out).reason,
-            hal::Reason::kFollowingError);
+            rt::Reason::kFollowingError);
   auto t = make();
   EXPECT_EQ(t.filter(at(NAN, 0.05, 0.066, 0.05), Status::ok(), ArmState{}, 0, out).reason,
-            hal::Reason::kInvalidArgument);
+            rt::Reason::kInvalidArgument);
   EXPECT_TRUE(t.latched());
   EXPECT_EQ(out.position_m, kRest);
 }

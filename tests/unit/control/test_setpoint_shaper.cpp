@@ -8,7 +8,7 @@
 using namespace tissueq;
 using control::SetpointShaper;
 using control::ShaperLimits;
-using Targets = std::array<hal::Vec2, hal::kGraspers>;
+using Targets = std::array<hal::Vec2, rt::kGraspers>;
 
 namespace {
 
@@ -21,7 +21,7 @@ int run_checked(SetpointShaper& s, const Targets& target, int max_cycles, double
   s.set_target(target);
   for (int n = 1; n <= max_cycles; ++n) {
     const Targets& p = s.step();
-    for (int k = 0; k < hal::kGraspers; ++k) {
+    for (int k = 0; k < rt::kGraspers; ++k) {
       const double vx = (p[k].x - prev[k].x) / l.period_s;
       const double vy = (p[k].y - prev[k].y) / l.period_s;
       EXPECT_LE(std::fabs(vx), l.max_speed_m_s * (1 + 1e-9));

@@ -74,23 +74,23 @@ struct Rig {
     return m.phase();
   }
   // One servo cycle: read the last SYNC's TPDOs, send `cmd`. Returns read's status.
-  hal::Status cycle(const hal::ArmCommand& cmd, hal::ArmState& st, hal::Status* wrote = nullptr) {
+  rt::Status cycle(const hal::ArmCommand& cmd, hal::ArmState& st, rt::Status* wrote = nullptr) {
     bus.tick(cfg.period_us);
     if (each_period) each_period();
     feed();
     fi::Outbox tx;
-    const hal::Status r = m.read_cycle(bus.now_us, st, tx);
+    const rt::Status r = m.read_cycle(bus.now_us, st, tx);
     send(tx);
     fi::Outbox o;
-    const hal::Status w = m.write_cycle(cmd, o);
+    const rt::Status w = m.write_cycle(cmd, o);
     send(o);
     if (wrote != nullptr) *wrote = w;
     return r;
   }
   // The first cycle after start-up: the enable's last TPDOs are fresh, no tick.
-  hal::Status first(hal::ArmState& st) {
+  rt::Status first(hal::ArmState& st) {
     fi::Outbox tx;
-    const hal::Status r = m.read_cycle(bus.now_us, st, tx);
+    const rt::Status r = m.read_cycle(bus.now_us, st, tx);
     send(tx);
     fi::Outbox o;
     (void)m.write_cycle(hold(st), o);

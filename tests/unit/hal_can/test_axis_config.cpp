@@ -5,9 +5,10 @@
 
 #include "tissueq/hal_can/axis_config.hpp"
 
-using tissueq::hal::Reason;
+namespace rt = tissueq::rt;
 using tissueq::hal_can::AxisConfig;
 using tissueq::hal_can::CanArmConfig;
+using tissueq::rt::Reason;
 
 TEST(AxisConfig, CountsFollowScaleSignAndOffset) {
   AxisConfig a{5, 2.0e5, -1, 1000, -0.01, 0.02};

@@ -9,6 +9,7 @@
 
 namespace fi = tissueq::firmware_if;
 namespace hal = tissueq::hal;
+namespace rt = tissueq::rt;
 using tissueq::hal_can::CanMaster;
 using tissueq::hal_can::test::Rig;
 using Phase = CanMaster::Phase;
@@ -40,7 +41,7 @@ TEST(CanMaster, StartupConfiguresEveryDriveAndEnablesWithoutAJump) {
   EXPECT_EQ(r.drives[2].position(), 3000);
   EXPECT_EQ(r.drives[3].position(), 0);
   hal::ArmState st;
-  hal::Status w;
+  rt::Status w;
   // The first cycle commands where the master last saw the axes.
   ASSERT_TRUE(r.first(st));
   EXPECT_DOUBLE_EQ(st.position_m[0].x, 0.001);
@@ -48,7 +49,7 @@ TEST(CanMaster, StartupConfiguresEveryDriveAndEnablesWithoutAJump) {
   EXPECT_DOUBLE_EQ(st.position_m[1].x, 0.003);
   EXPECT_DOUBLE_EQ(st.position_m[1].y, 0.0);
   for (int i = 0; i < 20; ++i) {
-    EXPECT_EQ(r.cycle(r.hold(st), st, &w), hal::Status::ok()) << i;
+    EXPECT_EQ(r.cycle(r.hold(st), st, &w), rt::Status::ok()) << i;
     EXPECT_TRUE(w);
   }
   EXPECT_EQ(r.drives[1].position(), -2000);
@@ -81,7 +82,7 @@ TEST(CanMaster, CspMotionReachesTheCommandedCartesianPoint) {
       toward(sp.position_m[g].x, goal.position_m[g].x);
       toward(sp.position_m[g].y, goal.position_m[g].y);
     }
-    ASSERT_FALSE(r.cycle(sp, st).is_fail_safe()) << i << " " << hal::to_string(r.m.fault().reason);
+    ASSERT_FALSE(r.cycle(sp, st).is_fail_safe()) << i << " " << rt::to_string(r.m.fault().reason);
   }
   EXPECT_EQ(r.drives[0].position(), 2000);
   EXPECT_EQ(r.drives[1].position(), -1000);
@@ -97,7 +98,7 @@ TEST(CanMaster, OutOfTravelSetpointIsRefusedAndNothingSent) {
   hal::ArmCommand c;
   c.position_m[1].x = 0.06;
   fi::Outbox o;
-  EXPECT_EQ(r.m.write_cycle(c, o), hal::Status::error(hal::Reason::kOutOfRange));
+  EXPECT_EQ(r.m.write_cycle(c, o), rt::Status::error(rt::Reason::kOutOfRange));
   EXPECT_EQ(o.size(), 0u);
 }
 
@@ -106,8 +107,8 @@ TEST(CanMaster, CycleCallsBeforeStartupAreRefused) {
   ASSERT_TRUE(r.m.configure(r.cfg));
   hal::ArmState st;
   fi::Outbox o;
-  EXPECT_EQ(r.m.read_cycle(0, st, o), hal::Status::error(hal::Reason::kNotEnabled));
-  EXPECT_EQ(r.m.write_cycle({}, o), hal::Status::error(hal::Reason::kNotEnabled));
+  EXPECT_EQ(r.m.read_cycle(0, st, o), rt::Status::error(rt::Reason::kNotEnabled));
+  EXPECT_EQ(r.m.write_cycle({}, o), rt::Status::error(rt::Reason::kNotEnabled));
   EXPECT_EQ(o.size(), 0u);
 }
 
@@ -140,10 +141,10 @@ TEST(CanMaster, QuickStopStopsEveryAxisAndHolds) {
   EXPECT_EQ(o[4].id, 0x080u);
   r.send(o);
   EXPECT_EQ(r.m.phase(), Phase::kFailSafe);
-  hal::Status w;
+  rt::Status w;
   for (int i = 0; i < 5; ++i) {
     EXPECT_TRUE(r.cycle(r.hold(st), st, &w).is_fail_safe());
-    EXPECT_EQ(w, hal::Status::fail_safe(hal::Reason::kFaultLatched));
+    EXPECT_EQ(w, rt::Status::fail_safe(rt::Reason::kFaultLatched));
   }
   for (const fi::Drive& d : r.drives) {
     EXPECT_NE(d.state(), fi::DriveState::kOperationEnabled);
@@ -200,7 +201,7 @@ TEST(CanMaster, ADriveThatStaysInFaultFailsStartupNamingIt) {
   EXPECT_NE(text.find("drive 3"), std::string::npos) << text;
   EXPECT_NE(text.find("fault"), std::string::npos) << text;
   EXPECT_NE(text.find("EMCY 0x2310"), std::string::npos) << text;
-  EXPECT_EQ(r.m.failure_reason(), hal::Reason::kDeviceFault);
+  EXPECT_EQ(r.m.failure_reason(), rt::Reason::kDeviceFault);
   EXPECT_EQ(resets_seen, 2);  // entering operation, then the one reset
 }
 
@@ -211,6 +212,6 @@ TEST(CanMaster, SilentNodesGetAResetCommunicationThenStartupTimesOut) {
   r.power_on();
   r.m.begin_startup(r.bus.now_us);
   ASSERT_EQ(r.run(20000, Phase::kRunning), Phase::kFailed);
-  EXPECT_EQ(r.m.failure_reason(), hal::Reason::kTimeout);
+  EXPECT_EQ(r.m.failure_reason(), rt::Reason::kTimeout);
   EXPECT_NE(std::string(r.m.failure_text()).find("drive 9"), std::string::npos);
 }

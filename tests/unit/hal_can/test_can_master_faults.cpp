@@ -6,6 +6,7 @@
 
 namespace fi = tissueq::firmware_if;
 namespace hal = tissueq::hal;
+namespace rt = tissueq::rt;
 using tissueq::hal_can::CanMaster;
 using tissueq::hal_can::test::Rig;
 
@@ -29,7 +30,7 @@ struct Running {
       if (r.each_period) r.each_period();
       r.feed();
       fi::Outbox tx;
-      const hal::Status s = r.m.read_cycle(r.bus.now_us, st, tx);
+      const rt::Status s = r.m.read_cycle(r.bus.now_us, st, tx);
       if (s.is_fail_safe()) {
         EXPECT_EQ(s.reason, r.m.fault().reason);
         // Quick stop to the four axes, SYNC (then the master heartbeat if due).
@@ -73,7 +74,7 @@ TEST(CanMasterFaults, HeartbeatLossWithinItsTimeoutPlusOneCycle) {
   const int n = t.until_fail_safe(200);
   EXPECT_GE(n, 20);
   EXPECT_LE(n, 31);
-  EXPECT_EQ(t.r.m.fault().reason, hal::Reason::kHeartbeatLost);
+  EXPECT_EQ(t.r.m.fault().reason, rt::Reason::kHeartbeatLost);
   EXPECT_EQ(t.r.m.fault().node, 3);
 }
 
@@ -83,16 +84,16 @@ TEST(CanMasterFaults, EmcyInTheNextCycle) {
   t.r.drives[1].raise_fault(0x5530, o);
   for (std::size_t i = 0; i < o.size(); ++i) t.r.bus.deliver(o[i], &t.r.drives[1]);
   EXPECT_EQ(t.until_fail_safe(5), 1);
-  EXPECT_EQ(t.r.m.fault().reason, hal::Reason::kDeviceFault);
+  EXPECT_EQ(t.r.m.fault().reason, rt::Reason::kDeviceFault);
   EXPECT_EQ(t.r.m.fault().node, 2);
   EXPECT_EQ(t.r.m.fault().emcy_code, 0x5530);
   char text[160];
   t.r.m.describe_fault(text, sizeof text);
   EXPECT_NE(std::string(text).find("node 2"), std::string::npos) << text;
   // Every other axis got the quick stop and stopped.
-  hal::Status w;
+  rt::Status w;
   for (int i = 0; i < 5; ++i) EXPECT_TRUE(t.r.cycle(t.hold, t.st, &w).is_fail_safe());
-  EXPECT_EQ(w, hal::Status::fail_safe(hal::Reason::kDeviceFault));
+  EXPECT_EQ(w, rt::Status::fail_safe(rt::Reason::kDeviceFault));
   for (const fi::Drive& d : t.r.drives) EXPECT_NE(d.state(), fi::DriveState::kOperationEnabled);
 }
 
@@ -105,7 +106,7 @@ TEST(CanMasterFaults, LeavingOperationEnabledWithoutEmcy) {
     t.r.bus.rx.push_back(f);
   };
   EXPECT_EQ(t.until_fail_safe(3), 1);
-  EXPECT_EQ(t.r.m.fault().reason, hal::Reason::kDeviceFault);
+  EXPECT_EQ(t.r.m.fault().reason, rt::Reason::kDeviceFault);
   EXPECT_EQ(t.r.m.fault().node, 4);
   EXPECT_EQ(t.r.m.fault().state, fi::DriveState::kSwitchedOn);
 }
@@ -119,13 +120,13 @@ TEST(CanMasterFaults, MissingTpdoAfterTheToleratedCycles) {
   // cycles are error(kMissingFeedback), the third fails safe.
   EXPECT_TRUE(t.r.cycle(t.hold, t.st));
   for (int i = 0; i < 2; ++i) {
-    hal::Status w;
-    EXPECT_EQ(t.r.cycle(t.hold, t.st, &w), hal::Status::error(hal::Reason::kMissingFeedback)) << i;
+    rt::Status w;
+    EXPECT_EQ(t.r.cycle(t.hold, t.st, &w), rt::Status::error(rt::Reason::kMissingFeedback)) << i;
     EXPECT_FALSE(t.st.axes[3].feedback_fresh);
     EXPECT_TRUE(t.st.axes[0].feedback_fresh);
   }
   EXPECT_EQ(t.until_fail_safe(3), 1);
-  EXPECT_EQ(t.r.m.fault().reason, hal::Reason::kMissingFeedback);
+  EXPECT_EQ(t.r.m.fault().reason, rt::Reason::kMissingFeedback);
   EXPECT_EQ(t.r.m.fault().node, 4);
 }
 
@@ -138,7 +139,7 @@ TEST(CanMasterFaults, MalformedFramesAreCountedAndEndInMissingFeedback) {
   // One good TPDO (its SYNC was sent before the injection), two tolerated misses.
   EXPECT_EQ(t.until_fail_safe(5), 4);
   EXPECT_GE(t.r.m.counters().malformed, before + 3);
-  EXPECT_EQ(t.r.m.fault().reason, hal::Reason::kMissingFeedback);
+  EXPECT_EQ(t.r.m.fault().reason, rt::Reason::kMissingFeedback);
   EXPECT_EQ(t.r.m.fault().node, 1);
 }
 
@@ -152,7 +153,7 @@ TEST(CanMasterFaults, FollowingErrorBit) {
     t.r.bus.rx.push_back(f);
   };
   EXPECT_EQ(t.until_fail_safe(3), 1);
-  EXPECT_EQ(t.r.m.fault().reason, hal::Reason::kFollowingError);
+  EXPECT_EQ(t.r.m.fault().reason, rt::Reason::kFollowingError);
   EXPECT_EQ(t.r.m.fault().node, 2);
   EXPECT_TRUE(t.st.axes[1].following_error);
 }
@@ -165,7 +166,7 @@ TEST(CanMasterFaults, BusOffErrorFrame) {
   e.len = 8;
   t.r.bus.rx.push_back(e);
   EXPECT_EQ(t.until_fail_safe(3), 1);
-  EXPECT_EQ(t.r.m.fault().reason, hal::Reason::kBusOff);
+  EXPECT_EQ(t.r.m.fault().reason, rt::Reason::kBusOff);
   EXPECT_EQ(t.r.m.fault().node, 0);
   EXPECT_EQ(t.r.m.counters().error_frames, 1u);
 }

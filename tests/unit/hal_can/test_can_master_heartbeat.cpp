@@ -11,6 +11,7 @@
 
 namespace fi = tissueq::firmware_if;
 namespace hal = tissueq::hal;
+namespace rt = tissueq::rt;
 using tissueq::hal_can::CanMaster;
 using tissueq::hal_can::test::Rig;
 
@@ -176,7 +177,7 @@ TEST(MasterHeartbeat, ARefusedConsumerOffFailsTheShutdownNamingTheDrive) {
   const std::string e = t.r.m.failure_text();
   EXPECT_NE(e.find("0x1016:1"), std::string::npos) << e;
   EXPECT_NE(e.find("drive 3"), std::string::npos) << e;
-  EXPECT_EQ(t.r.m.failure_reason(), hal::Reason::kProtocol);
+  EXPECT_EQ(t.r.m.failure_reason(), rt::Reason::kProtocol);
 }
 
 TEST(MasterHeartbeat, DefaultConsumerTimeIsTheMastersHeartbeatTimeout) {

@@ -11,7 +11,7 @@ tissueq_test(test_sim_render
 target_compile_definitions(test_sim_render PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 tissueq_test(test_hal_sim
   SOURCES test_hal_sim.cpp
-  DEPS tissueq::hal_sim tissueq::sim_io tissueq_alloc_guard)
+  DEPS tissueq::hal_sim tissueq::sim_io tissueq::control tissueq_alloc_guard)
 target_compile_definitions(test_hal_sim PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 tissueq_test(test_sim_render_roi
   SOURCES test_render_roi.cpp

@@ -21,20 +21,20 @@ sim::Scene c1() {
 }
 
 // Moves grasper 0 by +dx in x at cycle 10 and holds.
-class PullTask final : public control::CycleTask {
+class PullTask final : public rt::CycleTask {
  public:
   PullTask(SimArm& arm, double dx) : arm_(arm), dx_(dx) {}
-  control::CycleOutcome cycle(const control::CycleContext& ctx) noexcept override {
+  rt::CycleOutcome cycle(const rt::CycleContext& ctx) noexcept override {
     hal::ArmState s;
-    if (!arm_.read(s).is_ok()) return control::CycleOutcome::kDeactivate;
+    if (!arm_.read(s).is_ok()) return rt::CycleOutcome::kDeactivate;
     if (ctx.index == 0) home_ = s.position_m;
     hal::ArmCommand c;
     c.position_m = home_;
     if (ctx.index >= 10) c.position_m[0].x += dx_;
     last_ = arm_.write(c);
-    return last_.is_ok() ? control::CycleOutcome::kContinue : control::CycleOutcome::kDeactivate;
+    return last_.is_ok() ? rt::CycleOutcome::kContinue : rt::CycleOutcome::kDeactivate;
   }
-  hal::Status last_;
+  rt::Status last_;
 
  private:
   SimArm& arm_;
@@ -44,7 +44,7 @@ class PullTask final : public control::CycleTask {
 
 TEST(HalSim, LockstepPullMovesTheTissue) {
   SimPlant plant(c1());
-  hal::SimClock clock;
+  rt::SimClock clock;
   SimArm arm(plant, clock);
   ASSERT_TRUE(arm.enable().is_ok());
   PullTask task(arm, 0.002);
@@ -71,44 +71,44 @@ TEST(HalSim, PeriodsThatAreNotAStepCarryTheRemainder) {
   EXPECT_EQ(plant.tissue().steps(), 2u);
   ASSERT_TRUE(plant.advance(500'000).is_ok());  // completes the third
   EXPECT_EQ(plant.tissue().steps(), 3u);
-  EXPECT_EQ(plant.advance(-1), hal::Status::error(hal::Reason::kInvalidArgument));
+  EXPECT_EQ(plant.advance(-1), rt::Status::error(rt::Reason::kInvalidArgument));
 }
 
 TEST(HalSim, ArmErrors) {
   SimPlant plant(c1());
-  hal::SimClock clock;
+  rt::SimClock clock;
   SimArm arm(plant, clock);
   hal::ArmCommand c;
   c.position_m = plant.tissue().grasper_positions();
-  EXPECT_EQ(arm.write(c), hal::Status::error(hal::Reason::kNotEnabled));
+  EXPECT_EQ(arm.write(c), rt::Status::error(rt::Reason::kNotEnabled));
   ASSERT_TRUE(arm.enable().is_ok());
   EXPECT_TRUE(arm.write(c).is_ok());
   hal::ArmCommand out = c;
   out.position_m[1].x = 0.2;  // outside the 96 mm sheet's workspace
-  EXPECT_EQ(arm.write(out), hal::Status::error(hal::Reason::kOutOfRange));
+  EXPECT_EQ(arm.write(out), rt::Status::error(rt::Reason::kOutOfRange));
   EXPECT_EQ(plant.tissue().grasper_positions()[1].x, c.position_m[1].x);  // nothing done
   hal::ArmCommand nan = c;
   nan.position_m[0].y = std::nan("");
-  EXPECT_EQ(arm.write(nan), hal::Status::error(hal::Reason::kInvalidArgument));
+  EXPECT_EQ(arm.write(nan), rt::Status::error(rt::Reason::kInvalidArgument));
   EXPECT_TRUE(arm.quick_stop().is_ok());
   EXPECT_TRUE(arm.disable().is_ok());
-  EXPECT_EQ(arm.write(c), hal::Status::error(hal::Reason::kNotEnabled));
+  EXPECT_EQ(arm.write(c), rt::Status::error(rt::Reason::kNotEnabled));
 }
 
 TEST(HalSim, ABlownUpPlantFailsSafe) {
   sim::Scene s = c1();
   s.tissue.stiffness_n_per_m = 5000;  // far past the stability bound (not validated here)
   SimPlant plant(s);
-  hal::SimClock clock;
+  rt::SimClock clock;
   SimArm arm(plant, clock);
   ASSERT_TRUE(arm.enable().is_ok());
   hal::ArmCommand c;
   c.position_m = plant.tissue().grasper_positions();
   c.position_m[0].x += 0.005;
   ASSERT_TRUE(arm.write(c).is_ok());
-  hal::Status st;
+  rt::Status st;
   for (int i = 0; i < 5000 && st.is_ok(); ++i) st = plant.advance(1'000'000);
-  EXPECT_EQ(st, hal::Status::fail_safe(hal::Reason::kOutOfRange));
+  EXPECT_EQ(st, rt::Status::fail_safe(rt::Reason::kOutOfRange));
   hal::ArmState a;
   EXPECT_TRUE(arm.read(a).is_fail_safe());
   EXPECT_TRUE(a.axes[0].fault);
@@ -118,7 +118,7 @@ TEST(HalSim, ABlownUpPlantFailsSafe) {
 
 TEST(HalSim, CameraRendersThePlant) {
   SimPlant plant(c1());
-  hal::SimClock clock;
+  rt::SimClock clock;
   clock.set(42);
   SimCamera cam(plant, clock);
   EXPECT_EQ(cam.width(), 640);
@@ -134,12 +134,12 @@ TEST(HalSim, CameraRendersThePlant) {
   ASSERT_TRUE(cam.grab(fb, info).is_ok());
   EXPECT_EQ(info.sequence, 2u);
   hal::FrameBuffer small{px.data(), 0, 0, 10};
-  EXPECT_EQ(cam.grab(small, info), hal::Status::error(hal::Reason::kInvalidArgument));
+  EXPECT_EQ(cam.grab(small, info), rt::Status::error(rt::Reason::kInvalidArgument));
 }
 
 TEST(HalSim, CameraGrabsRegionsOnly) {
   SimPlant plant(c1());
-  hal::SimClock clock;
+  rt::SimClock clock;
   SimCamera cam(plant, clock);
   std::vector<std::uint8_t> whole(640 * 480 * 3), part(640 * 480 * 3, 7);
   hal::FrameBuffer fw{whole.data(), 0, 0, whole.size()}, fp{part.data(), 0, 0, part.size()};
@@ -164,7 +164,7 @@ TEST(HalSim, CameraGrabsRegionsOnly) {
   EXPECT_EQ(inside_wrong, 0);
   EXPECT_EQ(outside_written, 0);
   // A bad count: refused, nothing counted.
-  EXPECT_EQ(cam.grab_regions(fp, info, {}, 3), hal::Status::error(hal::Reason::kInvalidArgument));
+  EXPECT_EQ(cam.grab_regions(fp, info, {}, 3), rt::Status::error(rt::Reason::kInvalidArgument));
   ASSERT_TRUE(cam.grab_regions(fp, info, {}, 0).is_ok());
   EXPECT_EQ(info.sequence, 3u);
   EXPECT_EQ(part, whole);  // count 0: the whole frame
@@ -172,7 +172,7 @@ TEST(HalSim, CameraGrabsRegionsOnly) {
 
 TEST(HalSim, CyclePathDoesNotAllocate) {
   SimPlant plant(c1());
-  hal::SimClock clock;
+  rt::SimClock clock;
   SimArm arm(plant, clock);
   ASSERT_TRUE(arm.enable().is_ok());
   hal::ArmCommand c;
@@ -197,12 +197,12 @@ namespace {
 
 // Driving the plant through the arm with the desired offsets (ramp, hold, as
 // drive_to_goal does) under the lockstep executor lands the TTPs on the IDPs.
-class GoalTask final : public control::CycleTask {
+class GoalTask final : public rt::CycleTask {
  public:
   GoalTask(SimArm& arm, const sim::Scene& s) : arm_(arm), s_(s) {}
-  control::CycleOutcome cycle(const control::CycleContext& ctx) noexcept override {
+  rt::CycleOutcome cycle(const rt::CycleContext& ctx) noexcept override {
     hal::ArmState st;
-    if (!arm_.read(st).is_ok()) return control::CycleOutcome::kDeactivate;
+    if (!arm_.read(st).is_ok()) return rt::CycleOutcome::kDeactivate;
     if (ctx.index == 0) home_ = st.position_m;
     const double ramp = sim::kIdpRamp_s / s_.tissue.time_step_s;
     // drive_to_goal's step s (1-based) sees fraction min(1, s/ramp); cycle i runs before step i+1.
@@ -211,8 +211,7 @@ class GoalTask final : public control::CycleTask {
     for (std::size_t g = 0; g < 2; ++g)
       c.position_m[g] = {home_[g].x + a * s_.desired.from_grasper_offsets_m[g][0],
                          home_[g].y + a * s_.desired.from_grasper_offsets_m[g][1]};
-    return arm_.write(c).is_ok() ? control::CycleOutcome::kContinue
-                                 : control::CycleOutcome::kDeactivate;
+    return arm_.write(c).is_ok() ? rt::CycleOutcome::kContinue : rt::CycleOutcome::kDeactivate;
   }
 
  private:
@@ -224,7 +223,7 @@ class GoalTask final : public control::CycleTask {
 TEST(HalSim, DrivingTheArmToTheOffsetsReachesTheIdps) {
   const sim::Scene s = c1();
   SimPlant plant(s);
-  hal::SimClock clock;
+  rt::SimClock clock;
   SimArm arm(plant, clock);
   ASSERT_TRUE(arm.enable().is_ok());
   GoalTask task(arm, s);

@@ -79,7 +79,7 @@ TEST_P(SceneRender, MarkerCentroidIsTheProjectedTtp) {
   for (int state = 0; state < 2; ++state) {
     if (state == 1) drive_to_goal(s, t);  // a deformed sheet
     ASSERT_TRUE(r.render(t, f.fb).is_ok());
-    for (int k = 0; k < kTargets; ++k) {
+    for (int k = 0; k < rt::kTtps; ++k) {
       const Pixel p = r.ttp_pixel(t, k);
       const Blob b = marker_blob(f, p, 25);
       ASSERT_GT(b.n, 20) << GetParam() << " ttp " << k;
@@ -96,7 +96,7 @@ TEST_P(SceneRender, IdpsInsideTheImageAndReachable) {
   Tissue t(s);
   drive_to_goal(s, t);
   const PinholeCamera cam(s.camera);
-  for (int k = 0; k < kTargets; ++k) {
+  for (int k = 0; k < rt::kTtps; ++k) {
     const Pixel p = idp[static_cast<std::size_t>(k)];
     EXPECT_TRUE(cam.in_image(p)) << GetParam();
     // Reachable: the goal state puts the TTP exactly there.
@@ -214,7 +214,7 @@ TEST(Render, RefusesASmallBuffer) {
   Renderer r(s);
   std::vector<std::uint8_t> small(100);
   hal::FrameBuffer fb{small.data(), 0, 0, small.size()};
-  EXPECT_EQ(r.render(t, fb), hal::Status::error(hal::Reason::kInvalidArgument));
+  EXPECT_EQ(r.render(t, fb), rt::Status::error(rt::Reason::kInvalidArgument));
 }
 
 }  // namespace

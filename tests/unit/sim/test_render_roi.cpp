@@ -205,7 +205,7 @@ TEST(RegionRender, BadRegionsAreHandledAsDocumented) {
     Frame f(s);
     RenderOptions o;
     o.region_count = count;
-    EXPECT_EQ(r.render(t, f.fb, o), hal::Status::error(hal::Reason::kInvalidArgument)) << count;
+    EXPECT_EQ(r.render(t, f.fb, o), rt::Status::error(rt::Reason::kInvalidArgument)) << count;
     EXPECT_EQ(f.px, untouched) << count;
     EXPECT_EQ(f.fb.width, 0) << count;  // nothing set either
   }
@@ -249,7 +249,7 @@ TEST(RegionRender, BadRegionsAreHandledAsDocumented) {
     RenderOptions o;
     o.region_count = 1;
     o.regions[0] = {0, 0, 2, 2};
-    EXPECT_EQ(r.render(t, fb, o), hal::Status::error(hal::Reason::kInvalidArgument));
+    EXPECT_EQ(r.render(t, fb, o), rt::Status::error(rt::Reason::kInvalidArgument));
     EXPECT_EQ(small, std::vector<std::uint8_t>(100, kSentinel));
   }
 }

@@ -12,14 +12,15 @@
 #include <cstring>
 #include <vector>
 
-#include "tissueq/control/vision/ttp_tracker.hpp"
 #include "tissueq/sim/camera.hpp"
 #include "tissueq/sim/scene_io.hpp"
 #include "tissueq/sim/tissue.hpp"
+#include "tissueq/vision/ttp_tracker.hpp"
 #include "vision_test_util.hpp"
 
 using namespace tissueq;
-using namespace tissueq::control::vision;
+using namespace tissueq::vision;
+using namespace tissueq::rt;
 
 namespace {
 
@@ -93,7 +94,7 @@ SceneFigures run_scene(const char* name, CentreMethod method, int frames) {
     tissue.step_n(20);
     hal::FrameBuffer fb{px.data(), 0, 0, px.size()};
     EXPECT_TRUE(renderer.render(tissue, fb).is_ok());
-    control::Observation o;
+    rt::Observation o;
     const hal::FrameInfo info{k * 20'000'000LL, static_cast<std::uint64_t>(k) + 1};
     EXPECT_TRUE(tracker.track(fb, info, o).is_ok()) << tracker.last_error();
     for (int i = 0; i < 2; ++i) {
@@ -112,8 +113,8 @@ SceneFigures run_scene(const char* name, CentreMethod method, int frames) {
       if (visible) {
         ++fig.visible;
         if (!ob.valid && std::getenv("TQ_DEBUG"))
-          std::printf("k %d ttp %d %s area %.1f e %.2f seen %d/%d\n", k, i,
-                      control::to_string(ob.why), ob.area_px, e, seen, rest_pixels[ui]);
+          std::printf("k %d ttp %d %s area %.1f e %.2f seen %d/%d\n", k, i, rt::to_string(ob.why),
+                      ob.area_px, e, seen, rest_pixels[ui]);
         if (ob.valid) {
           ++fig.visible_valid;
           fig.err.push_back(e);

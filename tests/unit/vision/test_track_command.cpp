@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "tissueq/control/vision/synthetic_frames.hpp"
+#include "tissueq/vision/synthetic_frames.hpp"
 
 namespace fs = std::filesystem;
-using namespace tissueq::control::vision;
+using namespace tissueq::vision;
 
 namespace {
 

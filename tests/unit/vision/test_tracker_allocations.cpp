@@ -10,13 +10,14 @@
 #include <cstdlib>
 
 #include "alloc_guard.hpp"
-#include "tissueq/control/vision/bare_pipeline.hpp"
-#include "tissueq/control/vision/synthetic_frames.hpp"
-#include "tissueq/control/vision/ttp_tracker.hpp"
+#include "tissueq/vision/bare_pipeline.hpp"
+#include "tissueq/vision/synthetic_frames.hpp"
+#include "tissueq/vision/ttp_tracker.hpp"
 #include "vision_test_util.hpp"
 
 using namespace tissueq;
-using namespace tissueq::control::vision;
+using namespace tissueq::vision;
+using namespace tissueq::rt;
 
 namespace {
 
@@ -49,7 +50,7 @@ TEST(TtpTrackerAllocations, SteadyStateAllocatesNoMoreThanTheBareOpenCvCalls) {
       draw_synthetic(test::path_frame(k), rgb);
       hal::FrameBuffer fb{rgb.ptr<std::uint8_t>(), rgb.cols, rgb.rows, rgb.total() * 3};
       hal::FrameInfo info{k, static_cast<std::uint64_t>(k) + 1};
-      control::Observation o;
+      rt::Observation o;
       std::array<SearchRect, 2> rects{};
       const int n = k == 0 ? 1 : tracker.plan_search(rects);
       if (k == 0) rects[0] = {0, 0, rgb.cols, rgb.rows};

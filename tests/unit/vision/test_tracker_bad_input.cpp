@@ -7,17 +7,18 @@
 #include <string>
 #include <vector>
 
-#include "tissueq/control/vision/synthetic_frames.hpp"
-#include "tissueq/control/vision/ttp_tracker.hpp"
+#include "tissueq/vision/synthetic_frames.hpp"
+#include "tissueq/vision/ttp_tracker.hpp"
 #include "vision_test_util.hpp"
 
 using namespace tissueq;
-using namespace tissueq::control::vision;
-using control::TtpInvalid;
+using namespace tissueq::vision;
+using namespace tissueq::rt;
+using rt::TtpInvalid;
 
 namespace {
 
-void expect_refused(const hal::Status& st, const control::Observation& o, hal::Reason why,
+void expect_refused(const rt::Status& st, const rt::Observation& o, rt::Reason why,
                     std::uint64_t seq) {
   EXPECT_FALSE(st.is_ok());
   EXPECT_EQ(st.reason, why);
@@ -42,30 +43,30 @@ cv::Mat good_frame() {
 
 TEST(TtpTrackerBadInput, EmptyShortAndNullFramesAreRefused) {
   TtpTracker t;
-  control::Observation o;
+  rt::Observation o;
   hal::FrameInfo info{123, 7};
   hal::FrameBuffer empty;
-  expect_refused(t.track(empty, info, o), o, hal::Reason::kInvalidArgument, 7);
+  expect_refused(t.track(empty, info, o), o, rt::Reason::kInvalidArgument, 7);
   EXPECT_NE(std::string(t.last_error()).find("empty"), std::string::npos) << t.last_error();
   EXPECT_EQ(o.frame_stamp_ns, 123);
 
   std::vector<std::uint8_t> small(100);
   hal::FrameBuffer shortbuf{small.data(), 640, 480, small.size()};
-  expect_refused(t.track(shortbuf, info, o), o, hal::Reason::kInvalidArgument, 7);
+  expect_refused(t.track(shortbuf, info, o), o, rt::Reason::kInvalidArgument, 7);
   EXPECT_NE(std::string(t.last_error()).find("shorter"), std::string::npos) << t.last_error();
 
   hal::FrameBuffer negative{small.data(), -3, 10, small.size()};
-  expect_refused(t.track(negative, info, o), o, hal::Reason::kInvalidArgument, 7);
+  expect_refused(t.track(negative, info, o), o, rt::Reason::kInvalidArgument, 7);
 }
 
 TEST(TtpTrackerBadInput, WrongSizeAfterTheFirstFrameIsRefusedAndTracksSurvive) {
   TtpTracker t;
   const cv::Mat rgb = good_frame();
-  control::Observation o = test::track_mat(t, rgb, 1);
+  rt::Observation o = test::track_mat(t, rgb, 1);
   ASSERT_TRUE(o.all_valid());
   cv::Mat small(240, 320, CV_8UC3, cv::Scalar(0, 0, 0));
   o = test::track_mat(t, small, 2);
-  expect_refused(hal::Status::error(o.frame_error), o, hal::Reason::kInvalidArgument, 2);
+  expect_refused(rt::Status::error(o.frame_error), o, rt::Reason::kInvalidArgument, 2);
   EXPECT_NE(std::string(t.last_error()).find("320x240"), std::string::npos) << t.last_error();
   EXPECT_NEAR(o.ttp[0].u, 200.4, 0.5) << "the refused frame reports the last positions";
   o = test::track_mat(t, rgb, 3);
@@ -78,21 +79,21 @@ TEST(TtpTrackerBadInput, ConfiguredResolutionRefusesOtherSizesFromTheStart) {
   cfg.width = 320;
   cfg.height = 240;
   TtpTracker t(cfg);
-  control::Observation o = test::track_mat(t, good_frame(), 1);
-  EXPECT_EQ(o.frame_error, hal::Reason::kInvalidArgument);
+  rt::Observation o = test::track_mat(t, good_frame(), 1);
+  EXPECT_EQ(o.frame_error, rt::Reason::kInvalidArgument);
 }
 
 TEST(TtpTrackerBadInput, WrongTypeAndEmptyMatsAreRefused) {
   TtpTracker t;
-  control::Observation o;
+  rt::Observation o;
   const hal::FrameInfo info{0, 4};
   const cv::Mat grey(480, 640, CV_8UC1, cv::Scalar(0));
-  expect_refused(t.track(grey, ChannelOrder::kBgr, info, o), o, hal::Reason::kInvalidArgument, 4);
+  expect_refused(t.track(grey, ChannelOrder::kBgr, info, o), o, rt::Reason::kInvalidArgument, 4);
   EXPECT_NE(std::string(t.last_error()).find("CV_8UC3"), std::string::npos);
   const cv::Mat deep(480, 640, CV_16UC3, cv::Scalar(0, 0, 0));
-  expect_refused(t.track(deep, ChannelOrder::kRgb, info, o), o, hal::Reason::kInvalidArgument, 4);
+  expect_refused(t.track(deep, ChannelOrder::kRgb, info, o), o, rt::Reason::kInvalidArgument, 4);
   const cv::Mat none;
-  expect_refused(t.track(none, ChannelOrder::kRgb, info, o), o, hal::Reason::kInvalidArgument, 4);
+  expect_refused(t.track(none, ChannelOrder::kRgb, info, o), o, rt::Reason::kInvalidArgument, 4);
   // A BGR Mat of the right kind works (the channel order is the caller's word).
   cv::Mat bgr;
   cv::cvtColor(good_frame(), bgr, cv::COLOR_RGB2BGR);
@@ -105,14 +106,14 @@ TEST(TtpTrackerBadInput, ABlankOrSaturatedFrameGivesMissingNotACrash) {
   ASSERT_TRUE(test::track_mat(t, good_frame(), 1).all_valid());
   for (const double level : {0.0, 255.0}) {
     const cv::Mat flat(480, 640, CV_8UC3, cv::Scalar::all(level));
-    const control::Observation o = test::track_mat(t, flat, 2);
-    EXPECT_EQ(o.frame_error, hal::Reason::kNone);
+    const rt::Observation o = test::track_mat(t, flat, 2);
+    EXPECT_EQ(o.frame_error, rt::Reason::kNone);
     EXPECT_EQ(o.ttp[0].why, TtpInvalid::kMissing);
     EXPECT_EQ(o.ttp[1].why, TtpInvalid::kMissing);
   }
   // An all-green frame: one blob touching every border.
   const cv::Mat green(480, 640, CV_8UC3, cv::Scalar(40, 180, 60));
-  const control::Observation o = test::track_mat(t, green, 3);
+  const rt::Observation o = test::track_mat(t, green, 3);
   EXPECT_FALSE(o.ttp[0].valid);
   EXPECT_FALSE(o.ttp[1].valid);
 }
@@ -121,18 +122,18 @@ TEST(TtpTrackerBadInput, BadConfigIsNotConfiguredOnEveryFrame) {
   TrackerConfig cfg;
   cfg.blur_kernel = 2;
   TtpTracker t(cfg);
-  control::Observation o;
+  rt::Observation o;
   const cv::Mat rgb = good_frame();
-  const hal::Status st = t.track(rgb, ChannelOrder::kRgb, {0, 1}, o);
-  EXPECT_EQ(st.reason, hal::Reason::kNotConfigured);
+  const rt::Status st = t.track(rgb, ChannelOrder::kRgb, {0, 1}, o);
+  EXPECT_EQ(st.reason, rt::Reason::kNotConfigured);
   EXPECT_NE(std::string(t.last_error()).find("blur_kernel"), std::string::npos) << t.last_error();
-  EXPECT_EQ(t.configure(640, 480).reason, hal::Reason::kNotConfigured);
+  EXPECT_EQ(t.configure(640, 480).reason, rt::Reason::kNotConfigured);
 }
 
 TEST(TtpTrackerBadInput, TinyFramesWork) {
   TtpTracker t;
   const cv::Mat one(1, 1, CV_8UC3, cv::Scalar(40, 180, 60));
-  control::Observation o;
+  rt::Observation o;
   EXPECT_TRUE(t.track(one, ChannelOrder::kRgb, {0, 1}, o).is_ok()) << t.last_error();
   EXPECT_FALSE(o.ttp[0].valid);
 }
@@ -140,7 +141,7 @@ TEST(TtpTrackerBadInput, TinyFramesWork) {
 TEST(TtpTrackerBadInput, ATtpLeavingTheImageIsOutsideImage) {
   TtpTracker t;
   cv::Mat rgb;
-  control::Observation o;
+  rt::Observation o;
   bool saw_outside = false;
   for (int k = 0; k < 60; ++k) {
     SyntheticFrame f;

@@ -3,10 +3,10 @@
 
 #include <vector>
 
-#include "tissueq/control/vision/ttp_assignment.hpp"
+#include "tissueq/vision/ttp_assignment.hpp"
 
-using namespace tissueq::control;
-using namespace tissueq::control::vision;
+using namespace tissueq::rt;
+using namespace tissueq::vision;
 
 namespace {
 

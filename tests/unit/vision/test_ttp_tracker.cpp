@@ -7,12 +7,13 @@
 #include <cstdio>
 #include <random>
 
-#include "tissueq/control/vision/synthetic_frames.hpp"
-#include "tissueq/control/vision/ttp_tracker.hpp"
+#include "tissueq/vision/synthetic_frames.hpp"
+#include "tissueq/vision/ttp_tracker.hpp"
 #include "vision_test_util.hpp"
 
 using namespace tissueq;
-using namespace tissueq::control::vision;
+using namespace tissueq::vision;
+using namespace tissueq::rt;
 using tissueq::test::error_px;
 using tissueq::test::path_frame;
 using tissueq::test::quantile;
@@ -47,7 +48,7 @@ std::array<Accuracy, 2> measure(int frames, bool noisy) {
     }
     draw_synthetic(f, rgb);
     for (int m = 0; m < 2; ++m) {
-      const control::Observation o = track_mat(trackers[m], rgb, static_cast<std::uint64_t>(k) + 1);
+      const rt::Observation o = track_mat(trackers[m], rgb, static_cast<std::uint64_t>(k) + 1);
       for (unsigned i = 0; i < 2; ++i) {
         if (!o.ttp[i].valid) continue;
         ++valid[m];
@@ -105,7 +106,7 @@ TEST(TtpTrackerOcclusion, MoreThanHalfCoveredIsInvalidFullyVisibleIsValid) {
       f.bars.push_back(
           {250.3 + 0.6 * k + 0.07 * pass, 200.0, 300.0, 14.0 + 2 * pass, 90.0 + 7.0 * pass});
       draw_synthetic(f, rgb);
-      const control::Observation o = track_mat(tracker, rgb, ++seq);
+      const rt::Observation o = track_mat(tracker, rgb, ++seq);
       const double c = covered_fraction(f.ttp[0], f.bars);
       if (c > 0.5) {
         ++covered_frames;
@@ -115,7 +116,7 @@ TEST(TtpTrackerOcclusion, MoreThanHalfCoveredIsInvalidFullyVisibleIsValid) {
         ++visible_frames;
         if (o.ttp[0].valid) ++visible_valid;
         EXPECT_TRUE(o.ttp[0].valid)
-            << "pass " << pass << " k " << k << " " << control::to_string(o.ttp[0].why);
+            << "pass " << pass << " k " << k << " " << rt::to_string(o.ttp[0].why);
       }
       EXPECT_TRUE(o.ttp[1].valid) << k;
       if (o.ttp[0].valid) {
@@ -149,13 +150,13 @@ TEST(TtpTrackerCrossing, IdentitiesSurviveACrossing) {
       f.ttp[0] = {150.25 + 4.0 * k, 240.4, 8.0};
       f.ttp[1] = {470.6 - 4.0 * k, 240.4 + gap, 8.0};
       draw_synthetic(f, rgb);
-      const control::Observation o = track_mat(tracker, rgb, static_cast<std::uint64_t>(k) + 1);
+      const rt::Observation o = track_mat(tracker, rgb, static_cast<std::uint64_t>(k) + 1);
       for (unsigned i = 0; i < 2; ++i) {
         if (o.ttp[i].valid) {
           EXPECT_LT(error_px(o.ttp[i], f.ttp[i]), 1.5)
               << "gap " << gap << " k " << k << " ttp " << i;
         } else {
-          EXPECT_EQ(o.ttp[i].why, control::TtpInvalid::kMerged) << "gap " << gap << " k " << k;
+          EXPECT_EQ(o.ttp[i].why, rt::TtpInvalid::kMerged) << "gap " << gap << " k " << k;
           ++merged;
         }
       }
@@ -181,8 +182,8 @@ TEST(TtpTrackerSearch, GatedAndFullFrameGiveTheSameObservations) {
     f.noise_sigma = 6;
     f.seed = static_cast<std::uint64_t>(k) + 3;
     draw_synthetic(f, rgb);
-    const control::Observation oa = track_mat(a, rgb, static_cast<std::uint64_t>(k) + 1);
-    const control::Observation ob = track_mat(b, rgb, static_cast<std::uint64_t>(k) + 1);
+    const rt::Observation oa = track_mat(a, rgb, static_cast<std::uint64_t>(k) + 1);
+    const rt::Observation ob = track_mat(b, rgb, static_cast<std::uint64_t>(k) + 1);
     for (unsigned i = 0; i < 2; ++i) {
       EXPECT_EQ(oa.ttp[i].valid, ob.ttp[i].valid) << k;
       max_diff =
@@ -200,7 +201,7 @@ TEST(TtpTrackerSearch, GatedAndFullFrameGiveTheSameObservations) {
 }
 
 TEST(TtpTrackerSearch, DeterministicForTheSameFrames) {
-  std::vector<control::Observation> first;
+  std::vector<rt::Observation> first;
   for (int run = 0; run < 2; ++run) {
     TtpTracker t;
     cv::Mat rgb;
@@ -209,7 +210,7 @@ TEST(TtpTrackerSearch, DeterministicForTheSameFrames) {
       f.noise_sigma = 10;
       f.seed = static_cast<std::uint64_t>(k) + 1;
       draw_synthetic(f, rgb);
-      const control::Observation o = track_mat(t, rgb, static_cast<std::uint64_t>(k) + 1);
+      const rt::Observation o = track_mat(t, rgb, static_cast<std::uint64_t>(k) + 1);
       if (run == 0) {
         first.push_back(o);
       } else {

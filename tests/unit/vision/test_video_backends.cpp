@@ -78,20 +78,20 @@ TEST(ImageSequenceCamera, DeliversInNaturalOrderAsRgbThenEnds) {
   }
   hal::FrameBuffer fb{px.data(), 0, 0, px.size()};
   hal::FrameInfo info;
-  EXPECT_EQ(cam.grab(fb, info).reason, hal::Reason::kEndOfStream);
-  EXPECT_EQ(cam.grab(fb, info).reason, hal::Reason::kEndOfStream) << "and stays ended";
+  EXPECT_EQ(cam.grab(fb, info).reason, rt::Reason::kEndOfStream);
+  EXPECT_EQ(cam.grab(fb, info).reason, rt::Reason::kEndOfStream) << "and stays ended";
 }
 
 TEST(ImageSequenceCamera, BadFoldersAndBadImages) {
   ImageSequenceCamera cam;
-  EXPECT_EQ(cam.open("/nonexistent/folder").reason, hal::Reason::kIoError);
+  EXPECT_EQ(cam.open("/nonexistent/folder").reason, rt::Reason::kIoError);
   EXPECT_NE(cam.last_error().find("not a folder"), std::string::npos);
   TempDir empty;
-  EXPECT_EQ(cam.open(empty.path.string()).reason, hal::Reason::kIoError);
+  EXPECT_EQ(cam.open(empty.path.string()).reason, rt::Reason::kIoError);
   EXPECT_NE(cam.last_error().find("no .png"), std::string::npos);
   hal::FrameBuffer fb;
   hal::FrameInfo info;
-  EXPECT_EQ(cam.grab(fb, info).reason, hal::Reason::kNotConfigured);
+  EXPECT_EQ(cam.grab(fb, info).reason, rt::Reason::kNotConfigured);
 
   TempDir d;
   cv::imwrite((d.path / "a1.png").string(), tagged(1));
@@ -102,13 +102,13 @@ TEST(ImageSequenceCamera, BadFoldersAndBadImages) {
   std::vector<std::uint8_t> px(64 * 48 * 3);
   fb = {px.data(), 0, 0, px.size()};
   EXPECT_TRUE(cam.grab(fb, info).is_ok());
-  EXPECT_EQ(cam.grab(fb, info).reason, hal::Reason::kIoError) << "unreadable image";
+  EXPECT_EQ(cam.grab(fb, info).reason, rt::Reason::kIoError) << "unreadable image";
   EXPECT_NE(cam.last_error().find("a2.png"), std::string::npos);
   EXPECT_TRUE(cam.grab(fb, info).is_ok()) << "a smaller image is delivered as it is";
   EXPECT_EQ(fb.width, 32);
   hal::FrameBuffer tiny{px.data(), 0, 0, 10};
-  EXPECT_EQ(cam.grab(tiny, info).reason, hal::Reason::kInvalidArgument) << "buffer too small";
-  EXPECT_EQ(cam.grab(fb, info).reason, hal::Reason::kEndOfStream);
+  EXPECT_EQ(cam.grab(tiny, info).reason, rt::Reason::kInvalidArgument) << "buffer too small";
+  EXPECT_EQ(cam.grab(fb, info).reason, rt::Reason::kEndOfStream);
 }
 
 TEST(VideoCaptureCamera, ReadsAVideoFileThenEnds) {
@@ -125,7 +125,7 @@ TEST(VideoCaptureCamera, ReadsAVideoFileThenEnds) {
   EXPECT_EQ(cam.width(), 64);
   std::vector<std::uint8_t> px(64 * 48 * 3);
   int frames = 0;
-  hal::Status st;
+  rt::Status st;
   for (;;) {
     hal::FrameBuffer fb{px.data(), 0, 0, px.size()};
     hal::FrameInfo info;
@@ -137,21 +137,21 @@ TEST(VideoCaptureCamera, ReadsAVideoFileThenEnds) {
     ++frames;
   }
   EXPECT_EQ(frames, 5);
-  EXPECT_EQ(st.reason, hal::Reason::kEndOfStream);
+  EXPECT_EQ(st.reason, rt::Reason::kEndOfStream);
 }
 
 TEST(VideoCaptureCamera, SourcesThatDoNotOpen) {
   VideoCaptureCamera cam;
-  EXPECT_EQ(cam.open("/dev/video99").reason, hal::Reason::kIoError);
+  EXPECT_EQ(cam.open("/dev/video99").reason, rt::Reason::kIoError);
   EXPECT_TRUE(cam.is_device());
   EXPECT_NE(cam.last_error().find("/dev/video99"), std::string::npos);
   hal::FrameBuffer fb;
   hal::FrameInfo info;
-  EXPECT_EQ(cam.grab(fb, info).reason, hal::Reason::kNotConfigured);
+  EXPECT_EQ(cam.grab(fb, info).reason, rt::Reason::kNotConfigured);
   TempDir d;
   const std::string junk = (d.path / "junk.mp4").string();
   std::ofstream(junk) << "this is not a video";
-  EXPECT_EQ(cam.open(junk).reason, hal::Reason::kIoError);
+  EXPECT_EQ(cam.open(junk).reason, rt::Reason::kIoError);
 }
 
 TEST(OpenVideoSource, PicksTheBackendAndExplainsFailures) {

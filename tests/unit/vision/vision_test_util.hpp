@@ -7,13 +7,12 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "tissueq/control/vision/synthetic_frames.hpp"
-#include "tissueq/control/vision/ttp_tracker.hpp"
+#include "tissueq/vision/synthetic_frames.hpp"
+#include "tissueq/vision/ttp_tracker.hpp"
 
 namespace tissueq::test {
 
-inline control::Observation track_mat(control::vision::TtpTracker& t, const cv::Mat& rgb,
-                                      std::uint64_t seq) {
+inline rt::Observation track_mat(vision::TtpTracker& t, const cv::Mat& rgb, std::uint64_t seq) {
   hal::FrameBuffer fb;
   fb.data = const_cast<std::uint8_t*>(rgb.ptr<std::uint8_t>());
   fb.width = rgb.cols;
@@ -22,8 +21,8 @@ inline control::Observation track_mat(control::vision::TtpTracker& t, const cv::
   hal::FrameInfo info;
   info.sequence = seq;
   info.stamp_ns = static_cast<std::int64_t>(seq) * 16'666'667;
-  control::Observation o;
-  const hal::Status st = t.track(fb, info, o);
+  rt::Observation o;
+  const rt::Status st = t.track(fb, info, o);
   if (!st.is_ok()) std::fprintf(stderr, "track: %s\n", t.last_error());
   return o;
 }
@@ -35,14 +34,14 @@ inline double quantile(std::vector<double> xs, double q) {
   return xs[std::min(rank, xs.size() - 1)];
 }
 
-inline double error_px(const control::TtpObservation& o, const control::vision::SyntheticDisc& d) {
+inline double error_px(const rt::TtpObservation& o, const vision::SyntheticDisc& d) {
   return std::hypot(o.u - d.u, o.v - d.v);
 }
 
 // A smooth path of two TTPs at sub-pixel positions (a Lissajous figure each),
 // radius changing slowly as a deforming tissue's would.
-inline control::vision::SyntheticFrame path_frame(int k) {
-  control::vision::SyntheticFrame f;
+inline vision::SyntheticFrame path_frame(int k) {
+  vision::SyntheticFrame f;
   const double t = 0.037 * k;
   f.ttp[0] = {200 + 120 * std::sin(t), 240 + 150 * std::sin(1.7 * t + 0.3),
               7.0 + 0.5 * std::sin(0.011 * k)};

@@ -8,8 +8,8 @@
 #include <array>
 #include <cstdint>
 
-#include "tissueq/hal/status.hpp"
 #include "tissueq/hal/types.hpp"
+#include "tissueq/rt/status.hpp"
 
 namespace tissueq::control {
 
@@ -17,20 +17,20 @@ struct GrasperMove {
   std::int8_t ax = 0;  // -1, 0, +1 along the base frame's x
   std::int8_t ay = 0;  // -1, 0, +1 along y
 };
-using ActionMoves = std::array<GrasperMove, hal::kGraspers>;
-using GrasperTargets = std::array<hal::Vec2, hal::kGraspers>;
+using ActionMoves = std::array<GrasperMove, rt::kGraspers>;
+using GrasperTargets = std::array<hal::Vec2, rt::kGraspers>;
 
 class ActionMapper {
  public:
   // step_m > 0 and finite. Not real-time (configuration). ok, or
   // error(kInvalidArgument) leaving the previous step.
-  hal::Status configure(double step_m) noexcept;
+  rt::Status configure(double step_m) noexcept;
 
   // The targets after applying `moves` to `current`. Real-time safe.
   // ok; error(kInvalidArgument) (targets unchanged) if a component is outside
   // {-1, 0, +1} or a grasper has both components non-zero.
-  hal::Status apply(const ActionMoves& moves, const GrasperTargets& current,
-                    GrasperTargets& out) const noexcept;
+  rt::Status apply(const ActionMoves& moves, const GrasperTargets& current,
+                   GrasperTargets& out) const noexcept;
 
   double step_m() const noexcept { return step_m_; }
 

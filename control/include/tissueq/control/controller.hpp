@@ -16,15 +16,15 @@
 #include <cstdint>
 
 #include "tissueq/control/action_mapper.hpp"
-#include "tissueq/control/cycle.hpp"
 #include "tissueq/control/decision_record.hpp"
-#include "tissueq/control/log_ring.hpp"
-#include "tissueq/control/mailbox.hpp"
-#include "tissueq/control/observation.hpp"
 #include "tissueq/control/safety.hpp"
 #include "tissueq/control/setpoint_shaper.hpp"
 #include "tissueq/hal/arm.hpp"
 #include "tissueq/learning/q_learner.hpp"
+#include "tissueq/rt/cycle.hpp"
+#include "tissueq/rt/log_ring.hpp"
+#include "tissueq/rt/mailbox.hpp"
+#include "tissueq/rt/observation.hpp"
 
 namespace tissueq::control {
 
@@ -37,7 +37,7 @@ class EpisodeHooks {
   // Puts the scene in its initial configuration for episode `episode` and
   // gives the graspers' start setpoints. In simulation: reset the plant. On a
   // robot: the start pose the arm is already at. ok, or an error that ends the run.
-  virtual hal::Status begin_episode(int episode, GrasperTargets& start) noexcept = 0;
+  virtual rt::Status begin_episode(int episode, GrasperTargets& start) noexcept = 0;
   // The controller waits for an Observation whose frame was taken at or after
   // `not_before_ns`. A lockstep harness renders and tracks one; a free-running
   // vision thread needs nothing.
@@ -59,11 +59,11 @@ struct ControllerConfig {
   double step_m = 0.001;  // action step of each grasper
   double move_s = 0.05;
   double settle_s = 0.15;
-  std::array<hal::Vec2, kTtps> idp_px{};  // IDPs (u, v) in pixels
+  std::array<rt::Pixel, rt::kTtps> idp_px{};  // IDPs in pixels
   // Where the TTPs are at each episode's start (as a surgeon clicks them; the
   // tracker is given the same): the learner's state until a TTP is first seen
   // valid in the episode. Default (0, 0) for callers that do not know.
-  std::array<hal::Vec2, kTtps> initial_ttp_px{};
+  std::array<rt::Pixel, rt::kTtps> initial_ttp_px{};
   std::int64_t observation_timeout_ns = 2'000'000'000;  // no fresh frame this long: fail safe
   ShaperLimits shaper{};                                // from limits_for_move() unless set
 };
@@ -86,23 +86,23 @@ struct ControllerSummary {
   bool success = false;                  // last observation had R > threshold
   double final_error_px = 0.0;
   double final_reward = 0.0;
-  hal::Status status;  // fail-safe reason when the run was deactivated
+  rt::Status status;  // fail-safe reason when the run was deactivated
   bool diverged = false;
 };
 
-class Controller final : public CycleTask {
+class Controller final : public rt::CycleTask {
  public:
-  using Records = LogRing<DecisionRecord, 8192>;
+  using Records = rt::LogRing<DecisionRecord, 8192>;
 
-  Controller(hal::Arm& arm, LatestMailbox<Observation>& observations, learning::QLearner& learner,
-             EpisodeHooks& hooks, Records& records) noexcept
+  Controller(hal::Arm& arm, rt::LatestMailbox<rt::Observation>& observations,
+             learning::QLearner& learner, EpisodeHooks& hooks, Records& records) noexcept
       : arm_(arm), obs_(observations), learner_(learner), hooks_(hooks), records_(records) {}
 
   // Not real-time. ok, or error(kInvalidArgument) naming nothing: check the
   // config's fields (counts > 0, times > 0, step > 0, limits valid).
-  hal::Status configure(const ControllerConfig& cfg, const SafetyLimits& limits) noexcept;
+  rt::Status configure(const ControllerConfig& cfg, const SafetyLimits& limits) noexcept;
 
-  CycleOutcome cycle(const CycleContext& ctx) noexcept override;
+  rt::CycleOutcome cycle(const rt::CycleContext& ctx) noexcept override;
 
   Phase phase() const noexcept { return phase_; }
   const ControllerSummary& summary() const noexcept { return summary_; }
@@ -112,14 +112,14 @@ class Controller final : public CycleTask {
  private:
   void start_episode(std::int64_t now) noexcept;
   // Returns false when the run is over (finished or failed).
-  bool decide(const Observation& o, std::int64_t now) noexcept;
-  learning::State state_from(const Observation& o) noexcept;
+  bool decide(const rt::Observation& o, std::int64_t now) noexcept;
+  learning::State state_from(const rt::Observation& o) noexcept;
   // The moves the safety limits let each grasper make from targets_ (all of
   // them unless cfg_.mask_refused_moves).
   learning::MoveMask allowed_moves() const noexcept;
 
   hal::Arm& arm_;
-  LatestMailbox<Observation>& obs_;
+  rt::LatestMailbox<rt::Observation>& obs_;
   learning::QLearner& learner_;
   EpisodeHooks& hooks_;
   Records& records_;
@@ -141,7 +141,7 @@ class Controller final : public CycleTask {
   int a_prev_ = learning::kStillAction;
   bool prev_valid_ = false;
   bool have_prev_ = false;
-  std::array<hal::Vec2, kTtps> last_ttp_{};
+  std::array<rt::Pixel, rt::kTtps> last_ttp_{};
   hal::ArmState arm_state_;
   GrasperTargets targets_{};
 };

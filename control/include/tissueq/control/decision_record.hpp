@@ -20,12 +20,12 @@ struct DecisionRecord {
   double alpha = 0.0;
   double q = 0.0;  // Q(s_prev, action)
   double td_error = 0.0;
-  bool occluded = false;                              // this observation was invalid
-  bool updated = false;                               // the weights changed
-  bool explored = false;                              // next_action was a random draw
-  std::array<double, 4> ttp_px{};                     // t1u, t1v, t2u, t2v as used
-  std::array<std::uint8_t, 2> ttp_why{};              // TtpInvalid of each TTP (0: valid)
-  std::array<hal::Vec2, hal::kGraspers> grasper_m{};  // setpoints at the observation
+  bool occluded = false;                             // this observation was invalid
+  bool updated = false;                              // the weights changed
+  bool explored = false;                             // next_action was a random draw
+  std::array<double, 4> ttp_px{};                    // t1u, t1v, t2u, t2v as used
+  std::array<std::uint8_t, 2> ttp_why{};             // rt::TtpInvalid of each TTP (0: valid)
+  std::array<hal::Vec2, rt::kGraspers> grasper_m{};  // setpoints at the observation
 };
 
 }  // namespace tissueq::control

@@ -8,9 +8,9 @@
 #include <atomic>
 #include <cstdint>
 
-#include "tissueq/control/cycle.hpp"
-#include "tissueq/control/latency_histogram.hpp"
-#include "tissueq/hal/status.hpp"
+#include "tissueq/rt/cycle.hpp"
+#include "tissueq/rt/latency_histogram.hpp"
+#include "tissueq/rt/status.hpp"
 
 namespace tissueq::control {
 
@@ -42,16 +42,16 @@ struct RealtimeGrants {
 };
 
 struct RealtimeStats {
-  LatencyHistogram wakeup;   // actual wake-up minus the period's start
-  LatencyHistogram compute;  // time spent in task.cycle()
+  rt::LatencyHistogram wakeup;   // actual wake-up minus the period's start
+  rt::LatencyHistogram compute;  // time spent in task.cycle()
   std::uint64_t cycles = 0;
   std::uint64_t overruns = 0;         // cycles that ended after the next period began
   std::uint64_t skipped_periods = 0;  // periods dropped to get back on schedule
 };
 
 struct RealtimeResult {
-  hal::Status status;  // error(kPermission) when require_realtime and a right was refused
-  CycleOutcome outcome = CycleOutcome::kContinue;  // kContinue: stopped by max_cycles/stop
+  rt::Status status;  // error(kPermission) when require_realtime and a right was refused
+  rt::CycleOutcome outcome = rt::CycleOutcome::kContinue;  // kContinue: stopped by max_cycles/stop
   RealtimeGrants grants;
   RealtimeStats stats;
 };
@@ -65,7 +65,7 @@ class RealtimeExecutor {
   // ok: ran and ended (see out.outcome); error(kPermission): require_realtime and a
   // right was refused (nothing ran); error(kIoError): the thread could not start;
   // error(kInvalidArgument): period_ns <= 0 or priority outside 0..99.
-  hal::Status run(CycleTask& task, RealtimeResult& out) noexcept;
+  rt::Status run(rt::CycleTask& task, RealtimeResult& out) noexcept;
 
   // Asks the loop to stop after the current cycle. Async-signal-safe.
   void request_stop() noexcept { stop_.store(true, std::memory_order_relaxed); }
@@ -77,7 +77,7 @@ class RealtimeExecutor {
   void loop() noexcept;
 
   RealtimeConfig cfg_;
-  CycleTask* task_ = nullptr;
+  rt::CycleTask* task_ = nullptr;
   RealtimeResult* out_ = nullptr;
   std::atomic<bool> stop_{false};
 };

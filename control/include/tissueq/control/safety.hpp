@@ -13,8 +13,8 @@
 #include <array>
 #include <cstdint>
 
-#include "tissueq/hal/status.hpp"
 #include "tissueq/hal/types.hpp"
+#include "tissueq/rt/status.hpp"
 
 namespace tissueq::control {
 
@@ -24,8 +24,8 @@ struct Box {
 };
 
 struct SafetyLimits {
-  std::array<Box, hal::kGraspers> workspace{};
-  std::array<hal::Vec2, hal::kGraspers> rest{};  // grasp positions at rest
+  std::array<Box, rt::kGraspers> workspace{};
+  std::array<hal::Vec2, rt::kGraspers> rest{};  // grasp positions at rest
   double max_stretch_m = 0.02;
   double max_step_m = 0.0002;  // per cycle
   std::int64_t observation_timeout_ns = 500'000'000;
@@ -33,7 +33,7 @@ struct SafetyLimits {
 
 // Default limits around the graspers' rest points: a square box of
 // +-half_box_m and a stretch cap of stretch_m.
-SafetyLimits limits_around(const std::array<hal::Vec2, hal::kGraspers>& rest, double half_box_m,
+SafetyLimits limits_around(const std::array<hal::Vec2, rt::kGraspers>& rest, double half_box_m,
                            double stretch_m, double max_step_m) noexcept;
 
 struct SafetyCounters {
@@ -51,11 +51,11 @@ class SafetySupervisor {
  public:
   // Not real-time. ok, or error(kInvalidArgument) for an empty box, a rest
   // point outside its box, or non-positive limits.
-  hal::Status configure(const SafetyLimits& limits) noexcept;
+  rt::Status configure(const SafetyLimits& limits) noexcept;
 
   // Starts from a known safe setpoint (normally the measured positions).
   // Clears the latch and the counters. Not real-time.
-  void reset(const std::array<hal::Vec2, hal::kGraspers>& at) noexcept;
+  void reset(const std::array<hal::Vec2, rt::kGraspers>& at) noexcept;
 
   // One cycle. `wanted`: the shaper's setpoints; `arm`: this cycle's arm read
   // status and state; `observation_age_ns`: now minus the newest Observation's
@@ -65,9 +65,8 @@ class SafetySupervisor {
   //   error(kStale)         observation too old: out holds the last setpoint
   //   fail_safe(reason)     fault latched now or earlier: out holds the last safe
   //                         setpoint; the caller must quick_stop() the arm
-  hal::Status filter(const hal::ArmCommand& wanted, hal::Status arm_status,
-                     const hal::ArmState& arm, std::int64_t observation_age_ns,
-                     hal::ArmCommand& out) noexcept;
+  rt::Status filter(const hal::ArmCommand& wanted, rt::Status arm_status, const hal::ArmState& arm,
+                    std::int64_t observation_age_ns, hal::ArmCommand& out) noexcept;
 
   // Pulls a move's target for grasper k into the allowed set (stretch circle,
   // then workspace box), counting the intervention, so that the controller never
@@ -78,13 +77,13 @@ class SafetySupervisor {
 
   // Moves the last safe setpoint to `at` (an episode reset that moved the
   // graspers) keeping counters and latch. Real-time safe.
-  void rebase(const std::array<hal::Vec2, hal::kGraspers>& at) noexcept { last_.position_m = at; }
+  void rebase(const std::array<hal::Vec2, rt::kGraspers>& at) noexcept { last_.position_m = at; }
 
   // Latches a fault from outside (e.g. the operator, a plant blow-up). Real-time safe.
-  void latch(hal::Reason why) noexcept;
+  void latch(rt::Reason why) noexcept;
 
   bool latched() const noexcept { return latched_; }
-  hal::Reason latched_reason() const noexcept { return latch_reason_; }
+  rt::Reason latched_reason() const noexcept { return latch_reason_; }
   const SafetyCounters& counters() const noexcept { return counters_; }
   const hal::ArmCommand& last_command() const noexcept { return last_; }
   const SafetyLimits& limits() const noexcept { return lim_; }
@@ -97,7 +96,7 @@ class SafetySupervisor {
   SafetyCounters counters_;
   hal::ArmCommand last_;
   bool latched_ = false;
-  hal::Reason latch_reason_ = hal::Reason::kNone;
+  rt::Reason latch_reason_ = rt::Reason::kNone;
 };
 
 }  // namespace tissueq::control

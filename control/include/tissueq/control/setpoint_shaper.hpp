@@ -5,8 +5,8 @@
 // current position and velocity: the setpoint never steps.
 #include <array>
 
-#include "tissueq/hal/status.hpp"
 #include "tissueq/hal/types.hpp"
+#include "tissueq/rt/status.hpp"
 
 namespace tissueq::control {
 
@@ -25,33 +25,31 @@ class SetpointShaper {
  public:
   // Not real-time. ok, or error(kInvalidArgument) for non-positive or
   // non-finite limits.
-  hal::Status configure(const ShaperLimits& limits) noexcept;
+  rt::Status configure(const ShaperLimits& limits) noexcept;
 
   // Sets position and target to `at`, velocity to zero (start, or after a
   // safe stop). Real-time safe.
-  void reset(const std::array<hal::Vec2, hal::kGraspers>& at) noexcept;
+  void reset(const std::array<hal::Vec2, rt::kGraspers>& at) noexcept;
 
-  void set_target(const std::array<hal::Vec2, hal::kGraspers>& target) noexcept {
-    target_ = target;
-  }
+  void set_target(const std::array<hal::Vec2, rt::kGraspers>& target) noexcept { target_ = target; }
 
   // Advances one period and returns the new setpoints. Real-time safe.
-  const std::array<hal::Vec2, hal::kGraspers>& step() noexcept;
+  const std::array<hal::Vec2, rt::kGraspers>& step() noexcept;
 
   // True when every axis is on its target and at rest.
   bool settled() const noexcept;
 
-  const std::array<hal::Vec2, hal::kGraspers>& position() const noexcept { return pos_; }
-  const std::array<hal::Vec2, hal::kGraspers>& target() const noexcept { return target_; }
+  const std::array<hal::Vec2, rt::kGraspers>& position() const noexcept { return pos_; }
+  const std::array<hal::Vec2, rt::kGraspers>& target() const noexcept { return target_; }
   const ShaperLimits& limits() const noexcept { return lim_; }
   // The largest distance one axis can move in one period.
   double max_step_m() const noexcept { return lim_.max_speed_m_s * lim_.period_s; }
 
  private:
   ShaperLimits lim_;
-  std::array<hal::Vec2, hal::kGraspers> pos_{};
-  std::array<hal::Vec2, hal::kGraspers> vel_{};
-  std::array<hal::Vec2, hal::kGraspers> target_{};
+  std::array<hal::Vec2, rt::kGraspers> pos_{};
+  std::array<hal::Vec2, rt::kGraspers> vel_{};
+  std::array<hal::Vec2, rt::kGraspers> target_{};
 };
 
 }  // namespace tissueq::control

@@ -11,8 +11,8 @@
 //   fail_safe the arm is unsafe or lost (heartbeat, bus-off, drive fault, EMCY):
 //             the caller must call quick_stop() and hold; the backend has already
 //             stopped what it could.
-#include "tissueq/hal/status.hpp"
 #include "tissueq/hal/types.hpp"
+#include "tissueq/rt/status.hpp"
 
 namespace tissueq::hal {
 
@@ -23,28 +23,28 @@ class Arm {
   // Brings the axes to their operational state with their target set to their
   // actual position (nothing jumps). Real-time safe: no; may take seconds.
   // ok: every axis enabled. error(kTimeout|kDeviceFault|...): not all enabled.
-  virtual Status enable() noexcept = 0;
+  virtual rt::Status enable() noexcept = 0;
 
   // Disables every axis (power off the motors). Real-time safe: no.
   // ok: every axis acknowledged. error: some did not (reason says which kind).
-  virtual Status disable() noexcept = 0;
+  virtual rt::Status disable() noexcept = 0;
 
   // Stops every axis as fast as allowed and holds. Real-time safe: yes.
   // ok: the stop was commanded. error(kIoError): it could not be sent (the
   // backend then relies on the drives' own heartbeat-loss reaction).
-  virtual Status quick_stop() noexcept = 0;
+  virtual rt::Status quick_stop() noexcept = 0;
 
   // Collects this cycle's feedback into `out`. Real-time safe: yes.
   // ok: fresh feedback for every axis. error(kMissingFeedback|kWouldBlock):
   // some feedback is missing this cycle (out holds the last known values,
   // AxisState::feedback_fresh says which). fail_safe: see above.
-  virtual Status read(ArmState& out) noexcept = 0;
+  virtual rt::Status read(ArmState& out) noexcept = 0;
 
   // Sends the setpoints of this cycle. Real-time safe: yes.
   // ok: sent. error(kNotEnabled): the arm is not enabled, nothing sent.
   // error(kWouldBlock): back-pressure, nothing sent, retry next cycle.
   // fail_safe: see above.
-  virtual Status write(const ArmCommand& cmd) noexcept = 0;
+  virtual rt::Status write(const ArmCommand& cmd) noexcept = 0;
 };
 
 }  // namespace tissueq::hal

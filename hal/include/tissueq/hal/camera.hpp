@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "tissueq/hal/status.hpp"
+#include "tissueq/rt/status.hpp"
 
 namespace tissueq::hal {
 
@@ -38,7 +38,7 @@ class Camera {
   // error(kInvalidArgument): buf.capacity < width*height*3; nothing written.
   // error(kTimeout|kIoError): no frame this time; may retry.
   // error(kEndOfStream): a file or image sequence has ended; retrying won't help.
-  virtual Status grab(FrameBuffer& buf, FrameInfo& info) noexcept = 0;
+  virtual rt::Status grab(FrameBuffer& buf, FrameInfo& info) noexcept = 0;
 };
 
 }  // namespace tissueq::hal

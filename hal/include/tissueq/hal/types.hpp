@@ -4,11 +4,12 @@
 #include <array>
 #include <cstdint>
 
+#include "tissueq/rt/task.hpp"
+
 namespace tissueq::hal {
 
-inline constexpr int kGraspers = 2;        // TGPs driven by the arm
 inline constexpr int kAxesPerGrasper = 2;  // x, y in the robot base frame
-inline constexpr int kAxes = kGraspers * kAxesPerGrasper;
+inline constexpr int kAxes = rt::kGraspers * kAxesPerGrasper;
 
 // A point or displacement in the robot base frame's motion plane, metres.
 struct Vec2 {
@@ -20,7 +21,7 @@ struct Vec2 {
 // What the controller asks of the arm in one servo cycle: the position setpoint
 // of each grasper in the robot base frame.
 struct ArmCommand {
-  std::array<Vec2, kGraspers> position_m{};
+  std::array<Vec2, rt::kGraspers> position_m{};
 };
 
 // Per-axis feedback. Bits are backend-neutral; the CAN backend fills them from the
@@ -35,8 +36,8 @@ struct AxisState {
 
 // What the arm reports each cycle.
 struct ArmState {
-  std::array<Vec2, kGraspers> position_m{};  // measured grasper positions
-  std::array<AxisState, kAxes> axes{};       // grasper1 x, y, grasper2 x, y
+  std::array<Vec2, rt::kGraspers> position_m{};  // measured grasper positions
+  std::array<AxisState, kAxes> axes{};           // grasper1 x, y, grasper2 x, y
   std::int64_t stamp_ns = 0;  // time of the measurement (CLOCK_MONOTONIC or sim time)
 };
 

@@ -16,9 +16,10 @@
 #include <array>
 #include <cstdint>
 
+#include "tissueq/rt/task.hpp"  // kTtps (header-only: learning links no rt code)
+
 namespace tissueq::learning {
 
-inline constexpr int kPoints = 2;       // TTP/IDP pairs
 inline constexpr int kStateDim = 4;     // (x, y) of each TTP
 inline constexpr int kMoves = 5;        // per grasper: still, +x, -x, +y, -y
 inline constexpr int kActions = 25;     // kMoves * kMoves
@@ -32,8 +33,10 @@ using FeatureVector = Eigen::Matrix<double, kFeatures, 1>;
 
 // Pixel positions, x = column (to the right), y = row (down), in pixels.
 struct State {
-  std::array<Eigen::Vector2d, kPoints> t{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  // TTPs
-  std::array<Eigen::Vector2d, kPoints> d{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};  // IDPs
+  std::array<Eigen::Vector2d, rt::kTtps> t{Eigen::Vector2d::Zero(),
+                                           Eigen::Vector2d::Zero()};  // TTPs
+  std::array<Eigen::Vector2d, rt::kTtps> d{Eigen::Vector2d::Zero(),
+                                           Eigen::Vector2d::Zero()};  // IDPs
 
   // e = (d_1x - t_1x, d_1y - t_1y, d_2x - t_2x, d_2y - t_2y), pixels.
   Vec4 error() const noexcept {

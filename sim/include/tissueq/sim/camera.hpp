@@ -11,16 +11,13 @@
 #include <vector>
 
 #include "tissueq/hal/camera.hpp"
-#include "tissueq/hal/status.hpp"
+#include "tissueq/rt/status.hpp"
 #include "tissueq/sim/scene.hpp"
 #include "tissueq/sim/tissue.hpp"
 
 namespace tissueq::sim {
 
-struct Pixel {
-  double u = 0.0;
-  double v = 0.0;
-};
+using rt::Pixel;  // one pixel type at every boundary (rt/task.hpp)
 
 class PinholeCamera {
  public:
@@ -71,7 +68,7 @@ struct RenderOptions {
   bool draw_grid = true;  // darker lines every 2 nodes, to show the deformation
   // IDPs drawn as red rings: for frames shown to people only, never for the tracker.
   bool draw_idps = false;
-  std::array<Pixel, kTargets> idps{};
+  std::array<Pixel, rt::kTtps> idps{};
   // Region-of-interest rendering (a real camera's analogue is a sensor AOI):
   // with region_count > 0, only regions[0, region_count) are drawn and written
   // into the caller's buffer; every other byte of it is left as it was (stale
@@ -124,8 +121,8 @@ class Renderer {
   // scene's grid, or opt.region_count is outside [0, kMaxRenderRegions]; out is
   // untouched. error(kNotConfigured): no context. error(kIoError): OSMesa
   // refused the buffer.
-  hal::Status render(const Tissue& tissue, hal::FrameBuffer& out,
-                     const RenderOptions& opt = {}) noexcept;
+  rt::Status render(const Tissue& tissue, hal::FrameBuffer& out,
+                    const RenderOptions& opt = {}) noexcept;
 
   // After a render() of `tissue` into `frame`: TTP t is visible when its
   // centre and four points at 0.7 of its radius project inside the image onto

@@ -20,6 +20,6 @@ void drive_to_goal(const Scene& scene, Tissue& tissue) noexcept;
 // true projections of the TTP marker centres after drive_to_goal() on a
 // private copy of the tissue, so they are reachable by construction.
 // Allocates (a Tissue); not real-time.
-std::array<Pixel, kTargets> desired_pixels(const Scene& scene);
+std::array<Pixel, rt::kTtps> desired_pixels(const Scene& scene);
 
 }  // namespace tissueq::sim

@@ -13,10 +13,9 @@
 #include <limits>
 #include <string>
 
-namespace tissueq::sim {
+#include "tissueq/rt/task.hpp"
 
-inline constexpr int kGraspers = 2;
-inline constexpr int kTargets = 2;
+namespace tissueq::sim {
 
 struct TissueSpec {
   std::array<int, 3> nodes{25, 25, 1};  // nx, ny, nz
@@ -59,8 +58,8 @@ struct TargetSpec {
 
 struct DesiredSpec {
   bool from_offsets = true;  // true: from_grasper_offsets_m; false: pixels
-  std::array<std::array<double, 2>, kGraspers> from_grasper_offsets_m{};
-  std::array<std::array<double, 2>, kTargets> pixels{};  // (u, v)
+  std::array<std::array<double, 2>, rt::kGraspers> from_grasper_offsets_m{};
+  std::array<std::array<double, 2>, rt::kTtps> pixels{};  // (u, v)
   double settle_s = 1.5;  // added: time to settle after the ramp of the offsets
 };
 
@@ -98,8 +97,8 @@ struct Scene {
   std::string name;
   std::string source;  // file it came from ("" when built in code)
   TissueSpec tissue;
-  std::array<GrasperSpec, kGraspers> graspers{};
-  std::array<TargetSpec, kTargets> targets{};
+  std::array<GrasperSpec, rt::kGraspers> graspers{};
+  std::array<TargetSpec, rt::kTtps> targets{};
   DesiredSpec desired;
   CameraSpec camera;
   ActionSpec actions;

@@ -60,7 +60,7 @@ struct StabilityReport {
 // The bound above for a tissue and its graspers. Real-time safe: yes.
 // Precondition: positive mass, time step and substeps (validated scenes have them).
 StabilityReport check_stability(const TissueSpec& tissue,
-                                const std::array<GrasperSpec, kGraspers>& graspers) noexcept;
+                                const std::array<GrasperSpec, rt::kGraspers>& graspers) noexcept;
 
 class Tissue {
  public:
@@ -80,8 +80,10 @@ class Tissue {
   void reset() noexcept;
 
   // Grasper positions in the robot base frame (metres). Real-time safe: yes.
-  void set_grasper_positions(const std::array<hal::Vec2, kGraspers>& p) noexcept;
-  const std::array<hal::Vec2, kGraspers>& grasper_positions() const noexcept { return grasper_; }
+  void set_grasper_positions(const std::array<hal::Vec2, rt::kGraspers>& p) noexcept;
+  const std::array<hal::Vec2, rt::kGraspers>& grasper_positions() const noexcept {
+    return grasper_;
+  }
   // The rest (x, y) of each grasped node: where reset() puts the graspers.
   hal::Vec2 grasper_home(int g) const noexcept;
 
@@ -149,15 +151,15 @@ class Tissue {
   int substeps_;
   Real mass_, damping_, gravity_;
   StabilityReport stability_;
-  std::array<int, kGraspers> tgp_node_{};
+  std::array<int, rt::kGraspers> tgp_node_{};
   // The jaw's patch: up to 3 x 3 top-layer nodes around the TGP, each held by
   // spring/patch_count toward the grasper plus its rest offset from the TGP.
   static constexpr int kMaxPatch = 9;
-  std::array<std::array<int, kMaxPatch>, kGraspers> patch_{};
-  std::array<int, kGraspers> patch_count_{};
-  std::array<Real, kGraspers> grasp_k_{};  // per patch node
-  std::array<hal::Vec2, kGraspers> grasper_{};
-  std::array<int, kTargets> ttp_node_{};
+  std::array<std::array<int, kMaxPatch>, rt::kGraspers> patch_{};
+  std::array<int, rt::kGraspers> patch_count_{};
+  std::array<Real, rt::kGraspers> grasp_k_{};  // per patch node
+  std::array<hal::Vec2, rt::kGraspers> grasper_{};
+  std::array<int, rt::kTtps> ttp_node_{};
   std::vector<Family> families_;
   std::vector<double> x0_, y0_, z0_;  // rest positions
   std::vector<Real> ux_, uy_, uz_;    // displacements

@@ -8,8 +8,8 @@
 #include <array>
 #include <cstdint>
 
-#include "tissueq/hal/status.hpp"
 #include "tissueq/hal/types.hpp"
+#include "tissueq/rt/status.hpp"
 
 namespace tissueq::hal_can {
 
@@ -48,7 +48,7 @@ struct CanArmConfig {
   // the arm). master_heartbeat_ms = 0: off (no heartbeat, 0x1016:1 = 0).
   // 0x7F: the highest node id, clear of the drives' ids (which start at 1).
   std::uint8_t master_node = 0x7F;
-  std::uint16_t master_heartbeat_ms = 10;          // producer period
+  std::uint16_t master_heartbeat_ms = 10;  // producer period
   // The drives' consumer time, ms; 0 (default): the same as the master's own
   // heartbeat_timeout_us (rounded up to ms): both sides then tolerate the same
   // silence of the other, and a configuration made for a slow bus or host
@@ -68,11 +68,11 @@ std::uint16_t consumer_time_ms(const CanArmConfig& c) noexcept;
 // master_node outside 1..127 or equal to a drive's node, or a consumer time
 // not above master_heartbeat_ms + one period (the heartbeat leaves with a
 // cycle, so up to one period late).
-hal::Status validate(const CanArmConfig& c) noexcept;
+rt::Status validate(const CanArmConfig& c) noexcept;
 
 // Metres -> counts. ok; error(kInvalidArgument) for a non-finite value;
 // error(kOutOfRange) outside [min_m, max_m] (counts then untouched).
-hal::Status to_counts(const AxisConfig& a, double metres, std::int32_t& counts) noexcept;
+rt::Status to_counts(const AxisConfig& a, double metres, std::int32_t& counts) noexcept;
 // Counts -> metres (exact inverse of to_counts up to the rounding of one count).
 double to_metres(const AxisConfig& a, std::int32_t counts) noexcept;
 // The axis travel in counts, ordered (lo <= hi) whatever the sign: for 0x607D.

@@ -26,7 +26,7 @@ class CanArm final : public hal::Arm {
   // Not real-time safe. Validates `cfg` and opens `iface` ("can0", "vcan0").
   // ok; error(kInvalidArgument): bad cfg (see validate()); error(kIoError): the
   // socket could not be opened/bound/filtered (last_error() names the call).
-  hal::Status configure(const char* iface, const CanArmConfig& cfg) noexcept;
+  rt::Status configure(const char* iface, const CanArmConfig& cfg) noexcept;
 
   // Start-up. Not real-time safe; blocks up to boot + SDO + enable timeouts.
   // Waits for each drive's boot-up or heartbeat, reads 0x1000/0x1018, configures
@@ -35,28 +35,28 @@ class CanArm final : public hal::Arm {
   // error(kNotConfigured): configure() missing/failed. error(kTimeout |
   // kProtocol | kDeviceFault): start-up failed; last_error() names the drive,
   // its state and its last EMCY. error(kIoError): the socket failed.
-  hal::Status enable() noexcept override;
+  rt::Status enable() noexcept override;
   // Shutdown. Not real-time safe; blocks up to shutdown_timeout_us. Quick stop,
   // disable voltage, NMT pre-operational. ok: every drive acknowledged each
   // step. error(kTimeout): one did not (last_error() names it).
   // error(kNotConfigured): no socket.
-  hal::Status disable() noexcept override;
+  rt::Status disable() noexcept override;
   // Real-time safe. Quick stop (controlword 0x02) to every axis, then SYNC; the
   // arm stays in fail-safe until the next enable(). ok: sent. error(kIoError):
   // the socket refused (the drives' heartbeat consumer, if configured, stops them).
-  hal::Status quick_stop() noexcept override;
+  rt::Status quick_stop() noexcept override;
   // Real-time safe. Takes every queued frame (bounded: kMaxRxPerCycle), then
   // evaluates this cycle (CanMaster::read_cycle). ok / error(kMissingFeedback) /
   // error(kNotEnabled) / fail_safe(reason) as CanMaster::read_cycle; on a new
   // fault the quick stop has been sent before read() returns.
   // error(kIoError): receiving failed (feedback then counts as missing).
-  hal::Status read(hal::ArmState& out) noexcept override;
+  rt::Status read(hal::ArmState& out) noexcept override;
   // Real-time safe. RPDO1 (enable operation, target counts) to every drive,
   // then SYNC. ok / error(kNotEnabled | kInvalidArgument | kOutOfRange) /
   // fail_safe as CanMaster::write_cycle (in fail-safe the quick stop is re-sent);
   // error(kWouldBlock): back-pressure, the cycle's remaining frames dropped.
   // error(kIoError): another send error.
-  hal::Status write(const hal::ArmCommand& cmd) noexcept override;
+  rt::Status write(const hal::ArmCommand& cmd) noexcept override;
 
   // Every frame sent (stamped with CLOCK_REALTIME after the write succeeded) and
   // every frame received, error frames included (stamped with the kernel's
@@ -75,10 +75,10 @@ class CanArm final : public hal::Arm {
   static constexpr int kMaxRxPerCycle = 64;
 
  private:
-  hal::Status flush(fi::Outbox& out) noexcept;
+  rt::Status flush(fi::Outbox& out) noexcept;
   void drain() noexcept;
   void log_rx(const fi::CanFrame& f, std::uint64_t stamp_us) noexcept;
-  hal::Status run_until(bool shutdown) noexcept;
+  rt::Status run_until(bool shutdown) noexcept;
 
   fi::SocketCan bus_;
   CanMaster master_;

@@ -22,9 +22,9 @@
 #include "tissueq/firmware_if/axis_supervisor.hpp"
 #include "tissueq/firmware_if/drive.hpp"  // Outbox
 #include "tissueq/firmware_if/master.hpp"
-#include "tissueq/hal/status.hpp"
 #include "tissueq/hal/types.hpp"
 #include "tissueq/hal_can/axis_config.hpp"
+#include "tissueq/rt/status.hpp"
 
 namespace tissueq::hal_can {
 
@@ -40,7 +40,7 @@ struct DriveIdentity {
 
 // The first fault seen (latched until a new start-up).
 struct FaultRecord {
-  hal::Reason reason = hal::Reason::kNone;
+  rt::Reason reason = rt::Reason::kNone;
   std::uint8_t node = 0;  // 0: the bus (bus-off, error frame)
   std::uint64_t time_us = 0;
   fi::DriveState state = fi::DriveState::kUnknown;
@@ -74,7 +74,7 @@ class CanMaster {
   static constexpr std::size_t kPlanCap = fi::kCspSetupSteps + 9;
 
   // ok, or error(kInvalidArgument) (see validate()). Resets everything.
-  hal::Status configure(const CanArmConfig& cfg) noexcept;
+  rt::Status configure(const CanArmConfig& cfg) noexcept;
   const CanArmConfig& config() const noexcept { return cfg_; }
 
   void begin_startup(std::uint64_t now_us) noexcept;
@@ -100,15 +100,15 @@ class CanMaster {
   // enabled, kMissingFeedback beyond the tolerance, kFollowingError, kBusOff):
   // fault() records it, the phase is kFailSafe and the quick stop to every axis
   // is in `tx` (send it now: the stop leaves in the cycle the fault was seen).
-  hal::Status read_cycle(std::uint64_t now_us, hal::ArmState& out, fi::Outbox& tx) noexcept;
+  rt::Status read_cycle(std::uint64_t now_us, hal::ArmState& out, fi::Outbox& tx) noexcept;
   // Frames of this cycle into `out`: RPDO1 to every drive, then SYNC. ok: queued.
   // error(kNotEnabled): not running, nothing queued. error(kInvalidArgument /
   // kOutOfRange): a setpoint is not finite / outside its axis travel, nothing
   // queued. fail_safe(reason): in fail-safe; the quick-stop RPDOs + SYNC are queued.
-  hal::Status write_cycle(const hal::ArmCommand& cmd, fi::Outbox& out) noexcept;
+  rt::Status write_cycle(const hal::ArmCommand& cmd, fi::Outbox& out) noexcept;
   // Quick stop to every axis (RPDO1 controlword 0x02, target = last actual) then
   // SYNC, and enters kFailSafe (reason kNone if no fault was seen). Always ok.
-  hal::Status quick_stop(fi::Outbox& out) noexcept;
+  rt::Status quick_stop(fi::Outbox& out) noexcept;
 
   Phase phase() const noexcept { return phase_; }
   const FaultRecord& fault() const noexcept { return fault_; }
@@ -120,13 +120,13 @@ class CanMaster {
   const char* failure_text() const noexcept { return failure_; }
   // Why kFailed: kTimeout (boot-up, enable, shutdown acks), kProtocol (identity,
   // SDO plan or read-back), kDeviceFault (stays in fault), kNotConfigured.
-  hal::Reason failure_reason() const noexcept { return failure_reason_; }
+  rt::Reason failure_reason() const noexcept { return failure_reason_; }
   // "fault heartbeat_lost node 3 state operation_enabled emcy 0x0000 at 12345 us".
   void describe_fault(char* buf, std::size_t n) const noexcept;
 
  private:
-  void fail(const char* what, std::size_t axis, hal::Reason why) noexcept;
-  void latch(hal::Reason r, std::size_t axis, std::uint64_t now_us) noexcept;
+  void fail(const char* what, std::size_t axis, rt::Reason why) noexcept;
+  void latch(rt::Reason r, std::size_t axis, std::uint64_t now_us) noexcept;
   void step_boot(std::uint64_t now_us, fi::Outbox& out) noexcept;
   void step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept;
   void step_configure(std::uint64_t now_us, fi::Outbox& out) noexcept;
@@ -134,7 +134,7 @@ class CanMaster {
   void step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept;
   bool step_consumer_off(std::uint64_t now_us, fi::Outbox& out) noexcept;  // true: all done
   void produce_heartbeat(std::uint64_t now_us, fi::Outbox& out) noexcept;
-  hal::Status evaluate(std::uint64_t now_us, hal::ArmState& out, fi::Outbox& tx) noexcept;
+  rt::Status evaluate(std::uint64_t now_us, hal::ArmState& out, fi::Outbox& tx) noexcept;
   void queue_all(std::uint16_t controlword, fi::Outbox& out) noexcept;  // RPDO1 x4, SYNC
   void sync(fi::Outbox& out) noexcept;
   int axis_of(std::uint8_t node) const noexcept;
@@ -168,7 +168,7 @@ class CanMaster {
   std::uint64_t next_master_hb_us_ = 0;  // 0: the next call sends one
   FaultRecord fault_{};
   BusCounters counters_{};
-  hal::Reason failure_reason_ = hal::Reason::kNone;
+  rt::Reason failure_reason_ = rt::Reason::kNone;
   char failure_[160] = {};
 };
 

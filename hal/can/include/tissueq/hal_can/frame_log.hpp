@@ -8,8 +8,8 @@
 // ~1.6 s of a 4-axis 500 Hz bus (~10 frames per cycle) if the writer stalls.
 #include <cstdint>
 
-#include "tissueq/control/log_ring.hpp"
 #include "tissueq/firmware_if/frame.hpp"
+#include "tissueq/rt/log_ring.hpp"
 
 namespace tissueq::hal_can {
 
@@ -22,6 +22,6 @@ struct LoggedFrame {
   bool tx = false;  // true: sent by us; false: received
 };
 
-using FrameLog = control::LogRing<LoggedFrame, 8192>;
+using FrameLog = rt::LogRing<LoggedFrame, 8192>;
 
 }  // namespace tissueq::hal_can

@@ -8,14 +8,14 @@
 // that runs the cycle (or serialise it with the cycle yourself).
 #include <cstdint>
 
-#include "tissueq/control/cycle.hpp"
-#include "tissueq/hal/status.hpp"
+#include "tissueq/rt/cycle.hpp"
+#include "tissueq/rt/status.hpp"
 #include "tissueq/sim/scene.hpp"
 #include "tissueq/sim/tissue.hpp"
 
 namespace tissueq::hal_sim {
 
-class SimPlant final : public control::SimulatedTime {
+class SimPlant final : public rt::SimulatedTime {
  public:
   // Builds the tissue of a validated scene (allocates; not real-time).
   explicit SimPlant(const sim::Scene& scene);
@@ -25,7 +25,7 @@ class SimPlant final : public control::SimulatedTime {
   // default 1 ms step is exactly one step). Real-time safe: yes, bounded by
   // dt_ns / step. ok, or fail_safe(kOutOfRange) once the state is not finite
   // (latched until reset()). error(kInvalidArgument) for dt_ns < 0.
-  hal::Status advance(std::int64_t dt_ns) noexcept override;
+  rt::Status advance(std::int64_t dt_ns) noexcept override;
 
   // Back to the rest configuration (start of an episode). Real-time safe: yes.
   void reset() noexcept;

@@ -16,13 +16,13 @@ class ImageSequenceCamera final : public Camera {
  public:
   // ok; error(kIoError) when `dir` is not a readable folder, holds no .png file,
   // or its first image cannot be read (message in last_error()).
-  Status open(const std::string& dir, double fps = 30.0) noexcept;
+  rt::Status open(const std::string& dir, double fps = 30.0) noexcept;
 
   int width() const noexcept override { return width_; }
   int height() const noexcept override { return height_; }
   // ok / error(kInvalidArgument: buffer too small) / error(kIoError: this image is
   // unreadable; the next grab moves on) / error(kEndOfStream) / error(kNotConfigured).
-  Status grab(FrameBuffer& buf, FrameInfo& info) noexcept override;
+  rt::Status grab(FrameBuffer& buf, FrameInfo& info) noexcept override;
 
   std::size_t size() const noexcept { return files_.size(); }
   // Path of the image the last grab() delivered (or failed on).

@@ -20,14 +20,14 @@ class VideoCaptureCamera final : public Camera {
   // Opens `source`: "/dev/videoN" (V4L2) or a video file path.
   // ok; error(kIoError) when it cannot be opened or delivers no first frame
   // (message in last_error()). The first frame fixes width()/height().
-  Status open(const std::string& source) noexcept;
+  rt::Status open(const std::string& source) noexcept;
 
   int width() const noexcept override { return width_; }
   int height() const noexcept override { return height_; }
   // ok / error(kInvalidArgument: buffer too small, or the stream changed size) /
   // error(kEndOfStream: a file ended) / error(kIoError: a device stopped
   // delivering; retry may help) / error(kNotConfigured: not open).
-  Status grab(FrameBuffer& buf, FrameInfo& info) noexcept override;
+  rt::Status grab(FrameBuffer& buf, FrameInfo& info) noexcept override;
 
   const std::string& last_error() const noexcept { return error_; }
   bool is_device() const noexcept { return device_; }
