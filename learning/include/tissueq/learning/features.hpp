@@ -15,8 +15,11 @@
 namespace tissueq::learning {
 
 struct FeatureConfig {
-  // Divides the pixel errors in f_1..f_16. 1.0 is the paper's form; the default
-  // (100 px) keeps |f|^2 of order 1 so that the TD step is stable (docs/learning.md).
+  // Divides the pixel errors in f_1..f_16. 1.0 is the paper's form. This
+  // library default (200 px, chosen on the toy plant's errors of hundreds of
+  // pixels: docs/learning.md) keeps |f|^2 of order 1 so that the TD step is
+  // stable; the simulated tissue's smaller errors (20-65 px) are run at 50 px
+  // (the method defaults of `tissueq train`, docs/reproduction.md).
   double error_scale_px = 200.0;
   // f_17 fires when R(s) exceeds this (0.08: |e| < 12.5 px).
   double success_reward = kPaperSuccessReward;
