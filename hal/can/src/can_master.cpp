@@ -59,14 +59,13 @@ const char* to_string(CanMaster::Phase p) noexcept {
   return "unknown";
 }
 
-hal::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
+rt::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
   *this = CanMaster{};
-  const hal::Status v = validate(cfg);
+  const rt::Status v = validate(cfg);
   std::uint8_t pv = 0;
   std::int8_t pe = 0;
   if (!v) return v;
-  if (!encode_period(cfg.period_us, pv, pe))
-    return hal::Status::error(hal::Reason::kInvalidArgument);
+  if (!encode_period(cfg.period_us, pv, pe)) return rt::Status::error(rt::Reason::kInvalidArgument);
   cfg_ = cfg;
   period_value_ = pv;
   period_exponent_ = pe;
@@ -79,7 +78,7 @@ hal::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
     rx_layout_[a] = fi::default_rpdo1(ax.node);  // until the start-up reads the mapping back
   }
   configured_ = true;
-  return hal::Status::ok();
+  return rt::Status::ok();
 }
 
 int CanMaster::axis_of(std::uint8_t node) const noexcept {
@@ -140,7 +139,7 @@ void CanMaster::on_frame(const fi::CanFrame& f, std::uint64_t now_us) noexcept {
 
 void CanMaster::begin_startup(std::uint64_t now_us) noexcept {
   if (!configured_) {
-    fail("start-up: not configured", 0, hal::Reason::kNotConfigured);
+    fail("start-up: not configured", 0, rt::Reason::kNotConfigured);
     return;
   }
   const CanArmConfig c = cfg_;
@@ -150,7 +149,7 @@ void CanMaster::begin_startup(std::uint64_t now_us) noexcept {
   deadline_us_ = now_us + cfg_.boot_timeout_us;
 }
 
-void CanMaster::fail(const char* what, std::size_t axis, hal::Reason why) noexcept {
+void CanMaster::fail(const char* what, std::size_t axis, rt::Reason why) noexcept {
   failure_reason_ = why;
   const std::uint16_t sw = sup_[axis].has_feedback() ? sup_[axis].feedback().statusword : 0;
   std::snprintf(failure_, sizeof failure_,
@@ -228,7 +227,7 @@ void CanMaster::step_boot(std::uint64_t now_us, fi::Outbox& out) noexcept {
   }
   if (now_us > deadline_us_) {
     fail("start-up: no boot-up or heartbeat", static_cast<std::size_t>(missing),
-         hal::Reason::kTimeout);
+         rt::Reason::kTimeout);
     return;
   }
   // A drive that booted before us and produces no heartbeat (0x1017 = 0, the CiA
@@ -266,7 +265,7 @@ void CanMaster::step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept {
         reset_used_[a] = true;
         reset_cycles_[a] = 0;
       } else if (++reset_cycles_[a] > cfg_.fault_reset_cycles) {
-        fail("start-up: drive stays in fault after one fault reset", a, hal::Reason::kDeviceFault);
+        fail("start-up: drive stays in fault after one fault reset", a, rt::Reason::kDeviceFault);
         return;
       }
       // Bit 7 stays high while the one reset acts; a later fault gets 0 (no edge).
@@ -292,7 +291,7 @@ void CanMaster::step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept {
   }
   if (now_us > deadline_us_) {
     fail("start-up: CiA 402 enable timed out", static_cast<std::size_t>(first_off),
-         hal::Reason::kTimeout);
+         rt::Reason::kTimeout);
     return;
   }
   sync(out);
@@ -301,7 +300,7 @@ void CanMaster::step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept {
 void CanMaster::describe_fault(char* buf, std::size_t n) const noexcept {
   if (buf == nullptr || n == 0) return;
   std::snprintf(buf, n, "fault %s node %u state %s statusword 0x%04X emcy 0x%04X at %llu us",
-                hal::to_string(fault_.reason), static_cast<unsigned>(fault_.node),
+                rt::to_string(fault_.reason), static_cast<unsigned>(fault_.node),
                 fi::to_string(fault_.state), static_cast<unsigned>(fault_.statusword),
                 static_cast<unsigned>(fault_.emcy_code),
                 static_cast<unsigned long long>(fault_.time_us));

@@ -89,7 +89,7 @@ void CanMaster::fail_object(const char* phase, std::size_t a, std::uint16_t inde
   std::snprintf(line, sizeof line, "start-up (%s): node %u object 0x%04X:%u (%s) %s; change: %s",
                 phase, static_cast<unsigned>(cfg_.axes[a].node), static_cast<unsigned>(index),
                 static_cast<unsigned>(sub), object_name(index, sub), what, change);
-  fail(line, a, hal::Reason::kProtocol);
+  fail(line, a, rt::Reason::kProtocol);
 }
 
 void CanMaster::fail_sdo_code(const char* phase, std::size_t a, const fi::SdoStep& st,

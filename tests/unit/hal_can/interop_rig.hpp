@@ -38,7 +38,7 @@ inline bool ramp(Rig& r, hal::ArmState& st, std::int32_t step, int n, std::int32
       c.position_m[static_cast<std::size_t>(g)].x = target[2 * g] * 1e-6;
       c.position_m[static_cast<std::size_t>(g)].y = target[2 * g + 1] * 1e-6;
     }
-    hal::Status w;
+    rt::Status w;
     if (!r.cycle(c, st, &w).is_ok() || !w.is_ok()) return false;
     for (std::size_t a = 0; a < 4; ++a) {
       const std::int32_t lag = std::abs(target[a] - r.drives[a].position());
@@ -60,7 +60,7 @@ inline int until_fail_safe(Rig& r, hal::ArmState& st, int max) {
     if (r.each_period) r.each_period();
     r.feed();
     fi::Outbox tx;
-    const hal::Status s = r.m.read_cycle(r.bus.now_us, st, tx);
+    const rt::Status s = r.m.read_cycle(r.bus.now_us, st, tx);
     if (s.is_fail_safe()) {
       EXPECT_GE(tx.size(), 5u);
       for (std::size_t a = 0; a < 4 && a < tx.size(); ++a) {

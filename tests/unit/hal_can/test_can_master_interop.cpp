@@ -9,6 +9,7 @@
 
 namespace fi = tissueq::firmware_if;
 namespace hal = tissueq::hal;
+namespace rt = tissueq::rt;
 using tissueq::hal_can::CanMaster;
 using tissueq::hal_can::test::all;
 using tissueq::hal_can::test::make_rig;
@@ -87,7 +88,7 @@ TEST_P(Interop, HeartbeatLossOfOneDriveFailsSafeWithinTheBound) {
   const int n = tissueq::hal_can::test::until_fail_safe(*r, st, 200);
   EXPECT_GE(n, 20);
   EXPECT_LE(n, 31);
-  EXPECT_EQ(r->m.fault().reason, hal::Reason::kHeartbeatLost);
+  EXPECT_EQ(r->m.fault().reason, rt::Reason::kHeartbeatLost);
   EXPECT_EQ(r->m.fault().node, 3);
   std::printf("[interop] %s: heartbeat loss -> fail-safe in %d cycles\n", fi::to_string(GetParam()),
               n);
@@ -102,7 +103,7 @@ TEST_P(Interop, DriveFaultMidRunFailsSafeInTheNextCycle) {
   r->drives[1].set_faults(p);  // faults at the next SYNC in operation enabled
   const int n = tissueq::hal_can::test::until_fail_safe(*r, st, 20);
   EXPECT_LE(n, 2);
-  EXPECT_EQ(r->m.fault().reason, hal::Reason::kDeviceFault);
+  EXPECT_EQ(r->m.fault().reason, rt::Reason::kDeviceFault);
   EXPECT_EQ(r->m.fault().node, 2);
   EXPECT_EQ(r->m.fault().emcy_code, 0x5530);
   std::printf("[interop] %s: EMCY mid-run -> fail-safe in %d cycles\n", fi::to_string(GetParam()),

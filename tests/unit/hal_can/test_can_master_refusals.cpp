@@ -9,6 +9,7 @@
 
 namespace fi = tissueq::firmware_if;
 namespace hal = tissueq::hal;
+namespace rt = tissueq::rt;
 using tissueq::hal_can::CanMaster;
 using tissueq::hal_can::test::all;
 using tissueq::hal_can::test::make_rig;
@@ -24,7 +25,7 @@ void expect_in(const std::string& text, const char* part) {
 TEST(CanMasterRefusals, NoCspDriveIsRefusedNamingObjectAndWhatToChange) {
   auto r = make_rig({P::kFull, P::kNoCsp, P::kFull, P::kFull});
   ASSERT_EQ(r->startup(), Phase::kFailed);
-  EXPECT_EQ(r->m.failure_reason(), hal::Reason::kProtocol);
+  EXPECT_EQ(r->m.failure_reason(), rt::Reason::kProtocol);
   EXPECT_EQ(std::string(r->m.failure_text()),
             "start-up (identity): node 2 object 0x6502:0 (supported drive modes) = 0x00000065 has "
             "no CSP bit (bit 7): the drive cannot run cyclic synchronous position mode (0x6060 = "

@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <optional>
 
-#include "tissueq/hal/status.hpp"
 #include "tissueq/hal/types.hpp"
+#include "tissueq/rt/status.hpp"
 
 namespace tissueq::hal_can {
 
@@ -88,11 +88,11 @@ std::uint16_t consumer_time_ms(const CanArmConfig& c) noexcept;
 // master_node outside 1..127 or equal to a drive's node, or a consumer time
 // not above master_heartbeat_ms + one period (the heartbeat leaves with a
 // cycle, so up to one period late).
-hal::Status validate(const CanArmConfig& c) noexcept;
+rt::Status validate(const CanArmConfig& c) noexcept;
 
 // Metres -> counts. ok; error(kInvalidArgument) for a non-finite value;
 // error(kOutOfRange) outside [min_m, max_m] (counts then untouched).
-hal::Status to_counts(const AxisConfig& a, double metres, std::int32_t& counts) noexcept;
+rt::Status to_counts(const AxisConfig& a, double metres, std::int32_t& counts) noexcept;
 // Counts -> metres (exact inverse of to_counts up to the rounding of one count).
 double to_metres(const AxisConfig& a, std::int32_t counts) noexcept;
 // The axis travel in counts, ordered (lo <= hi) whatever the sign: for 0x607D.
