@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
   app.add_option("--iface", iface, "SocketCAN interface (e.g. vcan0)")->required();
   app.add_option("--nodes", nodes_text, "node ids: 1-4, 1,3 ...")->capture_default_str();
   app.add_option("--fault", faults,
-                 "inject a fault (repeatable): heartbeat-stop:N, emcy:N:CODE[:SYNCS], "
+                 "inject a fault (repeatable): heartbeat-stop:N[:SYNCS], emcy:N:CODE[:SYNCS], "
                  "sdo-abort:N[:INDEX[:CODE]], drop-tpdo:N:K[:SYNCS], delay-tpdo:N:US, malformed:N, "
                  "fault-at-start:N:CODE");
   app.add_option("--profile", profile_specs,

@@ -72,8 +72,10 @@ void apply_fault(const std::string& spec, std::map<std::uint8_t, firmware_if::Fa
     if (f.size() < lo || f.size() > hi) throw UsageError(what + ": wrong number of fields");
   };
   if (kind == "heartbeat-stop") {
-    need(2, 2);
+    need(2, 3);
     p.stop_heartbeat = true;
+    p.stop_heartbeat_after_syncs =
+        f.size() > 2 ? static_cast<std::uint32_t>(number(f[2], what, 1000000)) : 0;
   } else if (kind == "emcy") {
     need(3, 4);
     p.emcy_code = static_cast<std::uint16_t>(number(f[2], what, 0xFFFF));

@@ -15,7 +15,8 @@ namespace tissueq::drive_emu {
 std::vector<std::uint8_t> parse_nodes(const std::string& text);
 
 // One --fault spec applied to the plan of `node`:
-//   heartbeat-stop:N            node N stops producing heartbeats
+//   heartbeat-stop:N[:SYNCS]    node N stops producing heartbeats once SYNCS SYNCs
+//                               (default 0: from power-on) passed in operation enabled
 //   emcy:N:CODE[:SYNCS]         after SYNCS (default 0) SYNCs in operation enabled,
 //                               send EMCY CODE (hex, e.g. 0x5530) and enter fault
 //   sdo-abort:N[:INDEX[:CODE]]  abort SDOs to INDEX (hex, default all) with CODE

@@ -169,7 +169,9 @@ void Drive::on_tick(std::uint64_t now_us, Outbox& out) noexcept {
   now_us_ = now_us;
   const std::uint16_t hb = static_cast<std::uint16_t>(od_.get(od::kProducerHeartbeat, 0));
   if (hb != 0 && now_us >= next_heartbeat_us_) {
-    if (!faults_.stop_heartbeat) send_heartbeat(out, static_cast<std::uint8_t>(nmt_));
+    const bool silent =
+        faults_.stop_heartbeat && syncs_in_op_ >= faults_.stop_heartbeat_after_syncs;
+    if (!silent) send_heartbeat(out, static_cast<std::uint8_t>(nmt_));
     next_heartbeat_us_ = now_us + 1000ull * hb;
   }
   const std::uint32_t cons = od_.get(od::kConsumerHeartbeat, 1);

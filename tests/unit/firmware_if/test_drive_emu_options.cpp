@@ -27,6 +27,10 @@ TEST(DriveEmuOptions, FaultSpecs) {
   apply_fault("heartbeat-stop:2", p);
   EXPECT_TRUE(p[2].stop_heartbeat);
   EXPECT_FALSE(p[1].stop_heartbeat);
+  EXPECT_EQ(p[2].stop_heartbeat_after_syncs, 0u);
+  apply_fault("heartbeat-stop:1:150", p);
+  EXPECT_TRUE(p[1].stop_heartbeat);
+  EXPECT_EQ(p[1].stop_heartbeat_after_syncs, 150u);
   apply_fault("emcy:1:0x8611:7", p);
   EXPECT_EQ(p[1].emcy_code, 0x8611);
   EXPECT_EQ(p[1].emcy_after_syncs, 7u);
@@ -45,7 +49,7 @@ TEST(DriveEmuOptions, FaultSpecs) {
   EXPECT_THROW(apply_fault("emcy:1", p), UsageError);
   EXPECT_THROW(apply_fault("drop-tpdo:1:0", p), UsageError);
   EXPECT_THROW(apply_fault("explode:1", p), UsageError);
-  EXPECT_THROW(apply_fault("heartbeat-stop:1:2", p), UsageError);
+  EXPECT_THROW(apply_fault("heartbeat-stop:1:2:3", p), UsageError);  // N[:SYNCS] only
   try {
     apply_fault("emcy:1:zz", p);
     FAIL();

@@ -84,3 +84,41 @@ TEST_F(Injection, FaultAtStartSendsItsEmcyAndNoResetClearsIt) {
     EXPECT_EQ(fi::decode_state(sw), fi::DriveState::kFault) << cw;
   }
 }
+
+// heartbeat-stop:N:SYNCS: heartbeats as usual (1 ms producer here) until the
+// SYNCs in operation enabled reach SYNCS, then none; the TPDOs go on.
+struct InjectionHeartbeat : Injection {
+  InjectionHeartbeat() { drive = fi::Drive{with_heartbeat()}; }
+  static fi::DriveConfig with_heartbeat() {
+    fi::DriveConfig c;
+    c.heartbeat_ms = 1;
+    return c;
+  }
+  int heartbeats() const {
+    int n = 0;
+    for (const CanFrame& r : bus.rx) n += r.id == 0x701u && r.len == 1 && r.data[0] != 0 ? 1 : 0;
+    return n;
+  }
+};
+
+TEST_F(InjectionHeartbeat, StopsAfterTheGivenSyncsInOperationEnabled) {
+  fi::FaultPlan p;
+  p.stop_heartbeat = true;
+  p.stop_heartbeat_after_syncs = 3;
+  power_on(p);
+  start();
+  std::uint16_t sw = 0;
+  EXPECT_TRUE(cycle(0x06, sw));
+  EXPECT_EQ(heartbeats(), 1);  // the walk to operation enabled: heartbeats as usual
+  EXPECT_TRUE(cycle(0x07, sw));
+  EXPECT_TRUE(cycle(0x0F, sw));  // the first SYNC in op
+  EXPECT_EQ(fi::decode_state(sw), fi::DriveState::kOperationEnabled);
+  EXPECT_TRUE(cycle(0x0F, sw));
+  EXPECT_EQ(heartbeats(), 1);  // 1 SYNC counted in op (< 3): still producing
+  EXPECT_TRUE(cycle(0x0F, sw));
+  EXPECT_TRUE(cycle(0x0F, sw));  // 3 SYNCs counted: silent from here on
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_TRUE(cycle(0x0F, sw)) << i;  // TPDOs go on
+    EXPECT_EQ(heartbeats(), 0) << i;
+  }
+}

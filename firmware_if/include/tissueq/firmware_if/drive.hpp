@@ -59,7 +59,9 @@ struct DriveConfig {
 
 // Faults a test can switch on (set_faults) to see the master react.
 struct FaultPlan {
-  bool stop_heartbeat = false;         // heartbeat producer goes silent (boot-up still sent)
+  bool stop_heartbeat = false;  // heartbeat producer goes silent (boot-up still sent)
+  std::uint32_t stop_heartbeat_after_syncs =
+      0;                               //   once this many SYNCs passed in operation enabled
   std::uint16_t emcy_code = 0;         // != 0: after `emcy_after_syncs` SYNCs in operation
   std::uint32_t emcy_after_syncs = 0;  //   enabled, send this EMCY and enter fault
   bool abort_sdo = false;              // abort every SDO access to `abort_index` (0 = all)
