@@ -78,3 +78,32 @@ if(TARGET tissueq)
   set_tests_properties(hil_run_faults PROPERTIES LABELS hil TIMEOUT 1800 SKIP_RETURN_CODE 77
     ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
 endif()
+
+# The interop matrix (issue 14 item 6): every drive personality through
+# `tissueq run` and the emulator in the VM, a mixed bus, the minimal
+# personality's C1 episode (docs/hal_can.md "Interop matrix in the VM").
+# One VM boot per ctest case; the figures are its "[matrix]" lines.
+if(TARGET tissueq)
+  add_executable(test_hil_interop hil_support.cpp interop_log.cpp interop_run.cpp
+                                  interop_checks.cpp test_hil_interop_matrix.cpp
+                                  test_hil_interop_bus.cpp)
+  set_target_properties(test_hil_interop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(test_hil_interop PRIVATE tissueq::firmware_if_socketcan GTest::gtest
+                                                 nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_hil_interop PRIVATE
+    TISSUEQ_DRIVE_EMU="$<TARGET_FILE:tissueq-drive-emu>" TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+    TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_hil_interop tissueq-drive-emu tissueq)
+  tissueq_warnings(test_hil_interop)
+  add_test(NAME hil_interop_matrix
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
+            $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR}
+            --gtest_filter=*InteropMatrix*:InteropMixed*)
+  set_tests_properties(hil_interop_matrix PROPERTIES LABELS hil TIMEOUT 3600 SKIP_RETURN_CODE 77
+    ENVIRONMENT TISSUEQ_VM_TIMEOUT=3400)
+  add_test(NAME hil_interop_minimal
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
+            $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR} --gtest_filter=InteropMinimal*)
+  set_tests_properties(hil_interop_minimal PROPERTIES LABELS hil TIMEOUT 1800 SKIP_RETURN_CODE 77
+    ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
+endif()

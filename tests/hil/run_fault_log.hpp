@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tissueq/firmware_if/cia402.hpp"
 #include "tissueq/firmware_if/codec.hpp"
 
 namespace tissueq::hil {

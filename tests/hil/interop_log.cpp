@@ -1,0 +1,147 @@
+#include "interop_log.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstdlib>
+
+namespace tissueq::hil::interop {
+
+namespace {
+
+constexpr std::uint16_t kEnableOperation = 0x000F;
+constexpr std::uint16_t kQuickStop = 0x0002;
+
+bool pdo_of_drive(const LogFrame& f, std::uint32_t first_fn) {
+  if (f.error || f.data.size() != 6) return false;
+  const std::uint32_t fn = f.id & 0x780u, node = f.id & 0x7Fu;
+  if (node < 1 || node > 4) return false;
+  for (std::uint32_t k = 0; k < 4; ++k)
+    if (fn == first_fn + 0x100u * k) return true;
+  return false;
+}
+
+std::uint16_t word_of(const LogFrame& f) {
+  return static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8));
+}
+
+bool enable_operation(const LogFrame& f) {
+  return is_command(f) && word_of(f) == kEnableOperation;
+}
+
+}  // namespace
+
+bool is_command(const LogFrame& f) {
+  return pdo_of_drive(f, 0x200u);
+}
+bool is_feedback(const LogFrame& f) {
+  return pdo_of_drive(f, 0x180u);
+}
+int node_of(const LogFrame& f) {
+  return static_cast<int>(f.id & 0x7Fu);
+}
+std::int32_t value_at(const LogFrame& f) {
+  return target(f);
+}
+
+std::uint64_t first_stop(const std::vector<LogFrame>& bus) {
+  for (const LogFrame& f : bus)
+    if (is_command(f) && word_of(f) == kQuickStop) return f.t_us;
+  return 0;
+}
+
+std::uint64_t all_drives_enabled(const std::vector<LogFrame>& bus) {
+  std::array<std::uint64_t, 5> first{};
+  for (const LogFrame& f : bus)
+    if (is_feedback(f) && (word_of(f) & 0x6F) == 0x27 && first[node_of(f)] == 0)
+      first[node_of(f)] = f.t_us;
+  std::uint64_t last = 0;
+  for (int n = 1; n <= 4; ++n) {
+    if (first[n] == 0) return 0;
+    last = std::max(last, first[n]);
+  }
+  return last;
+}
+
+int syncs_between(const std::vector<LogFrame>& bus, std::uint64_t from_us, std::uint64_t to_us) {
+  int n = 0;
+  for (const LogFrame& f : bus) n += is_sync(f) && f.t_us > from_us && f.t_us < to_us ? 1 : 0;
+  return n;
+}
+
+Feedback missed_feedback(const std::vector<LogFrame>& bus, std::uint64_t until_us) {
+  Feedback r;
+  bool running = false, open = false;
+  std::array<bool, 5> seen{};
+  std::array<int, 5> row{};
+  auto close_cycle = [&] {
+    ++r.cycles;
+    for (int n = 1; n <= 4; ++n) {
+      row[n] = seen[n] ? 0 : row[n] + 1;
+      r.missed += seen[n] ? 0 : 1;
+      r.worst_in_row = std::max(r.worst_in_row, row[n]);
+    }
+  };
+  for (const LogFrame& f : bus) {
+    if (until_us != 0 && f.t_us >= until_us) break;
+    running = running || enable_operation(f);
+    if (!running) continue;
+    if (is_sync(f)) {
+      if (open) close_cycle();
+      open = true;
+      seen = {};
+    } else if (open && is_feedback(f)) {
+      seen[node_of(f)] = true;
+    }
+  }
+  return r;
+}
+
+Follow follow(const std::vector<LogFrame>& bus, std::uint64_t until_us, int hold_syncs) {
+  Follow r;
+  std::array<bool, 5> have{}, moved{};
+  std::array<std::int32_t, 5> first{}, latest{};
+  std::array<int, 5> held{};
+  for (const LogFrame& f : bus) {
+    if (until_us != 0 && f.t_us >= until_us) break;
+    if (enable_operation(f)) {
+      const int n = node_of(f);
+      const std::int32_t t = value_at(f);
+      if (!have[n]) first[n] = t;
+      if (have[n] && t != latest[n]) {
+        held[n] = 0;
+        moved[n] = true;
+      }
+      have[n] = true;
+      latest[n] = t;
+      r.largest_move = std::max(r.largest_move, std::abs(t - first[n]));
+    } else if (is_sync(f)) {
+      for (int n = 1; n <= 4; ++n) held[n] += have[n] ? 1 : 0;
+    } else if (is_feedback(f) && have[node_of(f)] && (word_of(f) & 0x6F) == 0x27) {
+      const int n = node_of(f);
+      const std::int32_t err = std::abs(value_at(f) - latest[n]);
+      r.worst_lag = std::max(r.worst_lag, err);
+      if (moved[n] && held[n] == hold_syncs) {
+        ++r.holds;
+        r.worst_error = std::max(r.worst_error, err);
+      }
+    }
+  }
+  return r;
+}
+
+bool RampWatch::feed(const LogFrame& f) {
+  if (enable_operation(f)) {
+    const int n = node_of(f);
+    const std::int32_t t = value_at(f);
+    if (!have_[n]) first_[n] = t;
+    if (have_[n] && t != latest_[n]) since_change_ = 0;
+    have_[n] = true;
+    latest_[n] = t;
+    ramp_ = ramp_ || std::abs(t - first_[n]) >= min_move_;
+  } else if (is_sync(f)) {
+    ++since_change_;
+  }
+  return done();
+}
+
+}  // namespace tissueq::hil::interop
