@@ -85,7 +85,7 @@ endif()
 # One VM boot per ctest case; the figures are its "[matrix]" lines.
 if(TARGET tissueq)
   add_executable(test_hil_interop hil_support.cpp interop_log.cpp interop_run.cpp
-                                  interop_checks.cpp test_hil_interop_matrix.cpp
+                                  interop_checks.cpp test_hil_interop_log.cpp test_hil_interop_matrix.cpp
                                   test_hil_interop_bus.cpp)
   set_target_properties(test_hil_interop PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_link_libraries(test_hil_interop PRIVATE tissueq::firmware_if_socketcan GTest::gtest
@@ -98,7 +98,7 @@ if(TARGET tissueq)
   add_test(NAME hil_interop_matrix
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
             $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR}
-            --gtest_filter=*InteropMatrix*:InteropMixed*)
+            --gtest_filter=HilInteropLog.*:*InteropMatrix*:InteropMixed*)
   set_tests_properties(hil_interop_matrix PROPERTIES LABELS hil TIMEOUT 3600 SKIP_RETURN_CODE 77
     ENVIRONMENT TISSUEQ_VM_TIMEOUT=3400)
   add_test(NAME hil_interop_minimal

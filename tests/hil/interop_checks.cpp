@@ -62,10 +62,12 @@ void expect_ramp_and_sigterm(const RunSpec& spec, const Outcome& o) {
   EXPECT_GE(fw.holds, 1) << "no moved target held 5 SYNCs";
   EXPECT_LE(fw.worst_error, 2) << "position actual after a 5-SYNC hold, counts";
   EXPECT_LE(fw.worst_lag, 2000) << "following error window";
-  std::printf(
-      "[matrix] %s ramp: largest move %d counts, %d holds, error after hold <= %d, lag "
-      "<= %d counts\n",
-      spec.name.c_str(), fw.largest_move, fw.holds, fw.worst_error, fw.worst_lag);
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "[matrix] %s ramp: largest move %d counts, %d holds, error after hold <= %d, "
+                "lag <= %d counts\n",
+                spec.name.c_str(), fw.largest_move, fw.holds, fw.worst_error, fw.worst_lag);
+  report(line);
   EXPECT_EQ(quick_stopped(o).size(), 4u);
   // Acknowledged on the bus: after the quick stop every drive's heartbeat
   // says pre-operational (0x7F).

@@ -174,6 +174,7 @@ void print_figures(const RunSpec& spec, const Outcome& o, const Figures& f, cons
       spec.name.c_str(), spec.profile.c_str(), o.rc, f.startup_s, f.startup_log_ms, f.startup_syncs,
       f.feedback.cycles, f.feedback.missed, f.feedback.worst_in_row, what, f.stop_ms, what,
       f.stop_cycles, o.wall_s);
+  report(line);
 }
 
 }  // namespace tissueq::hil::interop
