@@ -82,7 +82,9 @@ endif()
 # The interop matrix (issue 14 item 6): every drive personality through
 # `tissueq run` and the emulator in the VM, a mixed bus, the minimal
 # personality's C1 episode (docs/hal_can.md "Interop matrix in the VM").
-# One VM boot per ctest case; the figures are its "[matrix]" lines.
+# One VM boot per ctest case; the figures are its "[matrix]" lines. Measured
+# at host load 6-7: 100-150 s of VM per `tissueq run` (most of it before the
+# arm start-up), i.e. about 60 minutes for the 26 runs of hil_interop_matrix.
 if(TARGET tissueq)
   add_executable(test_hil_interop hil_support.cpp interop_log.cpp interop_run.cpp
                                   interop_checks.cpp test_hil_interop_log.cpp test_hil_interop_matrix.cpp
@@ -99,8 +101,8 @@ if(TARGET tissueq)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
             $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR}
             --gtest_filter=HilInteropLog.*:*InteropMatrix*:InteropMixed*)
-  set_tests_properties(hil_interop_matrix PROPERTIES LABELS hil TIMEOUT 3600 SKIP_RETURN_CODE 77
-    ENVIRONMENT TISSUEQ_VM_TIMEOUT=3400)
+  set_tests_properties(hil_interop_matrix PROPERTIES LABELS hil TIMEOUT 5700 SKIP_RETURN_CODE 77
+    ENVIRONMENT TISSUEQ_VM_TIMEOUT=5400)
   add_test(NAME hil_interop_minimal
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
             $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR} --gtest_filter=InteropMinimal*)
