@@ -20,14 +20,14 @@ target_include_directories(tissueq_plot SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(tissueq_plot PUBLIC tissueq::appkit ${OpenCV_LIBS})
 tissueq_warnings(tissueq_plot)
 
-# `tissueq run`'s configuration loader and the cross-thread sim plant, in a
-# library so that the unit tests link them (tests/unit/apps).
-find_package(yaml-cpp REQUIRED)
-add_library(tissueq_run STATIC tissueq/run_config.cpp tissueq/plant_link.cpp)
+find_package(yaml-cpp REQUIRED)  # cmd_track reads a scene's vision: block
+# `tissueq run`'s cross-thread sim plant, in a library so that the unit tests
+# link it (tests/unit/apps).
+add_library(tissueq_run STATIC tissueq/plant_link.cpp)
 add_library(tissueq::run ALIAS tissueq_run)
 target_include_directories(tissueq_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
 target_link_libraries(tissueq_run PUBLIC tissueq::hal_can tissueq::hal_sim tissueq::control
-  tissueq::firmware_if PRIVATE yaml-cpp)
+  tissueq::firmware_if)
 tissueq_warnings(tissueq_run)
 
 add_executable(tissueq
@@ -40,7 +40,7 @@ add_executable(tissueq
   tissueq/cmd_track.cpp
   tissueq/bench_vision.cpp
   tissueq/bench_learner.cpp
-  tissueq/sim_session.cpp
+  tissueq/tuning_options.cpp
   tissueq/run_output.cpp
   tissueq/episode_frames.cpp
   tissueq/cmd_train.cpp
@@ -52,7 +52,7 @@ add_executable(tissueq
   tissueq/cmd_run.cpp
   tissueq/run_report.cpp)
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
-  tissueq::sim_io tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
+  tissueq::system tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
   tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can tissueq::run
   tissueq::hal_can_log
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)

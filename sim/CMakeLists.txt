@@ -1,8 +1,7 @@
 # tissueq::sim — the simulated plant: mass-spring tissue, grasper coupling,
 # scenes and the OSMesa off-screen camera. The target is real-time core (no
-# exceptions): the step path allocates nothing. Scene files are read by
-# tissueq::sim_io (yaml-cpp, throws SceneError) outside the core.
-find_package(yaml-cpp REQUIRED)
+# exceptions): the step path allocates nothing. Scene files are read by the
+# bring-up layer (tissueq::system, system/src/scene_loader.cpp) outside the core.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
@@ -17,10 +16,3 @@ tissueq_library(sim CORE
   PRIVATE_DEPS PkgConfig::OSMESA)
 # sqrt without errno lets the link loops vectorise; results are unchanged.
 target_compile_options(tissueq_sim PRIVATE -fno-math-errno)
-
-tissueq_library(sim_io
-  SOURCES
-    src/scene_io.cpp
-    src/scene_validate.cpp
-  DEPS tissueq::sim
-  PRIVATE_DEPS yaml-cpp)

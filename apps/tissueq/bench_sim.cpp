@@ -18,7 +18,7 @@
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/sim/camera.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
 
 namespace tissueq::cli {
 
@@ -254,7 +254,7 @@ int run_bench_sim(const BenchSimOptions& o) {
   if (o.step_seconds <= 0 || o.step_seconds > 60)
     throw UsageError("--step-seconds: must be in (0, 60]");
   if (o.frames < 1 || o.frames > 10000) throw UsageError("--frames: must be in [1, 10000]");
-  sim::Scene base = o.scene.empty() ? sim::default_scene() : sim::load_scene(o.scene);
+  sim::Scene base = o.scene.empty() ? sim::default_scene() : system::load_scene(o.scene);
   if (o.scene.empty()) {  // the c1 material: soft sheet, stiffer grasper springs
     base.tissue.stiffness_n_per_m = 5;
     base.tissue.shear_stiffness_n_per_m = 5;

@@ -8,11 +8,12 @@
 #include "baseline_task.hpp"
 #include "commands.hpp"
 #include "run_output.hpp"
-#include "sim_session.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/control/lockstep_executor.hpp"
 #include "tissueq/learning/reward.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
+#include "tissueq/system/sim_session.hpp"
+#include "tuning_options.hpp"
 
 namespace tissueq::cli {
 
@@ -26,13 +27,13 @@ struct BaselineOptions {
 };
 
 int run_baseline(const BaselineOptions& o) {
-  const sim::Scene scene = sim::load_scene(o.scene);
+  const sim::Scene scene = system::load_scene(o.scene);
   const Baseline kind = o.kind == "random" ? Baseline::kRandom : Baseline::kBroyden;
   apps::ensure_dir(o.out);
   const std::filesystem::path out(o.out);
   install_interrupt_handler();
-  SimSession session(scene);
-  const learning::LearnerConfig lc = learner_config_for(scene, o.seed);
+  system::SimSession session(scene);
+  const learning::LearnerConfig lc = system::learner_config(scene, o.seed);
   BaselineTask task(kind, o.seed, session.arm(), session.mailbox(), session,
                     lc.features.success_reward);
   if (!task.configure(session.controller_config(false), session.safety_limits()).is_ok())

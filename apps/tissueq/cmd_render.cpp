@@ -15,7 +15,7 @@
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/sim/camera.hpp"
 #include "tissueq/sim/desired.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
 
 namespace tissueq::cli {
 
@@ -29,7 +29,7 @@ struct RenderCmdOptions {
 };
 
 int run_render(const RenderCmdOptions& o) {
-  const sim::Scene scene = sim::load_scene(o.scene);
+  const sim::Scene scene = system::load_scene(o.scene);
   sim::Tissue tissue(scene);
   if (o.goal) sim::drive_to_goal(scene, tissue);
   sim::Renderer renderer(scene);

@@ -21,11 +21,9 @@
 
 #include "commands.hpp"
 #include "plant_link.hpp"
-#include "run_config.hpp"
 #include "run_hooks.hpp"
 #include "run_output.hpp"
 #include "run_report.hpp"
-#include "sim_session.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/control/realtime_executor.hpp"
@@ -35,8 +33,11 @@
 #include "tissueq/hal_can/can_arm.hpp"
 #include "tissueq/hal_can/can_log_writer.hpp"
 #include "tissueq/learning/policy_file.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/run_config.hpp"
+#include "tissueq/system/scene_loader.hpp"
+#include "tissueq/system/sim_session.hpp"
 #include "tissueq/vision/vision_loop.hpp"
+#include "tuning_options.hpp"
 
 namespace tissueq::cli {
 
@@ -71,10 +72,10 @@ void install_stop_handler() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-std::unique_ptr<hal::Camera> open_camera(const RunConfig& cfg, PlantThread* plant) {
-  const CameraSection& c = cfg.camera;
-  if (c.backend == CameraBackend::kSim) return std::make_unique<PlantCamera>(*plant, c.fps);
-  if (c.backend == CameraBackend::kImages) {
+std::unique_ptr<hal::Camera> open_camera(const system::RunConfig& cfg, PlantThread* plant) {
+  const system::CameraSection& c = cfg.camera;
+  if (c.backend == system::CameraBackend::kSim) return std::make_unique<PlantCamera>(*plant, c.fps);
+  if (c.backend == system::CameraBackend::kImages) {
     auto cam = std::make_unique<hal::video::ImageSequenceCamera>();
     if (!cam->open(c.source, c.fps).is_ok())
       throw std::runtime_error(cfg.source + ": camera.path: " + cam->last_error());
@@ -83,29 +84,29 @@ std::unique_ptr<hal::Camera> open_camera(const RunConfig& cfg, PlantThread* plan
   auto cam = std::make_unique<hal::video::VideoCaptureCamera>();
   if (!cam->open(c.source).is_ok())
     throw std::runtime_error(cfg.source + ": camera." +
-                             (c.backend == CameraBackend::kV4l2 ? "device: " : "path: ") +
+                             (c.backend == system::CameraBackend::kV4l2 ? "device: " : "path: ") +
                              c.source + ": cannot be opened");
-  if (c.backend == CameraBackend::kVideo)
+  if (c.backend == system::CameraBackend::kVideo)
     return std::make_unique<PacedCamera>(std::move(cam), c.fps);
   return cam;  // a device: frames come at its own rate, stamped on CLOCK_MONOTONIC
 }
 
 int run_run(const RunOptions& o) {
-  const RunConfig cfg = load_run_config(o.config);
-  sim::Scene scene = sim::load_scene(cfg.scene);
-  const bool train = cfg.policy.mode == PolicyMode::kTrain;
+  const system::RunConfig cfg = system::load_run_config(o.config);
+  sim::Scene scene = system::load_scene(cfg.scene);
+  const bool train = cfg.policy.mode == system::PolicyMode::kTrain;
   const std::string policy_path = o.policy.empty() ? cfg.policy.file : o.policy;
   if (!train && policy_path.empty())
     throw UsageError("--policy: mode greedy needs a policy (--policy or policy.file in " +
                      o.config + ")");
   if (o.seconds < 0) throw UsageError("--seconds: must be >= 0");
-  if (!o.can_log.empty() && cfg.arm.backend != ArmBackend::kCan)
+  if (!o.can_log.empty() && cfg.arm.backend != system::ArmBackend::kCan)
     throw UsageError("--can-log: only with arm backend can (" + o.config + " has sim)");
   if (train) {
     if (cfg.policy.episodes > 0) scene.training.episodes = cfg.policy.episodes;
     if (cfg.policy.actions > 0) scene.training.actions_per_episode = cfg.policy.actions;
   }
-  const bool can = cfg.arm.backend == ArmBackend::kCan;
+  const bool can = cfg.arm.backend == system::ArmBackend::kCan;
   if (can) {
     const auto load =
         firmware_if::bus_load(hal::kAxes, 1e6 / cfg.arm.can.period_us, cfg.arm.can.bitrate);
@@ -115,17 +116,13 @@ int run_run(const RunOptions& o) {
   apps::ensure_dir(o.out);
   const std::filesystem::path out(o.out);
 
-  // The scene's reference session: IDPs, the TTPs' initial pixels, and the
-  // controller's and safety's settings exactly as `tissueq train/test` use them.
-  SimSession ref(scene);
-  control::ControllerConfig cc = ref.controller_config(train);
-  control::SafetyLimits limits = ref.safety_limits();
-  const std::int64_t period_ns = cfg.realtime.period_us != 0
-                                     ? std::int64_t{cfg.realtime.period_us} * 1000
-                                     : ref.plant().step_ns();
-  const double period_s = static_cast<double>(period_ns) * 1e-9;
-  cc.shaper = control::limits_for_move(cc.step_m, cc.move_s, period_s);
-  limits.max_step_m = 1.5 * cc.shaper.max_speed_m_s * period_s;
+  // The controller's and safety's settings exactly as `tissueq train/test` use
+  // them, at this run's period; the IDPs and first pixels without rendering.
+  const system::SceneGeometry geo = system::scene_geometry(scene);
+  const std::int64_t period_ns =
+      cfg.realtime.period_us != 0 ? std::int64_t{cfg.realtime.period_us} * 1000 : geo.plant_step_ns;
+  control::ControllerConfig cc = system::controller_config(scene, geo, train, period_ns);
+  const control::SafetyLimits limits = system::safety_limits(scene, geo, cc.shaper);
   if (!train && cfg.policy.actions > 0) cc.test_actions = cfg.policy.actions;
   cc.observation_timeout_ns =
       static_cast<std::int64_t>(std::llround(cfg.camera.observation_timeout_s * 1e9));
@@ -139,38 +136,29 @@ int run_run(const RunOptions& o) {
   learning::Policy policy;
   learning::LearnerConfig lc;
   if (train) {
-    lc = learner_config_for(scene, cfg.policy.seed);
+    lc = system::learner_config(scene, cfg.policy.seed);
   } else {
     policy = learning::load_policy(policy_path);
-    lc = learning::config_for(policy, learner_config_for(scene, policy.training.seed));
+    lc = learning::config_for(policy, system::learner_config(scene, policy.training.seed));
   }
   learning::QLearner learner(lc);
   if (!train) learner.set_weights(policy.weights);
 
   // Plant thread (arm sim or camera sim), arm, camera, tracker.
   std::unique_ptr<PlantThread> plant;
-  if (!can || cfg.camera.backend == CameraBackend::kSim)
+  if (!can || cfg.camera.backend == system::CameraBackend::kSim)
     plant = std::make_unique<PlantThread>(
         scene, can ? GrasperSource::kArmState : GrasperSource::kCommands);
   std::unique_ptr<hal::Camera> camera = open_camera(cfg, plant.get());
-  if (!train && policy.training.image_width != 0 &&
-      (policy.training.image_width != camera->width() ||
-       policy.training.image_height != camera->height())) {
-    throw std::runtime_error(policy_path + ": training.image: trained for " +
-                             std::to_string(policy.training.image_width) + "x" +
-                             std::to_string(policy.training.image_height) +
-                             " images, the camera gives " + std::to_string(camera->width()) + "x" +
-                             std::to_string(camera->height()));
-  }
-  vision::TrackerConfig tc;
-  tc.assign.min_area_fraction = cfg.tracker.min_area_fraction;
-  tc.assign.min_fill_fraction = cfg.tracker.min_fill_fraction;
-  tc.assign.has_initial = true;
-  for (std::size_t t = 0; t < 2; ++t) tc.assign.initial_px[t] = cc.initial_ttp_px[t];
+  if (!train)
+    system::check_policy_image(policy, policy_path, camera->width(), camera->height(),
+                               "the camera");
+  const vision::TrackerConfig tc = system::tracker_config(
+      cc.initial_ttp_px, cfg.tracker.min_area_fraction, cfg.tracker.min_fill_fraction);
   vision::TtpTracker tracker(tc);
   if (!tracker.configure(camera->width(), camera->height()).is_ok())
     throw std::runtime_error(o.config + ": tracker: " + tracker.last_error());
-  if (cfg.camera.backend == CameraBackend::kSim) {
+  if (cfg.camera.backend == system::CameraBackend::kSim) {
     // One frame now: the first render compiles Mesa's shaders (seconds under
     // qemu), which must not count against the observation timeout.
     std::vector<std::uint8_t> px(static_cast<std::size_t>(camera->width()) *

@@ -10,13 +10,14 @@
 #include "commands.hpp"
 #include "episode_frames.hpp"
 #include "run_output.hpp"
-#include "sim_session.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/control/lockstep_executor.hpp"
 #include "tissueq/learning/policy_file.hpp"
 #include "tissueq/learning/reward.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
+#include "tissueq/system/sim_session.hpp"
+#include "tuning_options.hpp"
 
 namespace tissueq::cli {
 
@@ -33,25 +34,19 @@ struct TestOptions {
 };
 
 int run_test(const TestOptions& o) {
-  const sim::Scene scene = sim::load_scene(o.scene);
+  const sim::Scene scene = system::load_scene(o.scene);
   const learning::Policy policy = learning::load_policy(o.policy);
   const auto& res = scene.camera.resolution;
-  if (policy.training.image_width != 0 &&
-      (policy.training.image_width != res[0] || policy.training.image_height != res[1])) {
-    throw std::runtime_error(
-        o.policy + ": training.image: trained for " + std::to_string(policy.training.image_width) +
-        "x" + std::to_string(policy.training.image_height) + " images, scene " + o.scene +
-        " renders " + std::to_string(res[0]) + "x" + std::to_string(res[1]));
-  }
+  system::check_policy_image(policy, o.policy, res[0], res[1], "scene " + o.scene);
   if (o.actions < 0) throw UsageError("--actions: must be >= 1");
   apps::ensure_dir(o.out);
   const std::filesystem::path out(o.out);
   install_interrupt_handler();
 
-  SimSession session(scene, o.tuning);
+  system::SimSession session(scene, o.tuning);
   // Test with the features it was trained with.
   const learning::LearnerConfig lc =
-      learning::config_for(policy, learner_config_for(scene, policy.training.seed));
+      learning::config_for(policy, system::learner_config(scene, policy.training.seed));
   learning::QLearner learner(lc);
   learner.set_weights(policy.weights);
   auto records = std::make_unique<control::Controller::Records>();

@@ -22,7 +22,7 @@
 #include "tissueq/hal/video/image_sequence_camera.hpp"
 #include "tissueq/hal/video/open_video_source.hpp"
 #include "tissueq/sim/camera.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
 #include "tissueq/sim/tissue.hpp"
 #include "tissueq/vision/ttp_tracker.hpp"
 
@@ -65,7 +65,7 @@ std::array<int, 3> triple(const YAML::Node& n, const std::string& file, const ch
 // starts at rest) unless vision.initial_px says otherwise; vision.* tunes the rest.
 TrackerConfig load_scene(const std::string& file) {
   TrackerConfig cfg;
-  const sim::Scene scene = sim::load_scene(file);
+  const sim::Scene scene = system::load_scene(file);
   cfg.width = scene.camera.resolution[0];
   cfg.height = scene.camera.resolution[1];
   {

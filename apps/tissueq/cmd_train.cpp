@@ -10,13 +10,14 @@
 
 #include "commands.hpp"
 #include "run_output.hpp"
-#include "sim_session.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/control/lockstep_executor.hpp"
 #include "tissueq/learning/policy_file.hpp"
 #include "tissueq/sim/camera.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
+#include "tissueq/system/sim_session.hpp"
+#include "tuning_options.hpp"
 
 namespace tissueq::cli {
 
@@ -35,7 +36,7 @@ struct TrainOptions {
 constexpr std::uint64_t kChunkCycles = 2000;
 
 int run_train(const TrainOptions& o) {
-  sim::Scene scene = sim::load_scene(o.scene);
+  sim::Scene scene = system::load_scene(o.scene);
   if (o.episodes < 0) throw UsageError("--episodes: must be >= 1");
   if (o.actions < 0) throw UsageError("--actions: must be >= 1");
   if (o.episodes > 0) scene.training.episodes = o.episodes;
@@ -48,8 +49,8 @@ int run_train(const TrainOptions& o) {
   // thread than handed to llvmpipe's workers; before the first OSMesa context.
   if (!o.tuning.full_frames) sim::prefer_inline_rasteriser();
   const auto t0 = std::chrono::steady_clock::now();
-  SimSession session(scene, o.tuning);
-  learning::QLearner learner(learner_config_for(scene, o.seed, o.tuning));
+  system::SimSession session(scene, o.tuning);
+  learning::QLearner learner(system::learner_config(scene, o.seed, o.tuning));
   auto records = std::make_unique<control::Controller::Records>();
   control::Controller ctl(session.arm(), session.mailbox(), learner, session, *records);
   if (!ctl.configure(session.controller_config(true), session.safety_limits()).is_ok()) {

@@ -65,7 +65,7 @@ bool RunReport::fail_safe() const noexcept {
 
 int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool quiet) {
   const control::ControllerSummary& sum = *r.summary;
-  const bool train = r.config->policy.mode == PolicyMode::kTrain;
+  const bool train = r.config->policy.mode == system::PolicyMode::kTrain;
   const double success_error_px = learning::error_norm_of_reward(r.success_reward);
   apps::write_file_atomic(out / "run.csv", decisions_csv(r.rows));
   if (!r.rows.empty()) {

@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "plant_link.hpp"
-#include "run_config.hpp"
 #include "tissueq/control/controller.hpp"
 #include "tissueq/control/realtime_executor.hpp"
 #include "tissueq/hal_can/can_master.hpp"
 #include "tissueq/sim/scene.hpp"
+#include "tissueq/system/run_config.hpp"
 #include "tissueq/vision/vision_loop.hpp"
 
 namespace tissueq::cli {
@@ -25,7 +25,7 @@ inline constexpr int kExitFailSafe = 3;
 inline constexpr int kExitShutdown = 4;
 
 struct RunReport {
-  const RunConfig* config = nullptr;
+  const system::RunConfig* config = nullptr;
   const sim::Scene* scene = nullptr;
   std::string policy_path;
   std::vector<control::DecisionRecord> rows;

@@ -10,7 +10,7 @@
 
 #include "alloc_guard.hpp"
 #include "plant_link.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
 
 namespace hal = tissueq::hal;
 namespace rt = tissueq::rt;
@@ -22,7 +22,7 @@ using tissueq::cli::SimLinkArm;
 namespace {
 
 tissueq::sim::Scene c1() {
-  return tissueq::sim::load_scene(std::string(TISSUEQ_SOURCE_DIR) + "/scenes/c1.yaml");
+  return tissueq::system::load_scene(std::string(TISSUEQ_SOURCE_DIR) + "/scenes/c1.yaml");
 }
 
 std::int64_t now_ns() {

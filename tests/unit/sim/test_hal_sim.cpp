@@ -11,13 +11,13 @@
 #include "tissueq/hal_sim/sim_arm.hpp"
 #include "tissueq/hal_sim/sim_camera.hpp"
 #include "tissueq/sim/desired.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
 
 namespace tissueq::hal_sim {
 namespace {
 
 sim::Scene c1() {
-  return sim::load_scene(std::string(TISSUEQ_SCENES_DIR) + "/c1.yaml");
+  return system::load_scene(std::string(TISSUEQ_SCENES_DIR) + "/c1.yaml");
 }
 
 // Moves grasper 0 by +dx in x at cycle 10 and holds.

@@ -10,7 +10,7 @@
 
 #include "tissueq/sim/camera.hpp"
 #include "tissueq/sim/desired.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
 
 namespace tissueq::sim {
 namespace {
@@ -47,7 +47,7 @@ Blob marker_blob(const Frame& f, Pixel near, int r) {
 }
 
 Scene scene(const char* name) {
-  return load_scene(std::string(TISSUEQ_SCENES_DIR) + "/" + name);
+  return system::load_scene(std::string(TISSUEQ_SCENES_DIR) + "/" + name);
 }
 
 TEST(PinholeCamera, MatchesHandProjection) {

@@ -15,7 +15,7 @@
 
 #include "tissueq/sim/camera.hpp"
 #include "tissueq/sim/desired.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
 
 namespace tissueq::sim {
 namespace {
@@ -25,7 +25,7 @@ constexpr std::uint8_t kSentinel = 0xA5;
 constexpr std::array<std::uint8_t, 3> kBackgroundRgb{31, 26, 26};
 
 Scene scene(const char* name) {
-  return load_scene(std::string(TISSUEQ_SCENES_DIR) + "/" + name);
+  return system::load_scene(std::string(TISSUEQ_SCENES_DIR) + "/" + name);
 }
 
 struct Frame {

@@ -14,9 +14,9 @@ target_compile_definitions(test_track_command PRIVATE TISSUEQ_BIN="$<TARGET_FILE
   TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 add_dependencies(test_track_command tissueq)
 # On frames rendered by the simulated plant (OSMesa) against its true projections.
-if(TARGET tissueq_sim_io)
+if(TARGET tissueq_system)
   tissueq_test(test_vision_rendered SOURCES test_rendered_frames.cpp
-    DEPS tissueq::vision tissueq::sim_io)
+    DEPS tissueq::vision tissueq::system)
   target_compile_definitions(test_vision_rendered PRIVATE
     TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 endif()

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "tissueq/sim/camera.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
 #include "tissueq/sim/tissue.hpp"
 #include "tissueq/vision/ttp_tracker.hpp"
 #include "vision_test_util.hpp"
@@ -68,7 +68,7 @@ struct SceneFigures {
 };
 
 SceneFigures run_scene(const char* name, CentreMethod method, int frames) {
-  const sim::Scene scene = sim::load_scene(std::string(TISSUEQ_SCENES_DIR) + "/" + name);
+  const sim::Scene scene = system::load_scene(std::string(TISSUEQ_SCENES_DIR) + "/" + name);
   sim::Tissue tissue(scene);
   sim::Renderer renderer(scene);
   EXPECT_TRUE(renderer.ok());

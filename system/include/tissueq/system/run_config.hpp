@@ -3,25 +3,24 @@
 // (`can` or `sim`), which camera (`sim`, `v4l2`, `video`, `images`), which
 // policy and mode, and the real-time settings. docs/run.md is the reference.
 //
-// Loading is not real-time (yaml-cpp; allocates, throws). Every error is one
-// line "file:line: field: what" (line 1-based; 0 when the field is missing
-// from the whole file), e.g.
-//   configs/robot-vcan.yaml:14: arm.axes[2].sign: expected 1 or -1, got 2
+// Loading is not real-time (yaml-cpp; allocates, throws). It reads the file
+// with the scene loader's field reader: every error is one line
+// "file:line: field: what" (config_error.hpp), e.g.
+//   configs/robot-vcan.yaml:14: arm.axes[2].sign: expected -1..1, got 2
 // Relative paths (scene, camera path, policy file) are taken relative to the
 // folder of the configuration file, so a config works from any directory.
 #include <array>
 #include <cstdint>
 #include <optional>
-#include <stdexcept>
 #include <string>
 
 #include "tissueq/hal_can/axis_config.hpp"
+#include "tissueq/system/config_error.hpp"
+#include "tissueq/system/defaults.hpp"
 
-namespace tissueq::cli {
+namespace tissueq::system {
 
-struct RunConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using RunConfigError = ConfigError;
 
 enum class ArmBackend : std::uint8_t { kSim, kCan };
 enum class CameraBackend : std::uint8_t { kSim, kV4l2, kVideo, kImages };
@@ -43,7 +42,7 @@ struct CameraSection {
   double fps = 30.0;   // sim/video/images: frames per second delivered (wall time)
   // No fresh observation this long after the controller asked: safe stop.
   // Default 1 s, as `tissueq train/test`; the qemu VM needs far more (docs/run.md).
-  double observation_timeout_s = 1.0;
+  double observation_timeout_s = defaults::kObservationTimeoutS;
   // Where the TTPs are in the first frame (a surgeon's clicks). Optional with
   // camera sim (then the rendered rest configuration's true pixels).
   std::optional<std::array<std::array<double, 2>, 2>> initial_ttp_px;
@@ -68,9 +67,9 @@ struct RealtimeSection {
 };
 
 struct TrackerSection {
-  // Defaults: the values `tissueq train`/`test` use (sim_session.cpp).
-  double min_area_fraction = 0.45;
-  double min_fill_fraction = 0.5;
+  // Defaults: the values `tissueq train`/`test` use (defaults.hpp).
+  double min_area_fraction = defaults::kMinAreaFraction;
+  double min_fill_fraction = defaults::kMinFillFraction;
 };
 
 struct RunConfig {
@@ -89,4 +88,4 @@ RunConfig load_run_config(const std::string& path);
 // relative paths. Throws RunConfigError.
 RunConfig parse_run_config(const std::string& yaml_text, const std::string& source);
 
-}  // namespace tissueq::cli
+}  // namespace tissueq::system

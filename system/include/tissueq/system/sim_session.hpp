@@ -14,7 +14,6 @@
 // frames (docs/simulation.md, "Region-of-interest rendering").
 // Not real-time itself (rendering allocates nothing per frame but OSMesa and
 // OpenCV are not bounded); the controller's cycle it serves is.
-#include <CLI/CLI.hpp>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -23,38 +22,16 @@
 #include "tissueq/hal_sim/sim_arm.hpp"
 #include "tissueq/hal_sim/sim_camera.hpp"
 #include "tissueq/hal_sim/sim_plant.hpp"
-#include "tissueq/learning/q_learner.hpp"
 #include "tissueq/rt/clock.hpp"
 #include "tissueq/rt/mailbox.hpp"
 #include "tissueq/sim/scene.hpp"
+#include "tissueq/system/scene_setup.hpp"
 #include "tissueq/vision/ttp_tracker.hpp"
 
-namespace tissueq::cli {
+namespace tissueq::system {
 
 // A frame the tracker saw, for people: called after each tracked frame.
 using FrameSink = std::function<void(const hal::FrameBuffer& frame, const rt::Observation& obs)>;
-
-// Overrides of the closed loop's tuning for experiments (0: the default).
-// Every default is documented in docs/reproduction.md with the measurement
-// that chose it; these options exist so that each row there is one command.
-struct SessionTuning {
-  double error_scale_px = 0.0;     // learner's feature scale
-  double lr_gain = 0.0;            // learning-rate gain
-  double lr_k = 0.0;               // learning-rate K of K / (K + n)
-  double max_stretch_m = 0.0;      // safety stretch cap
-  int normalized_step = -1;        // -1: default (on), 0 off, 1 on
-  double min_area_fraction = 0.0;  // tracker: least visible fraction of a TTP
-  double min_fill_ratio = 0.0;     // tracker: least roundness of a TTP blob
-  int retreat = -1;                // undo a move that hid a TTP: -1 default (off), 0 off, 1 on
-  int stop_prior = -1;   // w_17 starts at success_reward / (1 - gamma): -1 default (on), 0 off
-  int action_mask = -1;  // offer only the moves safety leaves whole: -1 default (on), 0 off, 1 on
-  // Render whole frames even when no frame sink looks at them (by default only
-  // the tracker's search windows are rendered then; same results, faster).
-  bool full_frames = false;
-};
-
-// Adds --error-scale, --lr-gain, --max-stretch-mm to a command.
-void add_tuning_options(CLI::App* sub, SessionTuning& t);
 
 class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime {
  public:
@@ -76,14 +53,16 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   const sim::Scene& scene() const noexcept { return scene_; }
   const hal_sim::SimPlant& plant() const noexcept { return plant_; }
   const hal_sim::SimCamera& camera() const noexcept { return camera_; }
-  const std::array<sim::Pixel, rt::kTtps>& idps() const noexcept { return idps_; }
+  const std::array<sim::Pixel, rt::kTtps>& idps() const noexcept { return geo_.idps; }
+  const SceneGeometry& geometry() const noexcept { return geo_; }
   std::uint64_t frames() const noexcept { return frames_; }
   std::uint64_t tracker_errors() const noexcept { return tracker_errors_; }
   // Frames rendered as regions (the rest were whole).
   std::uint64_t region_frames() const noexcept { return region_frames_; }
-  std::array<hal::Vec2, rt::kGraspers> home() const noexcept;
+  std::array<hal::Vec2, rt::kGraspers> home() const noexcept { return geo_.rest; }
 
-  // The controller's configuration and safety limits for this scene.
+  // The controller's configuration and safety limits for this scene at the
+  // plant's step (scene_setup.hpp, with this session's tuning).
   control::ControllerConfig controller_config(bool train) const;
   control::SafetyLimits safety_limits() const;
 
@@ -96,8 +75,7 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   hal_sim::SimCamera camera_;
   std::unique_ptr<vision::TtpTracker> tracker_;  // made once the TTPs are seen
   rt::LatestMailbox<rt::Observation> mailbox_;
-  std::array<sim::Pixel, rt::kTtps> idps_{};
-  std::array<rt::Pixel, rt::kTtps> initial_ttp_px_{};
+  SceneGeometry geo_;
   std::vector<std::uint8_t> pixels_;
   hal::FrameBuffer frame_;
   FrameSink sink_;
@@ -107,8 +85,4 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   std::uint64_t region_frames_ = 0;
 };
 
-// The learner's configuration for a scene's training section and a seed.
-learning::LearnerConfig learner_config_for(const sim::Scene& scene, std::uint64_t seed,
-                                           const SessionTuning& tuning = {});
-
-}  // namespace tissueq::cli
+}  // namespace tissueq::system

@@ -4,14 +4,14 @@
 
 #include <string>
 
-#include "run_config.hpp"
+#include "tissueq/system/run_config.hpp"
 
-using tissueq::cli::ArmBackend;
-using tissueq::cli::CameraBackend;
-using tissueq::cli::load_run_config;
-using tissueq::cli::parse_run_config;
-using tissueq::cli::PolicyMode;
-using tissueq::cli::RunConfigError;
+using tissueq::system::ArmBackend;
+using tissueq::system::CameraBackend;
+using tissueq::system::load_run_config;
+using tissueq::system::parse_run_config;
+using tissueq::system::PolicyMode;
+using tissueq::system::RunConfigError;
 
 namespace {
 

@@ -1,14 +1,20 @@
-// Range and cross-field checks of a scene (see scene_io.hpp).
+// Range and cross-field checks of a scene (see scene_loader.hpp).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
-#include "tissueq/sim/scene_io.hpp"
 #include "tissueq/sim/tissue.hpp"
+#include "tissueq/system/scene_loader.hpp"
 
-namespace tissueq::sim {
+namespace tissueq::system {
 
 namespace {
+
+using sim::CameraSpec;
+using sim::Scene;
+using sim::StabilityReport;
+using sim::TissueSpec;
+using sim::WorkspaceSpec;
 
 class Checker {
  public:
@@ -129,12 +135,12 @@ void Checker::run() const {
         fail("targets[" + std::to_string(i) + "].node",
              "same node as graspers[" + std::to_string(g) + "]");
 
-  const StabilityReport st = check_stability(t, s_.graspers);
+  const StabilityReport st = sim::check_stability(t, s_.graspers);
   if (!st.ok)
     fail("tissue.stiffness_n_per_m",
          "unstable: substep h = " + num(st.substep_s) +
-             " s gives h*omega_max = " + num(st.h_omega) + " (max " + num(kMaxDtOmega) +
-             ") and h*damping = " + num(st.h_damping) + " (max " + num(kMaxDtDamping) +
+             " s gives h*omega_max = " + num(st.h_omega) + " (max " + num(sim::kMaxDtOmega) +
+             ") and h*damping = " + num(st.h_damping) + " (max " + num(sim::kMaxDtDamping) +
              "); lower the stiffness or raise tissue.substeps");
 
   const WorkspaceSpec& w = s_.workspace;
@@ -204,8 +210,8 @@ void Checker::run() const {
 
 }  // namespace
 
-void validate_scene(const Scene& scene, const FieldLines& lines) {
+void validate_scene(const sim::Scene& scene, const FieldLines& lines) {
   Checker(scene, lines).run();
 }
 
-}  // namespace tissueq::sim
+}  // namespace tissueq::system

@@ -1,4 +1,5 @@
-// Scene files: the contract's example loads, and every error names file, line, field.
+// Scene files (system::load_scene): the contract's example loads, and every
+// error names file, line, field (the run-config loader's reader and wordings).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,10 +7,14 @@
 #include <regex>
 #include <string>
 
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
 
-namespace tissueq::sim {
+namespace tissueq::system {
 namespace {
+
+using sim::default_scene;
+using sim::Scene;
+using sim::shaft_azimuth_deg;
 
 const char* kExample = R"(name: c1
 tissue:
@@ -59,7 +64,7 @@ void expect_error(const std::string& text, int line, const std::string& field,
   }
 }
 
-TEST(SceneIo, ParsesTheDesignExample) {
+TEST(SceneLoader, ParsesTheDesignExample) {
   const Scene s = parse_scene(kExample, "t.yaml");
   EXPECT_EQ(s.name, "c1");
   EXPECT_EQ(s.tissue.nodes, (std::array<int, 3>{25, 25, 1}));
@@ -78,7 +83,7 @@ TEST(SceneIo, ParsesTheDesignExample) {
   EXPECT_DOUBLE_EQ(s.workspace.max_m[0], 0.092);
 }
 
-TEST(SceneIo, InstrumentShaftDirection) {
+TEST(SceneLoader, InstrumentShaftDirection) {
   // Absent: unset (NaN), resolved per grasper to C1's layout (-x, +x), 0.5 rad lean.
   const Scene a = parse_scene(kExample, "t.yaml");
   EXPECT_TRUE(std::isnan(a.graspers[0].shaft_azimuth_deg));
@@ -102,7 +107,7 @@ TEST(SceneIo, InstrumentShaftDirection) {
                "graspers[0].shaft", "unknown field");
 }
 
-TEST(SceneIo, PixelsInsteadOfOffsets) {
+TEST(SceneLoader, PixelsInsteadOfOffsets) {
   const Scene s = parse_scene(edit("from_grasper_offsets_m: [[0.006, -0.004], [-0.005, 0.006]]",
                                    "pixels: [[300, 200], [340, 260]]"),
                               "t.yaml");
@@ -110,7 +115,7 @@ TEST(SceneIo, PixelsInsteadOfOffsets) {
   EXPECT_DOUBLE_EQ(s.desired.pixels[1][0], 340);
 }
 
-TEST(SceneIo, TypeAndShapeErrors) {
+TEST(SceneLoader, TypeAndShapeErrors) {
   expect_error(edit("spacing_m: 0.004", "spacing_m: four"), 4, "tissue.spacing_m",
                "expected a finite number");
   expect_error(edit("nodes: [25, 25, 1]", "nodes: [25, 25]"), 3, "tissue.nodes", "list of 3");
@@ -122,12 +127,12 @@ TEST(SceneIo, TypeAndShapeErrors) {
                "list of 2");
   expect_error(edit("resolution: [640, 480]", "resolution: 640"), 22, "camera.resolution",
                "list of 2");
-  expect_error(edit("name: c1", "name: [c1]"), 1, "name", "expected a string");
+  expect_error(edit("name: c1", "name: [c1]"), 1, "name", "expected a non-empty string");
   expect_error(edit("camera:", "camera: 3\ncamera2:"), 17, "camera", "expected a mapping");
   expect_error("name: x\ntissue: {nodes: [3, 3\n", 3, "(yaml)", "");
 }
 
-TEST(SceneIo, RangeErrors) {
+TEST(SceneLoader, RangeErrors) {
   expect_error(edit("spacing_m: 0.004", "spacing_m: -0.004"), 4, "tissue.spacing_m", "(0, 0.05] m");
   expect_error(edit("node_mass_kg: 0.001", "node_mass_kg: 0"), 5, "tissue.node_mass_kg",
                "must be in");
@@ -145,7 +150,7 @@ TEST(SceneIo, RangeErrors) {
   expect_error(edit("step_m: 0.001", "step_m: 0"), 23, "actions.step_m", "must be in");
 }
 
-TEST(SceneIo, NodeErrors) {
+TEST(SceneLoader, NodeErrors) {
   expect_error(edit("node: [16, 12]", "node: [30, 12]"), 11, "graspers[1].node",
                "outside the 25 x 25 grid");
   expect_error(edit("node: [16, 12]", "node: [24, 12]"), 11, "graspers[1].node",
@@ -159,7 +164,7 @@ TEST(SceneIo, NodeErrors) {
                "same node as graspers[1]");
 }
 
-TEST(SceneIo, DesiredErrors) {
+TEST(SceneLoader, DesiredErrors) {
   expect_error(edit("desired:\n", "desired:\n  pixels: [[1, 2], [3, 4]]\n"), 16, "desired",
                "exactly one of");
   expect_error(edit("[[0.006, -0.004], [-0.005, 0.006]]", "[[0.006, -0.004], [-0.09, 0.006]]"), 16,
@@ -171,7 +176,7 @@ TEST(SceneIo, DesiredErrors) {
                "desired.from_grasper_offsets_m", "two [x, y] pairs");
 }
 
-TEST(SceneIo, CameraErrors) {
+TEST(SceneLoader, CameraErrors) {
   expect_error(edit("position_m: [0.048, -0.06, 0.16]", "position_m: [0.048, -0.06, 0.002]"), 18,
                "camera.position_m", "above the tissue");
   expect_error(edit("position_m: [0.048, -0.06, 0.16]", "position_m: [0.048, -0.06, -0.1]"), 18,
@@ -185,7 +190,7 @@ TEST(SceneIo, CameraErrors) {
                "camera.up", "parallel");
 }
 
-TEST(SceneIo, StabilityAndWorkspaceErrors) {
+TEST(SceneLoader, StabilityAndWorkspaceErrors) {
   expect_error(edit("stiffness_n_per_m: 40", "stiffness_n_per_m: 400"), 6,
                "tissue.stiffness_n_per_m", "unstable");
   EXPECT_NO_THROW(parse_scene(edit("fixed: lateral", "fixed: lateral\n  substeps: 4")
@@ -200,16 +205,16 @@ TEST(SceneIo, StabilityAndWorkspaceErrors) {
       "graspers[0].node", "outside the workspace");
 }
 
-TEST(SceneIo, MissingFile) {
+TEST(SceneLoader, MissingFile) {
   try {
     load_scene("/nonexistent/x.yaml");
     FAIL();
   } catch (const SceneError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/x.yaml:0: (file): cannot open");
+    EXPECT_STREQ(e.what(), "/nonexistent/x.yaml:0: (file): cannot be read");
   }
 }
 
-TEST(SceneIo, CodeBuiltSceneErrorsNameTheScene) {
+TEST(SceneLoader, CodeBuiltSceneErrorsNameTheScene) {
   Scene s = default_scene();
   s.graspers[0].node = {40, 3};
   try {
@@ -221,4 +226,4 @@ TEST(SceneIo, CodeBuiltSceneErrorsNameTheScene) {
 }
 
 }  // namespace
-}  // namespace tissueq::sim
+}  // namespace tissueq::system

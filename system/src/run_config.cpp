@@ -1,19 +1,13 @@
-// Run configuration YAML -> RunConfig, with one-line errors naming file, line
-// and field (the same style as the scene files, sim/src/scene_io.cpp).
-#include "run_config.hpp"
+// Run configuration YAML -> RunConfig on the shared field reader (the scene
+// loader's, yaml_reader.hpp): one-line errors naming file, line and field.
+#include "tissueq/system/run_config.hpp"
 
-#include <yaml-cpp/yaml.h>
-
-#include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <initializer_list>
 #include <limits>
-#include <sstream>
 
 #include "tissueq/firmware_if/bus_load.hpp"
+#include "yaml_reader.hpp"
 
-namespace tissueq::cli {
+namespace tissueq::system {
 
 const char* to_string(ArmBackend b) noexcept {
   return b == ArmBackend::kCan ? "can" : "sim";
@@ -37,81 +31,11 @@ const char* to_string(PolicyMode m) noexcept {
 
 namespace {
 
-class Parser {
+using detail::YamlReader;
+
+class Parser : public YamlReader {
  public:
-  explicit Parser(std::string source) : source_(std::move(source)) {
-    base_ = std::filesystem::path(source_).parent_path();
-  }
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& field,
-                         const std::string& what) const {
-    const int line = at.IsDefined() ? at.Mark().line + 1 : 0;
-    throw RunConfigError(source_ + ":" + std::to_string(line) + ": " + field + ": " + what);
-  }
-
-  YAML::Node child(const YAML::Node& parent, const char* key, const std::string& field,
-                   bool required) const {
-    if (!parent.IsMap()) fail(parent, field, "expected a mapping");
-    YAML::Node n = parent[key];
-    if (!n.IsDefined() || n.IsNull()) {
-      if (required) fail(parent, field, "missing");
-      return YAML::Node(YAML::NodeType::Undefined);
-    }
-    return n;
-  }
-
-  void only_keys(const YAML::Node& map, const std::string& field,
-                 std::initializer_list<const char*> keys) const {
-    if (!map.IsMap()) fail(map, field.empty() ? "(top level)" : field, "expected a mapping");
-    for (const auto& kv : map) {
-      const auto name = kv.first.as<std::string>();
-      bool known = false;
-      for (const char* k : keys) known = known || name == k;
-      if (!known) fail(kv.first, field.empty() ? name : field + "." + name, "unknown field");
-    }
-  }
-
-  double number(const YAML::Node& n, const std::string& field) const {
-    double v = 0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v))
-      fail(n, field, "expected a finite number, got '" + (n.IsScalar() ? n.Scalar() : "") + "'");
-    return v;
-  }
-
-  // An integer in [lo, hi].
-  std::int64_t integer(const YAML::Node& n, const std::string& field, std::int64_t lo,
-                       std::int64_t hi) const {
-    const double v = number(n, field);
-    if (v != std::floor(v)) fail(n, field, "expected an integer, got '" + n.Scalar() + "'");
-    if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
-      fail(n, field,
-           "expected " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + n.Scalar());
-    return static_cast<std::int64_t>(v);
-  }
-
-  bool boolean(const YAML::Node& n, const std::string& field) const {
-    bool b = false;
-    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, b))
-      fail(n, field, "expected true or false, got '" + (n.IsScalar() ? n.Scalar() : "") + "'");
-    return b;
-  }
-
-  std::string text(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar() || n.Scalar().empty()) fail(n, field, "expected a non-empty string");
-    return n.Scalar();
-  }
-
-  // A path relative to the configuration's folder.
-  std::string path(const YAML::Node& n, const std::string& field) const {
-    const std::filesystem::path p(text(n, field));
-    return (p.is_absolute() || base_.empty() ? p : base_ / p).lexically_normal().string();
-  }
-
-  template <typename F>
-  void opt(const YAML::Node& parent, const char* key, const std::string& field, F&& set) const {
-    const YAML::Node n = child(parent, key, field, false);
-    if (n.IsDefined()) set(n, field);
-  }
+  using YamlReader::YamlReader;
 
   RunConfig parse(const YAML::Node& root);
 
@@ -123,8 +47,10 @@ class Parser {
   void parse_realtime(const YAML::Node& n, RealtimeSection& r);
   void parse_tracker(const YAML::Node& n, TrackerSection& t);
 
-  std::string source_;
-  std::filesystem::path base_;
+  template <typename F>
+  void opt(const YAML::Node& parent, const char* key, const std::string& field, F&& set) const {
+    with(parent, key, field, std::forward<F>(set));
+  }
 };
 
 constexpr std::int64_t kU32 = std::numeric_limits<std::uint32_t>::max();
@@ -336,7 +262,7 @@ void Parser::parse_tracker(const YAML::Node& n, TrackerSection& t) {
 RunConfig Parser::parse(const YAML::Node& root) {
   only_keys(root, "", {"scene", "arm", "camera", "policy", "realtime", "tracker"});
   RunConfig c;
-  c.source = source_;
+  c.source = source();
   c.scene = path(child(root, "scene", "scene", true), "scene");
   parse_arm(child(root, "arm", "arm", true), c.arm);
   parse_camera(child(root, "camera", "camera", true), c.camera);
@@ -360,25 +286,12 @@ RunConfig Parser::parse(const YAML::Node& root) {
 }  // namespace
 
 RunConfig parse_run_config(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw RunConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": (yaml): " + e.msg);
-  }
-  try {
-    return Parser(source).parse(root);
-  } catch (const YAML::Exception& e) {
-    throw RunConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": (yaml): " + e.msg);
-  }
+  return detail::parse_yaml(yaml_text, source,
+                            [&](const YAML::Node& root) { return Parser(source).parse(root); });
 }
 
 RunConfig load_run_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw RunConfigError(path + ":0: (file): cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_run_config(s.str(), path);
+  return parse_run_config(detail::read_text_file(path), path);
 }
 
-}  // namespace tissueq::cli
+}  // namespace tissueq::system

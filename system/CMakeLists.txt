@@ -1,0 +1,20 @@
+# tissueq::system — bring-up: the one YAML field reader and the loaders on it
+# (scene files -> sim::Scene, run configurations), the method's tuned defaults
+# (defaults.hpp, with their provenance), the scene-to-controller derivation,
+# the lockstep session on the simulated plant. Not core: it allocates and
+# throws at bring-up and turns every error into one line naming file, line and
+# field; nothing here runs inside the cycle. What a user's own robot program
+# links (docs/architecture.md).
+find_package(yaml-cpp REQUIRED)
+
+tissueq_library(system
+  SOURCES
+    src/yaml_reader.cpp
+    src/scene_loader.cpp
+    src/scene_validate.cpp
+    src/run_config.cpp
+    src/scene_setup.cpp
+    src/sim_session.cpp
+  DEPS tissueq::control tissueq::vision tissueq::hal_sim tissueq::hal_can tissueq::firmware_if
+       tissueq::sim tissueq::learning tissueq::learning_io
+  PRIVATE_DEPS yaml-cpp)

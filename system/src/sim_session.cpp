@@ -1,0 +1,100 @@
+#include "tissueq/system/sim_session.hpp"
+
+#include <stdexcept>
+
+namespace tissueq::system {
+
+namespace {
+
+// The pixels the tracker's next track() reads: its search rects grown by the
+// blur's reach (cv::GaussianBlur on a sub-matrix reads the parent image up to
+// kernel / 2 outside the rect), plus one pixel of margin (the renderer clips
+// them to the image). 0 (render the whole frame) while the tracker searches
+// the whole frame anyway (no tracks yet, after a reset, or kFullFrame mode).
+int render_regions(const vision::TtpTracker& tracker, int width, int height,
+                   std::array<sim::PixelRect, sim::kMaxRenderRegions>& out) noexcept {
+  std::array<vision::SearchRect, 2> rects{};
+  const int n = tracker.plan_search(rects);
+  const int grow = tracker.config().blur_kernel / 2 + 1;
+  static_assert(sim::kMaxRenderRegions >= 2, "the tracker searches up to two rects");
+  for (int k = 0; k < n; ++k) {
+    const vision::SearchRect& r = rects[static_cast<std::size_t>(k)];
+    if (r.x - grow <= 0 && r.y - grow <= 0 && r.x + r.width + grow >= width &&
+        r.y + r.height + grow >= height)
+      return 0;
+    out[static_cast<std::size_t>(k)] = {r.x - grow, r.y - grow, r.width + 2 * grow,
+                                        r.height + 2 * grow};
+  }
+  return n;
+}
+
+}  // namespace
+
+SimSession::SimSession(const sim::Scene& scene, const SessionTuning& tuning)
+    : scene_(scene),
+      tuning_(tuning),
+      plant_(scene_),
+      arm_(plant_, clock_),
+      camera_(plant_, clock_) {
+  if (!camera_.renderer().ok()) {
+    throw std::runtime_error(scene_.source + ": cannot create the OSMesa off-screen context");
+  }
+  geo_ = scene_geometry(scene_);
+  plant_.reset();
+  tracker_ = std::make_unique<vision::TtpTracker>(tracker_config(geo_.initial_ttp_px, tuning_));
+  const int w = camera_.width();
+  const int h = camera_.height();
+  if (!tracker_->configure(w, h).is_ok()) {
+    throw std::runtime_error(scene_.source + ": tracker: " + tracker_->last_error());
+  }
+  pixels_.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3U, 0);
+  frame_.data = pixels_.data();
+  frame_.width = w;
+  frame_.height = h;
+  frame_.capacity = pixels_.size();
+  if (!arm_.enable().is_ok())
+    throw std::runtime_error(scene_.source + ": sim arm refused to enable");
+}
+
+rt::Status SimSession::begin_episode(int, control::GrasperTargets& start) noexcept {
+  plant_.reset();
+  tracker_->reset();
+  start = home();
+  pending_ = false;
+  return rt::Status::ok();
+}
+
+void SimSession::request_observation(std::int64_t) noexcept {
+  pending_ = true;
+}
+
+rt::Status SimSession::advance(std::int64_t dt_ns) noexcept {
+  if (pending_) {
+    pending_ = false;
+    hal::FrameInfo info;
+    rt::Observation obs;
+    std::array<sim::PixelRect, sim::kMaxRenderRegions> regions{};
+    const int n = sink_ || tuning_.full_frames
+                      ? 0
+                      : render_regions(*tracker_, frame_.width, frame_.height, regions);
+    if (camera_.grab_regions(frame_, info, regions, n).is_ok()) {
+      ++frames_;
+      if (n > 0) ++region_frames_;
+      if (!tracker_->track(frame_, info, obs).is_ok()) ++tracker_errors_;
+      mailbox_.publish(obs);
+      if (sink_) sink_(frame_, obs);
+    }
+    // A failed grab publishes nothing: the controller's watchdog sees it.
+  }
+  return plant_.advance(dt_ns);
+}
+
+control::ControllerConfig SimSession::controller_config(bool train) const {
+  return system::controller_config(scene_, geo_, train, plant_.step_ns(), tuning_);
+}
+
+control::SafetyLimits SimSession::safety_limits() const {
+  return system::safety_limits(scene_, geo_, controller_config(true).shaper, tuning_);
+}
+
+}  // namespace tissueq::system
