@@ -20,10 +20,11 @@ target_include_directories(tissueq_plot SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(tissueq_plot PUBLIC tissueq::appkit ${OpenCV_LIBS})
 tissueq_warnings(tissueq_plot)
 
-# `tissueq run`'s configuration loader and the cross-thread sim plant, in a
-# library so that the unit tests link them (tests/unit/apps).
+# `tissueq run`'s configuration loader, in a library so that the unit tests
+# link it (tests/unit/apps). The cross-thread sim plant is hal_sim's
+# (PlantThread, PlantCamera).
 find_package(yaml-cpp REQUIRED)
-add_library(tissueq_run STATIC tissueq/run_config.cpp tissueq/plant_link.cpp)
+add_library(tissueq_run STATIC tissueq/run_config.cpp)
 add_library(tissueq::run ALIAS tissueq_run)
 target_include_directories(tissueq_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
 target_link_libraries(tissueq_run PUBLIC tissueq::hal_can tissueq::hal_sim tissueq::control

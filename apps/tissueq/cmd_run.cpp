@@ -20,7 +20,6 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "plant_link.hpp"
 #include "run_config.hpp"
 #include "run_hooks.hpp"
 #include "run_output.hpp"
@@ -30,10 +29,15 @@
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/control/realtime_executor.hpp"
 #include "tissueq/firmware_if/bus_load.hpp"
+#include "tissueq/hal/arm_state_tap.hpp"
 #include "tissueq/hal/video/image_sequence_camera.hpp"
+#include "tissueq/hal/video/paced_camera.hpp"
 #include "tissueq/hal/video/video_capture_camera.hpp"
 #include "tissueq/hal_can/can_arm.hpp"
 #include "tissueq/hal_can/can_log_writer.hpp"
+#include "tissueq/hal_sim/plant_camera.hpp"
+#include "tissueq/hal_sim/plant_thread.hpp"
+#include "tissueq/hal_sim/sim_arm.hpp"
 #include "tissueq/learning/policy_file.hpp"
 #include "tissueq/sim/scene_io.hpp"
 #include "tissueq/vision/vision_loop.hpp"
@@ -71,14 +75,20 @@ void install_stop_handler() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
-std::unique_ptr<hal::Camera> open_camera(const RunConfig& cfg, PlantThread* plant) {
+std::unique_ptr<hal::Camera> open_camera(const RunConfig& cfg, hal_sim::PlantThread* plant) {
   const CameraSection& c = cfg.camera;
-  if (c.backend == CameraBackend::kSim) return std::make_unique<PlantCamera>(*plant, c.fps);
+  if (c.backend == CameraBackend::kSim) {
+    auto cam = std::make_unique<hal_sim::PlantCamera>(*plant, c.fps);
+    if (!cam->ok())
+      throw std::runtime_error(plant->scene().source +
+                               ": camera sim: cannot create the OSMesa off-screen context");
+    return cam;
+  }
   if (c.backend == CameraBackend::kImages) {
     auto cam = std::make_unique<hal::video::ImageSequenceCamera>();
     if (!cam->open(c.source, c.fps).is_ok())
       throw std::runtime_error(cfg.source + ": camera.path: " + cam->last_error());
-    return std::make_unique<PacedCamera>(std::move(cam), c.fps);
+    return std::make_unique<hal::video::PacedCamera>(std::move(cam), c.fps);
   }
   auto cam = std::make_unique<hal::video::VideoCaptureCamera>();
   if (!cam->open(c.source).is_ok())
@@ -86,7 +96,7 @@ std::unique_ptr<hal::Camera> open_camera(const RunConfig& cfg, PlantThread* plan
                              (c.backend == CameraBackend::kV4l2 ? "device: " : "path: ") +
                              c.source + ": cannot be opened");
   if (c.backend == CameraBackend::kVideo)
-    return std::make_unique<PacedCamera>(std::move(cam), c.fps);
+    return std::make_unique<hal::video::PacedCamera>(std::move(cam), c.fps);
   return cam;  // a device: frames come at its own rate, stamped on CLOCK_MONOTONIC
 }
 
@@ -148,10 +158,10 @@ int run_run(const RunOptions& o) {
   if (!train) learner.set_weights(policy.weights);
 
   // Plant thread (arm sim or camera sim), arm, camera, tracker.
-  std::unique_ptr<PlantThread> plant;
+  std::unique_ptr<hal_sim::PlantThread> plant;
   if (!can || cfg.camera.backend == CameraBackend::kSim)
-    plant = std::make_unique<PlantThread>(
-        scene, can ? GrasperSource::kArmState : GrasperSource::kCommands);
+    plant = std::make_unique<hal_sim::PlantThread>(
+        scene, can ? hal_sim::GrasperSource::kArmState : hal_sim::GrasperSource::kCommands);
   std::unique_ptr<hal::Camera> camera = open_camera(cfg, plant.get());
   if (!train && policy.training.image_width != 0 &&
       (policy.training.image_width != camera->width() ||
@@ -187,8 +197,9 @@ int run_run(const RunOptions& o) {
   std::unique_ptr<hal_can::CanArm> can_arm;
   std::unique_ptr<hal_can::FrameLog> frame_log;  // 256 KiB: on the heap
   std::unique_ptr<hal_can::CanLogWriter> log_writer;
-  std::unique_ptr<SimLinkArm> sim_arm;
-  std::unique_ptr<ArmStateTap> tap;
+  std::unique_ptr<hal_sim::ThreadedPlantPort> sim_port;
+  std::unique_ptr<hal_sim::SimArm> sim_arm;
+  std::unique_ptr<hal::ArmStateTap> tap;
   hal::Arm* arm = nullptr;
   if (can) {
     can_arm = std::make_unique<hal_can::CanArm>();
@@ -201,10 +212,11 @@ int run_run(const RunOptions& o) {
       log_writer->start();
       can_arm->set_frame_log(frame_log.get());
     }
-    tap = std::make_unique<ArmStateTap>(*can_arm, plant ? &plant->arm_states() : nullptr);
+    tap = std::make_unique<hal::ArmStateTap>(*can_arm, plant ? &plant->arm_states() : nullptr);
     arm = tap.get();
   } else {
-    sim_arm = std::make_unique<SimLinkArm>(*plant);
+    sim_port = std::make_unique<hal_sim::ThreadedPlantPort>(*plant);
+    sim_arm = std::make_unique<hal_sim::SimArm>(*sim_port);
     arm = sim_arm.get();
   }
   RunHooks hooks(can ? nullptr : plant.get(), tap.get(), limits);

@@ -14,14 +14,16 @@
 #include <array>
 #include <cmath>
 
-#include "plant_link.hpp"
 #include "tissueq/control/controller.hpp"
+#include "tissueq/hal/arm_state_tap.hpp"
+#include "tissueq/hal_sim/plant_thread.hpp"
 
 namespace tissueq::cli {
 
 class RunHooks final : public control::EpisodeHooks {
  public:
-  RunHooks(PlantThread* plant, const ArmStateTap* tap, const control::SafetyLimits& limits) noexcept
+  RunHooks(hal_sim::PlantThread* plant, const hal::ArmStateTap* tap,
+           const control::SafetyLimits& limits) noexcept
       : plant_(plant), tap_(tap), limits_(limits) {}
 
   rt::Status begin_episode(int, control::GrasperTargets& start) noexcept override {
@@ -43,8 +45,8 @@ class RunHooks final : public control::EpisodeHooks {
   void request_observation(std::int64_t) noexcept override {}
 
  private:
-  PlantThread* plant_;
-  const ArmStateTap* tap_;
+  hal_sim::PlantThread* plant_;
+  const hal::ArmStateTap* tap_;
   control::SafetyLimits limits_;
 };
 

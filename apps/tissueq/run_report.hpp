@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "plant_link.hpp"
 #include "run_config.hpp"
 #include "tissueq/control/controller.hpp"
 #include "tissueq/control/realtime_executor.hpp"
 #include "tissueq/hal_can/can_master.hpp"
+#include "tissueq/hal_sim/plant_thread.hpp"
 #include "tissueq/sim/scene.hpp"
 #include "tissueq/vision/vision_loop.hpp"
 
@@ -35,7 +35,7 @@ struct RunReport {
   const control::ControllerSummary* summary = nullptr;
   const control::SafetyCounters* safety = nullptr;
   vision::VisionStats vision;
-  PlantStats plant;
+  hal_sim::PlantStats plant;
   bool has_plant = false;
   const hal_can::CanMaster* can = nullptr;  // arm can
   double success_reward = 0.0;

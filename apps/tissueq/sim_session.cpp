@@ -89,7 +89,8 @@ SimSession::SimSession(const sim::Scene& scene, const SessionTuning& tuning)
     : scene_(scene),
       tuning_(tuning),
       plant_(scene_),
-      arm_(plant_, clock_),
+      port_(plant_, clock_),
+      arm_(port_),
       camera_(plant_, clock_) {
   if (!camera_.renderer().ok()) {
     throw std::runtime_error(scene_.source + ": cannot create the OSMesa off-screen context");

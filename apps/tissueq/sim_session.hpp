@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "tissueq/control/controller.hpp"
+#include "tissueq/hal_sim/plant_port.hpp"
 #include "tissueq/hal_sim/sim_arm.hpp"
 #include "tissueq/hal_sim/sim_camera.hpp"
 #include "tissueq/hal_sim/sim_plant.hpp"
@@ -92,6 +93,7 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   SessionTuning tuning_;
   rt::SimClock clock_;
   hal_sim::SimPlant plant_;
+  hal_sim::DirectPlantPort port_;
   hal_sim::SimArm arm_;
   hal_sim::SimCamera camera_;
   std::unique_ptr<vision::TtpTracker> tracker_;  // made once the TTPs are seen

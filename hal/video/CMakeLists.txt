@@ -4,5 +4,6 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 tissueq_library(hal_video
   SOURCES src/video_capture_camera.cpp src/image_sequence_camera.cpp src/open_video_source.cpp
+    src/paced_camera.cpp
   DEPS tissueq::hal
   PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)

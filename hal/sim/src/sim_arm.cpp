@@ -6,6 +6,7 @@ namespace tissueq::hal_sim {
 
 rt::Status SimArm::enable() noexcept {
   enabled_ = true;
+  quick_stopped_ = false;
   return rt::Status::ok();
 }
 
@@ -15,34 +16,44 @@ rt::Status SimArm::disable() noexcept {
 }
 
 rt::Status SimArm::quick_stop() noexcept {
+  quick_stopped_ = true;
   return rt::Status::ok();
 }
 
 rt::Status SimArm::read(hal::ArmState& out) noexcept {
-  out.position_m = plant_.tissue().grasper_positions();
-  out.stamp_ns = clock_.now_ns();
-  const bool fault = plant_.failed();
+  PlantSample s;
+  const bool fresh = port_.sample(s);
+  if (fresh) {
+    last_ = s;
+    have_sample_ = true;
+  }
+  if (!have_sample_) return rt::Status::error(rt::Reason::kNotEnabled);
+  out.position_m = last_.grasper_m;
+  out.stamp_ns = last_.stamp_ns;
   for (auto& a : out.axes) {
-    a.enabled = enabled_ && !fault;
-    a.fault = fault;
+    a.enabled = enabled_ && !last_.failed;
+    a.fault = last_.failed;
     a.following_error = false;
-    a.feedback_fresh = true;
+    a.feedback_fresh = fresh;
     a.device_word = 0;
   }
-  return fault ? rt::Status::fail_safe(rt::Reason::kDeviceFault) : rt::Status::ok();
+  if (last_.failed) return rt::Status::fail_safe(rt::Reason::kDeviceFault);
+  if (port_.now_ns() - last_.stamp_ns > stale_ns_)
+    return rt::Status::error(rt::Reason::kMissingFeedback);
+  return rt::Status::ok();
 }
 
 rt::Status SimArm::write(const hal::ArmCommand& cmd) noexcept {
-  if (plant_.failed()) return rt::Status::fail_safe(rt::Reason::kDeviceFault);
-  if (!enabled_) return rt::Status::error(rt::Reason::kNotEnabled);
-  const auto& w = plant_.scene().workspace;
+  if (port_.failed()) return rt::Status::fail_safe(rt::Reason::kDeviceFault);
+  if (!enabled_ || quick_stopped_) return rt::Status::error(rt::Reason::kNotEnabled);
+  const sim::WorkspaceSpec& w = port_.workspace();
   for (const hal::Vec2& p : cmd.position_m) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y))
       return rt::Status::error(rt::Reason::kInvalidArgument);
     if (p.x < w.min_m[0] || p.x > w.max_m[0] || p.y < w.min_m[1] || p.y > w.max_m[1])
       return rt::Status::error(rt::Reason::kOutOfRange);
   }
-  plant_.tissue().set_grasper_positions(cmd.position_m);
+  port_.move_graspers(cmd.position_m);
   return rt::Status::ok();
 }
 

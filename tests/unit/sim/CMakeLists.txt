@@ -17,3 +17,9 @@ tissueq_test(test_sim_render_roi
   SOURCES test_render_roi.cpp
   DEPS tissueq::sim_io)
 target_compile_definitions(test_sim_render_roi PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# The threaded plant of `tissueq run` (PlantThread, the arm over its port,
+# ArmStateTap) and the one SimArm over both ports.
+tissueq_test(test_plant_thread
+  SOURCES test_plant_thread.cpp
+  DEPS tissueq::hal_sim tissueq::sim_io tissueq_alloc_guard)
+target_compile_definitions(test_plant_thread PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -45,7 +45,8 @@ class PullTask final : public rt::CycleTask {
 TEST(HalSim, LockstepPullMovesTheTissue) {
   SimPlant plant(c1());
   rt::SimClock clock;
-  SimArm arm(plant, clock);
+  DirectPlantPort port(plant, clock);
+  SimArm arm(port);
   ASSERT_TRUE(arm.enable().is_ok());
   PullTask task(arm, 0.002);
   control::LockstepExecutor ex(clock, &plant, 1'000'000);
@@ -77,7 +78,8 @@ TEST(HalSim, PeriodsThatAreNotAStepCarryTheRemainder) {
 TEST(HalSim, ArmErrors) {
   SimPlant plant(c1());
   rt::SimClock clock;
-  SimArm arm(plant, clock);
+  DirectPlantPort port(plant, clock);
+  SimArm arm(port);
   hal::ArmCommand c;
   c.position_m = plant.tissue().grasper_positions();
   EXPECT_EQ(arm.write(c), rt::Status::error(rt::Reason::kNotEnabled));
@@ -100,7 +102,8 @@ TEST(HalSim, ABlownUpPlantFailsSafe) {
   s.tissue.stiffness_n_per_m = 5000;  // far past the stability bound (not validated here)
   SimPlant plant(s);
   rt::SimClock clock;
-  SimArm arm(plant, clock);
+  DirectPlantPort port(plant, clock);
+  SimArm arm(port);
   ASSERT_TRUE(arm.enable().is_ok());
   hal::ArmCommand c;
   c.position_m = plant.tissue().grasper_positions();
@@ -173,7 +176,8 @@ TEST(HalSim, CameraGrabsRegionsOnly) {
 TEST(HalSim, CyclePathDoesNotAllocate) {
   SimPlant plant(c1());
   rt::SimClock clock;
-  SimArm arm(plant, clock);
+  DirectPlantPort port(plant, clock);
+  SimArm arm(port);
   ASSERT_TRUE(arm.enable().is_ok());
   hal::ArmCommand c;
   c.position_m = plant.tissue().grasper_positions();
@@ -224,7 +228,8 @@ TEST(HalSim, DrivingTheArmToTheOffsetsReachesTheIdps) {
   const sim::Scene s = c1();
   SimPlant plant(s);
   rt::SimClock clock;
-  SimArm arm(plant, clock);
+  DirectPlantPort port(plant, clock);
+  SimArm arm(port);
   ASSERT_TRUE(arm.enable().is_ok());
   GoalTask task(arm, s);
   control::LockstepExecutor ex(clock, &plant, 1'000'000);

@@ -1,40 +1,78 @@
 #pragma once
-// hal::Arm over the simulated plant: the commanded grasper positions become
-// the plant's grasper positions at once (the graspers are ideal position
+// hal::Arm over the simulated plant: the one simulated arm, whatever the
+// plant's port (plant_port.hpp: DirectPlantPort under the lockstep executor,
+// ThreadedPlantPort under the realtime one). The commanded grasper positions
+// become the plant's grasper positions (the graspers are ideal position
 // servos; the tissue's reply comes through the grasper springs). Setpoint
 // shaping and safety limits are the controller's job; the sim arm only refuses
 // what a real arm could not do.
+//
+// Where the two arms of before (hal_sim::SimArm, lockstep, and the threaded
+// cli::SimLinkArm) differed, this arm does:
+//   - quick_stop() latches, as CanArm's does: write() refuses (kNotEnabled)
+//     until the next enable() (the threaded arm's behaviour; the lockstep one
+//     kept accepting writes). The controller writes nothing after a quick stop.
+//   - write() on a failed plant is fail_safe(kDeviceFault), nothing sent (the
+//     lockstep arm's behaviour; the threaded one published the command and the
+//     plant thread dropped it).
+//   - feedback_fresh is the port's word: always true on the direct port, true
+//     on the threaded port only when the plant thread published this cycle.
+//
+// Not thread-safe: one thread (the cycle's) owns the arm.
+#include <cstdint>
+
 #include "tissueq/hal/arm.hpp"
-#include "tissueq/hal_sim/sim_plant.hpp"
-#include "tissueq/rt/clock.hpp"
+#include "tissueq/hal_sim/plant_port.hpp"
 
 namespace tissueq::hal_sim {
 
 class SimArm final : public hal::Arm {
  public:
-  // `clock` stamps the feedback (the executor's SimClock); both must outlive the arm.
-  SimArm(SimPlant& plant, const rt::Clock& clock) noexcept : plant_(plant), clock_(clock) {}
+  // `port` must outlive the arm. `stale_ns`: a newest sample older than this
+  // (port.now_ns() - its stamp) makes read() error(kMissingFeedback); on the
+  // direct port samples are stamped when taken, so they are never stale.
+  explicit SimArm(PlantPort& port, std::int64_t stale_ns = 100'000'000) noexcept
+      : port_(port), stale_ns_(stale_ns) {}
 
-  // ok at once (real-time safe here, though the contract does not require it).
+  // ok at once, and clears a quick stop (the plant's graspers are ideal
+  // servos: no start-up). Real-time safe here, though the contract does not
+  // require it.
   rt::Status enable() noexcept override;
+  // ok at once; write() then refuses. Real-time safe here.
   rt::Status disable() noexcept override;
-  // Holds the graspers where they are: ok.
+  // ok: nothing more is applied until enable(), so the graspers hold where
+  // they are. Real-time safe: yes.
   rt::Status quick_stop() noexcept override;
-  // ok with fresh feedback (positions, enabled bits) when the plant is sound;
-  // fail_safe(kDeviceFault) once the plant failed (NaN); out still filled.
+  // Real-time safe: yes. Fills out from the newest plant sample: positions,
+  // stamp, per axis enabled (enabled() and the plant sound), fault (the plant
+  // failed), feedback_fresh (a new sample this call), following_error false,
+  // device_word 0.
+  // ok: a sound plant and a sample newer than stale_ns.
+  // fail_safe(kDeviceFault): the plant failed (out still filled).
+  // error(kMissingFeedback): the newest sample is older than stale_ns (out
+  // holds it, not fresh).
+  // error(kNotEnabled): the port has never given a sample (out untouched).
   rt::Status read(hal::ArmState& out) noexcept override;
-  // ok: the graspers are at cmd. error(kNotEnabled): not enabled, nothing done.
-  // error(kInvalidArgument): a non-finite position, nothing done.
+  // Real-time safe: yes. Checked in this order; "nothing done" in every
+  // refusal:
+  // fail_safe(kDeviceFault): the plant failed.
+  // error(kNotEnabled): not enabled, or quick-stopped since enable().
+  // error(kInvalidArgument): a non-finite position.
   // error(kOutOfRange): a position outside the scene's workspace box (the
-  // arm's travel), nothing done. fail_safe(kDeviceFault): the plant failed.
+  // arm's travel).
+  // ok: the command went to the port (direct: the graspers are at cmd now;
+  // threaded: at the plant thread's next step).
   rt::Status write(const hal::ArmCommand& cmd) noexcept override;
 
   bool enabled() const noexcept { return enabled_; }
 
  private:
-  SimPlant& plant_;
-  const rt::Clock& clock_;
+  PlantPort& port_;
+  std::int64_t stale_ns_;
+  PlantSample last_{};
+  bool have_sample_ = false;
   bool enabled_ = false;
+  bool quick_stopped_ = false;
 };
 
 }  // namespace tissueq::hal_sim

@@ -1,4 +1,5 @@
-// The cross-thread sim plant of `tissueq run`: commands and states pass
+// The threaded sim plant of `tissueq run` (hal_sim::PlantThread, the SimArm
+// over its ThreadedPlantPort, hal::ArmStateTap): setpoints and samples pass
 // through the mailboxes, resets are seen by the camera side only once done,
 // the CAN arm's states move the plant's graspers, and the RT-side calls
 // allocate nothing.
@@ -9,20 +10,23 @@
 #include <thread>
 
 #include "alloc_guard.hpp"
-#include "plant_link.hpp"
+#include "tissueq/hal/arm_state_tap.hpp"
+#include "tissueq/hal_sim/plant_thread.hpp"
+#include "tissueq/hal_sim/sim_arm.hpp"
 #include "tissueq/sim/scene_io.hpp"
 
 namespace hal = tissueq::hal;
 namespace rt = tissueq::rt;
-using tissueq::cli::ArmStateTap;
-using tissueq::cli::GrasperSource;
-using tissueq::cli::PlantThread;
-using tissueq::cli::SimLinkArm;
+using tissueq::hal::ArmStateTap;
+using tissueq::hal_sim::GrasperSource;
+using tissueq::hal_sim::PlantThread;
+using tissueq::hal_sim::SimArm;
+using tissueq::hal_sim::ThreadedPlantPort;
 
 namespace {
 
 tissueq::sim::Scene c1() {
-  return tissueq::sim::load_scene(std::string(TISSUEQ_SOURCE_DIR) + "/scenes/c1.yaml");
+  return tissueq::sim::load_scene(std::string(TISSUEQ_SCENES_DIR) + "/c1.yaml");
 }
 
 std::int64_t now_ns() {
@@ -46,9 +50,10 @@ class FakeArm final : public hal::Arm {
 
 }  // namespace
 
-TEST(PlantLink, CommandsReachThePlantAndStatesComeBack) {
+TEST(PlantThread, CommandsReachThePlantAndStatesComeBack) {
   PlantThread plant(c1(), GrasperSource::kCommands);
-  SimLinkArm arm(plant);
+  ThreadedPlantPort port(plant);
+  SimArm arm(port);
   hal::ArmState st;
   // Before enable the constructor's first state is there; axes not enabled.
   EXPECT_TRUE(arm.read(st).is_ok());
@@ -73,9 +78,10 @@ TEST(PlantLink, CommandsReachThePlantAndStatesComeBack) {
   EXPECT_EQ(plant.stats().steps, 1u);
 }
 
-TEST(PlantLink, SimLinkArmRefusesWhatTheSimArmWould) {
+TEST(PlantThread, TheArmRefusesBadSetpointsAndHoldsAfterAQuickStop) {
   PlantThread plant(c1(), GrasperSource::kCommands);
-  SimLinkArm arm(plant);
+  ThreadedPlantPort port(plant);
+  SimArm arm(port);
   ASSERT_TRUE(arm.enable().is_ok());
   hal::ArmCommand cmd;
   cmd.position_m = {hal::Vec2{0.036, 0.048}, hal::Vec2{NAN, 0.048}};
@@ -92,9 +98,10 @@ TEST(PlantLink, SimLinkArmRefusesWhatTheSimArmWould) {
   EXPECT_EQ(arm.write(cmd).reason, rt::Reason::kNotEnabled);
 }
 
-TEST(PlantLink, StaleStatesAreMissingFeedback) {
+TEST(PlantThread, StaleStatesAreMissingFeedback) {
   PlantThread plant(c1(), GrasperSource::kCommands);
-  SimLinkArm arm(plant, 2'000'000);  // 2 ms
+  ThreadedPlantPort port(plant);
+  SimArm arm(port, 2'000'000);  // 2 ms
   ASSERT_TRUE(arm.enable().is_ok());
   plant.step_once(now_ns());
   hal::ArmState st;
@@ -105,9 +112,10 @@ TEST(PlantLink, StaleStatesAreMissingFeedback) {
   EXPECT_TRUE(arm.read(st).is_ok());
 }
 
-TEST(PlantLink, ResetIsSeenByTheCameraOnlyOnceDone) {
+TEST(PlantThread, ResetIsSeenByTheCameraOnlyOnceDone) {
   PlantThread plant(c1(), GrasperSource::kCommands);
-  SimLinkArm arm(plant);
+  ThreadedPlantPort port(plant);
+  SimArm arm(port);
   ASSERT_TRUE(arm.enable().is_ok());
   hal::ArmCommand cmd;
   cmd.position_m = {hal::Vec2{0.040, 0.048}, hal::Vec2{0.060, 0.048}};
@@ -128,7 +136,7 @@ TEST(PlantLink, ResetIsSeenByTheCameraOnlyOnceDone) {
   EXPECT_EQ(plant.stats().resets, 1u);
 }
 
-TEST(PlantLink, TheCanArmsStatesMoveTheGraspers) {
+TEST(PlantThread, TheCanArmsStatesMoveTheGraspers) {
   PlantThread plant(c1(), GrasperSource::kArmState);
   FakeArm can;
   can.state.position_m = {hal::Vec2{0.0365, 0.0475}, hal::Vec2{0.0602, 0.0481}};
@@ -147,9 +155,10 @@ TEST(PlantLink, TheCanArmsStatesMoveTheGraspers) {
   EXPECT_EQ(snap.grasper_positions()[1], (hal::Vec2{0.0602, 0.0481}));
 }
 
-TEST(PlantLink, TheRtSideAllocatesNothing) {
+TEST(PlantThread, TheRtSideAllocatesNothing) {
   PlantThread plant(c1(), GrasperSource::kCommands);
-  SimLinkArm arm(plant);
+  ThreadedPlantPort port(plant);
+  SimArm arm(port);
   ASSERT_TRUE(arm.enable().is_ok());
   plant.start();
   FakeArm can;
@@ -177,9 +186,10 @@ TEST(PlantLink, TheRtSideAllocatesNothing) {
   EXPECT_NEAR(st.position_m[0].x, 0.036 + 1e-6 * 199, 1e-12);
 }
 
-TEST(PlantLink, ThePlantClockLagsWhileMovingAndJumpsAtRest) {
+TEST(PlantThread, ThePlantClockLagsWhileMovingAndJumpsAtRest) {
   PlantThread plant(c1(), GrasperSource::kCommands);
-  SimLinkArm arm(plant);
+  ThreadedPlantPort port(plant);
+  SimArm arm(port);
   ASSERT_TRUE(arm.enable().is_ok());
   tissueq::sim::Tissue snap(plant.scene());
   std::int64_t stamp = 0;
