@@ -97,6 +97,27 @@ TEST(HalSim, ArmErrors) {
   EXPECT_EQ(arm.write(c), rt::Status::error(rt::Reason::kNotEnabled));
 }
 
+TEST(HalSim, QuickStopHoldsUntilTheNextEnable) {
+  SimPlant plant(c1());
+  rt::SimClock clock;
+  DirectPlantPort port(plant, clock);
+  SimArm arm(port);
+  ASSERT_TRUE(arm.enable().is_ok());
+  hal::ArmCommand c;
+  c.position_m = plant.tissue().grasper_positions();
+  ASSERT_TRUE(arm.quick_stop().is_ok());
+  hal::ArmCommand moved = c;
+  moved.position_m[0].x += 0.001;
+  EXPECT_EQ(arm.write(moved), rt::Status::error(rt::Reason::kNotEnabled));
+  EXPECT_EQ(plant.tissue().grasper_positions()[0].x, c.position_m[0].x);  // held
+  hal::ArmState s;
+  EXPECT_TRUE(arm.read(s).is_ok());  // feedback goes on
+  EXPECT_TRUE(s.axes[0].feedback_fresh);
+  ASSERT_TRUE(arm.enable().is_ok());
+  EXPECT_TRUE(arm.write(moved).is_ok());
+  EXPECT_EQ(plant.tissue().grasper_positions()[0].x, moved.position_m[0].x);
+}
+
 TEST(HalSim, ABlownUpPlantFailsSafe) {
   sim::Scene s = c1();
   s.tissue.stiffness_n_per_m = 5000;  // far past the stability bound (not validated here)
@@ -113,8 +134,10 @@ TEST(HalSim, ABlownUpPlantFailsSafe) {
   for (int i = 0; i < 5000 && st.is_ok(); ++i) st = plant.advance(1'000'000);
   EXPECT_EQ(st, rt::Status::fail_safe(rt::Reason::kOutOfRange));
   hal::ArmState a;
-  EXPECT_TRUE(arm.read(a).is_fail_safe());
+  EXPECT_EQ(arm.read(a), rt::Status::fail_safe(rt::Reason::kDeviceFault));
   EXPECT_TRUE(a.axes[0].fault);
+  EXPECT_FALSE(a.axes[0].enabled);
+  EXPECT_EQ(arm.write(c), rt::Status::fail_safe(rt::Reason::kDeviceFault));
   plant.reset();
   EXPECT_TRUE(plant.advance(1'000'000).is_ok());
 }

@@ -220,3 +220,69 @@ TEST(PlantThread, ThePlantClockLagsWhileMovingAndJumpsAtRest) {
   EXPECT_GE(plant.stats().skipped_ns, 5'000'000'000LL);
   EXPECT_GE(plant.stats().max_lag_ns, 5'000'000'000LL);
 }
+
+TEST(PlantThread, AFailedPlantFailsTheArmSafeUntilReset) {
+  tissueq::sim::Scene s = c1();
+  s.tissue.stiffness_n_per_m = 5000;  // far past the stability bound (not validated here)
+  PlantThread plant(s, GrasperSource::kCommands);
+  ThreadedPlantPort port(plant);
+  SimArm arm(port);
+  ASSERT_TRUE(arm.enable().is_ok());
+  hal::ArmCommand cmd;
+  cmd.position_m = {hal::Vec2{0.041, 0.048}, hal::Vec2{0.060, 0.048}};
+  ASSERT_TRUE(arm.write(cmd).is_ok());
+  const std::int64_t t0 = 1'000'000'000;
+  for (int i = 1; i <= 500 && !plant.failed(); ++i) plant.step_once(t0 + 20'000'000LL * i);
+  ASSERT_TRUE(plant.failed());
+  EXPECT_TRUE(plant.stats().failed);
+  hal::ArmState st;
+  EXPECT_EQ(arm.read(st), rt::Status::fail_safe(rt::Reason::kDeviceFault));
+  EXPECT_TRUE(st.axes[0].fault);
+  EXPECT_FALSE(st.axes[0].enabled);
+  EXPECT_EQ(arm.write(cmd), rt::Status::fail_safe(rt::Reason::kDeviceFault));  // nothing sent
+  plant.request_reset();
+  plant.step_once(t0 + 20'000'000LL * 501);
+  EXPECT_FALSE(plant.failed());
+  EXPECT_TRUE(plant.stats().failed);  // the statistic stays
+  EXPECT_TRUE(arm.read(st).is_ok());
+  EXPECT_FALSE(st.axes[0].fault);
+  EXPECT_EQ(plant.stats().rejected, 0u);
+}
+
+TEST(PlantThread, SteppingAndSnapshotsAllocateNothing) {
+  PlantThread plant(c1(), GrasperSource::kCommands);
+  ThreadedPlantPort port(plant);
+  SimArm arm(port);
+  ASSERT_TRUE(arm.enable().is_ok());
+  tissueq::sim::Tissue snap(plant.scene());
+  std::int64_t stamp = 0;
+  std::uint64_t epoch = 0;
+  hal::ArmCommand cmd;
+  cmd.position_m = {hal::Vec2{0.036, 0.048}, hal::Vec2{0.060, 0.048}};
+  const std::int64_t t0 = 1'000'000'000;
+  plant.step_once(t0);
+  ASSERT_TRUE(plant.snapshot(snap, stamp, epoch));
+  tissueq::test::AllocGuard g;
+  for (int i = 1; i <= 50; ++i) {
+    cmd.position_m[0].x = 0.036 + 1e-5 * i;
+    (void)arm.write(cmd);
+    if (i == 25) plant.request_reset();
+    plant.step_once(t0 + 1'000'000LL * i);
+    (void)plant.snapshot(snap, stamp, epoch);
+  }
+  EXPECT_EQ(g.count(), 0u);
+  EXPECT_EQ(epoch, 1u);
+}
+
+TEST(PlantThread, TheTapKeepsTheLastStateWithoutAMailbox) {
+  FakeArm can;
+  can.state.position_m = {hal::Vec2{0.03, 0.04}, hal::Vec2{0.05, 0.06}};
+  ArmStateTap tap(can, nullptr);
+  EXPECT_FALSE(tap.has_state());
+  hal::ArmState st;
+  EXPECT_TRUE(tap.read(st).is_ok());
+  EXPECT_TRUE(tap.has_state());
+  EXPECT_EQ(tap.last().position_m[1], (hal::Vec2{0.05, 0.06}));
+  can.status = rt::Status::fail_safe(rt::Reason::kHeartbeatLost);
+  EXPECT_EQ(tap.read(st), rt::Status::fail_safe(rt::Reason::kHeartbeatLost));
+}
