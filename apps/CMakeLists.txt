@@ -21,14 +21,6 @@ target_link_libraries(tissueq_plot PUBLIC tissueq::appkit ${OpenCV_LIBS})
 tissueq_warnings(tissueq_plot)
 
 find_package(yaml-cpp REQUIRED)  # cmd_track reads a scene's vision: block
-# `tissueq run`'s cross-thread sim plant, in a library so that the unit tests
-# link it (tests/unit/apps).
-add_library(tissueq_run STATIC tissueq/plant_link.cpp)
-add_library(tissueq::run ALIAS tissueq_run)
-target_include_directories(tissueq_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
-target_link_libraries(tissueq_run PUBLIC tissueq::hal_can tissueq::hal_sim tissueq::control
-  tissueq::firmware_if)
-tissueq_warnings(tissueq_run)
 
 add_executable(tissueq
   tissueq/main.cpp
@@ -53,7 +45,7 @@ add_executable(tissueq
   tissueq/run_report.cpp)
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
   tissueq::system tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
-  tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can tissueq::run
+  tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can
   tissueq::hal_can_log
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 # git_revision in summaries: regenerated at every build (not only at configure).
