@@ -15,6 +15,9 @@ tissueq_library(system
     src/run_config.cpp
     src/scene_setup.cpp
     src/sim_session.cpp
-  DEPS tissueq::control tissueq::vision tissueq::hal_sim tissueq::hal_can tissueq::firmware_if
+    src/system_build.cpp
+    src/system.cpp
+  DEPS tissueq::control tissueq::vision tissueq::hal_sim tissueq::hal_can tissueq::hal_can_log tissueq::hal_video
+       tissueq::firmware_if
        tissueq::sim tissueq::learning tissueq::learning_io
   PRIVATE_DEPS yaml-cpp)

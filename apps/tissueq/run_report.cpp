@@ -5,6 +5,7 @@
 
 #include "run_output.hpp"
 #include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/learning/policy_file.hpp"
 #include "tissueq/learning/reward.hpp"
 
 namespace tissueq::cli {
@@ -59,14 +60,20 @@ nlohmann::json fault_json(const RunReport& r, std::string& text) {
 
 }  // namespace
 
-bool RunReport::fail_safe() const noexcept {
-  return result != nullptr && result->outcome == rt::CycleOutcome::kDeactivate;
-}
-
 int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool quiet) {
   const control::ControllerSummary& sum = *r.summary;
   const bool train = r.config->policy.mode == system::PolicyMode::kTrain;
   const double success_error_px = learning::error_norm_of_reward(r.success_reward);
+  bool policy_written = false;
+  if (r.policy_complete()) {
+    const sim::Scene& s = *r.scene;
+    learning::save_policy(
+        out / "policy.json",
+        learning::policy_of(*r.learner, {s.name, r.config->policy.seed, s.training.episodes,
+                                         s.training.actions_per_episode, git_revision(),
+                                         r.image_width, r.image_height}));
+    policy_written = true;
+  }
   apps::write_file_atomic(out / "run.csv", decisions_csv(r.rows));
   if (!r.rows.empty()) {
     if (train)
@@ -102,7 +109,7 @@ int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool
       {"startup_s", r.startup_s},
       {"run_s", r.run_s},
       {"shutdown", {{"acknowledged", r.shutdown_ok}, {"error", r.shutdown_error}}},
-      {"policy_written", r.policy_written},
+      {"policy_written", policy_written},
       {"git_revision", git_revision()},
   };
   j.update(episode_summary_json(sum, r.rows, success_error_px, partial));

@@ -8,55 +8,19 @@
 //   1  also when the --can-log file could not be written (after a clean run)
 // (1 and 2 are the command line's: errors before the run, usage.)
 #include <filesystem>
-#include <string>
-#include <vector>
 
-#include "tissueq/control/controller.hpp"
-#include "tissueq/control/realtime_executor.hpp"
-#include "tissueq/hal_can/can_master.hpp"
-#include "tissueq/hal_sim/plant_thread.hpp"
-#include "tissueq/sim/scene.hpp"
-#include "tissueq/system/run_config.hpp"
-#include "tissueq/vision/vision_loop.hpp"
+#include "tissueq/system/run_result.hpp"
 
 namespace tissueq::cli {
 
 inline constexpr int kExitFailSafe = 3;
 inline constexpr int kExitShutdown = 4;
 
-struct RunReport {
-  const system::RunConfig* config = nullptr;
-  const sim::Scene* scene = nullptr;
-  std::string policy_path;
-  std::vector<control::DecisionRecord> rows;
-  rt::Status ran;  // RealtimeExecutor::run's status
-  const control::RealtimeResult* result = nullptr;
-  const control::RealtimeConfig* rt_config = nullptr;
-  const control::ControllerSummary* summary = nullptr;
-  const control::SafetyCounters* safety = nullptr;
-  vision::VisionStats vision;
-  hal_sim::PlantStats plant;
-  bool has_plant = false;
-  const hal_can::CanMaster* can = nullptr;  // arm can
-  double success_reward = 0.0;
-  double startup_s = 0.0;
-  double run_s = 0.0;
-  bool interrupted = false;
-  bool budget_expired = false;
-  bool shutdown_ok = false;
-  std::string shutdown_error;
-  bool policy_written = false;
-  std::string can_log_path;  // --can-log ("" if not asked for)
-  std::string can_log_error;
-  std::uint64_t can_log_written = 0;
-  std::uint64_t can_log_dropped = 0;
+using RunReport = system::RunResult;
 
-  bool fail_safe() const noexcept;
-  bool partial() const noexcept { return interrupted || budget_expired || fail_safe(); }
-};
-
-// Writes the outputs atomically, prints the closing line (unless quiet) and
-// any fault / shutdown failure on stderr; returns the exit code.
+// Writes the outputs atomically (policy.json too after a whole training),
+// prints the closing line (unless quiet) and any fault / shutdown failure on
+// stderr; returns the exit code.
 int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool quiet);
 
 }  // namespace tissueq::cli

@@ -1,9 +1,11 @@
-// Links the installed learner and executors and runs them once: exit 0 only
-// when the greedy action of a hand-made state and a lockstep run come out right.
+// Links the installed learner, executors and bring-up layer and runs them once:
+// exit 0 only when the greedy action of a hand-made state, a lockstep run and
+// a run configuration parsed by tissueq::system come out right.
 #include <cstdio>
 
 #include "tissueq/control/lockstep_executor.hpp"
 #include "tissueq/learning/q_learner.hpp"
+#include "tissueq/system/run_config.hpp"
 
 namespace {
 struct Count final : tissueq::rt::CycleTask {
@@ -29,7 +31,10 @@ int main() {
   control::LockstepExecutor ex(clock, nullptr, 1000);
   Count task;
   const auto r = ex.run(task, 100);
-  std::printf("greedy action %d, lockstep cycles %llu\n", a,
-              static_cast<unsigned long long>(r.cycles));
-  return (a == learning::action_index(1, 0) && r.cycles == 5) ? 0 : 1;
+  const system::RunConfig cfg = system::parse_run_config(
+      "scene: s.yaml\narm: { backend: sim }\ncamera: { backend: sim }\n", "/robot/run.yaml");
+  std::printf("greedy action %d, lockstep cycles %llu, scene %s\n", a,
+              static_cast<unsigned long long>(r.cycles), cfg.scene.c_str());
+  return (a == learning::action_index(1, 0) && r.cycles == 5 && cfg.scene == "/robot/s.yaml") ? 0
+                                                                                              : 1;
 }

@@ -18,7 +18,7 @@
 #include "tissueq/hal/arm_state_tap.hpp"
 #include "tissueq/hal_sim/plant_thread.hpp"
 
-namespace tissueq::cli {
+namespace tissueq::system::detail {
 
 class RunHooks final : public control::EpisodeHooks {
  public:
@@ -50,4 +50,4 @@ class RunHooks final : public control::EpisodeHooks {
   control::SafetyLimits limits_;
 };
 
-}  // namespace tissueq::cli
+}  // namespace tissueq::system::detail

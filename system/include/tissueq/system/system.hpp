@@ -1,0 +1,83 @@
+#pragma once
+// The bring-up of one real-time run (cactus-rt's App is the model): from a
+// loaded RunConfig, System builds the arm (CAN drives or the threaded sim
+// plant), the camera (sim, v4l2, video, images), the tracker, the controller
+// and the realtime executor; run() enables the arm, starts the plant, vision
+// and real-time threads in that order, drains the decision records, honours
+// the seconds budget and a stop request, then shuts the arm down first, stops
+// vision and the plant, and returns what happened (run_result.hpp).
+//
+// What is built follows the config only: the scene's IDPs and the TTPs' first
+// pixels come from its pinhole camera (scene_setup.hpp), so a CAN run builds no
+// OSMesa context unless its camera is `sim`, and no plant thread either.
+//
+// Not real-time: construction and run() allocate and throw
+// (std::runtime_error, one line naming the file / field / drive at fault);
+// only the controller's cycle on "tq-rt" is, and nothing here runs inside it.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "tissueq/sim/scene.hpp"
+#include "tissueq/system/run_config.hpp"
+#include "tissueq/system/run_result.hpp"
+
+namespace tissueq::system {
+
+struct SystemOptions {
+  std::string policy;    // greedy: overrides policy.file
+  std::string can_log;   // arm can: every CAN frame to this can-utils log file
+  double seconds = 0.0;  // stop after this long running (0: no budget)
+};
+
+// What a caller is told while run() runs (on run()'s thread).
+class SystemObserver {
+ public:
+  virtual ~SystemObserver() = default;
+  // The arm is enabled and the plant, vision and real-time threads run.
+  virtual void started(double /*startup_s*/, std::int64_t /*period_ns*/) {}
+  // Every 20 ms: the decisions drained so far, of at most `budget`.
+  virtual void progress(std::size_t /*decisions*/, std::uint64_t /*budget*/) {}
+  // The loop ended; the arm is shut down, vision and plant not yet stopped.
+  virtual void stopped() {}
+};
+
+class System {
+ public:
+  // Loads the scene and the policy, derives the controller's settings and
+  // builds every part (the CAN arm is configured, its frame log started; the
+  // sim camera renders its first frame). Throws std::runtime_error.
+  System(const RunConfig& config, const SystemOptions& options);
+  ~System();
+  System(const System&) = delete;
+  System& operator=(const System&) = delete;
+
+  // Runs once. Throws std::runtime_error when the arm does not start (then
+  // nothing else started); otherwise the result says how the run ended.
+  const RunResult& run(SystemObserver* observer = nullptr);
+
+  // Stops the run: async-signal-safe (two lock-free atomic stores), callable
+  // from any thread or a signal handler, before or during run().
+  void request_stop() noexcept;
+  // SIGINT and SIGTERM call request_stop() of `system` (sigaction, SA_RESTART)
+  // until uninstall_stop_handler().
+  static void install_stop_handler(System& system);
+  static void uninstall_stop_handler() noexcept;
+
+  const sim::Scene& scene() const noexcept;
+  bool train() const noexcept;
+  std::int64_t period_ns() const noexcept;
+  // Decisions the run makes at most (train: episodes x actions).
+  std::uint64_t decision_budget() const noexcept;
+  // Whether this run built a plant thread / an OSMesa renderer.
+  bool has_plant() const noexcept;
+  bool renders() const noexcept;
+
+ private:
+  struct Parts;
+  std::unique_ptr<Parts> p_;
+  std::atomic<bool> stop_requested_{false};
+};
+
+}  // namespace tissueq::system

@@ -1,0 +1,164 @@
+// System's construction (system.hpp): the parts in order, each error one line.
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "system_parts.hpp"
+#include "tissueq/hal/video/image_sequence_camera.hpp"
+#include "tissueq/hal/video/paced_camera.hpp"
+#include "tissueq/hal/video/video_capture_camera.hpp"
+#include "tissueq/hal_sim/plant_camera.hpp"
+#include "tissueq/system/scene_loader.hpp"
+
+namespace tissueq::system {
+
+// The controller's and safety's settings exactly as `tissueq train/test` use
+// them, at this run's period, and what the config says of the camera.
+void System::Parts::derive() {
+  train = config.policy.mode == PolicyMode::kTrain;
+  can = config.arm.backend == ArmBackend::kCan;
+  policy_path = options.policy.empty() ? config.policy.file : options.policy;
+  if (!train && policy_path.empty())
+    throw std::runtime_error(config.source + ": policy.file: mode greedy needs a policy");
+  if (train) {
+    if (config.policy.episodes > 0) scene.training.episodes = config.policy.episodes;
+    if (config.policy.actions > 0) scene.training.actions_per_episode = config.policy.actions;
+  }
+  geo = scene_geometry(scene);
+  period_ns = config.realtime.period_us != 0 ? std::int64_t{config.realtime.period_us} * 1000
+                                             : geo.plant_step_ns;
+  cc = controller_config(scene, geo, train, period_ns);
+  limits = safety_limits(scene, geo, cc.shaper);
+  if (!train && config.policy.actions > 0) cc.test_actions = config.policy.actions;
+  cc.observation_timeout_ns =
+      static_cast<std::int64_t>(std::llround(config.camera.observation_timeout_s * 1e9));
+  if (config.camera.initial_ttp_px) {
+    for (std::size_t t = 0; t < rt::kTtps; ++t)
+      cc.initial_ttp_px[t] = {(*config.camera.initial_ttp_px)[t][0],
+                              (*config.camera.initial_ttp_px)[t][1]};
+  }
+}
+
+// The learner: the policy's weights (greedy) or a fresh one (train).
+void System::Parts::open_learner() {
+  if (train) {
+    lc = learner_config(scene, config.policy.seed);
+  } else {
+    policy = learning::load_policy(policy_path);
+    lc = learning::config_for(policy, learner_config(scene, policy.training.seed));
+  }
+  learner = std::make_unique<learning::QLearner>(lc);
+  if (!train) learner->set_weights(policy.weights);
+}
+
+// The plant thread (arm sim, or camera sim: a plant watching the arm), the
+// camera and the tracker.
+void System::Parts::open_camera() {
+  const CameraSection& c = config.camera;
+  const bool sim_camera = c.backend == CameraBackend::kSim;
+  if (!can || sim_camera)
+    plant = std::make_unique<hal_sim::PlantThread>(
+        scene, can ? hal_sim::GrasperSource::kArmState : hal_sim::GrasperSource::kCommands);
+  if (sim_camera) {
+    auto cam = std::make_unique<hal_sim::PlantCamera>(*plant, c.fps);
+    if (!cam->ok())
+      throw std::runtime_error(scene.source +
+                               ": camera sim: cannot create the OSMesa off-screen context");
+    camera = std::move(cam);
+  } else if (c.backend == CameraBackend::kImages) {
+    auto cam = std::make_unique<hal::video::ImageSequenceCamera>();
+    if (!cam->open(c.source, c.fps).is_ok())
+      throw std::runtime_error(config.source + ": camera.path: " + cam->last_error());
+    camera = std::make_unique<hal::video::PacedCamera>(std::move(cam), c.fps);
+  } else {
+    auto cam = std::make_unique<hal::video::VideoCaptureCamera>();
+    if (!cam->open(c.source).is_ok())
+      throw std::runtime_error(config.source + ": camera." +
+                               (c.backend == CameraBackend::kV4l2 ? "device: " : "path: ") +
+                               c.source + ": cannot be opened");
+    // A device's frames come at its own rate, stamped on CLOCK_MONOTONIC.
+    if (c.backend == CameraBackend::kVideo)
+      camera = std::make_unique<hal::video::PacedCamera>(std::move(cam), c.fps);
+    else
+      camera = std::move(cam);
+  }
+  if (!train)
+    check_policy_image(policy, policy_path, camera->width(), camera->height(), "the camera");
+  tracker = std::make_unique<vision::TtpTracker>(tracker_config(
+      cc.initial_ttp_px, config.tracker.min_area_fraction, config.tracker.min_fill_fraction));
+  if (!tracker->configure(camera->width(), camera->height()).is_ok())
+    throw std::runtime_error(config.source + ": tracker: " + tracker->last_error());
+  if (sim_camera) {
+    // One frame now: the first render compiles Mesa's shaders (seconds under
+    // qemu), which must not count against the observation timeout.
+    std::vector<std::uint8_t> px(static_cast<std::size_t>(camera->width()) *
+                                 static_cast<std::size_t>(camera->height()) * 3U);
+    hal::FrameBuffer fb;
+    fb.data = px.data();
+    fb.capacity = px.size();
+    hal::FrameInfo fi;
+    (void)camera->grab(fb, fi);
+  }
+  vision = std::make_unique<vision::VisionLoop>(*camera, *tracker, observations);
+}
+
+// The arm: CAN drives behind a tap that shows the plant where they are, or
+// the one SimArm over the plant thread's port.
+void System::Parts::open_arm() {
+  if (!can) {
+    sim_port = std::make_unique<hal_sim::ThreadedPlantPort>(*plant);
+    sim_arm = std::make_unique<hal_sim::SimArm>(*sim_port);
+    arm = sim_arm.get();
+    return;
+  }
+  can_arm = std::make_unique<hal_can::CanArm>();
+  if (!can_arm->configure(config.arm.iface.c_str(), config.arm.can).is_ok())
+    throw std::runtime_error(config.source + ": arm: " + config.arm.iface + ": " +
+                             can_arm->last_error());
+  if (!options.can_log.empty()) {
+    // From the start-up on: the SDO set-up and the shutdown are in the log too.
+    frame_log = std::make_unique<hal_can::FrameLog>();
+    log_writer =
+        std::make_unique<hal_can::CanLogWriter>(*frame_log, config.arm.iface, options.can_log);
+    log_writer->start();
+    can_arm->set_frame_log(frame_log.get());
+  }
+  tap = std::make_unique<hal::ArmStateTap>(*can_arm, plant ? &plant->arm_states() : nullptr);
+  arm = tap.get();
+}
+
+void System::Parts::open_controller() {
+  hooks = std::make_unique<detail::RunHooks>(can ? nullptr : plant.get(), tap.get(), limits);
+  records = std::make_unique<control::Controller::Records>();
+  controller =
+      std::make_unique<control::Controller>(*arm, observations, *learner, *hooks, *records);
+  if (!controller->configure(cc, limits).is_ok())
+    throw std::runtime_error(config.source +
+                             ": the controller refused the scene's settings at period " +
+                             std::to_string(period_ns / 1000) + " us");
+  rt_config.period_ns = period_ns;
+  rt_config.priority = config.realtime.priority;
+  rt_config.cpu = config.realtime.cpu;
+  rt_config.lock_memory = config.realtime.lock_memory;
+  rt_config.require_realtime = config.realtime.require_realtime;
+  executor = std::make_unique<control::RealtimeExecutor>(rt_config);
+}
+
+System::System(const RunConfig& config, const SystemOptions& options)
+    : p_(std::make_unique<Parts>()) {
+  p_->config = config;
+  p_->options = options;
+  p_->scene = load_scene(config.scene);
+  p_->derive();
+  p_->open_learner();
+  p_->open_camera();
+  p_->open_arm();
+  p_->open_controller();
+}
+
+System::~System() {
+  uninstall_stop_handler();
+  if (p_ && p_->can_arm) p_->can_arm->set_frame_log(nullptr);
+}
+
+}  // namespace tissueq::system
