@@ -58,22 +58,65 @@ nlohmann::json fault_json(const RunReport& r, std::string& text) {
   return nullptr;
 }
 
+// policy.json after a training that finished whole and did not diverge.
+bool save_whole_policy(const RunReport& r, const std::filesystem::path& out) {
+  if (!r.policy_complete()) return false;
+  const sim::Scene& s = *r.scene;
+  learning::save_policy(
+      out / "policy.json",
+      learning::policy_of(*r.learner, {s.name, r.config->policy.seed, s.training.episodes,
+                                       s.training.actions_per_episode, git_revision(),
+                                       r.image_width, r.image_height}));
+  return true;
+}
+
+// The plant's, the CAN bus's and the frame log's figures, when there are some.
+void add_backend_json(const RunReport& r, nlohmann::json& j) {
+  if (r.has_plant) {
+    j["plant"] = {{"steps", r.plant.steps},
+                  {"resets", r.plant.resets},
+                  {"rejected_commands", r.plant.rejected},
+                  {"max_lag_s", static_cast<double>(r.plant.max_lag_ns) * 1e-9},
+                  {"skipped_at_rest_s", static_cast<double>(r.plant.skipped_ns) * 1e-9},
+                  {"failed", r.plant.failed}};
+  }
+  if (r.can != nullptr) {
+    const hal_can::BusCounters& c = r.can->counters();
+    j["can"] = {{"unknown_frames", c.unknown_frames},
+                {"malformed", c.malformed},
+                {"error_frames", c.error_frames},
+                {"back_pressure", c.back_pressure}};
+  }
+  if (!r.can_log_path.empty()) {
+    j["can_log"] = {{"path", r.can_log_path},
+                    {"frames", r.can_log_written},
+                    {"dropped", r.can_log_dropped},
+                    {"error", r.can_log_error}};
+  }
+}
+
+// The lines on stderr: the executor's refusal, the fault, the log, the shutdown.
+void report_errors(const RunReport& r, const std::string& fault_text) {
+  if (!r.ran.is_ok()) {
+    char grants[256];
+    control::describe_grants(*r.rt_config, r.result->grants, grants, sizeof grants);
+    std::fprintf(stderr, "tissueq: run: realtime executor: %s (%s)\n", rt::to_string(r.ran.reason),
+                 grants);
+  }
+  if (r.fail_safe()) std::fprintf(stderr, "tissueq: run: fail-safe stop: %s\n", fault_text.c_str());
+  if (!r.can_log_error.empty())
+    std::fprintf(stderr, "tissueq: run: --can-log: %s\n", r.can_log_error.c_str());
+  if (!r.shutdown_ok)
+    std::fprintf(stderr, "tissueq: run: shutdown not acknowledged: %s\n", r.shutdown_error.c_str());
+}
+
 }  // namespace
 
 int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool quiet) {
   const control::ControllerSummary& sum = *r.summary;
   const bool train = r.config->policy.mode == system::PolicyMode::kTrain;
   const double success_error_px = learning::error_norm_of_reward(r.success_reward);
-  bool policy_written = false;
-  if (r.policy_complete()) {
-    const sim::Scene& s = *r.scene;
-    learning::save_policy(
-        out / "policy.json",
-        learning::policy_of(*r.learner, {s.name, r.config->policy.seed, s.training.episodes,
-                                         s.training.actions_per_episode, git_revision(),
-                                         r.image_width, r.image_height}));
-    policy_written = true;
-  }
+  const bool policy_written = save_whole_policy(r, out);
   apps::write_file_atomic(out / "run.csv", decisions_csv(r.rows));
   if (!r.rows.empty()) {
     if (train)
@@ -114,27 +157,7 @@ int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool
   };
   j.update(episode_summary_json(sum, r.rows, success_error_px, partial));
   if (r.ran.is_ok()) j["realtime"] = realtime_json(r);
-  if (r.has_plant) {
-    j["plant"] = {{"steps", r.plant.steps},
-                  {"resets", r.plant.resets},
-                  {"rejected_commands", r.plant.rejected},
-                  {"max_lag_s", static_cast<double>(r.plant.max_lag_ns) * 1e-9},
-                  {"skipped_at_rest_s", static_cast<double>(r.plant.skipped_ns) * 1e-9},
-                  {"failed", r.plant.failed}};
-  }
-  if (r.can != nullptr) {
-    const hal_can::BusCounters& c = r.can->counters();
-    j["can"] = {{"unknown_frames", c.unknown_frames},
-                {"malformed", c.malformed},
-                {"error_frames", c.error_frames},
-                {"back_pressure", c.back_pressure}};
-  }
-  if (!r.can_log_path.empty()) {
-    j["can_log"] = {{"path", r.can_log_path},
-                    {"frames", r.can_log_written},
-                    {"dropped", r.can_log_dropped},
-                    {"error", r.can_log_error}};
-  }
+  add_backend_json(r, j);
   int code = 0;
   if (!r.ran.is_ok() || !r.can_log_error.empty()) code = 1;
   if (r.fail_safe()) code = kExitFailSafe;
@@ -142,17 +165,7 @@ int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool
   j["exit_code"] = code;
   apps::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
 
-  if (!r.ran.is_ok()) {
-    char grants[256];
-    control::describe_grants(*r.rt_config, r.result->grants, grants, sizeof grants);
-    std::fprintf(stderr, "tissueq: run: realtime executor: %s (%s)\n", rt::to_string(r.ran.reason),
-                 grants);
-  }
-  if (r.fail_safe()) std::fprintf(stderr, "tissueq: run: fail-safe stop: %s\n", fault_text.c_str());
-  if (!r.can_log_error.empty())
-    std::fprintf(stderr, "tissueq: run: --can-log: %s\n", r.can_log_error.c_str());
-  if (!r.shutdown_ok)
-    std::fprintf(stderr, "tissueq: run: shutdown not acknowledged: %s\n", r.shutdown_error.c_str());
+  report_errors(r, fault_text);
   if (!quiet) {
     std::printf("run %s: final error %.1f px, %s after %d actions%s; results in %s\n",
                 r.scene->name.c_str(), sum.final_error_px,
