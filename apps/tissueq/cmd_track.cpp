@@ -22,8 +22,8 @@
 #include "tissueq/hal/video/image_sequence_camera.hpp"
 #include "tissueq/hal/video/open_video_source.hpp"
 #include "tissueq/sim/camera.hpp"
-#include "tissueq/system/scene_loader.hpp"
 #include "tissueq/sim/tissue.hpp"
+#include "tissueq/system/scene_loader.hpp"
 #include "tissueq/vision/ttp_tracker.hpp"
 
 namespace tissueq::cli {

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "tissueq/sim/camera.hpp"
-#include "tissueq/system/scene_loader.hpp"
 #include "tissueq/sim/tissue.hpp"
+#include "tissueq/system/scene_loader.hpp"
 #include "tissueq/vision/ttp_tracker.hpp"
 #include "vision_test_util.hpp"
 

@@ -68,7 +68,7 @@ class Tissue {
 
   // Builds the sheet at rest with the graspers at their grasped nodes' rest
   // (x, y). Allocates every buffer. Precondition: a validated scene
-  // (scene_io's validate_scene: grid >= 3x3x1, nodes in range, stability ok);
+  // (system::validate_scene: grid >= 3x3x1, nodes in range, stability ok);
   // ok() says whether the stability bound holds (step() still runs if not).
   explicit Tissue(const Scene& scene);
 
