@@ -46,7 +46,6 @@ add_executable(tissueq
   tissueq/cmd_train.cpp
   tissueq/cmd_test.cpp
   tissueq/bench_can.cpp
-  tissueq/baseline_task.cpp
   tissueq/cmd_baseline.cpp
   tissueq/cmd_sweep.cpp
   tissueq/cmd_run.cpp

@@ -1,16 +1,24 @@
 // `tissueq baseline --scene F --kind random|broyden --seed N --out DIR`: one
-// episode of a learner-issue baseline on the simulated plant, in the test
-// episode's loop (baseline_task.hpp). Writes summary.json with the test
-// command's fields (final_error_px, success, actions, actions_to_success).
+// episode of a learner-issue baseline on the simulated plant: the Controller's
+// test episode with a baseline decision rule (learning::RandomPolicy,
+// learning::BroydenServo) in the learner's place. Broyden's servo learns its
+// Jacobian online from each move; the episode ends when it chooses "both still"
+// with R(s) > the success threshold; random actions never stop early. Writes
+// summary.json with the test command's fields (final_error_px, success,
+// actions, actions_to_success).
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <vector>
 
-#include "baseline_task.hpp"
 #include "commands.hpp"
 #include "run_output.hpp"
 #include "sim_session.hpp"
 #include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/control/controller.hpp"
 #include "tissueq/control/lockstep_executor.hpp"
+#include "tissueq/learning/broyden_servo.hpp"
+#include "tissueq/learning/random_policy.hpp"
 #include "tissueq/learning/reward.hpp"
 #include "tissueq/sim/scene_io.hpp"
 
@@ -25,23 +33,34 @@ struct BaselineOptions {
   std::string out;
 };
 
+std::unique_ptr<learning::DecisionRule> make_rule(const std::string& kind, std::uint64_t seed,
+                                                  double success_reward) {
+  if (kind == "random") return std::make_unique<learning::RandomPolicy>(seed, success_reward);
+  learning::BroydenConfig c;
+  c.success_reward = success_reward;
+  return std::make_unique<learning::BroydenServo>(c);
+}
+
 int run_baseline(const BaselineOptions& o) {
   const sim::Scene scene = sim::load_scene(o.scene);
-  const Baseline kind = o.kind == "random" ? Baseline::kRandom : Baseline::kBroyden;
   apps::ensure_dir(o.out);
   const std::filesystem::path out(o.out);
   install_interrupt_handler();
   SimSession session(scene);
   const learning::LearnerConfig lc = learner_config_for(scene, o.seed);
-  BaselineTask task(kind, o.seed, session.arm(), session.mailbox(), session,
-                    lc.features.success_reward);
-  if (!task.configure(session.controller_config(false), session.safety_limits()).is_ok())
+  const auto rule = make_rule(o.kind, o.seed, lc.features.success_reward);
+  auto records = std::make_unique<control::Controller::Records>();
+  control::Controller ctl(session.arm(), session.mailbox(), *rule, session, *records);
+  if (!ctl.configure(session.controller_config(false), session.safety_limits()).is_ok())
     throw std::runtime_error(o.scene + ": actions: the baseline refused the scene's settings");
   control::LockstepExecutor ex(session.clock(), &session, session.plant().step_ns());
+  std::vector<control::DecisionRecord> rows;
   control::LockstepResult r;
   bool partial = false;
   for (;;) {
-    r = ex.run(task, 2000);
+    r = ex.run(ctl, 2000);
+    control::DecisionRecord rec;
+    while (records->pop(rec)) rows.push_back(rec);
     if (r.outcome != rt::CycleOutcome::kContinue) break;
     if (interrupted()) {
       partial = true;
@@ -50,16 +69,18 @@ int run_baseline(const BaselineOptions& o) {
   }
   const bool failed = r.outcome == rt::CycleOutcome::kDeactivate;
   partial = partial || failed;
-  const BaselineSummary& s = task.summary();
+  const control::ControllerSummary& s = ctl.summary();
+  // One row per observation: the first is the start, the last one's index is
+  // the number of actions taken.
   nlohmann::json j = {
       {"scene", scene.name},
       {"scene_file", o.scene},
       {"baseline", o.kind},
       {"seed", o.seed},
-      {"initial_error_px", s.initial_error_px},
+      {"initial_error_px", rows.empty() ? 0.0 : rows.front().error_px},
       {"final_error_px", s.final_error_px},
       {"success", s.success && !partial},
-      {"actions", s.actions},
+      {"actions", rows.empty() ? 0 : rows.back().index},
       {"actions_to_success",
        s.actions_to_success >= 0 ? nlohmann::json(s.actions_to_success) : nlohmann::json(nullptr)},
       {"occluded", s.occluded},

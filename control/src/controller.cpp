@@ -38,7 +38,7 @@ rt::Status Controller::configure(const ControllerConfig& cfg, const SafetyLimits
   if (!safety_.configure(lim).is_ok()) return rt::Status::error(rt::Reason::kInvalidArgument);
   cfg_ = cfg;
   safety_.reset(limits.rest);
-  learner_.set_mode(cfg.train ? learning::Mode::kTrain : learning::Mode::kGreedyTest);
+  rule_.set_mode(cfg.train ? learning::Mode::kTrain : learning::Mode::kGreedyTest);
   summary_ = {};
   phase_ = Phase::kStartEpisode;
   episode_ = 0;
@@ -70,7 +70,7 @@ void Controller::start_episode(std::int64_t now) noexcept {
   last_ttp_ = cfg_.initial_ttp_px;  // not the previous episode's last view
   shaper_.reset(start);
   safety_.rebase(start);
-  if (cfg_.train) learner_.begin_episode(episode_);
+  rule_.begin_episode(episode_);
   n_action_ = 0;
   have_prev_ = false;
   prev_valid_ = false;
@@ -99,91 +99,118 @@ learning::MoveMask Controller::allowed_moves() const noexcept {
   return mask;
 }
 
-bool Controller::decide(const rt::Observation& o, std::int64_t now) noexcept {
-  const learning::State s = state_from(o);
-  const learning::MoveMask mask = allowed_moves();
-  const bool valid = o.all_valid();
-  const double r = learning::reward(s);
+DecisionRecord Controller::record(const rt::Observation& o, const learning::State& s, double r,
+                                  std::int64_t now) noexcept {
   DecisionRecord rec;
   rec.t_ns = now;
   rec.episode = episode_;
   rec.index = n_action_;
   rec.reward = r;
   rec.error_px = learning::error_norm_of_reward(r);
-  rec.occluded = !valid;
+  rec.occluded = !o.all_valid();
   rec.ttp_px = {s.t[0].x(), s.t[0].y(), s.t[1].x(), s.t[1].y()};
   rec.ttp_why = {static_cast<std::uint8_t>(o.ttp[0].why), static_cast<std::uint8_t>(o.ttp[1].why)};
   rec.grasper_m = shaper_.position();
   ++summary_.decisions;
-  if (!valid) ++summary_.occluded;
+  if (rec.occluded) ++summary_.occluded;
   summary_.final_error_px = rec.error_px;
   summary_.final_reward = r;
-  summary_.success = r > learner_.config().features.success_reward;
+  summary_.success = r > rule_.success_reward();
+  return rec;
+}
 
-  if (have_prev_) {
-    const bool update_valid = valid && prev_valid_;
-    const learning::StepResult step = learner_.update(s_prev_, a_prev_, r, s, update_valid, mask);
-    rec.action = a_prev_;
-    rec.q = step.q;
-    rec.td_error = step.td_error;
-    rec.alpha = step.alpha;
-    rec.epsilon = step.epsilon;
-    rec.updated = step.updated;
-    if (cfg_.train && !update_valid) ++summary_.updates_halted;
-    if (step.diverged) summary_.diverged = true;
-  }
+void Controller::learn(const learning::State& s, double r, bool valid,
+                       const learning::MoveMask& mask, DecisionRecord& rec) noexcept {
+  if (!have_prev_) return;
+  const bool update_valid = valid && prev_valid_;
+  const learning::StepResult step = rule_.learn({.s = s_prev_,
+                                                 .action = a_prev_,
+                                                 .dq = dq_prev_,
+                                                 .reward = r,
+                                                 .s_next = s,
+                                                 .valid = update_valid,
+                                                 .next_mask = mask});
+  rec.action = a_prev_;
+  rec.q = step.q;
+  rec.td_error = step.td_error;
+  rec.alpha = step.alpha;
+  rec.epsilon = step.epsilon;
+  rec.updated = step.updated;
+  if (cfg_.train && !update_valid) ++summary_.updates_halted;
+  if (step.diverged) summary_.diverged = true;
+}
 
+bool Controller::choose(const learning::State& s, double r, bool valid,
+                        const learning::MoveMask& mask, DecisionRecord& rec, int& action) noexcept {
   const int budget = cfg_.train ? cfg_.actions_per_episode : cfg_.test_actions;
-  bool episode_over = n_action_ >= budget;
-  learning::Decision d{};
-  if (!episode_over) {
-    d = learner_.select(s, mask);
-    if (!cfg_.train && cfg_.stop_when_done && summary_.success &&
-        d.action == learning::kStillAction) {
-      summary_.actions_to_success = n_action_;
-      episode_over = true;
-    }
+  if (n_action_ >= budget) return false;
+  learning::Decision d = rule_.choose(s, mask);
+  if (!cfg_.train && cfg_.stop_when_done && rule_.stops(d, r)) {
+    summary_.actions_to_success = n_action_;
+    return false;
   }
-  if (cfg_.retreat_on_occlusion && !episode_over && !valid && have_prev_ && prev_valid_) {
+  if (cfg_.retreat_on_occlusion && !valid && have_prev_ && prev_valid_) {
     // Our choice where the paper only halts learning: a move that hid a TTP is
     // undone at once. Acting greedily on the frozen last-known state repeats
     // the same move (the state does not change), pushing the grasper further
     // over the marker; the sheet is elastic, so the reverse move restores the
-    // view. select() above still ran, so the random stream is unchanged.
+    // view. choose() above still ran, so the random stream is unchanged.
     const auto c = learning::action_components(a_prev_);
     d.action = learning::action_from_components(-c[0], -c[1], -c[2], -c[3]);
     d.explored = false;
     ++summary_.retreats;
   }
-  if (!episode_over) {
-    rec.next_action = d.action;
-    rec.explored = d.explored;
-    if (rec.action < 0) rec.epsilon = d.epsilon;
-  }
-  if (have_prev_ || !cfg_.train) records_.push(rec);
-  if (episode_over) {
-    ++episode_;
-    if (!cfg_.train || episode_ >= cfg_.episodes || summary_.diverged) {
-      phase_ = Phase::kDone;
-      return false;
-    }
-    phase_ = Phase::kStartEpisode;
-    return true;
-  }
+  rec.next_action = d.action;
+  rec.explored = d.explored;
+  if (rec.action < 0) rec.epsilon = d.epsilon;
+  action = d.action;
+  return true;
+}
 
+void Controller::aim(int action, std::int64_t now) noexcept {
   GrasperTargets next{};
-  (void)mapper_.apply(moves_of(d.action), targets_, next);  // d.action is always a valid index
+  (void)mapper_.apply(moves_of(action), targets_, next);  // action is always a valid index
   // Aim only where the supervisor lets the graspers go: a target beyond a limit
-  // would make later moves back do nothing (a state the learner cannot see).
-  for (int k = 0; k < rt::kGraspers; ++k) targets_[k] = safety_.limit_target(k, next[k]);
+  // would make later moves back do nothing (a state the rule cannot see). The
+  // rule learns from the move really made (dq, in action steps).
+  for (int k = 0; k < rt::kGraspers; ++k) {
+    const hal::Vec2 p = safety_.limit_target(k, next[k]);
+    dq_prev_(2 * k) = (p.x - targets_[k].x) / cfg_.step_m;
+    dq_prev_(2 * k + 1) = (p.y - targets_[k].y) / cfg_.step_m;
+    targets_[k] = p;
+  }
   shaper_.set_target(targets_);
-  s_prev_ = s;
-  a_prev_ = d.action;
-  prev_valid_ = valid;
-  have_prev_ = true;
+  a_prev_ = action;
   ++n_action_;
   phase_end_ns_ = now + seconds_to_ns(cfg_.move_s);
   phase_ = Phase::kMoving;
+}
+
+bool Controller::end_episode() noexcept {
+  ++episode_;
+  if (!cfg_.train || episode_ >= cfg_.episodes || summary_.diverged) {
+    phase_ = Phase::kDone;
+    return false;
+  }
+  phase_ = Phase::kStartEpisode;
+  return true;
+}
+
+bool Controller::decide(const rt::Observation& o, std::int64_t now) noexcept {
+  const learning::State s = state_from(o);
+  const learning::MoveMask mask = allowed_moves();
+  const bool valid = o.all_valid();
+  const double r = learning::reward(s);
+  DecisionRecord rec = record(o, s, r, now);
+  learn(s, r, valid, mask, rec);
+  int action = learning::kStillAction;
+  const bool go_on = choose(s, r, valid, mask, rec, action);
+  if (have_prev_ || !cfg_.train) records_.push(rec);
+  if (!go_on) return end_episode();
+  aim(action, now);
+  s_prev_ = s;
+  prev_valid_ = valid;
+  have_prev_ = true;
   return true;
 }
 
@@ -230,12 +257,7 @@ rt::CycleOutcome Controller::cycle(const rt::CycleContext& ctx) noexcept {
   wanted.position_m = shaper_.step();
   const std::int64_t age = phase_ == Phase::kAwaitObservation ? now - wait_since_ns_ : -1;
   hal::ArmCommand cmd;
-  rt::Status st = safety_.filter(wanted, arm_status, arm_state_, age, cmd);
-  if (st.reason == rt::Reason::kStale) {
-    // No fresh observation for the whole timeout: the camera is gone.
-    safety_.latch(rt::Reason::kStale);
-    st = safety_.filter(wanted, arm_status, arm_state_, age, cmd);
-  }
+  const rt::Status st = safety_.filter(wanted, arm_status, arm_state_, age, cmd);
   if (st.is_fail_safe()) {
     (void)arm_.quick_stop();
     summary_.status = st;

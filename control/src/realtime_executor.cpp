@@ -9,30 +9,14 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
+
+#include "tissueq/rt/clock.hpp"
 
 namespace tissueq::control {
 
 namespace {
 
-constexpr std::int64_t kNsPerS = 1'000'000'000;
 constexpr std::size_t kPrefaultStackBytes = 256 * 1024;
-
-std::int64_t now_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
-}
-
-void sleep_until(std::int64_t t) noexcept {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t / kNsPerS);
-  ts.tv_nsec = static_cast<long>(t % kNsPerS);
-  // Absolute: an EINTR resumes toward the same instant. Bounded retries.
-  for (int i = 0; i < 16; ++i) {
-    if (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != EINTR) return;
-  }
-}
 
 // Touch the stack the loop will use so that no page fault happens in the loop.
 __attribute__((noinline)) void prefault_stack() noexcept {
@@ -129,15 +113,15 @@ void RealtimeExecutor::loop() noexcept {
   RealtimeStats& st = out.stats;
   const std::int64_t period = cfg_.period_ns;
   // Start on a period boundary two periods ahead: room for the first sleep.
-  std::int64_t next = (now_ns() / period + 2) * period;
+  std::int64_t next = (rt::MonotonicClock::read_ns() / period + 2) * period;
   while (!stop_.load(std::memory_order_relaxed) &&
          (cfg_.max_cycles == 0 || st.cycles < cfg_.max_cycles)) {
-    sleep_until(next);
-    const std::int64_t woke = now_ns();
+    (void)rt::MonotonicClock::wait_until(next);  // a failed sleep: the cycle runs late, measured
+    const std::int64_t woke = rt::MonotonicClock::read_ns();
     st.wakeup.record(woke - next);
     const rt::CycleContext ctx{next, period, st.cycles};
     const rt::CycleOutcome outcome = task_->cycle(ctx);
-    const std::int64_t done = now_ns();
+    const std::int64_t done = rt::MonotonicClock::read_ns();
     st.compute.record(done - woke);
     ++st.cycles;
     if (outcome != rt::CycleOutcome::kContinue) {

@@ -111,14 +111,14 @@ rt::Status SafetySupervisor::filter(const hal::ArmCommand& wanted, rt::Status ar
   const rt::Reason fault = arm_fault_reason(arm_status, arm);
   if (fault != rt::Reason::kNone) latch(fault);
   if (!latched_ && !finite(wanted)) latch(rt::Reason::kInvalidArgument);
+  if (!latched_ && observation_age_ns > lim_.observation_timeout_ns) {
+    // No fresh observation for the whole timeout: the camera is gone.
+    ++counters_.stale_holds;
+    latch(rt::Reason::kStale);
+  }
   if (latched_) {
     out = last_;
     return rt::Status::fail_safe(latch_reason_);
-  }
-  if (observation_age_ns > lim_.observation_timeout_ns) {
-    ++counters_.stale_holds;
-    out = last_;
-    return rt::Status::error(rt::Reason::kStale);
   }
   for (int k = 0; k < rt::kGraspers; ++k) {
     hal::Vec2 p = limit_target(k, wanted.position_m[k]);

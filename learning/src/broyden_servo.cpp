@@ -45,13 +45,31 @@ Vec4 BroydenServo::continuous_step(const State& s) const noexcept {
   return dq;
 }
 
-void BroydenServo::observe(const Vec4& dq, const State& s, const State& s_next) noexcept {
+bool BroydenServo::observe(const Vec4& dq, const State& s, const State& s_next) noexcept {
   const double n2 = dq.squaredNorm();
-  if (!(n2 > cfg_.min_motion_sq)) return;
+  if (!(n2 > cfg_.min_motion_sq)) return false;
   // dt = t' - t = -(e' - e).
   const Vec4 dt = s.error() - s_next.error();
   const Mat4 next = j_ + (cfg_.beta / n2) * (dt - j_ * dq) * dq.transpose();
-  if (next.allFinite()) j_ = next;
+  if (!next.allFinite()) return false;
+  j_ = next;
+  return true;
+}
+
+StepResult BroydenServo::learn(const Transition& t) noexcept {
+  StepResult r;
+  r.reward = t.reward;
+  // Only between valid views: an occluded TTP's last known position is no
+  // measurement of where the move took it.
+  if (t.valid) r.updated = observe(t.dq, t.s, t.s_next);
+  return r;
+}
+
+Decision BroydenServo::choose(const State& s, const MoveMask&) noexcept {
+  Decision d;
+  d.action = select(s);
+  d.greedy_action = d.action;
+  return d;
 }
 
 }  // namespace tissueq::learning

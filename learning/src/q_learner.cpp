@@ -121,4 +121,8 @@ StepResult QLearner::update(const State& s, int a, double r, const State& s_next
   return out;
 }
 
+StepResult QLearner::learn(const Transition& t) noexcept {
+  return update(t.s, t.action, t.reward, t.s_next, t.valid, t.next_mask);
+}
+
 }  // namespace tissueq::learning

@@ -9,13 +9,7 @@ namespace {
 constexpr std::int64_t kNsPerS = 1'000'000'000;
 }
 
-std::int64_t MonotonicClock::now_ns() const noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
-}
-
-Status MonotonicClock::sleep_until(std::int64_t t_ns) noexcept {
+Status MonotonicClock::wait_until(std::int64_t t_ns) noexcept {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(t_ns / kNsPerS);
   ts.tv_nsec = static_cast<long>(t_ns % kNsPerS);

@@ -4,4 +4,6 @@ tissueq_test(test_executors
 tissueq_test(test_motion_safety
   SOURCES test_action_mapper.cpp test_setpoint_shaper.cpp test_safety.cpp
   DEPS tissueq::control tissueq_alloc_guard)
-tissueq_test(test_controller SOURCES test_controller.cpp DEPS tissueq::control tissueq_alloc_guard)
+tissueq_test(test_controller
+  SOURCES test_controller.cpp test_controller_rules.cpp
+  DEPS tissueq::control tissueq_alloc_guard)

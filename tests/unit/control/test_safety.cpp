@@ -63,17 +63,40 @@ TEST(Safety, CapsStretchAndClampsToTheWorkspace) {
   EXPECT_EQ(t.counters().stretch_clamps, 1u);
 }
 
-TEST(Safety, StaleObservationHoldsWithoutLatching) {
+TEST(Safety, StaleObservationLatchesAFailSafeAndHolds) {
+  // The supervisor owns the stale-observation policy: an observation older than
+  // the timeout means the camera is gone, a fault like any other.
   auto s = make();
   ArmCommand out;
-  const auto st = s.filter(at(0.0301, 0.05, 0.066, 0.05), Status::ok(), ArmState{},
+  ASSERT_TRUE(s.filter(at(0.0301, 0.05, 0.066, 0.05), Status::ok(), ArmState{},
+                       s.limits().observation_timeout_ns, out)
+                  .is_ok())
+      << "at the timeout exactly: still fresh";
+  const ArmCommand safe = out;
+  const auto st = s.filter(at(0.0302, 0.05, 0.066, 0.05), Status::ok(), ArmState{},
                            s.limits().observation_timeout_ns + 1, out);
-  EXPECT_EQ(st, Status::error(rt::Reason::kStale));
-  EXPECT_EQ(out.position_m, kRest);
-  EXPECT_FALSE(s.latched());
+  EXPECT_EQ(st, Status::fail_safe(rt::Reason::kStale));
+  EXPECT_EQ(out.position_m, safe.position_m);
+  EXPECT_TRUE(s.latched());
+  EXPECT_EQ(s.latched_reason(), rt::Reason::kStale);
   EXPECT_EQ(s.counters().stale_holds, 1u);
-  // Fresh again: moves on.
+  EXPECT_EQ(s.counters().faults, 1u);
+  // Fresh again: still latched until reset(), and counted once.
+  EXPECT_EQ(s.filter(at(0.0303, 0.05, 0.066, 0.05), Status::ok(), ArmState{}, 1000, out),
+            Status::fail_safe(rt::Reason::kStale));
+  EXPECT_EQ(out.position_m, safe.position_m);
+  EXPECT_EQ(s.counters().stale_holds, 1u);
+  EXPECT_EQ(s.counters().faults, 1u);
+  s.reset(kRest);
   EXPECT_TRUE(s.filter(at(0.0301, 0.05, 0.066, 0.05), Status::ok(), ArmState{}, 1000, out).is_ok());
+}
+
+TEST(Safety, NoObservationNeededNeverGoesStale) {
+  auto s = make();
+  ArmCommand out;
+  for (int i = 0; i < 3; ++i)
+    EXPECT_TRUE(s.filter(at(0.0301, 0.05, 0.066, 0.05), Status::ok(), ArmState{}, -1, out).is_ok());
+  EXPECT_EQ(s.counters().stale_holds, 0u);
 }
 
 TEST(Safety, ArmFaultsLatchAndHoldTheLastSafeSetpoint) {

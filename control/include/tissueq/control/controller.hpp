@@ -1,16 +1,21 @@
 #pragma once
-// The episode state machine of the paper's Algorithm 1 inside the servo cycle.
+// The episode state machine of the paper's Algorithm 1 inside the servo cycle,
+// around one decision rule (learning::DecisionRule: the Q-learner, or a
+// baseline: random actions, the Broyden servo). The loop owns everything but
+// the rule: observing, the phases, timing, moving, safety.
 //
-// One decision = observe, reward, update, choose. The chosen move then runs for
-// move_s (the shaper spreads it over the servo cycles), the tissue settles for
-// settle_s, and the next observation is asked for. Training runs N_episode
-// episodes of N_action decisions, resetting the scene at each episode start;
-// testing runs one greedy episode that ends when the paper's stop feature (f17)
-// holds: the greedy action is "both still" and R(s) > the success threshold.
+// One decision = observe, record, learn from the last move, choose, aim. The
+// chosen move then runs for move_s (the shaper spreads it over the servo
+// cycles), the tissue settles for settle_s, and the next observation is asked
+// for. Training runs N_episode episodes of N_action decisions, resetting the
+// scene at each episode start; testing runs one episode that ends when the
+// rule's stop rule holds (the learner: the paper's f17, the greedy action is
+// "both still" and R(s) > the success threshold).
 //
 // Every cycle, whatever the phase: read the arm, step the shaper, pass the
-// setpoints through the safety supervisor, write the arm. A fail-safe from the
-// arm or the supervisor commands a quick stop and ends the loop (kDeactivate).
+// setpoints through the safety supervisor (which also owns the observation
+// watchdog), write the arm. A fail-safe from the arm, its write or the
+// supervisor commands a quick stop and ends the loop (kDeactivate).
 // Everything here is fixed-size and real-time safe after configure().
 #include <array>
 #include <cstdint>
@@ -20,7 +25,7 @@
 #include "tissueq/control/safety.hpp"
 #include "tissueq/control/setpoint_shaper.hpp"
 #include "tissueq/hal/arm.hpp"
-#include "tissueq/learning/q_learner.hpp"
+#include "tissueq/learning/decision_rule.hpp"
 #include "tissueq/rt/cycle.hpp"
 #include "tissueq/rt/log_ring.hpp"
 #include "tissueq/rt/mailbox.hpp"
@@ -45,13 +50,13 @@ class EpisodeHooks {
 };
 
 struct ControllerConfig {
-  bool train = true;                  // false: one greedy test episode (epsilon = alpha = 0)
+  bool train = true;                  // false: one test episode (the rule in Mode::kGreedyTest)
   int episodes = 10;                  // N_episode (training)
   int actions_per_episode = 200;      // N_action (training)
   int test_actions = 200;             // most decisions of a test episode
-  bool stop_when_done = true;         // test: end at f17 (greedy still and R > threshold)
+  bool stop_when_done = true;         // test: end when the rule's stop rule holds
   bool retreat_on_occlusion = false;  // undo at once a move after which a TTP was hidden
-  // Offer the learner only the moves the safety limits leave whole: at its
+  // Offer the rule only the moves the safety limits leave whole: at its
   // stretch cap or workspace edge a grasper's outward move is neither chosen
   // (greedy or random: a refused random move becomes "still") nor counted in
   // max_a' Q(s', a'), so the controller never aims where safety pulls it back.
@@ -61,7 +66,7 @@ struct ControllerConfig {
   double settle_s = 0.15;
   std::array<rt::Pixel, rt::kTtps> idp_px{};  // IDPs in pixels
   // Where the TTPs are at each episode's start (as a surgeon clicks them; the
-  // tracker is given the same): the learner's state until a TTP is first seen
+  // tracker is given the same): the rule's state until a TTP is first seen
   // valid in the episode. Default (0, 0) for callers that do not know.
   std::array<rt::Pixel, rt::kTtps> initial_ttp_px{};
   std::int64_t observation_timeout_ns = 2'000'000'000;  // no fresh frame this long: fail safe
@@ -82,7 +87,7 @@ struct ControllerSummary {
   std::uint64_t occluded = 0;            // decisions whose observation was invalid
   std::uint64_t updates_halted = 0;      // TD updates skipped (occlusion)
   std::uint64_t retreats = 0;            // moves undone because they hid a TTP
-  std::int64_t actions_to_success = -1;  // test: decisions until f17 held, -1 if never
+  std::int64_t actions_to_success = -1;  // test: decisions until the stop rule held, -1 if never
   bool success = false;                  // last observation had R > threshold
   double final_error_px = 0.0;
   double final_reward = 0.0;
@@ -94,9 +99,11 @@ class Controller final : public rt::CycleTask {
  public:
   using Records = rt::LogRing<DecisionRecord, 8192>;
 
+  // `rule`: the learner (a learning::QLearner) or a baseline; the controller
+  // sets its mode in configure() and otherwise only calls it from the cycle.
   Controller(hal::Arm& arm, rt::LatestMailbox<rt::Observation>& observations,
-             learning::QLearner& learner, EpisodeHooks& hooks, Records& records) noexcept
-      : arm_(arm), obs_(observations), learner_(learner), hooks_(hooks), records_(records) {}
+             learning::DecisionRule& rule, EpisodeHooks& hooks, Records& records) noexcept
+      : arm_(arm), obs_(observations), rule_(rule), hooks_(hooks), records_(records) {}
 
   // Not real-time. ok, or error(kInvalidArgument) naming nothing: check the
   // config's fields (counts > 0, times > 0, step > 0, limits valid).
@@ -111,16 +118,32 @@ class Controller final : public rt::CycleTask {
 
  private:
   void start_episode(std::int64_t now) noexcept;
-  // Returns false when the run is over (finished or failed).
+  // One decision: record, learn, choose, aim. Returns false when the run is
+  // over (finished or failed).
   bool decide(const rt::Observation& o, std::int64_t now) noexcept;
   learning::State state_from(const rt::Observation& o) noexcept;
+  // The decision's log row and the summary's per-observation figures.
+  DecisionRecord record(const rt::Observation& o, const learning::State& s, double r,
+                        std::int64_t now) noexcept;
+  // The rule learns from the move that led from s_prev_ to s (if there was one).
+  void learn(const learning::State& s, double r, bool valid, const learning::MoveMask& mask,
+             DecisionRecord& rec) noexcept;
+  // The next action into `action`; false when the episode is over (budget
+  // spent or, testing, the stop rule held).
+  bool choose(const learning::State& s, double r, bool valid, const learning::MoveMask& mask,
+              DecisionRecord& rec, int& action) noexcept;
+  // Targets of `action` (pulled inside the safety limits), the move it makes
+  // in action steps, and the move phase.
+  void aim(int action, std::int64_t now) noexcept;
+  // Ends the episode; false when the run is over.
+  bool end_episode() noexcept;
   // The moves the safety limits let each grasper make from targets_ (all of
   // them unless cfg_.mask_refused_moves).
   learning::MoveMask allowed_moves() const noexcept;
 
   hal::Arm& arm_;
   rt::LatestMailbox<rt::Observation>& obs_;
-  learning::QLearner& learner_;
+  learning::DecisionRule& rule_;
   EpisodeHooks& hooks_;
   Records& records_;
 
@@ -139,6 +162,7 @@ class Controller final : public rt::CycleTask {
   std::uint64_t last_sequence_ = 0;
   learning::State s_prev_;
   int a_prev_ = learning::kStillAction;
+  learning::Vec4 dq_prev_ = learning::Vec4::Zero();  // a_prev_'s displacement, action steps
   bool prev_valid_ = false;
   bool have_prev_ = false;
   std::array<rt::Pixel, rt::kTtps> last_ttp_{};

@@ -7,7 +7,9 @@
 //   stretch     each grasper kept within max_stretch_m of its rest point, a
 //               cap on tissue strain (setpoint pulled back onto the circle)
 //   step        a setpoint may not move more than max_step_m per cycle
-//   watchdog    an Observation older than observation_timeout_ns: hold
+//   watchdog    no fresh Observation for observation_timeout_ns: the camera
+//               is gone, a fault (kStale) is latched (the controller does not
+//               filter again: this is the whole stale-observation policy)
 //   fault latch an arm fail-safe or fault bit, or a NaN setpoint: hold the
 //               last safe setpoint until reset() (not real-time)
 #include <array>
@@ -62,9 +64,11 @@ class SafetySupervisor {
   // frame time (< 0: no observation needed this cycle). Writes the command to
   // send into `out`. Real-time safe.
   //   ok                    out = wanted, possibly limited (counters say how)
-  //   error(kStale)         observation too old: out holds the last setpoint
   //   fail_safe(reason)     fault latched now or earlier: out holds the last safe
-  //                         setpoint; the caller must quick_stop() the arm
+  //                         setpoint; the caller must quick_stop() the arm.
+  //                         fail_safe(kStale): the observation was older than
+  //                         observation_timeout_ns (counted in stale_holds and
+  //                         faults), latched like any fault
   rt::Status filter(const hal::ArmCommand& wanted, rt::Status arm_status, const hal::ArmState& arm,
                     std::int64_t observation_age_ns, hal::ArmCommand& out) noexcept;
 

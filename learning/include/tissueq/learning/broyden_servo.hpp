@@ -11,6 +11,14 @@
 //   continuous: dq = (J'J + mu I)^-1 J' e, scaled so that no axis exceeds max_step.
 // Before the first control action it probes: one step along each of the four axes
 // (g1 +x, g1 +y, g2 +x, g2 +y), which on a linear plant makes J exact.
+//
+// As a DecisionRule (decision_rule.hpp): learn() is observe() from the move's
+// real displacement (Transition::dq) between valid views, choose() is the
+// discrete select() (the move mask is ignored, as measured in the learner
+// issue: the safety supervisor pulls a refused target back and dq says so),
+// and the episode stops when it chooses "both still" with R(s) > success_reward.
+// J and the probe sequence carry over episodes; the mode changes nothing.
+#include "tissueq/learning/decision_rule.hpp"
 #include "tissueq/learning/reward.hpp"
 #include "tissueq/learning/types.hpp"
 
@@ -25,7 +33,7 @@ struct BroydenConfig {
   double min_motion_sq = 1e-12;  // |dq|^2 below this: no update (nothing was learned)
 };
 
-class BroydenServo {
+class BroydenServo final : public DecisionRule {
  public:
   // initial_jacobian: the guess before any data (pixels per step).
   explicit BroydenServo(const BroydenConfig& cfg = BroydenConfig{},
@@ -40,11 +48,22 @@ class BroydenServo {
   // The next continuous grasper step for s (action-step units). Real-time safe.
   Vec4 continuous_step(const State& s) const noexcept;
 
-  // Broyden update from a move dq that took s to s_next. Real-time safe.
-  void observe(const Vec4& dq, const State& s, const State& s_next) noexcept;
-  void observe(int a, const State& s, const State& s_next) noexcept {
-    observe(action_vector(a), s, s_next);
+  // Broyden update from a move dq that took s to s_next. true: J changed
+  // (false: |dq|^2 <= min_motion_sq, or the update was not finite). Real-time safe.
+  bool observe(const Vec4& dq, const State& s, const State& s_next) noexcept;
+  bool observe(int a, const State& s, const State& s_next) noexcept {
+    return observe(action_vector(a), s, s_next);
   }
+
+  // DecisionRule. Real-time safe.
+  void set_mode(Mode) noexcept override {}
+  void begin_episode(int) noexcept override {}
+  StepResult learn(const Transition& t) noexcept override;
+  Decision choose(const State& s, const MoveMask& mask) noexcept override;
+  bool stops(const Decision& d, double r) const noexcept override {
+    return d.action == kStillAction && r > cfg_.success_reward;
+  }
+  double success_reward() const noexcept override { return cfg_.success_reward; }
 
   const Mat4& jacobian() const noexcept { return j_; }
   bool probing() const noexcept { return cfg_.probe && probe_index_ < 4; }

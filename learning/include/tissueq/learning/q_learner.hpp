@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "tissueq/learning/decision_rule.hpp"
 #include "tissueq/learning/features.hpp"
 #include "tissueq/learning/rng.hpp"
 #include "tissueq/learning/schedules.hpp"
@@ -67,35 +68,9 @@ struct LearnerConfig {
   const char* validate() const noexcept;
 };
 
-enum class Mode : std::uint8_t {
-  kTrain = 0,       // epsilon-greedy selection, TD updates
-  kGreedyTest = 1,  // epsilon = 0, alpha = 0
-};
-
-// What select() chose and why (for logs).
-struct Decision {
-  int action = kStillAction;  // 0..24
-  double q = 0.0;             // Q(s, action)
-  double max_q = 0.0;         // max_a Q(s, a)
-  int greedy_action = kStillAction;
-  double epsilon = 0.0;   // the exploration probability used
-  bool explored = false;  // true: a random action was drawn
-};
-
-// What update() did (for logs).
-struct StepResult {
-  double q = 0.0;         // Q(s, a) before the update
-  double max_q_next = 0;  // max_a' Q(s', a')
-  double reward = 0.0;    // r as given
-  double td_error = 0.0;  // r + gamma * max_q_next - q
-  double alpha = 0.0;     // step size used (0 when not updated)
-  double epsilon = 0.0;   // epsilon at this schedule point
-  bool updated = false;   // false: halted (invalid observation or action, test mode,
-                          // non-finite r or td_error, or diverged earlier)
-  bool diverged = false;  // weights not finite or beyond divergence_limit
-};
-
-class QLearner {
+// A DecisionRule (decision_rule.hpp): learn() is update(), choose() is select(),
+// the stop rule is the paper's f17 (greedy "both still" with R(s) > success_reward).
+class QLearner final : public DecisionRule {
  public:
   // Configures and initialises w from cfg.seed. A config that fails validate()
   // is replaced by the default one (check validate() first; configured() tells).
@@ -109,12 +84,12 @@ class QLearner {
   const LearnerConfig& config() const noexcept { return cfg_; }
 
   // Starts episode n_episode (0-based): n_action = 0. Real-time safe.
-  void begin_episode(int n_episode) noexcept;
+  void begin_episode(int n_episode) noexcept override;
   SchedulePoint point() const noexcept { return point_; }
   // Moves to an explicit schedule point (resuming a run). Real-time safe.
   void set_point(SchedulePoint p) noexcept { point_ = p; }
 
-  void set_mode(Mode m) noexcept { mode_ = m; }
+  void set_mode(Mode m) noexcept override { mode_ = m; }
   Mode mode() const noexcept { return mode_; }
 
   // Current epsilon and alpha (0 in test mode). Real-time safe.
@@ -147,6 +122,21 @@ class QLearner {
   // next_mask: the moves allowed in s' (for max_a' Q(s', a')).
   StepResult update(const State& s, int a, double r, const State& s_next,
                     bool observation_valid = true, const MoveMask& next_mask = kEveryMove) noexcept;
+
+  // DecisionRule: update(t.s, t.action, t.reward, t.s_next, t.valid, t.next_mask)
+  // (t.dq is not used). StepResult::updated is false when the step was halted:
+  // invalid observation or action, test mode, non-finite r or td_error, or
+  // diverged earlier. Real-time safe.
+  StepResult learn(const Transition& t) noexcept override;
+  // DecisionRule: select(s, mask). Real-time safe.
+  Decision choose(const State& s, const MoveMask& mask) noexcept override {
+    return select(s, mask);
+  }
+  // f17: the greedy action is "both still" and r > success_reward. Real-time safe.
+  bool stops(const Decision& d, double r) const noexcept override {
+    return d.greedy_action == kStillAction && r > cfg_.features.success_reward;
+  }
+  double success_reward() const noexcept override { return cfg_.features.success_reward; }
 
   const Weights& weights() const noexcept { return w_; }
   // Loads weights (a policy file's); clears the divergence latch.
