@@ -184,40 +184,19 @@ int run_in_process(const CanBenchOptions& o) {
   return 0;
 }
 
-int run_can(const CanBenchOptions& o) {
-  if (o.cycles < 10) throw UsageError("--cycles: must be >= 10");
-  if (o.period_us < 250) throw UsageError("--period-us: must be >= 250");
-  if (o.max_missed < 0 || o.max_missed > 100) throw UsageError("--max-missed: 0..100");
-  if (o.in_process) return run_in_process(o);
-  const std::string emu = o.emulator.empty() ? sibling("tissueq-drive-emu") : o.emulator;
-  fi::SocketCan sniff;
-  if (!sniff.open(o.iface.c_str()))
-    throw std::runtime_error("bench can: --iface " + o.iface + ": " + sniff.error());
-  Child child({emu, "--iface", o.iface, "--nodes", "1-4"});
-  hal_can::CanArmConfig cfg;
-  cfg.period_us = static_cast<std::uint32_t>(o.period_us);
-  cfg.heartbeat_timeout_us = 500000;
-  cfg.max_missed_tpdo = static_cast<std::uint8_t>(o.max_missed);
-  cfg.boot_timeout_us = 20000000;
-  cfg.sdo_timeout_us = 500000;
-  hal_can::CanArm arm;
-  if (!arm.configure(o.iface.c_str(), cfg))
-    throw std::runtime_error(std::string("bench can: ") + arm.last_error());
-  const rt::Status en = arm.enable();
-  if (!en)
-    throw std::runtime_error(std::string("bench can: start-up: ") + rt::to_string(en.reason) +
-                             ": " + arm.last_error());
-  hal::ArmState st;
-  hal::ArmCommand cmd;
-  std::vector<double> cpu_us, sync_to_last_us;
-  cpu_us.reserve(static_cast<std::size_t>(o.cycles));
-  sync_to_last_us.reserve(static_cast<std::size_t>(o.cycles));
-  std::uint64_t sync_stamp = 0, last_tpdo = 0;
-  int tpdos = 0, missing = 0;
-  auto drain_sniffer = [&] {
+// SYNC-to-last-TPDO times as a second socket on the bus sees them: from each
+// SYNC to the fourth TPDO after it (cycles without all four are not counted).
+struct SyncSniffer {
+  fi::SocketCan sock;
+  std::vector<double> sync_to_last_us;
+  std::uint64_t sync_stamp = 0;
+  std::uint64_t last_tpdo = 0;
+  int tpdos = 0;
+
+  void drain() {
     fi::CanFrame f;
     std::uint64_t t = 0;
-    while (sniff.receive(f, t, 0) == 1) {
+    while (sock.receive(f, t, 0) == 1) {
       if (f.id == fi::cob::kSync && (f.flags & fi::frame_flag::kError) == 0) {
         if (sync_stamp != 0 && tpdos == 4)
           sync_to_last_us.push_back(double(last_tpdo - sync_stamp));
@@ -228,11 +207,37 @@ int run_can(const CanBenchOptions& o) {
         last_tpdo = t;
       }
     }
-  };
+  }
+};
+
+hal_can::CanArmConfig bench_arm_config(const CanBenchOptions& o) {
+  hal_can::CanArmConfig cfg;
+  cfg.period_us = static_cast<std::uint32_t>(o.period_us);
+  cfg.heartbeat_timeout_us = 500000;
+  cfg.max_missed_tpdo = static_cast<std::uint8_t>(o.max_missed);
+  cfg.boot_timeout_us = 20000000;
+  cfg.sdo_timeout_us = 500000;
+  return cfg;
+}
+
+struct CycleFigures {
+  std::vector<double> cpu_us;
+  int missing = 0;
+  std::string stop_reason;  // non-empty: a fail-safe ended the loop
+};
+
+// o.cycles + 1 servo cycles (the first one only takes the hold position) on
+// the wall clock at the configured period.
+CycleFigures run_cycles(hal_can::CanArm& arm, const CanBenchOptions& o, std::uint32_t period_us,
+                        SyncSniffer& sniff) {
+  CycleFigures fig;
+  fig.cpu_us.reserve(static_cast<std::size_t>(o.cycles));
+  sniff.sync_to_last_us.reserve(static_cast<std::size_t>(o.cycles));
+  hal::ArmState st;
+  hal::ArmCommand cmd;
   std::uint64_t next = hal_can::CanArm::now_us();
-  std::string stop_reason;
   for (int i = 0; i < o.cycles + 1; ++i) {
-    next += cfg.period_us;
+    next += period_us;
     timespec ts{static_cast<time_t>(next / 1000000u), static_cast<long>((next % 1000000u) * 1000u)};
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0) {
     }
@@ -244,17 +249,39 @@ int run_can(const CanBenchOptions& o) {
     if (r.is_fail_safe() || w.is_fail_safe()) {
       char buf[192];
       arm.master().describe_fault(buf, sizeof buf);
-      stop_reason = buf;
+      fig.stop_reason = buf;
       break;
     }
-    if (!r) ++missing;
-    if (i > 0) cpu_us.push_back(static_cast<double>(c1 - c0) / 1000.0);
-    drain_sniffer();
+    if (!r) ++fig.missing;
+    if (i > 0) fig.cpu_us.push_back(static_cast<double>(c1 - c0) / 1000.0);
+    sniff.drain();
   }
+  return fig;
+}
+
+int run_can(const CanBenchOptions& o) {
+  if (o.cycles < 10) throw UsageError("--cycles: must be >= 10");
+  if (o.period_us < 250) throw UsageError("--period-us: must be >= 250");
+  if (o.max_missed < 0 || o.max_missed > 100) throw UsageError("--max-missed: 0..100");
+  if (o.in_process) return run_in_process(o);
+  const std::string emu = o.emulator.empty() ? sibling("tissueq-drive-emu") : o.emulator;
+  SyncSniffer sniff;
+  if (!sniff.sock.open(o.iface.c_str()))
+    throw std::runtime_error("bench can: --iface " + o.iface + ": " + sniff.sock.error());
+  Child child({emu, "--iface", o.iface, "--nodes", "1-4"});
+  const hal_can::CanArmConfig cfg = bench_arm_config(o);
+  hal_can::CanArm arm;
+  if (!arm.configure(o.iface.c_str(), cfg))
+    throw std::runtime_error(std::string("bench can: ") + arm.last_error());
+  const rt::Status en = arm.enable();
+  if (!en)
+    throw std::runtime_error(std::string("bench can: start-up: ") + rt::to_string(en.reason) +
+                             ": " + arm.last_error());
+  const CycleFigures fig = run_cycles(arm, o, cfg.period_us, sniff);
   const rt::Status off = arm.disable();
-  if (!stop_reason.empty())
-    throw std::runtime_error("bench can: fail-safe after " + std::to_string(cpu_us.size()) +
-                             " cycles: " + stop_reason);
+  if (!fig.stop_reason.empty())
+    throw std::runtime_error("bench can: fail-safe after " + std::to_string(fig.cpu_us.size()) +
+                             " cycles: " + fig.stop_reason);
   char host[256] = {};
   ::gethostname(host, sizeof host - 1);
   const auto& c = arm.master().counters();
@@ -265,10 +292,10 @@ int run_can(const CanBenchOptions& o) {
       {"in_vm", std::getenv("TISSUEQ_IN_VM") != nullptr},
       {"drives", 4},
       {"period_us", o.period_us},
-      {"cycles", cpu_us.size()},
-      {"cycle_cpu_us", quantiles(cpu_us)},
-      {"sync_to_last_tpdo_us", quantiles(sync_to_last_us)},
-      {"cycles_with_missing_feedback", missing},
+      {"cycles", fig.cpu_us.size()},
+      {"cycle_cpu_us", quantiles(fig.cpu_us)},
+      {"sync_to_last_tpdo_us", quantiles(sniff.sync_to_last_us)},
+      {"cycles_with_missing_feedback", fig.missing},
       {"unknown_frames", c.unknown_frames},
       {"malformed_frames", c.malformed},
       {"back_pressure", c.back_pressure},

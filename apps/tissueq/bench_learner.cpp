@@ -134,12 +134,8 @@ nlohmann::json rate_json(const Rate& r, int seeds, const char* what) {
           {"diverged", r.diverged}, {"median_final_error_px", r.median_final_px}};
 }
 
-int run_learner_bench(const LearnerBenchOptions& o) {
-  if (o.reps < 1 || o.reps > 10000000) throw UsageError("--reps: must be in [1, 1e7]");
-  if (o.batches < 1 || o.batches > 10001) throw UsageError("--batches: must be in [1, 10001]");
-  if (o.seeds < 1 || o.seeds > 100000) throw UsageError("--seeds: must be in [1, 100000]");
-
-  apps::ProgressBar bar("bench learner", 10);
+// The learner's costs per call (medians of batches), into `j`.
+void time_costs(const LearnerBenchOptions& o, apps::ProgressBar& bar, nlohmann::json& j) {
   const std::vector<State> ring = state_ring(4096);
   const std::size_t mask = ring.size() - 1;
   volatile double sink = 0;
@@ -184,6 +180,17 @@ int run_learner_bench(const LearnerBenchOptions& o) {
   });
   bar.update(5, "naive");
 
+  j["ns_per_decision"] = timing_json(decision);
+  j["ns_per_greedy_select"] = timing_json(greedy);
+  j["ns_per_feature_evaluation"] = timing_json(feature);
+  j["ns_per_q_all_25"] = timing_json(qall);
+  j["ns_per_naive_argmax_25x17"] = timing_json(naive);
+  j["decision_goal_ns"] = 200;
+  j["decision_within_goal"] = decision.median_ns <= 200.0;
+}
+
+// Toy-plant success rates of the learner's configurations and the baselines.
+nlohmann::json success_rates(const LearnerBenchOptions& o, apps::ProgressBar& bar) {
   const int n = o.seeds;
   LearnerConfig design;  // DESIGN.md's starting point
   design.features.error_scale_px = 100;
@@ -228,7 +235,11 @@ int run_learner_bench(const LearnerBenchOptions& o) {
   rates.push_back(rate_json(baseline_rate(n, 200, [](std::uint64_t s) { return RandomPolicy{s}; }),
                             n, "baseline: random actions, 200 actions"));
   bar.update(9, "baselines");
-  // The default configuration on harder or easier toy plants than the test's.
+  return rates;
+}
+
+// The default configuration on harder or easier toy plants than the test's.
+nlohmann::json plant_variants(int n, apps::ProgressBar& bar) {
   nlohmann::json variants = nlohmann::json::array();
   struct Variant {
     const char* what;
@@ -255,27 +266,24 @@ int run_learner_bench(const LearnerBenchOptions& o) {
   variants.push_back(rate_json(learner_rate(LearnerConfig{}, n, occluded, false), n,
                                "10 % occluded views, learned as if valid"));
   bar.update(10, "variants");
-  bar.finish();
+  return variants;
+}
 
-  nlohmann::json j = {
-      {"bench", "learner"},
-      {"reps", o.reps},
-      {"batches", o.batches},
-      {"ns_per_decision", timing_json(decision)},
-      {"ns_per_greedy_select", timing_json(greedy)},
-      {"ns_per_feature_evaluation", timing_json(feature)},
-      {"ns_per_q_all_25", timing_json(qall)},
-      {"ns_per_naive_argmax_25x17", timing_json(naive)},
-      {"decision_goal_ns", 200},
-      {"decision_within_goal", decision.median_ns <= 200.0},
-      {"toy_plant",
-       {{"budget", "10 episodes x 200 actions, then one greedy episode"},
-        {"success", "final |e| < 12.5 px"},
-        {"results", rates},
-        {"default_config_on_other_plants", variants}}},
-      {"sink", static_cast<double>(sink) == 0.123456789 ? 1 : 0},
-  };
-  j.erase("sink");  // only there so that the timed loops are not optimised away
+int run_learner_bench(const LearnerBenchOptions& o) {
+  if (o.reps < 1 || o.reps > 10000000) throw UsageError("--reps: must be in [1, 1e7]");
+  if (o.batches < 1 || o.batches > 10001) throw UsageError("--batches: must be in [1, 10001]");
+  if (o.seeds < 1 || o.seeds > 100000) throw UsageError("--seeds: must be in [1, 100000]");
+
+  apps::ProgressBar bar("bench learner", 10);
+  nlohmann::json j = {{"bench", "learner"}, {"reps", o.reps}, {"batches", o.batches}};
+  time_costs(o, bar, j);
+  const nlohmann::json rates = success_rates(o, bar);
+  const nlohmann::json variants = plant_variants(o.seeds, bar);
+  bar.finish();
+  j["toy_plant"] = {{"budget", "10 episodes x 200 actions, then one greedy episode"},
+                    {"success", "final |e| < 12.5 px"},
+                    {"results", rates},
+                    {"default_config_on_other_plants", variants}};
   const std::string text = j.dump(2) + "\n";
   std::cout << text;
   if (!o.json.empty()) apps::write_file_atomic(o.json, text);

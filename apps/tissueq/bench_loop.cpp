@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -67,9 +68,92 @@ double us(std::int64_t ns) {
   return static_cast<double>(ns) / 1000.0;
 }
 
+// Both loops' figures over every round.
+struct LoopTotals {
+  rt::LatencyHistogram wake;
+  rt::LatencyHistogram compute;
+  std::uint64_t cycles = 0;
+  std::uint64_t overruns = 0;
+  std::uint64_t skipped = 0;
+  control::RealtimeGrants grants;
+  CyclictestResult ctr;
+};
+
+// Alternating rounds: our executor, then cyclictest, `o.rounds` times, so both
+// see the same machine.
+std::unique_ptr<LoopTotals> run_rounds(const LoopOptions& o, const control::RealtimeConfig& cfg,
+                                       const CyclictestOptions& ct) {
+  auto t = std::make_unique<LoopTotals>();
+  apps::ProgressBar bar("bench loop", static_cast<std::uint64_t>(2 * o.rounds));
+  for (int r = 0; r < o.rounds; ++r) {
+    LoadTask task(o.load);
+    control::RealtimeExecutor ex(cfg);
+    auto res = std::make_unique<control::RealtimeResult>();
+    const rt::Status st = ex.run(task, *res);
+    t->grants = res->grants;
+    if (!st.is_ok()) {
+      char buf[512];
+      throw std::runtime_error(std::string("realtime executor: ") + rt::to_string(st.reason) +
+                               ": " + control::describe_grants(cfg, t->grants, buf, sizeof(buf)));
+    }
+    if (r == 0 && !t->grants.all_requested_granted(cfg)) {
+      char buf[512];
+      std::fprintf(stderr, "tissueq: warning: %s\n",
+                   control::describe_grants(cfg, t->grants, buf, sizeof(buf)));
+    }
+    t->wake.merge(res->stats.wakeup);
+    t->compute.merge(res->stats.compute);
+    t->cycles += res->stats.cycles;
+    t->overruns += res->stats.overruns;
+    t->skipped += res->stats.skipped_periods;
+    bar.update(static_cast<std::uint64_t>(2 * r + 1), "ours");
+    t->ctr.merge(run_cyclictest(ct));
+    bar.update(static_cast<std::uint64_t>(2 * r + 2), "cyclictest");
+  }
+  bar.finish();
+  return t;
+}
+
+nlohmann::json loop_json(const LoopOptions& o, const control::RealtimeConfig& cfg,
+                         const LoopTotals& t) {
+  const double o50 = us(t.wake.quantile(0.5)), o99 = us(t.wake.quantile(0.99)),
+               o999 = us(t.wake.quantile(0.999)), omax = us(t.wake.max());
+  const CyclictestResult& ctr = t.ctr;
+  const double c50 = ctr.quantile_us(0.5), c99 = ctr.quantile_us(0.99),
+               c999 = ctr.quantile_us(0.999), cmax = ctr.max_us;
+  auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+  char grant_line[512];
+  return {
+      {"bench", "loop"},
+      {"hz", o.hz},
+      {"seconds_each", o.seconds},
+      {"rounds", o.rounds},
+      {"priority", o.priority},
+      {"cpu", o.cpu},
+      {"load_reps", o.load},
+      {"grants", control::describe_grants(cfg, t.grants, grant_line, sizeof(grant_line))},
+      {"cpu_dma_latency_held", t.grants.dma_latency_held},
+      {"ours",
+       {{"cycles", t.cycles},
+        {"wakeup_latency_us", latency_json(o50, o99, o999, omax)},
+        {"compute_us", latency_json(us(t.compute.quantile(0.5)), us(t.compute.quantile(0.99)),
+                                    us(t.compute.quantile(0.999)), us(t.compute.max()))},
+        {"overruns", t.overruns},
+        {"skipped_periods", t.skipped}}},
+      {"cyclictest",
+       {{"samples", ctr.total},
+        {"latency_us", latency_json(c50, c99, c999, cmax)},
+        {"histogram_overflows", ctr.overflows},
+        {"command", ctr.command}}},
+      {"ratio_ours_over_cyclictest",
+       latency_json(ratio(o50, c50), ratio(o99, c99), ratio(o999, c999), ratio(omax, cmax))},
+  };
+}
+
 int run_loop(const LoopOptions& o) {
-  if (o.hz <= 0 || o.hz > 20000) throw UsageError("--hz: must be in (0, 20000]");
-  if (o.seconds <= 0 || o.seconds > 3600) throw UsageError("--seconds: must be in (0, 3600]");
+  // Written as "not inside" so that NaN is refused too.
+  if (!(o.hz > 0 && o.hz <= 20000)) throw UsageError("--hz: must be in (0, 20000]");
+  if (!(o.seconds > 0 && o.seconds <= 3600)) throw UsageError("--seconds: must be in (0, 3600]");
   if (o.rounds < 1 || o.rounds > 100) throw UsageError("--rounds: must be in [1, 100]");
   if (o.priority < 0 || o.priority > 99) throw UsageError("--priority: must be in [0, 99]");
   if (o.load < 0 || o.load > 1000) throw UsageError("--load: must be in [0, 1000]");
@@ -91,73 +175,8 @@ int run_loop(const LoopOptions& o) {
   ct.mlock = !o.no_mlock;
   ct.seconds = round_s;
 
-  rt::LatencyHistogram wake;
-  rt::LatencyHistogram compute;
-  std::uint64_t cycles = 0;
-  std::uint64_t overruns = 0;
-  std::uint64_t skipped = 0;
-  control::RealtimeGrants grants;
-  CyclictestResult ctr;
-  apps::ProgressBar bar("bench loop", static_cast<std::uint64_t>(2 * o.rounds));
-  for (int r = 0; r < o.rounds; ++r) {
-    LoadTask task(o.load);
-    control::RealtimeExecutor ex(cfg);
-    auto res = std::make_unique<control::RealtimeResult>();
-    const rt::Status st = ex.run(task, *res);
-    grants = res->grants;
-    if (!st.is_ok()) {
-      char buf[512];
-      throw std::runtime_error(std::string("realtime executor: ") + rt::to_string(st.reason) +
-                               ": " + control::describe_grants(cfg, grants, buf, sizeof(buf)));
-    }
-    if (r == 0 && !grants.all_requested_granted(cfg)) {
-      char buf[512];
-      std::fprintf(stderr, "tissueq: warning: %s\n",
-                   control::describe_grants(cfg, grants, buf, sizeof(buf)));
-    }
-    wake.merge(res->stats.wakeup);
-    compute.merge(res->stats.compute);
-    cycles += res->stats.cycles;
-    overruns += res->stats.overruns;
-    skipped += res->stats.skipped_periods;
-    bar.update(static_cast<std::uint64_t>(2 * r + 1), "ours");
-    ctr.merge(run_cyclictest(ct));
-    bar.update(static_cast<std::uint64_t>(2 * r + 2), "cyclictest");
-  }
-  bar.finish();
-
-  const double o50 = us(wake.quantile(0.5)), o99 = us(wake.quantile(0.99)),
-               o999 = us(wake.quantile(0.999)), omax = us(wake.max());
-  const double c50 = ctr.quantile_us(0.5), c99 = ctr.quantile_us(0.99),
-               c999 = ctr.quantile_us(0.999), cmax = ctr.max_us;
-  auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
-  char grant_line[512];
-  nlohmann::json j = {
-      {"bench", "loop"},
-      {"hz", o.hz},
-      {"seconds_each", o.seconds},
-      {"rounds", o.rounds},
-      {"priority", o.priority},
-      {"cpu", o.cpu},
-      {"load_reps", o.load},
-      {"grants", control::describe_grants(cfg, grants, grant_line, sizeof(grant_line))},
-      {"cpu_dma_latency_held", grants.dma_latency_held},
-      {"ours",
-       {{"cycles", cycles},
-        {"wakeup_latency_us", latency_json(o50, o99, o999, omax)},
-        {"compute_us", latency_json(us(compute.quantile(0.5)), us(compute.quantile(0.99)),
-                                    us(compute.quantile(0.999)), us(compute.max()))},
-        {"overruns", overruns},
-        {"skipped_periods", skipped}}},
-      {"cyclictest",
-       {{"samples", ctr.total},
-        {"latency_us", latency_json(c50, c99, c999, cmax)},
-        {"histogram_overflows", ctr.overflows},
-        {"command", ctr.command}}},
-      {"ratio_ours_over_cyclictest",
-       latency_json(ratio(o50, c50), ratio(o99, c99), ratio(o999, c999), ratio(omax, cmax))},
-  };
-  const std::string text = j.dump(2) + "\n";
+  const std::unique_ptr<LoopTotals> totals = run_rounds(o, cfg, ct);
+  const std::string text = loop_json(o, cfg, *totals).dump(2) + "\n";
   std::cout << text;
   if (!o.json.empty()) apps::write_file_atomic(o.json, text);
   return 0;

@@ -115,13 +115,10 @@ std::string fmt(double v, int prec = 1) {
   return b;
 }
 
-int run_sweep(const SweepOptions& o) {
-  if (o.jobs < 1) throw UsageError("--jobs: must be >= 1");
-  const auto seeds = parse_seeds(o.seeds);
-  apps::ensure_dir(o.out);
-  const std::filesystem::path out(o.out);
-  install_interrupt_handler();
-
+// Every (scene, seed) run: train + test for the Q-learner, one baseline
+// command each for random actions and Broyden's servo.
+std::vector<Job> plan_jobs(const SweepOptions& o, const std::vector<std::uint64_t>& seeds,
+                           const std::filesystem::path& out) {
   std::vector<Job> jobs;
   for (const auto& scene : o.scenes) {
     const std::string name = std::filesystem::path(scene).stem().string();
@@ -144,6 +141,17 @@ int run_sweep(const SweepOptions& o) {
     }
   }
 
+  return jobs;
+}
+
+struct SweepProgress {
+  std::size_t done = 0;
+  bool partial = false;
+};
+
+// Runs the jobs' steps in at most o.jobs child processes; a signal stops them
+// (each child marks its own results partial).
+SweepProgress run_jobs(const SweepOptions& o, std::vector<Job>& jobs) {
   apps::ProgressBar bar("sweep", jobs.size());
   std::map<pid_t, std::size_t> running;
   std::size_t next_job = 0, done = 0;
@@ -189,8 +197,16 @@ int run_sweep(const SweepOptions& o) {
   }
   bar.finish();
   partial = partial || interrupted() || done < jobs.size();
+  return {done, partial};
+}
 
-  // Tables.
+struct SweepTables {
+  std::string runs_csv, csv, md;
+};
+
+// Per (scene, method): success rate, final error median / p90, actions to
+// success, training wall time; and one row per run.
+SweepTables tabulate(const std::vector<Job>& jobs) {
   struct Acc {
     int runs = 0, successes = 0, missing = 0;
     std::vector<double> final_err, to_success, wall;
@@ -248,10 +264,24 @@ int run_sweep(const SweepOptions& o) {
        << (a.wall.empty() ? std::string("-") : fmt(quantile(a.wall, 0.5)) + " / " + fmt(wmax))
        << " |\n";
   }
-  md << "\nseeds " << o.seeds << ", git " << git_revision() << (partial ? ", PARTIAL" : "") << "\n";
-  apps::write_file_atomic(out / "runs.csv", runs_csv.str());
-  apps::write_file_atomic(out / "sweep.csv", csv.str());
-  apps::write_file_atomic(out / "sweep.md", md.str());
+  return {runs_csv.str(), csv.str(), md.str()};
+}
+
+int run_sweep(const SweepOptions& o) {
+  if (o.jobs < 1) throw UsageError("--jobs: must be >= 1");
+  const auto seeds = parse_seeds(o.seeds);
+  apps::ensure_dir(o.out);
+  const std::filesystem::path out(o.out);
+  install_interrupt_handler();
+  std::vector<Job> jobs = plan_jobs(o, seeds, out);
+  const SweepProgress ran = run_jobs(o, jobs);
+  const std::size_t done = ran.done;
+  const bool partial = ran.partial;
+  SweepTables t = tabulate(jobs);
+  t.md += "\nseeds " + o.seeds + ", git " + git_revision() + (partial ? ", PARTIAL" : "") + "\n";
+  apps::write_file_atomic(out / "runs.csv", t.runs_csv);
+  apps::write_file_atomic(out / "sweep.csv", t.csv);
+  apps::write_file_atomic(out / "sweep.md", t.md);
   nlohmann::json meta = {{"scenes", o.scenes},
                          {"seeds", o.seeds},
                          {"jobs", o.jobs},
@@ -260,7 +290,7 @@ int run_sweep(const SweepOptions& o) {
                          {"finished", done},
                          {"git_revision", git_revision()}};
   apps::write_file_atomic(out / "sweep.json", meta.dump(2) + "\n");
-  std::fputs(md.str().c_str(), stdout);
+  std::fputs(t.md.c_str(), stdout);
   return partial ? 130 : 0;
 }
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/apps/plot.hpp"
 
 namespace tissueq::cli {
 
@@ -88,10 +89,7 @@ void EpisodeFrames::finish(const std::filesystem::path& strip, int panels) {
   }
   cv::Mat out;
   cv::hconcat(chosen, out);
-  const auto tmp = apps::temp_path_for(strip);
-  if (!cv::imwrite(tmp.string(), out))
-    throw std::runtime_error(strip.string() + ": cannot write PNG");
-  apps::commit_atomic(tmp, strip);
+  apps::write_png_atomic(out, strip);
 }
 
 }  // namespace tissueq::cli

@@ -58,9 +58,27 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   return ticks;
 }
 
-void write_chart_png(const Chart& c, const std::filesystem::path& path) {
+namespace {
+
+// The data range of a chart and its mapping onto the image's plot area.
+struct Frame {
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;  // y in plot units (log10 for log_y)
+  bool log_y = false;
+  int pw = 0, ph = 0;  // plot area size, pixels
+  double ty(double y) const { return log_y ? std::log10(std::max(y, 1e-12)) : y; }
+  int px(double x) const {
+    return kLeft + static_cast<int>(std::lround((x - x0) / (x1 - x0) * pw));
+  }
+  int pyt(double t) const {  // t in plot units
+    return kTop + ph - static_cast<int>(std::lround((t - y0) / (y1 - y0) * ph));
+  }
+  int py(double y) const { return pyt(ty(y)); }
+};
+
+Frame frame_of(const Chart& c, const std::filesystem::path& path) {
+  Frame f;
+  f.log_y = c.log_y;
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
-  auto ty = [&](double y) { return c.log_y ? std::log10(std::max(y, 1e-12)) : y; };
   for (const Series& s : c.series) {
     if (s.x.size() != s.y.size())
       throw std::runtime_error(path.string() + ": series '" + s.label +
@@ -70,14 +88,14 @@ void write_chart_png(const Chart& c, const std::filesystem::path& path) {
       const double hw = s.style == Series::Style::kBars ? s.bar_width / 2 : 0.0;
       x0 = std::min(x0, s.x[i] - hw);
       x1 = std::max(x1, s.x[i] + hw);
-      y0 = std::min(y0, ty(s.y[i]));
-      y1 = std::max(y1, ty(s.y[i]));
+      y0 = std::min(y0, f.ty(s.y[i]));
+      y1 = std::max(y1, f.ty(s.y[i]));
       if (s.style == Series::Style::kBars && !c.log_y) y0 = std::min(y0, 0.0);
     }
   }
   for (const auto& h : c.hlines) {
-    y0 = std::min(y0, ty(h.y));
-    y1 = std::max(y1, ty(h.y));
+    y0 = std::min(y0, f.ty(h.y));
+    y1 = std::max(y1, f.ty(h.y));
   }
   if (!std::isfinite(x0) || !std::isfinite(y0))
     throw std::runtime_error(path.string() + ": nothing to plot");
@@ -86,45 +104,43 @@ void write_chart_png(const Chart& c, const std::filesystem::path& path) {
   const double pad = (y1 - y0) * 0.05;
   y1 += pad;
   if (!(c.log_y) && y0 != 0.0) y0 -= pad;
+  f.x0 = x0;
+  f.x1 = x1;
+  f.y0 = y0;
+  f.y1 = y1;
+  f.pw = c.width - kLeft - kRight;
+  f.ph = c.height - kTop - kBottom;
+  return f;
+}
 
-  cv::Mat img(c.height, c.width, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int pw = c.width - kLeft - kRight;
-  const int ph = c.height - kTop - kBottom;
-  auto px = [&](double x) {
-    return kLeft + static_cast<int>(std::lround((x - x0) / (x1 - x0) * pw));
-  };
-  auto py = [&](double y) {
-    return kTop + ph - static_cast<int>(std::lround((ty(y) - y0) / (y1 - y0) * ph));
-  };
-  auto pyt = [&](double t) {
-    return kTop + ph - static_cast<int>(std::lround((t - y0) / (y1 - y0) * ph));
-  };
-
-  for (double t : nice_ticks(x0, x1)) {
-    cv::line(img, {px(t), kTop}, {px(t), kTop + ph}, kGrid, 1);
-    text(img, fmt(t), {px(t), kTop + ph + 20}, 0.45, true);
+void draw_axes(cv::Mat& img, const Chart& c, const Frame& f) {
+  for (double t : nice_ticks(f.x0, f.x1)) {
+    cv::line(img, {f.px(t), kTop}, {f.px(t), kTop + f.ph}, kGrid, 1);
+    text(img, fmt(t), {f.px(t), kTop + f.ph + 20}, 0.45, true);
   }
-  for (double t : nice_ticks(y0, y1)) {
-    cv::line(img, {kLeft, pyt(t)}, {kLeft + pw, pyt(t)}, kGrid, 1);
-    text(img, c.log_y ? fmt(std::pow(10.0, t)) : fmt(t), {kLeft - 8, pyt(t) + 5}, 0.45, false,
+  for (double t : nice_ticks(f.y0, f.y1)) {
+    cv::line(img, {kLeft, f.pyt(t)}, {kLeft + f.pw, f.pyt(t)}, kGrid, 1);
+    text(img, c.log_y ? fmt(std::pow(10.0, t)) : fmt(t), {kLeft - 8, f.pyt(t) + 5}, 0.45, false,
          true);
   }
-  cv::rectangle(img, {kLeft, kTop}, {kLeft + pw, kTop + ph}, kInk, 1);
+  cv::rectangle(img, {kLeft, kTop}, {kLeft + f.pw, kTop + f.ph}, kInk, 1);
+}
 
+void draw_series(cv::Mat& img, const Chart& c, const Frame& f) {
   for (const Series& s : c.series) {
     const cv::Scalar col(s.b, s.g, s.r);
     if (s.style == Series::Style::kBars) {
       cv::Mat overlay = img.clone();
       for (std::size_t i = 0; i < s.x.size(); ++i) {
-        const int xa = px(s.x[i] - s.bar_width / 2), xb = px(s.x[i] + s.bar_width / 2);
-        const int base = c.log_y ? kTop + ph : py(0.0);
-        cv::rectangle(overlay, {xa + 1, py(s.y[i])}, {xb - 1, base}, col, cv::FILLED);
+        const int xa = f.px(s.x[i] - s.bar_width / 2), xb = f.px(s.x[i] + s.bar_width / 2);
+        const int base = c.log_y ? kTop + f.ph : f.py(0.0);
+        cv::rectangle(overlay, {xa + 1, f.py(s.y[i])}, {xb - 1, base}, col, cv::FILLED);
       }
       cv::addWeighted(overlay, 0.35, img, 0.65, 0, img);
     } else {
       std::vector<cv::Point> pts;
       for (std::size_t i = 0; i < s.x.size(); ++i) {
-        if (std::isfinite(s.y[i])) pts.emplace_back(px(s.x[i]), py(s.y[i]));
+        if (std::isfinite(s.y[i])) pts.emplace_back(f.px(s.x[i]), f.py(s.y[i]));
       }
       if (s.style == Series::Style::kLine && pts.size() > 1) {
         cv::polylines(img, pts, false, col, 1, cv::LINE_AA);
@@ -135,34 +151,50 @@ void write_chart_png(const Chart& c, const std::filesystem::path& path) {
   }
   for (const auto& h : c.hlines) {
     const cv::Scalar col(h.b, h.g, h.r);
-    for (int x = kLeft; x < kLeft + pw; x += 12)
-      cv::line(img, {x, py(h.y)}, {std::min(x + 6, kLeft + pw), py(h.y)}, col, 1);
+    for (int x = kLeft; x < kLeft + f.pw; x += 12)
+      cv::line(img, {x, f.py(h.y)}, {std::min(x + 6, kLeft + f.pw), f.py(h.y)}, col, 1);
   }
+}
 
+void draw_labels(cv::Mat& img, const Chart& c, const Frame& f) {
   text(img, c.title, {c.width / 2, 30}, 0.65, true);
-  text(img, c.x_label, {kLeft + pw / 2, c.height - 15}, 0.5, true);
+  text(img, c.x_label, {kLeft + f.pw / 2, c.height - 15}, 0.5, true);
   // Y label: drawn horizontally above the axis (OpenCV has no rotated text).
   text(img, c.y_label, {10, kTop - 12}, 0.5);
-  // Legend.
   int ly = kTop + 18;
   auto legend = [&](const std::string& label, const cv::Scalar& col) {
     if (label.empty()) return;
-    cv::line(img, {kLeft + pw - 190, ly - 4}, {kLeft + pw - 165, ly - 4}, col, 3);
-    text(img, label, {kLeft + pw - 158, ly}, 0.45);
+    cv::line(img, {kLeft + f.pw - 190, ly - 4}, {kLeft + f.pw - 165, ly - 4}, col, 3);
+    text(img, label, {kLeft + f.pw - 158, ly}, 0.45);
     ly += 18;
   };
   for (const Series& s : c.series) legend(s.label, cv::Scalar(s.b, s.g, s.r));
   for (const auto& h : c.hlines) legend(h.label, cv::Scalar(h.b, h.g, h.r));
+}
 
-  const auto tmp = temp_path_for(path);
+}  // namespace
+
+void write_png_atomic(const cv::Mat& img, const std::filesystem::path& path) {
+  std::vector<std::uint8_t> png;
   bool ok = false;
   try {
-    ok = cv::imwrite(tmp.string(), img);
+    ok = cv::imencode(".png", img, png);
   } catch (const cv::Exception& e) {
-    throw std::runtime_error(path.string() + ": cannot write PNG: " + e.what());
+    throw std::runtime_error(path.string() + ": cannot encode PNG: " + e.what());
   }
-  if (!ok) throw std::runtime_error(path.string() + ": cannot write PNG");
-  commit_atomic(tmp, path);
+  if (!ok || png.empty()) throw std::runtime_error(path.string() + ": cannot encode PNG");
+  // Written whole or not at all: write_file_atomic checks the last flush, the
+  // fsync and the close (cv::imwrite reported success on a full disk).
+  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+
+void write_chart_png(const Chart& c, const std::filesystem::path& path) {
+  const Frame f = frame_of(c, path);
+  cv::Mat img(c.height, c.width, CV_8UC3, cv::Scalar(255, 255, 255));
+  draw_axes(img, c, f);
+  draw_series(img, c, f);
+  draw_labels(img, c, f);
+  write_png_atomic(img, path);
 }
 
 }  // namespace tissueq::apps

@@ -3,6 +3,7 @@
 // series, bars, axes with ticks, a title and a legend. Enough for the paper's
 // Fig. 4 (reward per action with per-episode mean bars; error against actions).
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,11 @@ struct Chart {
 // Renders the chart and writes it as PNG atomically. Throws std::runtime_error
 // naming the file on failure, or when there is nothing to plot.
 void write_chart_png(const Chart& chart, const std::filesystem::path& path);
+
+// Encodes `img` (8-bit BGR) as PNG in memory and writes it with
+// write_file_atomic: whole or not at all, and an error (naming the path) when
+// the disk is full, where cv::imwrite reports success over a truncated file.
+void write_png_atomic(const cv::Mat& img, const std::filesystem::path& path);
 
 // "Nice" tick positions covering [lo, hi] (about `target` of them).
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
