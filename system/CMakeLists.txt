@@ -13,6 +13,7 @@ tissueq_library(system
     src/scene_loader.cpp
     src/scene_validate.cpp
     src/run_config.cpp
+    src/run_config_names.cpp
     src/scene_setup.cpp
     src/sim_session.cpp
     src/system_build.cpp

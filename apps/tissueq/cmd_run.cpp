@@ -22,7 +22,7 @@ struct RunOptions {
   bool quiet = false;
 };
 
-// The start line and the progress bar.
+// The start line, what the drives are, the progress bar.
 struct Console final : system::SystemObserver {
   Console(const system::System& s, const char* a)
       : bar("run " + s.scene().name, s.decision_budget()), arm(a) {}
@@ -30,6 +30,9 @@ struct Console final : system::SystemObserver {
     std::printf("run: %s arm enabled in %.2f s; running at %lld us\n", arm, startup_s,
                 static_cast<long long>(period_ns / 1000));
     std::fflush(stdout);
+  }
+  void drives(const std::vector<std::string>& per_axis) override {
+    for (const std::string& d : per_axis) std::fprintf(stderr, "run: arm %s\n", d.c_str());
   }
   void progress(std::size_t decisions, std::uint64_t) override { bar.update(decisions); }
   void stopped() override { bar.finish(); }

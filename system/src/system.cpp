@@ -88,6 +88,15 @@ const RunResult& System::run(SystemObserver* observer) {
     if (p.can_arm) p.can_arm->set_frame_log(nullptr);
     throw std::runtime_error(p.config.source + ": arm start-up failed: " + why);
   }
+  if (p.can && observer != nullptr) {
+    std::vector<std::string> lines;
+    for (std::size_t a = 0; a < hal::kAxes; ++a) {
+      char line[320];
+      p.can_arm->master().describe_interop(a, line, sizeof line);
+      lines.emplace_back(line);
+    }
+    observer->drives(lines);
+  }
   if (p.plant) p.plant->start();
   (void)p.vision->start();
   if (observer != nullptr) observer->started(r.startup_s, p.period_ns);

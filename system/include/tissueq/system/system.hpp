@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "tissueq/sim/scene.hpp"
 #include "tissueq/system/run_config.hpp"
@@ -35,6 +36,9 @@ struct SystemOptions {
 class SystemObserver {
  public:
   virtual ~SystemObserver() = default;
+  // Arm can, once enabled, before any thread starts: what start-up found per
+  // drive (CanMaster::describe_interop: identity, PDOs, optional objects absent).
+  virtual void drives(const std::vector<std::string>& /*per_axis*/) {}
   // The arm is enabled and the plant, vision and real-time threads run.
   virtual void started(double /*startup_s*/, std::int64_t /*period_ns*/) {}
   // Every 20 ms: the decisions drained so far, of at most `budget`.
