@@ -12,8 +12,18 @@ tissueq_library(firmware_if CORE
     src/drive.cpp
     src/drive_pdo.cpp
     src/master.cpp
-    src/axis_supervisor.cpp)
+    src/axis_supervisor.cpp
+    src/drive_facts.cpp)
 
 tissueq_library(firmware_if_socketcan
   SOURCES src/socketcan.cpp
   DEPS tissueq::firmware_if)
+
+# tissueq::firmware_if_eds: the EDS/DCF (CiA 306) reader, not core (reads
+# files, allocates); INI syntax by Debian's inih (libinih-dev, pkg-config inih).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+tissueq_library(firmware_if_eds
+  SOURCES src/eds_read.cpp src/eds_number.cpp src/eds.cpp src/eds_facts.cpp
+  DEPS tissueq::firmware_if
+  PRIVATE_DEPS PkgConfig::INIH)

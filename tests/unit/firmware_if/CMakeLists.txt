@@ -8,3 +8,7 @@ if(TARGET tissueq_drive_emu_options)
   tissueq_test(test_drive_emu_options SOURCES test_drive_emu_options.cpp
     DEPS tissueq_drive_emu_options)
 endif()
+tissueq_test(test_firmware_if_eds
+  SOURCES test_eds.cpp test_eds_files.cpp
+  DEPS tissueq::firmware_if_eds)
+target_compile_definitions(test_firmware_if_eds PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
