@@ -24,6 +24,6 @@ tissueq_library(firmware_if_socketcan
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 tissueq_library(firmware_if_eds
-  SOURCES src/eds_read.cpp src/eds_number.cpp src/eds.cpp src/eds_facts.cpp
+  SOURCES src/eds_read.cpp src/eds_number.cpp src/eds.cpp src/eds_objects.cpp src/eds_facts.cpp
   DEPS tissueq::firmware_if
   PRIVATE_DEPS PkgConfig::INIH)
