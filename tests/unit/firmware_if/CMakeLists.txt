@@ -10,5 +10,5 @@ if(TARGET tissueq_drive_emu_options)
 endif()
 tissueq_test(test_firmware_if_eds
   SOURCES test_eds.cpp test_eds_files.cpp
-  DEPS tissueq::firmware_if_eds)
+  DEPS tissueq::firmware_if_eds tissueq::firmware_if)
 target_compile_definitions(test_firmware_if_eds PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
