@@ -13,7 +13,8 @@ tissueq_library(firmware_if CORE
     src/drive_pdo.cpp
     src/master.cpp
     src/axis_supervisor.cpp
-    src/drive_facts.cpp)
+    src/drive_facts.cpp
+    src/sdo_upload.cpp)
 
 tissueq_library(firmware_if_socketcan
   SOURCES src/socketcan.cpp

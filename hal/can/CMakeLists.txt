@@ -9,6 +9,8 @@ tissueq_library(hal_can CORE
     src/can_master.cpp
     src/can_master_cycle.cpp
     src/can_arm.cpp
+    src/bus_scanner.cpp
+    src/scan_verdict.cpp
   DEPS tissueq::hal tissueq::firmware_if tissueq::firmware_if_socketcan tissueq::control)
 
 # tissueq::hal_can_log — the non-real-time writer of the frame log (a thread,

@@ -5,3 +5,6 @@ tissueq_test(test_hal_can
 tissueq_test(test_hal_can_log
   SOURCES test_can_log.cpp
   DEPS tissueq::hal_can_log)
+tissueq_test(test_hal_can_scan
+  SOURCES test_bus_scanner.cpp test_scan_verdict.cpp
+  DEPS tissueq::hal_can tissueq::firmware_if tissueq_alloc_guard)

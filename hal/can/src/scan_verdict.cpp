@@ -1,0 +1,296 @@
+#include "tissueq/hal_can/scan_verdict.hpp"
+
+#include <cstdarg>
+#include <cstdio>
+#include <cstring>
+
+namespace tissueq::hal_can {
+
+namespace {
+
+// printf into a fixed buffer (truncating); the verdict texts are one line each.
+__attribute__((format(printf, 3, 4))) void say(char* buf, std::size_t n, const char* fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(buf, n, fmt, ap);
+  va_end(ap);
+}
+
+// Appends one note, "; "-separated.
+__attribute__((format(printf, 2, 3))) void note(NodeVerdict& v, const char* fmt, ...) {
+  const std::size_t used = std::strlen(v.notes);
+  if (used + 3 >= sizeof v.notes) return;
+  char* p = v.notes + used;
+  std::size_t left = sizeof v.notes - used;
+  if (used != 0) {
+    std::memcpy(p, "; ", 3);
+    p += 2;
+    left -= 2;
+  }
+  va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(p, left, fmt, ap);
+  va_end(ap);
+}
+
+bool ok(const ObjectRead* o) {
+  return o != nullptr && o->status == ReadStatus::kOk;
+}
+
+// What went wrong with a read, for a message: "abort 0x06020000: object does not exist ...".
+void describe(const ObjectRead* o, char* buf, std::size_t n) {
+  if (o == nullptr || o->status == ReadStatus::kNotRead)
+    say(buf, n, "not read: the node stopped answering");
+  else if (o->status == ReadStatus::kAborted)
+    say(buf, n, "abort 0x%08X: %s", o->abort_code, abort_text(o->abort_code));
+  else if (o->status == ReadStatus::kTimedOut)
+    say(buf, n, "no answer within the SDO timeout");
+  else if (o->status == ReadStatus::kProtocolError)
+    say(buf, n, "an SDO answer that fits no request");
+  else
+    say(buf, n, "read 0x%08X", o->value);
+}
+
+constexpr const char* kIdentityName[] = {"", "vendor-ID", "product code", "revision number"};
+constexpr const char* kExpectField[] = {"", "vendor_id", "product_code", "revision"};
+
+// A mapping (RPDO rpdo ? 1..4 : TPDO) that carries both entries now; 0 if none.
+int carried_by(const NodeReport& r, bool rpdo, std::uint32_t a, std::uint32_t b) {
+  for (int n = 1; n <= 4; ++n) {
+    const auto idx = static_cast<std::uint16_t>((rpdo ? 0x1600 : 0x1A00) + n - 1);
+    std::uint32_t count = 0;
+    if (!r.value(idx, 0, count)) continue;
+    bool has_a = false, has_b = false;
+    for (std::uint8_t s = 1; s <= count && s <= 8; ++s) {
+      std::uint32_t e = 0;
+      if (!r.value(idx, s, e)) continue;
+      has_a = has_a || e == a;
+      has_b = has_b || e == b;
+    }
+    if (has_a && has_b) return n;
+  }
+  return 0;
+}
+
+bool any_mapping(const NodeReport& r, bool rpdo) {
+  for (int n = 0; n < 4; ++n)
+    if (ok(r.find(static_cast<std::uint16_t>((rpdo ? 0x1600 : 0x1A00) + n), 0))) return true;
+  return false;
+}
+
+// The refusals, in order; true when `v.reason` was set.
+bool refuse(const NodeReport& r, std::size_t axis, const ScanPlan& plan, NodeVerdict& v) {
+  char why[160];
+  const unsigned node = r.node;
+  const ObjectRead* dt = r.find(0x1000, 0);
+  if (!ok(dt)) {
+    describe(dt, why, sizeof why);
+    say(v.reason, sizeof v.reason, "node %u: 0x1000 device type unreadable (%s)", node, why);
+    return true;
+  }
+  if ((dt->value & 0xFFFF) != 0x0192) {
+    say(v.reason, sizeof v.reason,
+        "node %u: 0x1000 device type 0x%08X is profile %u, not CiA 402 (0x0192): tissueq run "
+        "drives CiA 402 servo drives only",
+        node, dt->value, dt->value & 0xFFFF);
+    return true;
+  }
+  const ObjectRead* modes = r.find(0x6502, 0);
+  if (ok(modes) && (modes->value & 0x80u) == 0) {
+    say(v.reason, sizeof v.reason,
+        "node %u: 0x6502 has no CSP bit (modes 0x%08X): this drive cannot run tissueq (needs "
+        "mode 8, cyclic synchronous position)",
+        node, modes->value);
+    return true;
+  }
+  const IdentityExpectation& ex = plan.expect[axis];
+  const bool want[4] = {false, ex.vendor, ex.product, ex.revision};
+  const std::uint32_t expected[4] = {0, ex.vendor_id, ex.product_code, ex.revision_number};
+  for (std::uint8_t s = 1; s <= 3; ++s) {
+    const ObjectRead* id = r.find(0x1018, s);
+    if (!ok(id) && (want[s] || s == 1)) {
+      describe(id, why, sizeof why);
+      if (want[s])
+        say(v.reason, sizeof v.reason,
+            "node %u: 0x1018:%u %s unreadable (%s) but arm.axes[%zu].expect.%s is set", node, s,
+            kIdentityName[s], why, axis, kExpectField[s]);
+      else
+        say(v.reason, sizeof v.reason,
+            "node %u: 0x1018:1 vendor-ID unreadable (%s): CiA 301 makes it mandatory", node, why);
+      return true;
+    }
+    if (want[s] && id->value != expected[s]) {
+      say(v.reason, sizeof v.reason,
+          "node %u: 0x1018:%u %s 0x%08X differs from arm.axes[%zu].expect.%s 0x%08X", node, s,
+          kIdentityName[s], id->value, axis, kExpectField[s], expected[s]);
+      return true;
+    }
+  }
+  const ObjectRead* hb = r.find(0x1017, 0);
+  if (!ok(hb)) {
+    describe(hb, why, sizeof why);
+    say(v.reason, sizeof v.reason,
+        "node %u: 0x1017 producer heartbeat unreadable (%s): tissueq run supervises each drive "
+        "by its heartbeat (arm.heartbeat_ms %u)",
+        node, why, static_cast<unsigned>(plan.arm.heartbeat_ms));
+    return true;
+  }
+  for (bool rpdo : {true, false}) {
+    if (any_mapping(r, rpdo)) continue;
+    describe(r.find(rpdo ? 0x1600 : 0x1A00, 0), why, sizeof why);
+    say(v.reason, sizeof v.reason,
+        "node %u: no %s mapping object 0x%04X..0x%04X readable (0x%04X:0 %s): the cycle needs %s",
+        node, rpdo ? "RPDO" : "TPDO", rpdo ? 0x1600 : 0x1A00, rpdo ? 0x1603 : 0x1A03,
+        rpdo ? 0x1600 : 0x1A00, why,
+        rpdo ? "controlword + target position in an RPDO" : "statusword + position in a TPDO");
+    return true;
+  }
+  return false;
+}
+
+// Observations that do not stop `tissueq run` (what the master tolerates).
+void add_notes(const NodeReport& r, const ScanPlan& plan, NodeVerdict& v) {
+  char why[160];
+  std::uint32_t x = 0;
+  for (std::uint8_t s = 2; s <= 4; ++s) {
+    const ObjectRead* id = r.find(0x1018, s);
+    if (ok(id)) continue;
+    describe(id, why, sizeof why);
+    note(v, "0x1018:%u absent (%s; optional in CiA 301)", s, why);
+  }
+  const ObjectRead* modes = r.find(0x6502, 0);
+  if (!ok(modes)) {
+    describe(modes, why, sizeof why);
+    note(v, "no 0x6502 (%s): CSP support shows only when 0x6060 = 8 is written", why);
+  }
+  const ObjectRead* mode = r.find(0x6060, 0);
+  if (mode != nullptr && mode->status == ReadStatus::kAborted && mode->abort_code == 0x06010001)
+    note(v, "0x6060 is write-only (read aborts 0x06010001)");
+  if (r.value(0x1017, 0, x) && x != plan.arm.heartbeat_ms)
+    note(v, "0x1017 = %u ms now (tissueq run writes %u ms)", x,
+         static_cast<unsigned>(plan.arm.heartbeat_ms));
+  if (plan.arm.master_heartbeat_ms != 0 && !ok(r.find(0x1016, 1))) {
+    describe(r.find(0x1016, 1), why, sizeof why);
+    note(v,
+         "no 0x1016:1 consumer heartbeat (%s): the drive will not stop by itself if the "
+         "controller dies",
+         why);
+  }
+  std::uint32_t value = 0, index = 0;
+  if (!r.value(0x60C2, 1, value) || !r.value(0x60C2, 2, index)) {
+    describe(r.find(0x60C2, 1), why, sizeof why);
+    note(v, "no 0x60C2 interpolation period (%s): the drive follows the SYNCs only", why);
+  }
+  const int rx = carried_by(r, true, 0x60400010, 0x607A0020);
+  const int tx = carried_by(r, false, 0x60410010, 0x60640020);
+  if (rx != 0) note(v, "RPDO%d carries 6040+607A now", rx);
+  if (tx != 0) note(v, "TPDO%d carries 6041+6064 now", tx);
+  if (r.value(0x6041, 0, x) && (x & 0x4F) == 0x08)
+    note(v, "statusword 0x%04X: in fault now (start-up sends one fault reset)", x);
+  if (r.emcies != 0) note(v, "%u EMCY seen, last 0x%04X", r.emcies, r.last_emcy);
+  if (r.last_state == fi::NmtState::kOperational) note(v, "operational now (another master?)");
+  if (r.gave_up) note(v, "stopped answering SDOs after %zu reads", r.read_count);
+}
+
+}  // namespace
+
+NodeVerdict judge_axis(const NodeReport* r, std::size_t axis, const ScanPlan& plan,
+                       std::uint32_t listen_ms) noexcept {
+  NodeVerdict v;
+  v.axis = static_cast<int>(axis);
+  v.node = plan.arm.axes[axis].node;
+  if (r == nullptr) {
+    say(v.reason, sizeof v.reason,
+        "node %u (arm.axes[%zu]): not found on the bus (no boot-up or heartbeat in %u ms, no "
+        "answer to an SDO read of 0x1000)",
+        static_cast<unsigned>(v.node), axis, listen_ms);
+    return v;
+  }
+  if (!refuse(*r, axis, plan, v)) v.will_start = true;
+  add_notes(*r, plan, v);
+  return v;
+}
+
+void judge(const BusScanner& scan, const ScanPlan& plan, ScanVerdict& out) noexcept {
+  out.count = 0;
+  out.will_start = true;
+  const std::uint32_t listen_ms = scan.options().listen_us / 1000;
+  for (std::size_t a = 0; a < plan.arm.axes.size(); ++a) {
+    out.nodes[out.count] = judge_axis(scan.node(plan.arm.axes[a].node), a, plan, listen_ms);
+    out.will_start = out.will_start && out.nodes[out.count].will_start;
+    ++out.count;
+  }
+  for (std::size_t i = 0; i < scan.found() && out.count < out.nodes.size(); ++i) {
+    const NodeReport& r = scan.report(i);
+    bool configured = false;
+    for (const AxisConfig& a : plan.arm.axes) configured = configured || a.node == r.node;
+    if (configured) continue;
+    NodeVerdict& v = out.nodes[out.count++];
+    v = NodeVerdict{};
+    v.node = r.node;
+    if (plan.arm.master_heartbeat_ms != 0 && r.node == plan.arm.master_node) {
+      say(v.reason, sizeof v.reason,
+          "node %u: on the bus with the id of tissueq's master heartbeat (0x%03X, "
+          "arm.master_node): set arm.master_node to a free node id",
+          static_cast<unsigned>(r.node), 0x700u + r.node);
+      out.will_start = false;
+    } else {
+      note(v, "on the bus, not in the config: tissueq run leaves it alone");
+    }
+  }
+}
+
+const char* abort_text(std::uint32_t code) noexcept {
+  switch (code) {
+    case 0x05030000:
+      return "toggle bit not alternated";
+    case 0x05040000:
+      return "SDO protocol timed out";
+    case 0x05040001:
+      return "client/server command specifier not valid or unknown";
+    case 0x05040005:
+      return "out of memory";
+    case 0x06010000:
+      return "unsupported access to an object";
+    case 0x06010001:
+      return "attempt to read a write only object";
+    case 0x06010002:
+      return "attempt to write a read only object";
+    case 0x06020000:
+      return "object does not exist in the object dictionary";
+    case 0x06040041:
+      return "object cannot be mapped to the PDO";
+    case 0x06040042:
+      return "the number and length of the objects to be mapped would exceed PDO length";
+    case 0x06040043:
+      return "general parameter incompatibility reason";
+    case 0x06040047:
+      return "general internal incompatibility in the device";
+    case 0x06060000:
+      return "access failed due to a hardware error";
+    case 0x06070010:
+      return "data type does not match, length of service parameter does not match";
+    case 0x06090011:
+      return "sub-index does not exist";
+    case 0x06090030:
+      return "invalid value for parameter";
+    case 0x06090031:
+      return "value of parameter written too high";
+    case 0x06090032:
+      return "value of parameter written too low";
+    case 0x08000000:
+      return "general error";
+    case 0x08000020:
+      return "data cannot be transferred or stored to the application";
+    case 0x08000021:
+      return "data cannot be transferred or stored because of local control";
+    case 0x08000022:
+      return "data cannot be transferred or stored because of the present device state";
+    case 0x08000024:
+      return "no data available";
+    default:
+      return "unknown abort code";
+  }
+}
+
+}  // namespace tissueq::hal_can
