@@ -95,6 +95,15 @@ bool refuse(const NodeReport& r, std::size_t axis, const ScanPlan& plan, NodeVer
         node, dt->value, dt->value & 0xFFFF);
     return true;
   }
+  if (r.gave_up) {
+    std::size_t first = r.read_count;  // the first of the timeouts in a row
+    while (first > 0 && r.reads[first - 1].status == ReadStatus::kTimedOut) --first;
+    say(v.reason, sizeof v.reason,
+        "node %u: stopped answering SDOs at 0x%04X:%u (no answer to %zu reads in a row after %zu "
+        "answered): check the node and the bus",
+        node, r.reads[first].index, r.reads[first].sub, r.read_count - first, first);
+    return true;
+  }
   const ObjectRead* modes = r.find(0x6502, 0);
   if (ok(modes) && (modes->value & 0x80u) == 0) {
     say(v.reason, sizeof v.reason,
@@ -152,6 +161,7 @@ bool refuse(const NodeReport& r, std::size_t axis, const ScanPlan& plan, NodeVer
 void add_notes(const NodeReport& r, const ScanPlan& plan, NodeVerdict& v) {
   char why[160];
   std::uint32_t x = 0;
+  if (r.gave_up) return;  // the reason says it; the unread objects say nothing
   for (std::uint8_t s = 2; s <= 4; ++s) {
     const ObjectRead* id = r.find(0x1018, s);
     if (ok(id)) continue;
@@ -189,7 +199,6 @@ void add_notes(const NodeReport& r, const ScanPlan& plan, NodeVerdict& v) {
     note(v, "statusword 0x%04X: in fault now (start-up sends one fault reset)", x);
   if (r.emcies != 0) note(v, "%u EMCY seen, last 0x%04X", r.emcies, r.last_emcy);
   if (r.last_state == fi::NmtState::kOperational) note(v, "operational now (another master?)");
-  if (r.gave_up) note(v, "stopped answering SDOs after %zu reads", r.read_count);
 }
 
 }  // namespace
