@@ -50,11 +50,13 @@ add_executable(tissueq
   tissueq/cmd_baseline.cpp
   tissueq/cmd_sweep.cpp
   tissueq/cmd_run.cpp
-  tissueq/run_report.cpp)
+  tissueq/run_report.cpp
+  tissueq/cmd_can_scan.cpp
+  tissueq/can_scan_output.cpp)
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
   tissueq::sim_io tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
   tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can tissueq::run
-  tissueq::hal_can_log
+  tissueq::hal_can_log tissueq::firmware_if_socketcan
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 # git_revision in summaries: regenerated at every build (not only at configure).
 set(TISSUEQ_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/tissueq_git_revision.hpp)

@@ -48,5 +48,8 @@ void register_baseline(CLI::App& root, Registry& reg);
 void register_sweep(CLI::App& root, Registry& reg);
 // `tissueq run --config F`: the controller in real time (cmd_run.cpp).
 void register_run(CLI::App& root, Registry& reg);
+// `tissueq can ...` (bus tools) and `tissueq can scan` (cmd_can_scan.cpp).
+CLI::App* register_can(CLI::App& root, Registry& reg);
+void register_can_scan(CLI::App& can, Registry& reg);
 
 }  // namespace tissueq::cli
