@@ -23,11 +23,12 @@ tissueq_warnings(tissueq_plot)
 # `tissueq run`'s configuration loader and the cross-thread sim plant, in a
 # library so that the unit tests link them (tests/unit/apps).
 find_package(yaml-cpp REQUIRED)
-add_library(tissueq_run STATIC tissueq/run_config.cpp tissueq/plant_link.cpp)
+add_library(tissueq_run STATIC tissueq/run_config.cpp tissueq/plant_link.cpp
+  tissueq/can_scan_output.cpp)
 add_library(tissueq::run ALIAS tissueq_run)
 target_include_directories(tissueq_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
 target_link_libraries(tissueq_run PUBLIC tissueq::hal_can tissueq::hal_sim tissueq::control
-  tissueq::firmware_if PRIVATE yaml-cpp)
+  tissueq::firmware_if nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 tissueq_warnings(tissueq_run)
 
 add_executable(tissueq
@@ -51,8 +52,7 @@ add_executable(tissueq
   tissueq/cmd_sweep.cpp
   tissueq/cmd_run.cpp
   tissueq/run_report.cpp
-  tissueq/cmd_can_scan.cpp
-  tissueq/can_scan_output.cpp)
+  tissueq/cmd_can_scan.cpp)
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
   tissueq::sim_io tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
   tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can tissueq::run

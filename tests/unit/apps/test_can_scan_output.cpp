@@ -1,0 +1,79 @@
+// `tissueq can scan` output (table, verdict text, JSON) from a scan of in-process drives.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "../hal_can/scan_rig.hpp"
+#include "can_scan_output.hpp"
+
+namespace hc = tissueq::hal_can;
+using tissueq::hal_can::test::FakeNode;
+using tissueq::hal_can::test::ScanRig;
+
+namespace {
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+}  // namespace
+
+TEST(CanScanOutput, TableVerdictAndJson) {
+  ScanRig rig;
+  rig.add(1, 100);
+  FakeNode& b = rig.add(3, 100);
+  b.values[FakeNode::key(0x6502, 0)] = 0x2D;
+  b.name = "servo 3 of four";
+  hc::ScanOptions o = hc::test::nodes_1_to(4);
+  ASSERT_EQ(rig.run(o, 1000), hc::BusScanner::Phase::kDone);
+  const hc::BusScanner& s = *rig.scanner;
+
+  const std::string t1 = tissueq::cli::scan_table(*s.node(1));
+  EXPECT_TRUE(contains(t1, "node 1: boot-up heard, heartbeat every 100 ms, NMT pre-operational"))
+      << t1;
+  EXPECT_TRUE(contains(t1, "  0x1000:0  device type            0x00020192")) << t1;
+  EXPECT_TRUE(
+      contains(t1,
+               "  0x6502:0  supported drive modes  abort 0x06020000 (object does not exist in the "
+               "object dictionary)"))
+      << t1;
+  EXPECT_TRUE(contains(t1,
+                       "  RPDO1  0x00000201   1               abort 0x06090011 6040:0/16 "
+                       "607A:0/32"))
+      << t1;
+  const std::string t3 = tissueq::cli::scan_table(*s.node(3));
+  EXPECT_TRUE(contains(t3, "device name            \"servo 3 of four\"")) << t3;
+
+  hc::ScanPlan plan;  // nodes 1..4
+  hc::ScanVerdict v;
+  hc::judge(s, plan, v);
+  const std::string text = tissueq::cli::verdict_text(v, "arm.yaml");
+  EXPECT_TRUE(contains(text, "with arm.yaml: tissueq run will NOT start\n")) << text;
+  EXPECT_TRUE(contains(text, "  node 1 (arm.axes[0]): will start\n")) << text;
+  EXPECT_TRUE(contains(text, "  node 3: 0x6502 has no CSP bit (modes 0x0000002D)")) << text;
+  EXPECT_TRUE(contains(text, "  node 2 (arm.axes[1]): not found on the bus")) << text;
+
+  const nlohmann::json j = tissueq::cli::scan_json(s, "vcan0", &v, "arm.yaml");
+  EXPECT_EQ(j["iface"], "vcan0");
+  EXPECT_EQ(j["found"], 2);
+  EXPECT_EQ(j["silent"], 2);
+  EXPECT_EQ(j["nodes_probed"].size(), 4u);
+  ASSERT_EQ(j["nodes"].size(), 2u);
+  const nlohmann::json& n3 = j["nodes"][1];
+  EXPECT_EQ(n3["node"], 3);
+  EXPECT_EQ(n3["device_name"], "servo 3 of four");
+  EXPECT_EQ(n3["heartbeat_interval_ms"], 100.0);
+  EXPECT_EQ(n3["nmt_state"], "pre-operational");
+  bool saw_abort = false;
+  for (const auto& obj : j["nodes"][0]["objects"]) {
+    if (obj["index"] == "0x6502") {
+      EXPECT_EQ(obj["status"], "aborted");
+      EXPECT_EQ(obj["abort_code"], "0x06020000");
+      saw_abort = true;
+    }
+  }
+  EXPECT_TRUE(saw_abort);
+  EXPECT_EQ(j["verdict"]["will_start"], false);
+  EXPECT_EQ(j["verdict"]["nodes"][2]["node"], 3);
+  EXPECT_EQ(j["verdict"]["nodes"][2]["axis"], 2);
+  EXPECT_TRUE(j["verdict"]["nodes"][0]["notes"].is_array());
+  EXPECT_TRUE(tissueq::cli::scan_json(s, "vcan0", nullptr, "")["verdict"].is_null());
+}
