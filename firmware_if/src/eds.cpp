@@ -57,7 +57,7 @@ bool Interpreter::number(const RawSection& s, const RawKey& k, std::int64_t& out
 void Interpreter::ignore_known(const RawSection& s, std::initializer_list<const char*> known) {
   for (const RawKey& k : s.keys) {
     bool ok = false;
-    for (const char* n : known) ok = ok || lower(k.key) == lower(n);
+    for (const char* n : known) ok = ok || iequal(k.key, n);
     if (!ok) warn(s, &k, "unknown key: ignored");
   }
 }
@@ -156,7 +156,7 @@ void Interpreter::object_list(const RawSection& s, std::vector<std::uint16_t>& l
   }
   std::set<std::int64_t> seen;
   for (const RawKey& k : s.keys) {
-    if (&k == count || lower(k.key) == "supportedobjects") continue;
+    if (&k == count || iequal(k.key, "SupportedObjects")) continue;
     std::int64_t pos = 0, idx = 0;
     bool uses = false;
     if (!parse_number(k.key, 0, pos, uses) || uses || pos < 1 || (n >= 0 && pos > n)) {

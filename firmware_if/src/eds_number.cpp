@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "tissueq/firmware_if/eds.hpp"
+#include "eds_raw.hpp"
 
 namespace tissueq::firmware_if::eds {
 
@@ -15,15 +15,6 @@ std::string_view trim(std::string_view s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
   return s;
-}
-
-bool iequal(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  return true;
 }
 
 int digit_value(char c) {

@@ -34,6 +34,8 @@ struct RawFile {
 };
 
 std::string lower(std::string_view s);
+// Case-insensitive equality (ASCII), without allocating.
+bool iequal(std::string_view a, std::string_view b);
 // Splits `text` into sections and keys (INI syntax by inih); odd lines are warnings.
 void collect(std::string_view text, RawFile& out);
 // Whole file into `text`; false with a one-line `error` naming the path

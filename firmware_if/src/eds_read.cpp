@@ -21,11 +21,19 @@ std::string lower(std::string_view s) {
   return out;
 }
 
+bool iequal(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  return true;
+}
+
 const RawKey* RawSection::get(std::string_view key) const {
-  const std::string k = lower(key);
   const RawKey* found = nullptr;
   for (const RawKey& r : keys)
-    if (lower(r.key) == k) found = &r;  // the last one wins (duplicates are warned)
+    if (iequal(r.key, key)) found = &r;  // the last one wins (duplicates are warned)
   return found;
 }
 
