@@ -146,7 +146,7 @@ int run_scan(const ScanCli& c) {
     if (cfg->arm.backend != ArmBackend::kCan)
       throw UsageError("--config: " + c.config + " has arm backend sim: nothing to check on a bus");
   }
-  auto scan = std::make_unique<hal_can::BusScanner>();  // ~230 KiB: not on the stack
+  auto scan = std::make_unique<hal_can::BusScanner>();  // 258 KiB (sizeof): not on the stack
   if (!scan->configure(opt)) throw UsageError("scan options out of range");
   firmware_if::SocketCan bus;
   open_bus(bus, c.iface);

@@ -225,7 +225,18 @@ void judge(const BusScanner& scan, const ScanPlan& plan, ScanVerdict& out) noexc
   out.will_start = true;
   const std::uint32_t listen_ms = scan.options().listen_us / 1000;
   for (std::size_t a = 0; a < plan.arm.axes.size(); ++a) {
-    out.nodes[out.count] = judge_axis(scan.node(plan.arm.axes[a].node), a, plan, listen_ms);
+    const std::uint8_t node = plan.arm.axes[a].node;
+    if (node == 0 || node > 127 || !scan.options().nodes[node]) {
+      NodeVerdict& v = out.nodes[out.count++];
+      v = NodeVerdict{};
+      v.node = node;
+      v.axis = static_cast<int>(a);
+      say(v.reason, sizeof v.reason, "node %u (arm.axes[%zu]): not scanned (outside --nodes)",
+          static_cast<unsigned>(node), a);
+      out.will_start = false;
+      continue;
+    }
+    out.nodes[out.count] = judge_axis(scan.node(node), a, plan, listen_ms);
     out.will_start = out.will_start && out.nodes[out.count].will_start;
     ++out.count;
   }

@@ -155,6 +155,18 @@ TEST(ScanVerdict, MissingMappingObjectsAndSilentNodes) {
   EXPECT_TRUE(v.nodes[2].will_start);
 }
 
+TEST(ScanVerdict, ConfiguredNodesOutsideTheScannedSetAreSaidSo) {
+  ScanRig rig;
+  for (std::uint8_t n = 1; n <= 4; ++n) rig.add(n, 50);
+  ASSERT_EQ(rig.run(nodes_1_to(2), 0), BusScanner::Phase::kDone);
+  ScanVerdict v;
+  judge(*rig.scanner, plan_1_to_4(), v);
+  EXPECT_FALSE(v.will_start);
+  EXPECT_TRUE(v.nodes[1].will_start) << v.nodes[1].reason;
+  EXPECT_STREQ(v.nodes[2].reason, "node 3 (arm.axes[2]): not scanned (outside --nodes)");
+  EXPECT_STREQ(v.nodes[3].reason, "node 4 (arm.axes[3]): not scanned (outside --nodes)");
+}
+
 TEST(ScanVerdict, AbortTexts) {
   EXPECT_STREQ(abort_text(0x06010001), "attempt to read a write only object");
   EXPECT_STREQ(abort_text(0x12345678), "unknown abort code");
