@@ -31,3 +31,9 @@ tissueq_test(test_roi_identity LABEL integration TIMEOUT 600 SOURCES test_roi_id
 target_compile_definitions(test_roi_identity PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
   TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 add_dependencies(test_roi_identity tissueq)
+
+# `tissueq can scan` where no bus is needed: exit codes and one-line errors.
+tissueq_test(test_can_scan_cli LABEL integration SOURCES test_can_scan_cli.cpp)
+target_compile_definitions(test_can_scan_cli PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_can_scan_cli tissueq)
