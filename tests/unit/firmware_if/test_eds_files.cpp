@@ -55,32 +55,60 @@ bool is_access(fi::EdsAccess e, fi::Access a) {
   return false;
 }
 
-}  // namespace
-
-TEST(EdsFiles, FullDescribesTheEmulatorsDrive) {
-  const std::uint8_t node = 3;
-  const eds::Eds e = load("full", node);
-  fi::Drive d{fi::DriveConfig{node}};
-  fi::Outbox o;
-  d.power_on(0, o);
+// Every entry of `e` is in the drive's dictionary with the same access, size
+// and (where the EDS gives one) value, and nothing the drive has is missing.
+// 0x1008 is served by segmented upload outside the dictionary; 0x1001 and the
+// statusword are live values.
+void expect_matches_drive(const eds::Eds& e, const fi::Drive& d) {
   std::size_t matched = 0;
   for (const auto& [key, en] : e.entries) {
+    if (en.index == 0x1008) continue;
     const fi::OdEntry* od = d.od().find(en.index, en.sub);
-    ASSERT_NE(od, nullptr) << std::hex << en.index << ":" << int(en.sub);
+    ASSERT_NE(od, nullptr) << e.source << " " << std::hex << en.index << ":" << int(en.sub);
+    ++matched;
     EXPECT_TRUE(is_access(en.access, od->access)) << std::hex << en.index << ":" << int(en.sub);
     EXPECT_EQ(fi::data_type_bytes(en.data_type) * 8, od->bits)
         << std::hex << en.index << ":" << int(en.sub);
-    ++matched;
+    if (en.index == 0x1001) continue;
     if (!en.default_value) {  // only the statusword: its value is the drive's state
       EXPECT_EQ(en.index, 0x6041);
       continue;
     }
     const auto bits = od->bits == 32 ? 0xFFFFFFFFu : ((1u << od->bits) - 1u);
     EXPECT_EQ(static_cast<std::uint32_t>(*en.default_value) & bits, od->value)
-        << std::hex << en.index << ":" << int(en.sub);
+        << e.source << " " << std::hex << en.index << ":" << int(en.sub);
   }
-  EXPECT_EQ(matched, d.od().size());  // and nothing the drive has is missing
+  EXPECT_EQ(matched, d.od().size()) << e.source;  // nothing the drive has is missing
 }
+
+}  // namespace
+
+TEST(EdsFiles, FullDescribesTheEmulatorsDrive) {
+  const std::uint8_t node = 3;
+  fi::Drive d{fi::DriveConfig{node}};
+  fi::Outbox o;
+  d.power_on(0, o);
+  expect_matches_drive(load("full", node), d);
+}
+
+#if __has_include("tissueq/firmware_if/personality.hpp")
+// With the personalities (dev/interop): every file against its Drive.
+#include "tissueq/firmware_if/personality.hpp"
+TEST(EdsFiles, EveryPersonalityDescribesTheEmulatorsDrive) {
+  for (const char* name :
+       {"full", "minimal", "fixed-mapping", "strict-remap", "boots-in-fault", "no-csp"}) {
+    fi::Personality p{};
+    ASSERT_TRUE(fi::parse_personality(name, p)) << name;
+    fi::DriveConfig cfg;
+    cfg.node = 3;
+    cfg.personality = p;
+    fi::Drive d{cfg};
+    fi::Outbox o;
+    d.power_on(0, o);
+    expect_matches_drive(load(name, 3), d);
+  }
+}
+#endif
 
 TEST(EdsFiles, Full) {
   const fi::DriveFacts f = facts("full");
