@@ -54,14 +54,22 @@ const char* nmt_name(firmware_if::NmtState s) {
   return "?";
 }
 
+bool is_int8(std::uint16_t index, std::uint8_t sub) {
+  return index == 0x6060 || index == 0x6061 || (index == 0x60C2 && sub == 2);
+}
+
 // "0x00020192", "abort 0x06020000 (object does not exist ...)", "no answer".
 std::string cell(const NodeReport& r, const ObjectRead* o) {
   if (o == nullptr) return "-";
   switch (o->status) {
     case ReadStatus::kOk:
       if (o->index == 0x1008) return "\"" + std::string(r.device_name) + "\"";
-      return o->size <= 1 ? std::to_string(o->value) + " (" + hex(o->value, 2) + ")"
-                          : hex(o->value);
+      if (is_int8(o->index, o->sub))  // INTEGER8: modes, interpolation time index
+        return std::to_string(static_cast<std::int8_t>(o->value)) + " (" + hex(o->value, 2) + ")";
+      if (o->index == 0x6041) return hex(o->value, 4);  // statusword: bits
+      if (o->size == 1 || o->size == 2)
+        return std::to_string(o->value) + " (" + hex(o->value, 2 * o->size) + ")";
+      return hex(o->value);
     case ReadStatus::kAborted:
       return "abort " + hex(o->abort_code) + " (" + hal_can::abort_text(o->abort_code) + ")";
     case ReadStatus::kTimedOut:
@@ -95,6 +103,7 @@ std::string pdo_row(const NodeReport& r, bool rpdo, int n) {
       mapping += b;
     }
     if (count == 0) mapping = "(empty)";
+    if (!mapping.empty() && mapping.back() == ' ') mapping.pop_back();
   } else {
     mapping = short_cell(map, 0);
   }

@@ -162,11 +162,18 @@ void add_notes(const NodeReport& r, const ScanPlan& plan, NodeVerdict& v) {
   char why[160];
   std::uint32_t x = 0;
   if (r.gave_up) return;  // the reason says it; the unread objects say nothing
+  char subs[16] = {};
+  const ObjectRead* first = nullptr;
   for (std::uint8_t s = 2; s <= 4; ++s) {
     const ObjectRead* id = r.find(0x1018, s);
     if (ok(id)) continue;
-    describe(id, why, sizeof why);
-    note(v, "0x1018:%u absent (%s; optional in CiA 301)", s, why);
+    if (first == nullptr) first = id;
+    const std::size_t used = std::strlen(subs);
+    say(subs + used, sizeof subs - used, used == 0 ? "%u" : ", %u", static_cast<unsigned>(s));
+  }
+  if (first != nullptr) {
+    describe(first, why, sizeof why);
+    note(v, "0x1018 sub %s absent (%s), optional in CiA 301", subs, why);
   }
   const ObjectRead* modes = r.find(0x6502, 0);
   if (!ok(modes)) {

@@ -77,3 +77,41 @@ TEST(CanScanOutput, TableVerdictAndJson) {
   EXPECT_TRUE(j["verdict"]["nodes"][0]["notes"].is_array());
   EXPECT_TRUE(tissueq::cli::scan_json(s, "vcan0", nullptr, "")["verdict"].is_null());
 }
+
+#if __has_include("tissueq/firmware_if/personality.hpp")
+// With dev/interop's personalities: a four-personality bus, scanned and judged
+// (the output docs/hal_can.md shows; run with --gtest_filter=*FourPersonality*).
+#include <cstdio>
+
+#include "tissueq/firmware_if/personality.hpp"
+TEST(CanScanOutput, FourPersonalityBus) {
+  namespace fi = tissueq::firmware_if;
+  ScanRig rig;
+  const char* names[] = {"full", "minimal", "no-csp", "boots-in-fault"};
+  for (std::uint8_t n = 1; n <= 4; ++n) {
+    fi::DriveConfig c;
+    c.node = n;
+    c.heartbeat_ms = 100;
+    ASSERT_TRUE(fi::parse_personality(names[n - 1], c.personality));
+    rig.add(c);
+  }
+  ASSERT_EQ(rig.run(hc::test::nodes_1_to(127), 1000), hc::BusScanner::Phase::kDone);
+  const hc::BusScanner& s = *rig.scanner;
+  hc::ScanPlan plan;
+  hc::ScanVerdict v;
+  hc::judge(s, plan, v);
+  for (std::size_t i = 0; i < s.found(); ++i)
+    std::printf("%s\n", tissueq::cli::scan_table(s.report(i)).c_str());
+  const std::string text = tissueq::cli::verdict_text(v, "a config with nodes 1-4");
+  std::printf("%s", text.c_str());
+  EXPECT_FALSE(v.will_start);
+  EXPECT_TRUE(v.nodes[0].will_start && v.nodes[1].will_start && v.nodes[3].will_start) << text;
+  EXPECT_STREQ(v.nodes[2].reason,
+               "node 3: 0x6502 has no CSP bit (modes 0x00000065): this drive cannot run tissueq "
+               "(needs mode 8, cyclic synchronous position)");
+  EXPECT_TRUE(contains(v.nodes[1].notes, "0x1018 sub 2, 3, 4 absent")) << v.nodes[1].notes;
+  EXPECT_TRUE(contains(v.nodes[3].notes, "statusword 0x0218: in fault now")) << v.nodes[3].notes;
+  EXPECT_STREQ(s.node(4)->device_name, fi::kDeviceName);  // segmented upload
+  EXPECT_EQ(rig.allocations, 0u);
+}
+#endif

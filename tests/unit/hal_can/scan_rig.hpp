@@ -20,6 +20,7 @@ namespace fi = tissueq::firmware_if;
 struct FakeNode {
   explicit FakeNode(std::uint8_t node, std::uint16_t heartbeat_ms = 0)
       : drive(fi::DriveConfig{node, 0, heartbeat_ms}) {}
+  explicit FakeNode(const fi::DriveConfig& c) : drive(c) {}
   fi::Drive drive;
   std::map<std::uint32_t, std::uint32_t> aborts;  // (index << 8 | sub) -> abort code
   std::map<std::uint32_t, std::uint32_t> values;  // extra u32 objects, expedited
@@ -97,6 +98,10 @@ struct ScanRig {
 
   FakeNode& add(std::uint8_t node, std::uint16_t heartbeat_ms = 0) {
     nodes.push_back(std::make_unique<FakeNode>(node, heartbeat_ms));
+    return *nodes.back();
+  }
+  FakeNode& add(const fi::DriveConfig& c) {
+    nodes.push_back(std::make_unique<FakeNode>(c));
     return *nodes.back();
   }
   void take(const fi::Outbox& o) {

@@ -64,8 +64,8 @@ TEST(ScanVerdict, EachRefusalInOneLine) {
   EXPECT_FALSE(v.will_start);
   EXPECT_TRUE(v.nodes[0].will_start) << v.nodes[0].reason;
   const std::string n1 = v.nodes[0].notes;
-  EXPECT_NE(n1.find("0x1018:2 absent (abort 0x06090011: sub-index does not exist; optional in "
-                    "CiA 301)"),
+  EXPECT_NE(n1.find("0x1018 sub 2, 3 absent (abort 0x06090011: sub-index does not exist), "
+                    "optional in CiA 301"),
             std::string::npos)
       << n1;
   EXPECT_NE(n1.find("no 0x1016:1 consumer heartbeat (abort 0x06020000"), std::string::npos);

@@ -39,7 +39,7 @@ struct NodeVerdict {
   int axis = -1;            // arm.axes index, -1: on the bus but not configured
   bool will_start = false;  // configured and nothing refuses it
   char reason[240] = {};    // one line: why not ("" when it will start)
-  char notes[480] = {};     // "; "-separated observations that do not stop it
+  char notes[1024] = {};    // "; "-separated observations that do not stop it
 };
 
 struct ScanVerdict {
