@@ -23,9 +23,10 @@ tissueq_warnings(tissueq_plot)
 # `tissueq run`'s configuration loader and the cross-thread sim plant, in a
 # library so that the unit tests link them (tests/unit/apps).
 find_package(yaml-cpp REQUIRED)
-add_library(tissueq_run STATIC tissueq/run_config.cpp tissueq/plant_link.cpp
-  tissueq/can_scan_output.cpp)
+add_library(tissueq_run STATIC tissueq/run_config.cpp tissueq/plant_link.cpp)
 add_library(tissueq::run ALIAS tissueq_run)
+# `tissueq can scan`'s table and JSON (tests/unit/apps/test_can_scan_output.cpp).
+target_sources(tissueq_run PRIVATE tissueq/can_scan_output.cpp)
 target_include_directories(tissueq_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
 target_link_libraries(tissueq_run PUBLIC tissueq::hal_can tissueq::hal_sim tissueq::control
   tissueq::firmware_if nlohmann_json::nlohmann_json PRIVATE yaml-cpp)

@@ -2,7 +2,8 @@
 # -fsanitize=fuzzer,address,undefined). They build in the `fuzz` preset
 # (TISSUEQ_FUZZ=ON, build-fuzz/); in the normal build a ctest test with LABEL
 # fuzz builds that preset and runs each target briefly (run-fuzzers.sh).
-set(TISSUEQ_FUZZERS fuzz_codec fuzz_sdo fuzz_drive fuzz_master fuzz_eds)
+set(TISSUEQ_FUZZERS fuzz_codec fuzz_sdo fuzz_drive fuzz_master)
+list(APPEND TISSUEQ_FUZZERS fuzz_eds)  # the EDS/DCF reader (firmware_if_eds)
 if(TISSUEQ_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "TISSUEQ_FUZZ needs clang (cmake --preset fuzz)")
