@@ -93,8 +93,8 @@ struct ScanRig {
   std::vector<fi::CanFrame> rx;  // nodes -> scanner
   std::uint64_t now_us = 0;
   std::unique_ptr<BusScanner> scanner = std::make_unique<BusScanner>();
-  std::uint64_t allocations = 0;  // by the scanner's calls, counted by the guard
-  std::size_t frames_sent = 0;
+  std::uint64_t allocations = 0;   // by the scanner's calls, counted by the guard
+  std::vector<fi::CanFrame> sent;  // every frame the scanner put on the bus
 
   FakeNode& add(std::uint8_t node, std::uint16_t heartbeat_ms = 0) {
     nodes.push_back(std::make_unique<FakeNode>(node, heartbeat_ms));
@@ -115,7 +115,7 @@ struct ScanRig {
     }
   }
   void send(const fi::CanFrame& f) {
-    ++frames_sent;
+    sent.push_back(f);
     for (auto& n : nodes) {
       fi::Outbox o;
       if (!n->handle(f, o)) n->drive.on_frame(f, now_us, o);

@@ -80,6 +80,8 @@ TEST(BusScanner, ProbeFindsSilentNodesAndIgnoresAbsentOnes) {
   EXPECT_EQ(reads_1000, 1);
   // Whole scan: 50 ms listening, 50 ms probe timeout, then the reads.
   EXPECT_LT(rig.now_us, 1000000u);
+  // The probes of absent nodes end without an abort frame (nobody would hear it).
+  for (const fi::CanFrame& f : rig.sent) EXPECT_NE(f.data[0], 0x80) << std::hex << f.id;
   EXPECT_EQ(rig.allocations, 0u);
 }
 
@@ -132,6 +134,10 @@ TEST(BusScanner, GivesUpOnANodeThatStopsAnswering) {
   EXPECT_EQ(r->reads[5].status, ReadStatus::kTimedOut);
   EXPECT_EQ(r->reads[5].abort_code, 0x05040000u);
   // Each timed-out read was aborted on the bus (0x80 ... 0x05040000).
+  int aborts = 0;
+  for (const fi::CanFrame& f : rig.sent)
+    aborts += f.id == 0x602 && f.data[0] == 0x80 && fi::get_u32(f.data + 4) == 0x05040000u;
+  EXPECT_EQ(aborts, 3);
   EXPECT_LT(rig.now_us, 2000000u);
 }
 
