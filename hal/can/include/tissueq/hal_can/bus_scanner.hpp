@@ -8,8 +8,8 @@
 // Phases: listen (boot-ups and heartbeats say who is there), probe (an SDO
 // read of 0x1000 to each node of ScanOptions::nodes not heard yet, short
 // timeout), read (per found node, one SDO at a time, several nodes at once:
-// 0x1000, 0x1018:0..4, 0x1008 (segmented), 0x6502, 0x6060, 0x1017,
-// 0x1016:0/1, 0x60C2:1/2, the PDO communication objects 0x1400..3 and
+// 0x1000, 0x1018:0..4, 0x1008 (segmented), 0x6502, 0x6060, 0x6061, 0x6041,
+// 0x1017, 0x1016:0/1, 0x60C2:1/2, the PDO communication objects 0x1400..3 and
 // 0x1800..3 sub 1, 2, 5, and the mapping objects 0x1600..3 / 0x1A00..3 sub 0
 // then 1..n). An abort is a fact: recorded with its code, the scan goes on.
 #include <array>
