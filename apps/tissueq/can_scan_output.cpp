@@ -1,5 +1,7 @@
 #include "can_scan_output.hpp"
 
+#include "tissueq/firmware_if/sdo.hpp"
+
 #include <cstdio>
 #include <string_view>
 #include <vector>
@@ -71,7 +73,7 @@ std::string cell(const NodeReport& r, const ObjectRead* o) {
         return std::to_string(o->value) + " (" + hex(o->value, 2 * o->size) + ")";
       return hex(o->value);
     case ReadStatus::kAborted:
-      return "abort " + hex(o->abort_code) + " (" + hal_can::abort_text(o->abort_code) + ")";
+      return "abort " + hex(o->abort_code) + " (" + firmware_if::abort_text(o->abort_code) + ")";
     case ReadStatus::kTimedOut:
       return "no answer";
     case ReadStatus::kProtocolError:
@@ -122,7 +124,7 @@ nlohmann::json read_json(const NodeReport& r, const ObjectRead& o) {
     if (o.index == 0x1008) j["text"] = r.device_name;
   } else if (o.status == ReadStatus::kAborted || o.status == ReadStatus::kTimedOut) {
     j["abort_code"] = hex(o.abort_code);
-    j["abort_text"] = hal_can::abort_text(o.abort_code);
+    j["abort_text"] = firmware_if::abort_text(o.abort_code);
   }
   return j;
 }

@@ -158,7 +158,7 @@ int run_scan(const ScanCli& c) {
   std::unique_ptr<hal_can::ScanVerdict> verdict;
   if (cfg) {
     hal_can::ScanPlan plan;
-    plan.arm = cfg->arm.can;  // arm.axes[].expect: not in the run config yet (none checked)
+    plan.arm = cfg->arm.can;  // with arm.axes[].expect, checked only where set
     verdict = std::make_unique<hal_can::ScanVerdict>();
     hal_can::judge(*scan, plan, *verdict);
     std::printf("\n%s", verdict_text(*verdict, c.config).c_str());

@@ -1,5 +1,7 @@
 #include "tissueq/hal_can/scan_verdict.hpp"
 
+#include "tissueq/firmware_if/sdo.hpp"
+
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
@@ -42,7 +44,7 @@ void describe(const ObjectRead* o, char* buf, std::size_t n) {
   if (o == nullptr || o->status == ReadStatus::kNotRead)
     say(buf, n, "not read: the node stopped answering");
   else if (o->status == ReadStatus::kAborted)
-    say(buf, n, "abort 0x%08X: %s", o->abort_code, abort_text(o->abort_code));
+    say(buf, n, "abort 0x%08X: %s", o->abort_code, fi::abort_text(o->abort_code));
   else if (o->status == ReadStatus::kTimedOut)
     say(buf, n, "no answer within the SDO timeout");
   else if (o->status == ReadStatus::kProtocolError)
@@ -112,9 +114,11 @@ bool refuse(const NodeReport& r, std::size_t axis, const ScanPlan& plan, NodeVer
         node, modes->value);
     return true;
   }
-  const IdentityExpectation& ex = plan.expect[axis];
-  const bool want[4] = {false, ex.vendor, ex.product, ex.revision};
-  const std::uint32_t expected[4] = {0, ex.vendor_id, ex.product_code, ex.revision_number};
+  const IdentityExpect& ex = plan.arm.axes[axis].expect;
+  const bool want[4] = {false, ex.vendor_id.has_value(), ex.product_code.has_value(),
+                        ex.revision.has_value()};
+  const std::uint32_t expected[4] = {0, ex.vendor_id.value_or(0), ex.product_code.value_or(0),
+                                     ex.revision.value_or(0)};
   for (std::uint8_t s = 1; s <= 3; ++s) {
     const ObjectRead* id = r.find(0x1018, s);
     if (!ok(id) && (want[s] || s == 1)) {
@@ -142,6 +146,22 @@ bool refuse(const NodeReport& r, std::size_t axis, const ScanPlan& plan, NodeVer
         "node %u: 0x1017 producer heartbeat unreadable (%s): tissueq run supervises each drive "
         "by its heartbeat (arm.heartbeat_ms %u)",
         node, why, static_cast<unsigned>(plan.arm.heartbeat_ms));
+    return true;
+  }
+  if (!ok(r.find(0x60C2, 2)) && !plan.arm.allow_sync_only) {
+    describe(r.find(0x60C2, 2), why, sizeof why);
+    say(v.reason, sizeof v.reason,
+        "node %u: no 0x60C2 interpolation time period (0x60C2:2 %s): set arm.allow_sync_only: "
+        "true (the drive then interpolates over the SYNC period) or use a drive with 0x60C2",
+        node, why);
+    return true;
+  }
+  if (!ok(r.find(0x1016, 0)) && plan.arm.require_drive_supervision) {
+    describe(r.find(0x1016, 0), why, sizeof why);
+    say(v.reason, sizeof v.reason,
+        "node %u: no 0x1016 consumer heartbeat (%s) and arm.require_drive_supervision is true: "
+        "set it false (the drive then runs unsupervised) or use a drive with 0x1016",
+        node, why);
     return true;
   }
   for (bool rpdo : {true, false}) {
@@ -196,7 +216,10 @@ void add_notes(const NodeReport& r, const ScanPlan& plan, NodeVerdict& v) {
   std::uint32_t value = 0, index = 0;
   if (!r.value(0x60C2, 1, value) || !r.value(0x60C2, 2, index)) {
     describe(r.find(0x60C2, 1), why, sizeof why);
-    note(v, "no 0x60C2 interpolation period (%s): the drive follows the SYNCs only", why);
+    note(v,
+         "no 0x60C2 interpolation period (%s): the drive follows the SYNCs only "
+         "(arm.allow_sync_only)",
+         why);
   }
   const int rx = carried_by(r, true, 0x60400010, 0x607A0020);
   const int tx = carried_by(r, false, 0x60410010, 0x60640020);
@@ -264,59 +287,6 @@ void judge(const BusScanner& scan, const ScanPlan& plan, ScanVerdict& out) noexc
     } else {
       note(v, "on the bus, not in the config: tissueq run leaves it alone");
     }
-  }
-}
-
-const char* abort_text(std::uint32_t code) noexcept {
-  switch (code) {
-    case 0x05030000:
-      return "toggle bit not alternated";
-    case 0x05040000:
-      return "SDO protocol timed out";
-    case 0x05040001:
-      return "client/server command specifier not valid or unknown";
-    case 0x05040005:
-      return "out of memory";
-    case 0x06010000:
-      return "unsupported access to an object";
-    case 0x06010001:
-      return "attempt to read a write only object";
-    case 0x06010002:
-      return "attempt to write a read only object";
-    case 0x06020000:
-      return "object does not exist in the object dictionary";
-    case 0x06040041:
-      return "object cannot be mapped to the PDO";
-    case 0x06040042:
-      return "the number and length of the objects to be mapped would exceed PDO length";
-    case 0x06040043:
-      return "general parameter incompatibility reason";
-    case 0x06040047:
-      return "general internal incompatibility in the device";
-    case 0x06060000:
-      return "access failed due to a hardware error";
-    case 0x06070010:
-      return "data type does not match, length of service parameter does not match";
-    case 0x06090011:
-      return "sub-index does not exist";
-    case 0x06090030:
-      return "invalid value for parameter";
-    case 0x06090031:
-      return "value of parameter written too high";
-    case 0x06090032:
-      return "value of parameter written too low";
-    case 0x08000000:
-      return "general error";
-    case 0x08000020:
-      return "data cannot be transferred or stored to the application";
-    case 0x08000021:
-      return "data cannot be transferred or stored because of local control";
-    case 0x08000022:
-      return "data cannot be transferred or stored because of the present device state";
-    case 0x08000024:
-      return "no data available";
-    default:
-      return "unknown abort code";
   }
 }
 

@@ -99,10 +99,16 @@ TEST(CanScanOutput, FourPersonalityBus) {
   const hc::BusScanner& s = *rig.scanner;
   hc::ScanPlan plan;
   hc::ScanVerdict v;
+  hc::judge(s, plan, v);  // CanArmConfig's default: no SYNC-only drive allowed
+  EXPECT_EQ(std::string(v.nodes[1].reason).rfind("node 2: no 0x60C2 interpolation time period", 0),
+            0u)
+      << v.nodes[1].reason;
+  plan.arm.allow_sync_only = true;  // as configs/robot-vcan.yaml
   hc::judge(s, plan, v);
   for (std::size_t i = 0; i < s.found(); ++i)
     std::printf("%s\n", tissueq::cli::scan_table(s.report(i)).c_str());
-  const std::string text = tissueq::cli::verdict_text(v, "a config with nodes 1-4");
+  const std::string text =
+      tissueq::cli::verdict_text(v, "a config with nodes 1-4 and allow_sync_only");
   std::printf("%s", text.c_str());
   EXPECT_FALSE(v.will_start);
   EXPECT_TRUE(v.nodes[0].will_start && v.nodes[1].will_start && v.nodes[3].will_start) << text;

@@ -95,12 +95,9 @@ TEST(ScanVerdict, IdentityIsComparedOnlyWhereTheConfigAsks) {
   c.values[FakeNode::key(0x1000, 0)] = 0x000F0191;  // a CiA 401 device
   rig.add(4, 50);
   ScanPlan p = plan_1_to_4();
-  p.expect[0].product = true;  // node 1: product code required, but it has none
-  p.expect[0].product_code = 0x54510402;
-  p.expect[1].revision = true;  // node 2: revision differs
-  p.expect[1].revision_number = 0x00020000;
-  p.expect[3].vendor = true;  // node 4: vendor matches
-  p.expect[3].vendor_id = 0;
+  p.arm.axes[0].expect.product_code = 0x54510402;  // node 1: required, but it has none
+  p.arm.axes[1].expect.revision = 0x00020000;      // node 2: revision differs
+  p.arm.axes[3].expect.vendor_id = 0;              // node 4: vendor matches
   const ScanVerdict v = scan_and_judge(rig, p);
   EXPECT_STREQ(v.nodes[0].reason,
                "node 1: 0x1018:2 product code unreadable (abort 0x06090011: sub-index does not "
@@ -155,6 +152,34 @@ TEST(ScanVerdict, MissingMappingObjectsAndSilentNodes) {
   EXPECT_TRUE(v.nodes[2].will_start);
 }
 
+TEST(ScanVerdict, SyncOnlyAndDriveSupervisionFollowTheConfig) {
+  ScanRig rig;
+  FakeNode& a = rig.add(1, 50);  // no 0x60C2
+  a.aborts[FakeNode::key(0x60C2, 1)] = 0x06020000;
+  a.aborts[FakeNode::key(0x60C2, 2)] = 0x06020000;
+  FakeNode& b = rig.add(2, 50);  // no 0x1016
+  b.aborts[FakeNode::key(0x1016, 0)] = 0x06020000;
+  b.aborts[FakeNode::key(0x1016, 1)] = 0x06020000;
+  rig.add(3, 50);
+  rig.add(4, 50);
+  ScanVerdict v = scan_and_judge(rig, plan_1_to_4());
+  EXPECT_STREQ(v.nodes[0].reason,
+               "node 1: no 0x60C2 interpolation time period (0x60C2:2 abort 0x06020000: object "
+               "does not exist in the object dictionary): set arm.allow_sync_only: true (the "
+               "drive then interpolates over the SYNC period) or use a drive with 0x60C2");
+  EXPECT_TRUE(v.nodes[1].will_start) << v.nodes[1].reason;  // unsupervised: a note
+  ScanPlan p = plan_1_to_4();
+  p.arm.allow_sync_only = true;
+  p.arm.require_drive_supervision = true;
+  judge(*rig.scanner, p, v);
+  EXPECT_TRUE(v.nodes[0].will_start) << v.nodes[0].reason;
+  EXPECT_NE(std::string(v.nodes[0].notes).find("(arm.allow_sync_only)"), std::string::npos);
+  EXPECT_STREQ(v.nodes[1].reason,
+               "node 2: no 0x1016 consumer heartbeat (abort 0x06020000: object does not exist in "
+               "the object dictionary) and arm.require_drive_supervision is true: set it false "
+               "(the drive then runs unsupervised) or use a drive with 0x1016");
+}
+
 TEST(ScanVerdict, ConfiguredNodesOutsideTheScannedSetAreSaidSo) {
   ScanRig rig;
   for (std::uint8_t n = 1; n <= 4; ++n) rig.add(n, 50);
@@ -165,11 +190,6 @@ TEST(ScanVerdict, ConfiguredNodesOutsideTheScannedSetAreSaidSo) {
   EXPECT_TRUE(v.nodes[1].will_start) << v.nodes[1].reason;
   EXPECT_STREQ(v.nodes[2].reason, "node 3 (arm.axes[2]): not scanned (outside --nodes)");
   EXPECT_STREQ(v.nodes[3].reason, "node 4 (arm.axes[3]): not scanned (outside --nodes)");
-}
-
-TEST(ScanVerdict, AbortTexts) {
-  EXPECT_STREQ(abort_text(0x06010001), "attempt to read a write only object");
-  EXPECT_STREQ(abort_text(0x12345678), "unknown abort code");
 }
 
 }  // namespace tissueq::hal_can::test

@@ -5,14 +5,16 @@
 // line. Pure, noexcept, no allocation (fixed text buffers); real-time safe,
 // though only tools call it.
 //
-// The rules (docs/hal_can.md "Commissioning: tissueq can scan"), first
-// refusal wins: configured node not found; 0x1000 unreadable or not CiA 402;
-// 0x6502 read without the CSP bit (bit 7); identity 0x1018:1..3 unreadable
-// or different from an expectation the config sets; no producer heartbeat
-// 0x1017; no readable RPDO / TPDO mapping object; a node on the bus with the
-// master's heartbeat id. What the master tolerates (issue 14 item 1: absent
-// 0x1018:2..4, 0x1016, 0x100C/D, 0x1800:5, 0x6502, 0x60C2; 0x6060 write-only)
-// is a note, not a refusal.
+// The rules (docs/hal_can.md "Commissioning: tissueq can scan"), those of
+// CanMaster's start-up, first refusal wins: configured node not scanned or not
+// found; 0x1000 unreadable or not CiA 402; the node stopped answering; 0x6502
+// read without the CSP bit (bit 7); 0x1018:1 unreadable, or 0x1018:1..3
+// unreadable or different where arm.axes[].expect sets them; no producer
+// heartbeat 0x1017; no 0x60C2 unless arm.allow_sync_only; no 0x1016 when
+// arm.require_drive_supervision; no readable RPDO / TPDO mapping object; a
+// node on the bus with the master's heartbeat id. What the master tolerates
+// (absent 0x1018:2..4, 0x6502, 0x1016 by default, 0x60C2 with
+// allow_sync_only; 0x6060 write-only) is a note, not a refusal.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -22,16 +24,11 @@
 
 namespace tissueq::hal_can {
 
-// Identity values a configuration may require (arm.axes[].expect); a value
-// is checked only when its flag is set (never by default).
-struct IdentityExpectation {
-  bool vendor = false, product = false, revision = false;
-  std::uint32_t vendor_id = 0, product_code = 0, revision_number = 0;
-};
-
+// What the scan is judged against: the run configuration's arm (nodes,
+// heartbeat, master node, and arm.axes[].expect: identity values checked only
+// where set, never by default).
 struct ScanPlan {
-  CanArmConfig arm{};                                    // nodes, heartbeat, master node
-  std::array<IdentityExpectation, hal::kAxes> expect{};  // per arm.axes[i]
+  CanArmConfig arm{};
 };
 
 struct NodeVerdict {
@@ -54,9 +51,5 @@ NodeVerdict judge_axis(const NodeReport* report, std::size_t axis, const ScanPla
                        std::uint32_t listen_ms) noexcept;
 // Every configured axis, then every found node the config does not name.
 void judge(const BusScanner& scan, const ScanPlan& plan, ScanVerdict& out) noexcept;
-
-// CiA 301 table 22 text of an SDO abort code ("object does not exist in the
-// object dictionary"); "unknown abort code" for others.
-const char* abort_text(std::uint32_t code) noexcept;
 
 }  // namespace tissueq::hal_can
