@@ -26,9 +26,11 @@ find_package(yaml-cpp REQUIRED)
 add_library(tissueq_run STATIC tissueq/run_config.cpp tissueq/run_config_names.cpp
   tissueq/plant_link.cpp)
 add_library(tissueq::run ALIAS tissueq_run)
+# `tissueq can scan`'s table and JSON (tests/unit/apps/test_can_scan_output.cpp).
+target_sources(tissueq_run PRIVATE tissueq/can_scan_output.cpp)
 target_include_directories(tissueq_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
 target_link_libraries(tissueq_run PUBLIC tissueq::hal_can tissueq::hal_sim tissueq::control
-  tissueq::firmware_if PRIVATE yaml-cpp)
+  tissueq::firmware_if nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 tissueq_warnings(tissueq_run)
 
 add_executable(tissueq
@@ -50,11 +52,12 @@ add_executable(tissueq
   tissueq/cmd_baseline.cpp
   tissueq/cmd_sweep.cpp
   tissueq/cmd_run.cpp
-  tissueq/run_report.cpp)
+  tissueq/run_report.cpp
+  tissueq/cmd_can_scan.cpp)
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
   tissueq::sim_io tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
   tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can tissueq::run
-  tissueq::hal_can_log
+  tissueq::hal_can_log tissueq::firmware_if_socketcan
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 # git_revision in summaries: regenerated at every build (not only at configure).
 set(TISSUEQ_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/tissueq_git_revision.hpp)
