@@ -22,6 +22,14 @@ tissueq_warnings(tissueq_plot)
 
 find_package(yaml-cpp REQUIRED)  # cmd_track reads a scene's vision: block
 
+# `tissueq can scan`'s table and JSON, in a library so that its unit test links it
+# (tests/unit/apps/test_can_scan_output.cpp).
+add_library(tissueq_can_scan_output STATIC tissueq/can_scan_output.cpp)
+target_include_directories(tissueq_can_scan_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
+target_link_libraries(tissueq_can_scan_output PUBLIC tissueq::hal_can tissueq::firmware_if
+  nlohmann_json::nlohmann_json)
+tissueq_warnings(tissueq_can_scan_output)
+
 add_executable(tissueq
   tissueq/main.cpp
   tissueq/cmd_bench.cpp
@@ -41,11 +49,12 @@ add_executable(tissueq
   tissueq/cmd_baseline.cpp
   tissueq/cmd_sweep.cpp
   tissueq/cmd_run.cpp
-  tissueq/run_report.cpp)
+  tissueq/run_report.cpp
+  tissueq/cmd_can_scan.cpp)
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
   tissueq::system tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
   tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can
-  tissueq::hal_can_log
+  tissueq::hal_can_log tissueq::firmware_if_socketcan tissueq_can_scan_output
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 # git_revision in summaries: regenerated at every build (not only at configure).
 set(TISSUEQ_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/tissueq_git_revision.hpp)

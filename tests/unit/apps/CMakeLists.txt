@@ -1,1 +1,5 @@
 tissueq_test(test_apps_kit SOURCES test_atomic_file.cpp test_plot.cpp DEPS tissueq::plot tissueq::appkit)
+
+# `tissueq can scan`'s output (apps/tissueq/can_scan_output).
+tissueq_test(test_can_scan_output SOURCES test_can_scan_output.cpp
+  DEPS tissueq_can_scan_output tissueq_alloc_guard)
