@@ -66,7 +66,7 @@ install: build
 	cmake --install $(BUILD) --prefix $(PREFIX)
 
 format:
-	find hal control learning sim firmware_if apps tests -name '*.[ch]pp' | xargs clang-format -i
+	find rt hal control learning sim vision firmware_if system apps examples tests -name '*.[ch]pp' | xargs clang-format -i
 
 clean:
 	rm -rf $(BUILD) build-*

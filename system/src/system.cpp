@@ -61,6 +61,9 @@ std::int64_t System::period_ns() const noexcept {
 bool System::has_plant() const noexcept {
   return p_->plant != nullptr;
 }
+const std::array<hal::Vec2, rt::kGraspers>& System::rest_pose() const noexcept {
+  return p_->limits.rest;
+}
 bool System::renders() const noexcept {
   return p_->config.camera.backend == CameraBackend::kSim;
 }

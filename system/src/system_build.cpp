@@ -16,7 +16,8 @@ namespace tissueq::system {
 // them, at this run's period, and what the config says of the camera.
 void System::Parts::derive() {
   train = config.policy.mode == PolicyMode::kTrain;
-  can = config.arm.backend == ArmBackend::kCan;
+  external = options.arm != nullptr;
+  can = !external && config.arm.backend == ArmBackend::kCan;
   policy_path = options.policy.empty() ? config.policy.file : options.policy;
   if (!train && policy_path.empty())
     throw std::runtime_error(config.source + ": policy.file: mode greedy needs a policy");
@@ -56,9 +57,10 @@ void System::Parts::open_learner() {
 void System::Parts::open_camera() {
   const CameraSection& c = config.camera;
   const bool sim_camera = c.backend == CameraBackend::kSim;
-  if (!can || sim_camera)
+  const bool real_arm = can || external;  // the plant follows its measured positions
+  if (!real_arm || sim_camera)
     plant = std::make_unique<hal_sim::PlantThread>(
-        scene, can ? hal_sim::GrasperSource::kArmState : hal_sim::GrasperSource::kCommands);
+        scene, real_arm ? hal_sim::GrasperSource::kArmState : hal_sim::GrasperSource::kCommands);
   if (sim_camera) {
     auto cam = std::make_unique<hal_sim::PlantCamera>(*plant, c.fps);
     if (!cam->ok())
@@ -102,9 +104,14 @@ void System::Parts::open_camera() {
   vision = std::make_unique<vision::VisionLoop>(*camera, *tracker, observations);
 }
 
-// The arm: CAN drives behind a tap that shows the plant where they are, or
-// the one SimArm over the plant thread's port.
+// The arm: the caller's own or CAN drives, behind a tap that shows the plant
+// where they are, or the one SimArm over the plant thread's port.
 void System::Parts::open_arm() {
+  if (external) {
+    tap = std::make_unique<hal::ArmStateTap>(*options.arm, plant ? &plant->arm_states() : nullptr);
+    arm = tap.get();
+    return;
+  }
   if (!can) {
     sim_port = std::make_unique<hal_sim::ThreadedPlantPort>(*plant);
     sim_arm = std::make_unique<hal_sim::SimArm>(*sim_port);
@@ -128,7 +135,7 @@ void System::Parts::open_arm() {
 }
 
 void System::Parts::open_controller() {
-  hooks = std::make_unique<detail::RunHooks>(can ? nullptr : plant.get(), tap.get(), limits);
+  hooks = std::make_unique<detail::RunHooks>(tap ? nullptr : plant.get(), tap.get(), limits);
   records = std::make_unique<control::Controller::Records>();
   controller =
       std::make_unique<control::Controller>(*arm, observations, *learner, *hooks, *records);

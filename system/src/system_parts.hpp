@@ -31,6 +31,7 @@ struct System::Parts {
   sim::Scene scene;
   bool train = false;
   bool can = false;
+  bool external = false;  // options.arm: the caller's own arm
   std::string policy_path;
   SceneGeometry geo;
   std::int64_t period_ns = 0;

@@ -37,3 +37,9 @@ tissueq_test(test_can_scan_cli LABEL integration SOURCES test_can_scan_cli.cpp)
 target_compile_definitions(test_can_scan_cli PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
   TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_can_scan_cli tissueq)
+
+# examples/echo_arm: a program with its own hal::Arm, built from the installed
+# package alone, runs a trained policy's closed loop (docs/backends.md).
+add_test(NAME example_echo_arm
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(example_echo_arm PROPERTIES LABELS integration TIMEOUT 600)

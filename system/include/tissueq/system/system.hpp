@@ -14,12 +14,14 @@
 // Not real-time: construction and run() allocate and throw
 // (std::runtime_error, one line naming the file / field / drive at fault);
 // only the controller's cycle on "tq-rt" is, and nothing here runs inside it.
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "tissueq/hal/arm.hpp"
 #include "tissueq/sim/scene.hpp"
 #include "tissueq/system/run_config.hpp"
 #include "tissueq/system/run_result.hpp"
@@ -30,6 +32,13 @@ struct SystemOptions {
   std::string policy;    // greedy: overrides policy.file
   std::string can_log;   // arm can: every CAN frame to this can-utils log file
   double seconds = 0.0;  // stop after this long running (0: no budget)
+  // Your own arm (not owned; it must outlive the System), in place of the
+  // config's arm section. It is run as a real arm: each episode starts where
+  // it measures itself (within the safety stretch of rest_pose(), else the
+  // run stops with error(kOutOfRange)), and a sim camera's plant follows its
+  // measured positions. Its cycle calls (read, write, quick_stop) run on
+  // "tq-rt" and must be real-time safe (docs/backends.md).
+  hal::Arm* arm = nullptr;
 };
 
 // What a caller is told while run() runs (on run()'s thread).
@@ -76,6 +85,8 @@ class System {
   std::uint64_t decision_budget() const noexcept;
   // Whether this run built a plant thread / an OSMesa renderer.
   bool has_plant() const noexcept;
+  // The graspers' rest points (robot base frame, m): where an episode starts.
+  const std::array<hal::Vec2, rt::kGraspers>& rest_pose() const noexcept;
   bool renders() const noexcept;
 
  private:

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# examples/echo_arm against an installed tissueq: installs the build into a
+# scratch prefix, builds the example there with find_package(tissueq) only,
+# trains a c1 policy with the installed tissueq, and runs the example's closed
+# loop (its own hal::Arm, the simulated camera) on configs/sim-c1.yaml: it must
+# reach success, and the arm must have been sent commands.
+# Usage: check-example.sh BUILD_DIR SOURCE_DIR
+set -euo pipefail
+build=$1
+src=$2
+work=$(mktemp -d "${TMPDIR:-/tmp}/tissueq-example.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+cmake -S "$src/examples/echo_arm" -B "$work/echo" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" \
+  >/dev/null
+cmake --build "$work/echo" >/dev/null
+"$work/prefix/bin/tissueq" train --scene "$src/scenes/c1.yaml" --seed 1 --out "$work/train" \
+  --quiet >/dev/null
+# The config names its scene relative to itself: run from a copy next to the scenes.
+mkdir -p "$work/configs"
+cp "$src/configs/sim-c1.yaml" "$work/configs/"
+ln -s "$src/scenes" "$work/scenes"
+"$work/echo/echo_arm" "$work/configs/sim-c1.yaml" "$work/train/policy.json" | tee "$work/out.txt"
+grep -q 'success yes' "$work/out.txt"
+grep -q '^command: g1' "$work/out.txt"
