@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     std::printf("echo_arm: %lu commands, %llu decisions, final error %.1f px, success %s\n",
                 arm.writes(), static_cast<unsigned long long>(s.decisions), s.final_error_px,
                 s.success ? "yes" : "no");
-    return s.success && !r.fail_safe() ? 0 : 1;
+    return r.fail_safe() ? 3 : 0;  // 3: a safe stop ended the run (as `tissueq run`)
   } catch (const std::exception& e) {
     std::fprintf(stderr, "echo_arm: %s\n", e.what());
     return 1;
