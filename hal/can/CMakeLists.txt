@@ -10,6 +10,7 @@ tissueq_library(hal_can CORE
     src/can_master_startup.cpp
     src/can_master_pdo.cpp
     src/can_master_text.cpp
+    src/can_master_eds.cpp
     src/can_arm.cpp
   DEPS tissueq::hal tissueq::firmware_if tissueq::firmware_if_socketcan)
 # The commissioning scan (`tissueq can scan`): pure like CanMaster.

@@ -1,6 +1,7 @@
 #include "tissueq/hal_can/axis_config.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include "tissueq/firmware_if/bus_load.hpp"
 
@@ -73,6 +74,12 @@ void limit_counts(const AxisConfig& a, std::int32_t& lo, std::int32_t& hi) noexc
   const auto c2 = static_cast<std::int32_t>(raw_counts(a, a.max_m));
   lo = c1 < c2 ? c1 : c2;
   hi = c1 < c2 ? c2 : c1;
+}
+
+void set_axis_eds(AxisEds& e, const firmware_if::DriveFacts& facts, const char* file) noexcept {
+  e.facts = facts;
+  e.file.fill('\0');
+  if (file != nullptr) std::strncpy(e.file.data(), file, e.file.size() - 1);
 }
 
 }  // namespace tissueq::hal_can

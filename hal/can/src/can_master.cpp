@@ -144,6 +144,9 @@ void CanMaster::begin_startup(std::uint64_t now_us) noexcept {
   }
   const CanArmConfig c = cfg_;
   (void)configure(c);  // fresh supervisors, sequencers, counters
+  // What an EDS rules out is refused before any frame is sent.
+  for (std::size_t a = 0; a < hal::kAxes; ++a)
+    if (!check_eds(a)) return;
   phase_ = Phase::kWaitBoot;
   phase_start_us_ = now_us;
   deadline_us_ = now_us + cfg_.boot_timeout_us;

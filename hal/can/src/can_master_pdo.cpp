@@ -95,9 +95,13 @@ void CanMaster::build_finish(std::size_t a, const fi::PdoInfo& rx, const fi::Pdo
   std::size_t n = 0;
   constexpr std::uint8_t kRef = fi::step_flag::kRefusalOk;
   constexpr std::uint8_t kOpt = fi::step_flag::kOptional;
-  if (!(io.rpdo == 1 && io.rpdo_remapped)) p[n++] = {true, rcomm, 2, 1, 1, 0, 0, kRef, 0};
-  if (!(io.tpdo == 1 && io.tpdo_remapped)) p[n++] = {true, tcomm, 2, 1, 1, 0, 0, kRef, 0};
-  p[n++] = {true, tcomm, 5, 2, 0, 0, 0, static_cast<std::uint8_t>(kOpt | kRef), 0};
+  // With an EDS only the writes it declares allowed (check_write).
+  if (!(io.rpdo == 1 && io.rpdo_remapped) && eds_writes(a, rcomm, 2, 1))
+    p[n++] = {true, rcomm, 2, 1, 1, 0, 0, kRef, 0};
+  if (!(io.tpdo == 1 && io.tpdo_remapped) && eds_writes(a, tcomm, 2, 1))
+    p[n++] = {true, tcomm, 2, 1, 1, 0, 0, kRef, 0};
+  if (eds_writes(a, tcomm, 5, 2))
+    p[n++] = {true, tcomm, 5, 2, 0, 0, 0, static_cast<std::uint8_t>(kOpt | kRef), 0};
   if (!rx.valid()) p[n++] = {true, rcomm, 1, 4, rx.cob_id & ~od::kPdoInvalid, 0, 0, 0, 0};
   if (!tx.valid()) p[n++] = {true, tcomm, 1, 4, tx.cob_id & ~od::kPdoInvalid, 0, 0, 0, 0};
   p[n++] = {false, tcomm, 2, 0, 0, 0xFF, 1, 0, 0};  // TPDO after every SYNC

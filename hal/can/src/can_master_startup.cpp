@@ -51,21 +51,38 @@ void CanMaster::start_all(const std::array<std::array<fi::SdoStep, kPlanCap>, ha
 }
 
 void CanMaster::build_probe(std::size_t a) noexcept {
-  fi::SdoStep* p = plan_[a].data();
-  p[kPDeviceType] = check(od::kDeviceType, 0, 0xFFFF, od::kDeviceProfile402);
-  p[kPVendor] = rd(od::kIdentity, 1);  // CiA 301 mandatory
-  p[kPProduct] = rd(od::kIdentity, 2, kOpt);
-  p[kPRevision] = rd(od::kIdentity, 3, kOpt);
-  p[kPSerial] = rd(od::kIdentity, 4, kOpt);
-  p[kPModes] = rd(od::kSupportedModes, 0, kOpt);
-  p[kPConsumer] = rd(od::kConsumerHeartbeat, 0, kOpt);
+  fi::SdoStep steps[kProbeSteps];
+  steps[kPDeviceType] = check(od::kDeviceType, 0, 0xFFFF, od::kDeviceProfile402);
+  steps[kPVendor] = rd(od::kIdentity, 1);  // CiA 301 mandatory
+  steps[kPProduct] = rd(od::kIdentity, 2, kOpt);
+  steps[kPRevision] = rd(od::kIdentity, 3, kOpt);
+  steps[kPSerial] = rd(od::kIdentity, 4, kOpt);
+  steps[kPModes] = rd(od::kSupportedModes, 0, kOpt);
+  steps[kPConsumer] = rd(od::kConsumerHeartbeat, 0, kOpt);
   // The exponent first: a drive with a fixed one (ms units) refuses the write
   // and the read-back says which exponent 0x60C2:1 must be given in.
-  p[kPExponentWrite] = wr(od::kInterpolationPeriod, 2, 1,
-                          static_cast<std::uint8_t>(period_exponent_), kOpt | kRefOk);
-  p[kPExponent] = rd(od::kInterpolationPeriod, 2, kOpt);
-  p[kPSyncPeriod] = rd(od::kSyncPeriod, 0, kOpt);
-  plan_len_[a] = kProbeSteps;
+  steps[kPExponentWrite] = wr(od::kInterpolationPeriod, 2, 1,
+                              static_cast<std::uint8_t>(period_exponent_), kOpt | kRefOk);
+  steps[kPExponent] = rd(od::kInterpolationPeriod, 2, kOpt);
+  steps[kPSyncPeriod] = rd(od::kSyncPeriod, 0, kOpt);
+  // With an EDS, only what it declares (0x1000 and 0x1018:1 are needed:
+  // check_eds refused a file without them).
+  std::size_t n = 0;
+  for (std::uint8_t k = 0; k < kProbeSteps; ++k) {
+    const fi::SdoStep& st = steps[k];
+    const bool keep =
+        st.write ? eds_writes(a, st.index, st.sub, st.size) : eds_reads(a, st.index, st.sub);
+    probe_pos_[a][k] = keep ? static_cast<std::uint8_t>(n) : kNoStep;
+    if (keep) plan_[a][n++] = st;
+  }
+  plan_len_[a] = n;
+}
+
+std::uint32_t CanMaster::probe_value(std::size_t a, std::uint8_t k) const noexcept {
+  return probe_pos_[a][k] == kNoStep ? 0 : seq_[a].value(probe_pos_[a][k]);
+}
+bool CanMaster::probe_done(std::size_t a, std::uint8_t k) const noexcept {
+  return probe_pos_[a][k] != kNoStep && done(seq_[a], probe_pos_[a][k]);
 }
 
 void CanMaster::step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept {
@@ -123,23 +140,25 @@ bool CanMaster::check_expect(std::size_t a) noexcept {
 // The probe's answers: identity (compared only where the config asks), CSP
 // support, heartbeat consumer, interpolation period. false: refused.
 bool CanMaster::take_probe(std::size_t a) noexcept {
-  const fi::SdoSequencer& q = seq_[a];
   DriveIdentity& id = ident_[a];
   DriveInterop& io = interop_[a];
-  id.device_type = q.value(kPDeviceType);
-  id.vendor_id = q.value(kPVendor);
-  id.has_product_code = done(q, kPProduct);
-  id.has_revision = done(q, kPRevision);
-  id.has_serial = done(q, kPSerial);
-  id.product_code = id.has_product_code ? q.value(kPProduct) : 0;
-  id.revision = id.has_revision ? q.value(kPRevision) : 0;
-  id.serial = id.has_serial ? q.value(kPSerial) : 0;
-  io.modes_object = done(q, kPModes);
-  io.supported_modes = io.modes_object ? q.value(kPModes) : 0;
-  io.consumer_heartbeat = done(q, kPConsumer);
-  io.interpolation_period = done(q, kPExponent);
-  io.period_exponent = static_cast<std::int8_t>(q.value(kPExponent) & 0xFF);
-  io.sync_period = done(q, kPSyncPeriod);
+  id.device_type = probe_value(a, kPDeviceType);
+  id.vendor_id = probe_value(a, kPVendor);
+  id.has_product_code = probe_done(a, kPProduct);
+  id.has_revision = probe_done(a, kPRevision);
+  id.has_serial = probe_done(a, kPSerial);
+  id.product_code = probe_value(a, kPProduct);
+  id.revision = probe_value(a, kPRevision);
+  id.serial = probe_value(a, kPSerial);
+  io.modes_object = probe_done(a, kPModes);
+  io.supported_modes = probe_value(a, kPModes);
+  // An object the EDS declares but not writable is one the plan cannot set:
+  // taken as absent (0x60C2 then falls under arm.allow_sync_only).
+  io.consumer_heartbeat = probe_done(a, kPConsumer) && eds_writes(a, od::kConsumerHeartbeat, 1, 4);
+  io.interpolation_period =
+      probe_done(a, kPExponent) && eds_writes(a, od::kInterpolationPeriod, 1, 1);
+  io.period_exponent = static_cast<std::int8_t>(probe_value(a, kPExponent) & 0xFF);
+  io.sync_period = probe_done(a, kPSyncPeriod) && eds_writes(a, od::kSyncPeriod, 0, 4);
   if (!check_expect(a)) return false;
   char what[200];
   char change[160];
@@ -193,32 +212,9 @@ bool CanMaster::take_probe(std::size_t a) noexcept {
 // write ends that PDO's group: its mapping is then used as the drive has it),
 // heartbeat, guarding off, CSP, period, window, limits, then the read-backs.
 void CanMaster::build_plan(std::size_t a) noexcept {
-  const std::uint8_t node = cfg_.axes[a].node;
   const DriveInterop& io = interop_[a];
   fi::SdoStep* p = plan_[a].data();
-  std::size_t n = 0;
-  struct PdoPlan {
-    std::uint16_t comm, map;
-    std::uint32_t cob, e1, e2;
-  };
-  const PdoPlan pdos[2] = {
-      {od::kRpdoComm, od::kRpdoMapping, fi::cob::kRpdo1 + node,
-       od::map_entry(od::kControlword, 0, 16), od::map_entry(od::kTargetPosition, 0, 32)},
-      // TPDO1 with bit 30 (no RTR): never requested by RTR here, and drives
-      // without RTR support (EPOS4: 0x40000180 + n) refuse an id without it.
-      {od::kTpdoComm, od::kTpdoMapping, od::kPdoNoRtr | (fi::cob::kTpdo1 + node),
-       od::map_entry(od::kStatusword, 0, 16), od::map_entry(od::kPositionActual, 0, 32)}};
-  std::uint8_t group = 1;
-  for (const PdoPlan& q : pdos) {
-    p[n++] = wr(q.comm, 1, 4, od::kPdoInvalid | q.cob, kRefOk, group);  // disable
-    p[n++] = wr(q.map, 0, 1, 0, kRefOk, group);                         // mapping off
-    p[n++] = wr(q.map, 1, 4, q.e1, kRefOk, group);
-    p[n++] = wr(q.map, 2, 4, q.e2, kRefOk, group);
-    p[n++] = wr(q.map, 0, 1, 2, kRefOk, group);       // mapping on, 2 entries
-    p[n++] = wr(q.comm, 2, 1, 1, kRefOk, group);      // transmission type 1: every SYNC
-    p[n++] = wr(q.comm, 1, 4, q.cob, kRefOk, group);  // enable
-    ++group;
-  }
+  std::size_t n = plan_remap(a, p);
   std::int32_t lo = 0, hi = 0;
   limit_counts(cfg_.axes[a], lo, hi);
   const bool master_hb = cfg_.master_heartbeat_ms != 0;
@@ -227,15 +223,21 @@ void CanMaster::build_plan(std::size_t a) noexcept {
                 : 0u;
   p[n++] = wr(od::kProducerHeartbeat, 0, 2, cfg_.heartbeat_ms);
   if (io.consumer_heartbeat) p[n++] = wr(od::kConsumerHeartbeat, 1, 4, consumer);
-  p[n++] = wr(od::kGuardTime, 0, 2, 0, kOpt);  // heartbeat, not guarding
-  p[n++] = wr(od::kLifeTimeFactor, 0, 1, 0, kOpt);
+  // Heartbeat, not guarding.
+  if (eds_writes(a, od::kGuardTime, 0, 2)) p[n++] = wr(od::kGuardTime, 0, 2, 0, kOpt);
+  if (eds_writes(a, od::kLifeTimeFactor, 0, 1)) p[n++] = wr(od::kLifeTimeFactor, 0, 1, 0, kOpt);
   p[n++] = wr(od::kModesOfOperation, 0, 1, static_cast<std::uint8_t>(od::kModeCsp));
   p[n++] = check(od::kModesDisplay, 0, 0xFF, static_cast<std::uint8_t>(od::kModeCsp));
   if (io.interpolation_period) p[n++] = wr(od::kInterpolationPeriod, 1, 1, period_values_[a]);
   if (io.sync_period) p[n++] = wr(od::kSyncPeriod, 0, 4, cfg_.period_us);
-  p[n++] = wr(od::kFollowingErrorWindow, 0, 4, cfg_.following_error_window, kOpt);
-  p[n++] = wr(od::kSoftwareLimits, 1, 4, static_cast<std::uint32_t>(lo), kOpt);
-  p[n++] = wr(od::kSoftwareLimits, 2, 4, static_cast<std::uint32_t>(hi), kOpt);
+  const bool window = eds_writes(a, od::kFollowingErrorWindow, 0, 4);
+  const bool limits =
+      eds_writes(a, od::kSoftwareLimits, 1, 4) && eds_writes(a, od::kSoftwareLimits, 2, 4);
+  if (window) p[n++] = wr(od::kFollowingErrorWindow, 0, 4, cfg_.following_error_window, kOpt);
+  if (limits) {
+    p[n++] = wr(od::kSoftwareLimits, 1, 4, static_cast<std::uint32_t>(lo), kOpt);
+    p[n++] = wr(od::kSoftwareLimits, 2, 4, static_cast<std::uint32_t>(hi), kOpt);
+  }
   // Read every configured value back (a drive may clamp or ignore a value and
   // still confirm the write).
   p[n++] = check(od::kProducerHeartbeat, 0, 0xFFFF, cfg_.heartbeat_ms);
@@ -246,9 +248,12 @@ void CanMaster::build_plan(std::size_t a) noexcept {
         check(od::kInterpolationPeriod, 2, 0xFF, static_cast<std::uint8_t>(io.period_exponent));
   }
   if (io.sync_period) p[n++] = check(od::kSyncPeriod, 0, 0xFFFFFFFFu, cfg_.period_us);
-  p[n++] = check(od::kFollowingErrorWindow, 0, 0xFFFFFFFFu, cfg_.following_error_window, kOpt);
-  p[n++] = check(od::kSoftwareLimits, 1, 0xFFFFFFFFu, static_cast<std::uint32_t>(lo), kOpt);
-  p[n++] = check(od::kSoftwareLimits, 2, 0xFFFFFFFFu, static_cast<std::uint32_t>(hi), kOpt);
+  if (window)
+    p[n++] = check(od::kFollowingErrorWindow, 0, 0xFFFFFFFFu, cfg_.following_error_window, kOpt);
+  if (limits) {
+    p[n++] = check(od::kSoftwareLimits, 1, 0xFFFFFFFFu, static_cast<std::uint32_t>(lo), kOpt);
+    p[n++] = check(od::kSoftwareLimits, 2, 0xFFFFFFFFu, static_cast<std::uint32_t>(hi), kOpt);
+  }
   plan_len_[a] = n;
 }
 
@@ -267,17 +272,19 @@ void CanMaster::step_configure(std::uint64_t now_us, fi::Outbox& out) noexcept {
   }
   if (running) return;
   for (std::size_t a = 0; a < hal::kAxes; ++a) {
-    // Which PDO1 re-mapping went through (all 7 steps of its group done).
+    // Which PDO1 re-mapping went through (every step of its group done).
     const fi::SdoSequencer& q = seq_[a];
     DriveInterop& io = interop_[a];
-    io.rpdo_remapped = done(q, 6);
-    io.tpdo_remapped = done(q, 13);
-    for (std::size_t i = 0; i < 14 && io.remap_refusal == 0; ++i)
+    io.rpdo_remapped = remap_last_[a][0] != kNoStep && done(q, remap_last_[a][0]);
+    io.tpdo_remapped = remap_last_[a][1] != kNoStep && done(q, remap_last_[a][1]);
+    for (std::size_t i = 0; i < remap_steps_[a] && io.remap_refusal == 0; ++i)
       if (q.outcome(i) == fi::StepOutcome::kRefused) io.remap_refusal = q.value(i);
     // A PDO1 re-mapped is read back alone; otherwise every PDO of that
-    // direction is read to find one whose mapping carries the cycle.
-    const std::uint8_t mask = static_cast<std::uint8_t>((io.rpdo_remapped ? 0x01 : 0x0F) |
-                                                        (io.tpdo_remapped ? 0x10 : 0xF0));
+    // direction (or the one the EDS declares with the cycle's objects) is
+    // read to find one whose mapping carries the cycle.
+    const std::uint8_t mask =
+        static_cast<std::uint8_t>((io.rpdo_remapped ? 0x01 : read_back_mask(a, true)) |
+                                  (io.tpdo_remapped ? 0x10 : read_back_mask(a, false) << 4));
     pdo_reader_[a].start(cfg_.axes[a].node, mask);
   }
   finishing_ = false;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "tissueq/firmware_if/drive_facts.hpp"
 #include "tissueq/hal/types.hpp"
 #include "tissueq/rt/status.hpp"
 
@@ -23,6 +24,19 @@ struct IdentityExpect {
   std::optional<std::uint32_t> revision;      // 0x1018:3 (must then exist)
 };
 
+// A drive's EDS/DCF digest (arm.axes[].eds), filled by the bring-up code
+// (firmware_if_eds: eds::load_eds + eds::make_drive_facts; hal_can parses
+// nothing). A copy, fixed-size, so a CanArmConfig stays a plain value with no
+// pointer to keep alive. facts.loaded false (the default): no EDS, and the
+// start-up plan is the one without (probe and refusals by the drive's answers).
+struct AxisEds {
+  firmware_if::DriveFacts facts{};
+  std::array<char, 160> file{};  // the path as configured, named in failure lines
+};
+
+// Fills `e` with `facts` and `file` (cut to 159 characters). Real-time safe.
+void set_axis_eds(AxisEds& e, const firmware_if::DriveFacts& facts, const char* file) noexcept;
+
 struct AxisConfig {
   std::uint8_t node = 0;           // CANopen node id 1..127
   double counts_per_m = 1.0e6;     // drive counts per metre of grasper travel (> 0)
@@ -31,6 +45,7 @@ struct AxisConfig {
   double min_m = -0.05;            // travel of the axis in the base frame, metres
   double max_m = 0.05;             //   (min_m < max_m); also written to 0x607D
   IdentityExpect expect{};         // start-up refuses a drive whose identity differs
+  AxisEds eds{};                   // with facts: the start-up plan follows the EDS
 };
 
 struct CanArmConfig {

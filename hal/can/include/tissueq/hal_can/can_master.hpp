@@ -171,6 +171,25 @@ class CanMaster {
   bool take_probe(std::size_t a) noexcept;    // false: refused (fail() called)
   bool check_expect(std::size_t a) noexcept;  // false: refused (fail() called)
   void build_plan(std::size_t a) noexcept;
+  // With an EDS (cfg_.axes[a].eds.facts.loaded), can_master_eds.cpp:
+  // refuses before any frame what the file rules out (no CSP bit, a needed
+  // object absent or not writable); false: refused (failure_ set).
+  bool check_eds(std::size_t a) noexcept;
+  void fail_eds(std::size_t a, const char* what, const char* after, const char* change) noexcept;
+  // true without an EDS, else when the EDS declares (index, sub) writable
+  // with that size (check_write) / readable.
+  bool eds_writes(std::size_t a, std::uint16_t index, std::uint8_t sub,
+                  std::uint8_t size) const noexcept;
+  bool eds_reads(std::size_t a, std::uint16_t index, std::uint8_t sub) const noexcept;
+  // The PDO1 re-mapping groups into p (none for a direction whose objects the
+  // EDS declares const / read-only / absent); returns the step count and
+  // sets remap_last_[a] (the enable step of each group, or kNoStep).
+  std::size_t plan_remap(std::size_t a, fi::SdoStep* p) noexcept;
+  // PdoReader mask of one direction when PDO1 was not re-mapped: the PDO
+  // whose mapping the EDS declares with the cycle's objects, else all four.
+  std::uint8_t read_back_mask(std::size_t a, bool rpdo) const noexcept;
+  std::uint32_t probe_value(std::size_t a, std::uint8_t k) const noexcept;
+  bool probe_done(std::size_t a, std::uint8_t k) const noexcept;
   bool choose_pdos(std::size_t a) noexcept;  // false: fail() called
   void build_finish(std::size_t a, const fi::PdoInfo& rx, const fi::PdoInfo& tx) noexcept;
   void start_all(const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes>& plans,
@@ -202,6 +221,11 @@ class CanMaster {
   std::array<fi::SdoSequencer, hal::kAxes> seq_;
   std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes> plan_{};
   std::array<std::size_t, hal::kAxes> plan_len_{};
+  static constexpr std::uint8_t kNoStep = 0xFF;
+  // Plan position of each probe read (kNoStep: left out, the EDS lacks it).
+  std::array<std::array<std::uint8_t, 10>, hal::kAxes> probe_pos_{};
+  std::array<std::array<std::uint8_t, 2>, hal::kAxes> remap_last_{};  // RPDO1, TPDO1 groups
+  std::array<std::uint8_t, hal::kAxes> remap_steps_{};
   std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes> finish_{};
   std::array<std::size_t, hal::kAxes> finish_len_{};
   std::array<fi::PdoReader, hal::kAxes> pdo_reader_;
