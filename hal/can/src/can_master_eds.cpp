@@ -80,23 +80,22 @@ bool CanMaster::check_eds(std::size_t a) noexcept {
   }
   for (const Needed& n : kNeeded) {
     const fi::ObjectFact& o = f.get(n.index, n.sub);
-    char reason[96];
-    if (n.write_size != 0) {
-      const fi::WriteCheck w = fi::check_write(f, n.index, n.sub, n.write_size);
-      if (w.allowed) continue;
-      std::snprintf(reason, sizeof reason, "%s", w.reason);
-    } else {
-      if (o.readable()) continue;
-      std::snprintf(reason, sizeof reason, "0x%04X:%u is %s", static_cast<unsigned>(n.index),
-                    static_cast<unsigned>(n.sub),
-                    o.exists() ? "write-only (wo) in the EDS" : "not in the EDS");
-    }
-    std::snprintf(what, sizeof what, "object 0x%04X:%u (%s) is needed (%s) but %s",
-                  static_cast<unsigned>(n.index), static_cast<unsigned>(n.sub), n.name,
-                  n.write_size != 0 ? "written at start-up" : "read at start-up", reason);
+    const fi::WriteCheck w = fi::check_write(f, n.index, n.sub, n.write_size);
+    if (n.write_size != 0 ? w.allowed : o.readable()) continue;
+    const char* is = !o.exists()                         ? "is not"
+                     : o.access == fi::EdsAccess::kConst ? "is const"
+                     : o.access == fi::EdsAccess::kRo    ? "is read-only (ro)"
+                     : o.access == fi::EdsAccess::kWo    ? "is write-only (wo)"
+                                                         : "has another size";
+    std::snprintf(what, sizeof what, "0x%04X:%u (%s) %s", static_cast<unsigned>(n.index),
+                  static_cast<unsigned>(n.sub), n.name, is);
+    char after[160];
+    std::snprintf(after, sizeof after, ": tissueq %s it at start-up%s%s%s",
+                  n.write_size != 0 ? "writes" : "reads", o.writable() ? " (" : "",
+                  o.writable() ? w.reason : "", o.writable() ? ")" : "");
     std::snprintf(change, sizeof change, "%s, or arm.axes[%zu].eds if the file is not this drive's",
                   n.change, a);
-    fail_eds(a, what, "", change);
+    fail_eds(a, what, after, change);
     return false;
   }
   return true;
