@@ -155,6 +155,14 @@ TEST(CanMasterEds, NoCspDriveIsRefusedByItsEdsBeforeAnySdo) {
                 "change: a drive or firmware with CSP for arm.axes[1]");
   EXPECT_TRUE(sdo_requests(*r).empty());
   EXPECT_TRUE(r->sent.empty());  // not even NMT
+  // Without the file the drive's 0x6502 answer refuses it, after the probe.
+  auto plain = make_rig({P::kFull, P::kNoCsp, P::kFull, P::kFull});
+  plain->record = true;
+  ASSERT_EQ(plain->startup(), Phase::kFailed);
+  const int without = count(sdo_requests(*plain), 2, false, any);
+  EXPECT_GT(without, 0);
+  std::printf("[eds] no-csp: SDO requests to node 2: %d without EDS (writes %d), 0 with\n", without,
+              count(sdo_requests(*plain), 2, true, any));
   for (const fi::Drive& d : r->drives) EXPECT_EQ(d.nmt_state(), fi::NmtState::kPreOperational);
 }
 
