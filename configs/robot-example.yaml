@@ -56,6 +56,13 @@ arm:
   #   expect         optional {vendor_id, product_code, revision} (0x1018:1..3,
   #                  decimal or 0x hex): start-up refuses another drive; fields
   #                  left out, and the whole map by default, are not compared
+  #   eds            optional path to the drive's EDS or DCF (CiA 306), relative
+  #                  to this file's folder: start-up then reads and writes only
+  #                  the objects the file declares, refuses before any SDO a
+  #                  drive whose file has no CSP bit in 0x6502 or a needed
+  #                  object read-only, and uses a fixed (const) PDO mapping as
+  #                  declared; the file's warnings are printed, not fatal.
+  #                  e.g. { node: 1, ..., eds: eds/drive1.dcf }
   # The graspers must stand at the scene's rest points (the grasped nodes'
   # positions) when the run starts: an episode refuses to start when an arm is
   # farther than the safety stretch cap (16 mm) from them.
