@@ -13,14 +13,15 @@
 
 #include "commands.hpp"
 #include "run_output.hpp"
-#include "sim_session.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/control/controller.hpp"
 #include "tissueq/control/lockstep_executor.hpp"
 #include "tissueq/learning/broyden_servo.hpp"
 #include "tissueq/learning/random_policy.hpp"
 #include "tissueq/learning/reward.hpp"
-#include "tissueq/sim/scene_io.hpp"
+#include "tissueq/system/scene_loader.hpp"
+#include "tissueq/system/sim_session.hpp"
+#include "tuning_options.hpp"
 
 namespace tissueq::cli {
 
@@ -42,12 +43,12 @@ std::unique_ptr<learning::DecisionRule> make_rule(const std::string& kind, std::
 }
 
 int run_baseline(const BaselineOptions& o) {
-  const sim::Scene scene = sim::load_scene(o.scene);
+  const sim::Scene scene = system::load_scene(o.scene);
   apps::ensure_dir(o.out);
   const std::filesystem::path out(o.out);
   install_interrupt_handler();
-  SimSession session(scene);
-  const learning::LearnerConfig lc = learner_config_for(scene, o.seed);
+  system::SimSession session(scene);
+  const learning::LearnerConfig lc = system::learner_config(scene, o.seed);
   const auto rule = make_rule(o.kind, o.seed, lc.features.success_reward);
   auto records = std::make_unique<control::Controller::Records>();
   control::Controller ctl(session.arm(), session.mailbox(), *rule, session, *records);

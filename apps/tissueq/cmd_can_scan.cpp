@@ -22,9 +22,9 @@
 
 #include "can_scan_output.hpp"
 #include "commands.hpp"
-#include "run_config.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/firmware_if/socketcan.hpp"
+#include "tissueq/system/run_config.hpp"
 
 namespace tissueq::cli {
 
@@ -140,10 +140,11 @@ void run_bus(hal_can::BusScanner& scan, firmware_if::SocketCan& bus, const std::
 
 int run_scan(const ScanCli& c) {
   const hal_can::ScanOptions opt = scan_options(c);
-  std::unique_ptr<RunConfig> cfg;
+  std::unique_ptr<system::RunConfig> cfg;
   if (!c.config.empty()) {
-    cfg = std::make_unique<RunConfig>(load_run_config(c.config));  // throws one line
-    if (cfg->arm.backend != ArmBackend::kCan)
+    cfg =
+        std::make_unique<system::RunConfig>(system::load_run_config(c.config));  // throws one line
+    if (cfg->arm.backend != system::ArmBackend::kCan)
       throw UsageError("--config: " + c.config + " has arm backend sim: nothing to check on a bus");
   }
   auto scan = std::make_unique<hal_can::BusScanner>();  // 258 KiB (sizeof): not on the stack

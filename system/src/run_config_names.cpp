@@ -1,7 +1,7 @@
 // The names of the run configuration's enums (run_config.hpp).
-#include "run_config.hpp"
+#include "tissueq/system/run_config.hpp"
 
-namespace tissueq::cli {
+namespace tissueq::system {
 
 const char* to_string(ArmBackend b) noexcept {
   return b == ArmBackend::kCan ? "can" : "sim";
@@ -23,4 +23,4 @@ const char* to_string(PolicyMode m) noexcept {
   return m == PolicyMode::kTrain ? "train" : "greedy";
 }
 
-}  // namespace tissueq::cli
+}  // namespace tissueq::system

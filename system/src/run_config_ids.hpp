@@ -5,7 +5,7 @@
 #include <exception>
 #include <string>
 
-namespace tissueq::cli {
+namespace tissueq::system::detail {
 
 // true and `out` set when `text` is such a number; false otherwise.
 inline bool parse_u32_id(const std::string& text, std::uint32_t& out) {
@@ -22,4 +22,4 @@ inline bool parse_u32_id(const std::string& text, std::uint32_t& out) {
   return true;
 }
 
-}  // namespace tissueq::cli
+}  // namespace tissueq::system::detail
