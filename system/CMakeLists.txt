@@ -21,4 +21,4 @@ tissueq_library(system
   DEPS tissueq::control tissueq::vision tissueq::hal_sim tissueq::hal_can tissueq::hal_can_log tissueq::hal_video
        tissueq::firmware_if
        tissueq::sim tissueq::learning tissueq::learning_io
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS yaml-cpp tissueq::firmware_if_eds)

@@ -2,10 +2,12 @@
 // loader's, yaml_reader.hpp): one-line errors naming file, line and field.
 #include "tissueq/system/run_config.hpp"
 
+#include <cstdio>
 #include <limits>
 
 #include "run_config_ids.hpp"
 #include "tissueq/firmware_if/bus_load.hpp"
+#include "tissueq/firmware_if/eds.hpp"
 #include "yaml_reader.hpp"
 
 namespace tissueq::system {
@@ -21,8 +23,10 @@ class Parser : public YamlReader {
   RunConfig parse(const YAML::Node& root);
 
  private:
+  std::vector<std::string> warnings;  // printed as they come, then RunConfig::warnings
   void parse_arm(const YAML::Node& n, ArmSection& a);
   void parse_axis(const YAML::Node& n, const std::string& f, hal_can::AxisConfig& ax);
+  void parse_eds(const YAML::Node& v, const std::string& g, hal_can::AxisConfig& ax);
   void parse_camera(const YAML::Node& n, CameraSection& c);
   void parse_policy(const YAML::Node& n, PolicySection& p);
   void parse_realtime(const YAML::Node& n, RealtimeSection& r);
@@ -39,7 +43,8 @@ constexpr std::int64_t kI32Min = std::numeric_limits<std::int32_t>::min();
 constexpr std::int64_t kI32Max = std::numeric_limits<std::int32_t>::max();
 
 void Parser::parse_axis(const YAML::Node& n, const std::string& f, hal_can::AxisConfig& ax) {
-  only_keys(n, f, {"node", "counts_per_m", "sign", "offset_counts", "min_m", "max_m", "expect"});
+  only_keys(n, f,
+            {"node", "counts_per_m", "sign", "offset_counts", "min_m", "max_m", "expect", "eds"});
   ax.node =
       static_cast<std::uint8_t>(integer(child(n, "node", f + ".node", true), f + ".node", 1, 127));
   opt(n, "counts_per_m", f + ".counts_per_m", [&](const YAML::Node& v, const std::string& g) {
@@ -76,6 +81,26 @@ void Parser::parse_axis(const YAML::Node& n, const std::string& f, hal_can::Axis
     id("product_code", ax.expect.product_code);
     id("revision", ax.expect.revision);
   });
+  opt(n, "eds", f + ".eds",
+      [&](const YAML::Node& v, const std::string& g) { parse_eds(v, g, ax); });
+}
+
+// arm.axes[i].eds: the drive's EDS/DCF (relative to the config's folder, node
+// ids as $NODEID of this axis) digested into the axis' DriveFacts, which the
+// CAN master's start-up plan follows (docs/hal_can.md "EDS-driven start-up").
+// The reader's error is this field's one line; its warnings go to stderr and
+// RunConfig::warnings, not fatal.
+void Parser::parse_eds(const YAML::Node& v, const std::string& g, hal_can::AxisConfig& ax) {
+  const std::string file = path(v, g);
+  if (file.size() >= ax.eds.file.size())
+    fail(v, g, "path over " + std::to_string(ax.eds.file.size() - 1) + " characters: " + file);
+  const firmware_if::eds::EdsLoad l = firmware_if::eds::load_eds(file, ax.node);
+  if (!l.ok) fail(v, g, l.error);
+  for (const firmware_if::eds::Warning& w : l.eds.warnings) {
+    warnings.push_back(g + ": " + firmware_if::eds::format_warning(l.eds, w));
+    std::fprintf(stderr, "tissueq: warning: %s\n", warnings.back().c_str());
+  }
+  hal_can::set_axis_eds(ax.eds, firmware_if::eds::make_drive_facts(l.eds), file.c_str());
 }
 
 void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
@@ -286,6 +311,7 @@ RunConfig Parser::parse(const YAML::Node& root) {
                " us): the servo cycle is the SYNC period");
     c.realtime.period_us = c.arm.can.period_us;
   }
+  c.warnings = warnings;
   return c;
 }
 

@@ -4,10 +4,10 @@
 // line>"; the reader's warnings go to stderr and RunConfig::warnings.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "tissueq/system/run_config.hpp"
 
@@ -45,10 +45,9 @@ std::string error_of(const std::string& text, const std::string& source) {
 
 // A fresh folder under the temporary directory, removed at the end.
 struct TempDir {
-  fs::path dir = fs::temp_directory_path() / ("tq-eds-" + std::to_string(::getpid()) + "-" +
-                                              ::testing::UnitTest::GetInstance()
-                                                  ->current_test_info()
-                                                  ->name());
+  fs::path dir =
+      fs::temp_directory_path() / ("tq-eds-" + std::to_string(::getpid()) + "-" +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
   TempDir() { fs::create_directories(dir); }
   ~TempDir() {
     std::error_code ec;
@@ -88,10 +87,10 @@ TEST(RunConfigEds, AMalformedFileIsOneLineNamingFileAndField) {
   t.write("junk.eds", "this is no electronic data sheet\njust = words\n");
   const std::string source = (t.dir / "run.yaml").string();
   const std::string e = error_of(config("{ node: 2, eds: junk.eds }"), source);
-  EXPECT_EQ(e.rfind(source + ":8: arm.axes[1].eds: " + (t.dir / "junk.eds").string() +
-                        ": not an EDS/DCF",
-                    0),
-            0u)
+  EXPECT_EQ(
+      e.rfind(source + ":8: arm.axes[1].eds: " + (t.dir / "junk.eds").string() + ": not an EDS/DCF",
+              0),
+      0u)
       << e;
 }
 
@@ -99,9 +98,9 @@ TEST(RunConfigEds, WarningsOfTheReaderGoToStderrAndAreNotFatal) {
   TempDir t;
   std::ifstream full(std::string(TISSUEQ_SOURCE_DIR) + "/firmware_if/eds/full.eds");
   std::string text((std::istreambuf_iterator<char>(full)), std::istreambuf_iterator<char>());
-  const std::size_t at = text.find("[1017]\n");
+  const std::size_t at = text.find('\n', text.find("[1017]"));  // CiA 306: CRLF lines
   ASSERT_NE(at, std::string::npos);
-  text.insert(at + 7, "Colour=blue\n");
+  text.insert(at + 1, "Colour=blue\r\n");
   t.write("odd.eds", text);
   ::testing::internal::CaptureStderr();
   const auto c = parse_run_config(config("{ node: 2, eds: odd.eds }"), (t.dir / "r.yaml").string());

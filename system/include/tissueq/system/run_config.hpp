@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tissueq/hal_can/axis_config.hpp"
 #include "tissueq/system/config_error.hpp"
@@ -80,6 +81,9 @@ struct RunConfig {
   PolicySection policy;
   RealtimeSection realtime;
   TrackerSection tracker;
+  // Warnings the loader printed on stderr ("arm.axes[1].eds: file:line:
+  // [section] key: text": the EDS reader's, not fatal), for callers and tests.
+  std::vector<std::string> warnings;
 };
 
 // Reads and checks a run configuration. Throws RunConfigError (one line).
