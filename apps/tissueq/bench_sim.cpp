@@ -141,18 +141,22 @@ class AosReference {
   double m_ = 0, c_ = 0, dt_ = 0;
 };
 
-nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& o) {
+// The base scene on an n x n x 1 grid: same sheet layout scaled to the grid,
+// grasped and marked nodes at the same fractions of the sheet, camera
+// unchanged (spacing shrinks with n).
+sim::Scene scaled_scene(const sim::Scene& base, int n) {
   sim::Scene s = base;
   s.tissue.nodes = {n, n, 1};
-  // Same sheet layout scaled to the grid: grasped and marked nodes at the same
-  // fractions of the sheet, camera unchanged (spacing shrinks with n).
   const double scale = (base.tissue.nodes[0] - 1.0) / (n - 1.0);
   s.tissue.spacing_m = base.tissue.spacing_m * scale;
   auto at = [&](int i) { return static_cast<int>(std::lround(i / scale)); };
   for (auto& g : s.graspers) g.node = {at(g.node[0]), at(g.node[1])};
   for (auto& t : s.targets) t.node = {at(t.node[0]), at(t.node[1])};
-  sim::Tissue tissue(s);
-  // Calibrate the run length to about step_seconds.
+  return s;
+}
+
+// Steps per timed run: calibrated to about o.step_seconds of wall time.
+int calibrate_steps(sim::Tissue& tissue, const BenchSimOptions& o) {
   int steps = 200;
   for (;;) {
     const auto t0 = Clock::now();
@@ -161,13 +165,20 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
       tissue.step();
     }
     if (seconds_since(t0) > 0.05 || steps > (1 << 24)) {
-      steps = std::max(
-          200, static_cast<int>(steps * o.step_seconds / std::max(1e-6, seconds_since(t0))));
-      break;
+      return std::max(200,
+                      static_cast<int>(steps * o.step_seconds / std::max(1e-6, seconds_since(t0))));
     }
     steps *= 4;
   }
-  std::vector<double> us, cpu_us;
+}
+
+struct StepTimes {
+  std::vector<double> us, cpu_us;  // per step, one entry per round: wall and thread CPU
+};
+
+// o.rounds timed runs of `steps` plant steps with the graspers circling.
+StepTimes time_steps(sim::Tissue& tissue, int steps, const BenchSimOptions& o) {
+  StepTimes t;
   for (int r = 0; r < o.rounds; ++r) {
     const auto t0 = Clock::now();
     const double c0 = cpu_s(CLOCK_THREAD_CPUTIME_ID);
@@ -175,12 +186,17 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
       move_graspers(tissue, i);
       tissue.step();
     }
-    us.push_back(seconds_since(t0) * 1e6 / steps);
-    cpu_us.push_back((cpu_s(CLOCK_THREAD_CPUTIME_ID) - c0) * 1e6 / steps);
+    t.us.push_back(seconds_since(t0) * 1e6 / steps);
+    t.cpu_us.push_back((cpu_s(CLOCK_THREAD_CPUTIME_ID) - c0) * 1e6 / steps);
   }
-  if (!tissue.finite()) throw std::runtime_error("bench sim: the plant blew up (NaN)");
+  return t;
+}
+
+// The same runs of the array-of-structs reference on scene s.
+StepTimes time_reference(const sim::Scene& s, sim::Tissue& tissue, int steps,
+                         const BenchSimOptions& o) {
   AosReference ref(s);
-  std::vector<double> ref_us, ref_cpu_us;
+  StepTimes t;
   for (int r = 0; r < o.rounds; ++r) {
     const auto t0 = Clock::now();
     const double c0 = cpu_s(CLOCK_THREAD_CPUTIME_ID);
@@ -188,10 +204,19 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
       move_graspers(tissue, i);  // the same grasper path, read back from the plant
       ref.step(tissue.grasper_positions());
     }
-    ref_us.push_back(seconds_since(t0) * 1e6 / steps);
-    ref_cpu_us.push_back((cpu_s(CLOCK_THREAD_CPUTIME_ID) - c0) * 1e6 / steps);
+    t.us.push_back(seconds_since(t0) * 1e6 / steps);
+    t.cpu_us.push_back((cpu_s(CLOCK_THREAD_CPUTIME_ID) - c0) * 1e6 / steps);
   }
   if (!std::isfinite(ref.sink())) throw std::runtime_error("bench sim: the reference blew up");
+  return t;
+}
+
+struct RenderTimes {
+  std::array<double, 2> whole, roi;  // median wall and process CPU ms per frame
+};
+
+// Whole frames and region-of-interest frames of scene s.
+RenderTimes time_renders(const sim::Scene& s, sim::Tissue& tissue, const BenchSimOptions& o) {
   sim::Renderer renderer(s);
   if (!renderer.ok()) throw std::runtime_error("bench sim: cannot create an OSMesa context");
   std::vector<std::uint8_t> px(
@@ -200,7 +225,7 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
   (void)renderer.render(tissue, frame);  // first frame: Mesa's set-up
   // Per frame: one plant step, then a render with the options `frame_options`
   // gives; the medians over rounds of wall and process CPU milliseconds.
-  auto time_renders = [&](auto frame_options) {
+  auto time_frames = [&](auto frame_options) {
     std::vector<double> ms, cpu_ms;
     for (int r = 0; r < o.rounds; ++r) {
       const auto t0 = Clock::now();
@@ -215,10 +240,11 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
     }
     return std::array<double, 2>{median(ms), median(cpu_ms)};
   };
-  const auto whole = time_renders([] { return sim::RenderOptions{}; });
+  RenderTimes t;
+  t.whole = time_frames([] { return sim::RenderOptions{}; });
   // Region-of-interest frames, as training renders them: two 100 x 100
   // windows centred on the TTPs (the tracker's gates are about this size).
-  const auto roi = time_renders([&] {
+  t.roi = time_frames([&] {
     sim::RenderOptions opt;
     opt.region_count = rt::kTtps;
     for (int k = 0; k < rt::kTtps; ++k) {
@@ -229,23 +255,34 @@ nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& 
     }
     return opt;
   });
-  const double step_us = median(us);
+  return t;
+}
+
+nlohmann::json bench_grid(const sim::Scene& base, int n, const BenchSimOptions& o) {
+  const sim::Scene s = scaled_scene(base, n);
+  sim::Tissue tissue(s);
+  const int steps = calibrate_steps(tissue, o);
+  const StepTimes st = time_steps(tissue, steps, o);
+  if (!tissue.finite()) throw std::runtime_error("bench sim: the plant blew up (NaN)");
+  const StepTimes ref = time_reference(s, tissue, steps, o);
+  const RenderTimes rt = time_renders(s, tissue, o);
+  const double step_us = median(st.us);
   return {{"nodes", {n, n, 1}},
           {"links", tissue.link_count()},
           {"steps_per_run", steps},
           {"step_us", step_us},
-          {"step_us_min", *std::min_element(us.begin(), us.end())},
+          {"step_us_min", *std::min_element(st.us.begin(), st.us.end())},
           {"realtime_factor", 1e6 * s.tissue.time_step_s / step_us},
-          {"step_cpu_us", median(cpu_us)},
-          {"realtime_factor_cpu", 1e6 * s.tissue.time_step_s / median(cpu_us)},
-          {"aos_reference_step_us", median(ref_us)},
-          {"aos_reference_step_cpu_us", median(ref_cpu_us)},
-          {"speedup_over_aos", median(ref_us) / step_us},
+          {"step_cpu_us", median(st.cpu_us)},
+          {"realtime_factor_cpu", 1e6 * s.tissue.time_step_s / median(st.cpu_us)},
+          {"aos_reference_step_us", median(ref.us)},
+          {"aos_reference_step_cpu_us", median(ref.cpu_us)},
+          {"speedup_over_aos", median(ref.us) / step_us},
           {"ns_per_node_step", 1e3 * step_us / (n * n)},
-          {"render_ms", whole[0]},
-          {"render_cpu_ms", whole[1]},
-          {"render_roi_ms", roi[0]},
-          {"render_roi_cpu_ms", roi[1]},
+          {"render_ms", rt.whole[0]},
+          {"render_cpu_ms", rt.whole[1]},
+          {"render_roi_ms", rt.roi[0]},
+          {"render_roi_cpu_ms", rt.roi[1]},
           {"resolution", {s.camera.resolution[0], s.camera.resolution[1]}}};
 }
 

@@ -8,7 +8,6 @@
 #include "run_report.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
-#include "tissueq/firmware_if/bus_load.hpp"
 #include "tissueq/system/system.hpp"
 
 namespace tissueq::cli {
@@ -50,11 +49,7 @@ int run_run(const RunOptions& o) {
   if (o.sys.seconds < 0) throw UsageError("--seconds: must be >= 0");
   if (!o.sys.can_log.empty() && !can)
     throw UsageError("--can-log: only with arm backend can (" + o.config + " has sim)");
-  if (can) {
-    const auto load =
-        firmware_if::bus_load(hal::kAxes, 1e6 / cfg.arm.can.period_us, cfg.arm.can.bitrate);
-    std::printf("run: %s: %s\n", cfg.arm.iface.c_str(), load.message);
-  }
+  if (can) print_can_bus_load(cfg);
   apps::ensure_dir(o.out);
   system::System sys(cfg, o.sys);
   Console console(sys, to_string(cfg.arm.backend));

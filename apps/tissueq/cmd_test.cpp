@@ -33,6 +33,71 @@ struct TestOptions {
   SessionTuning tuning;
 };
 
+using Idp = std::array<std::array<double, 2>, 2>;
+
+// Records every rendered frame with a caption (action number, |e|) for
+// episode.avi and frames.png (the session keeps a pointer to the recorder).
+std::unique_ptr<EpisodeFrames> record_frames(system::SimSession& session, const sim::Scene& scene,
+                                             const std::filesystem::path& out, const Idp& idp) {
+  const auto& res = scene.camera.resolution;
+  auto frames = std::make_unique<EpisodeFrames>(out / "episode.avi", res[0], res[1], idp);
+  session.set_frame_sink([&scene, idp, rec = frames.get(), n = 0](
+                             const hal::FrameBuffer& f, const rt::Observation& obs) mutable {
+    learning::State s;
+    for (int k = 0; k < 2; ++k) {
+      s.t[k] = {obs.ttp[k].u, obs.ttp[k].v};
+      s.d[k] = {idp[k][0], idp[k][1]};
+    }
+    char cap[96];
+    std::snprintf(cap, sizeof(cap), "%s test: action %d  |e| = %.1f px", scene.name.c_str(), n++,
+                  s.error().norm());
+    rec->add(f, obs, cap);
+  });
+  return frames;
+}
+
+struct TestRun {
+  std::vector<control::DecisionRecord> rows;
+  control::LockstepResult r;
+  bool partial = false;  // interrupted by a signal
+};
+
+// Runs the episode 2000 cycles at a time, draining the decision records, until
+// it ends, a safe stop or a signal.
+TestRun run_episode(system::SimSession& session, control::Controller& ctl,
+                    control::Controller::Records& records, const sim::Scene& scene,
+                    int test_actions) {
+  control::LockstepExecutor ex(session.clock(), &session, session.plant().step_ns());
+  apps::ProgressBar bar("test " + scene.name, static_cast<std::uint64_t>(test_actions));
+  TestRun run;
+  for (;;) {
+    run.r = ex.run(ctl, 2000);
+    control::DecisionRecord rec;
+    while (records.pop(rec)) run.rows.push_back(rec);
+    bar.update(run.rows.empty() ? 0 : static_cast<std::uint64_t>(run.rows.back().index));
+    if (run.r.outcome != rt::CycleOutcome::kContinue) break;
+    if (interrupted()) {
+      run.partial = true;
+      break;
+    }
+  }
+  bar.finish();
+  return run;
+}
+
+// Ground truth the learner never sees: the IDP distance of the TTP markers'
+// true projections at the end (the tracked final_error_px is what the
+// controller judged by; a partly hidden marker biases it).
+double true_final_error_px(const system::SimSession& session) {
+  double true_err2 = 0.0;
+  for (int t = 0; t < rt::kTtps; ++t) {
+    const sim::Pixel p = session.camera().renderer().ttp_pixel(session.plant().tissue(), t);
+    const sim::Pixel d = session.idps()[static_cast<std::size_t>(t)];
+    true_err2 += (p.u - d.u) * (p.u - d.u) + (p.v - d.v) * (p.v - d.v);
+  }
+  return std::sqrt(true_err2);
+}
+
 int run_test(const TestOptions& o) {
   const sim::Scene scene = system::load_scene(o.scene);
   const learning::Policy policy = learning::load_policy(o.policy);
@@ -57,44 +122,15 @@ int run_test(const TestOptions& o) {
     throw std::runtime_error(o.scene + ": actions: the controller refused the scene's settings");
   }
 
-  std::unique_ptr<EpisodeFrames> frames;
-  const std::array<std::array<double, 2>, 2> idp{
+  const Idp idp{
       {{session.idps()[0].u, session.idps()[0].v}, {session.idps()[1].u, session.idps()[1].v}}};
-  if (!o.no_video) {
-    frames = std::make_unique<EpisodeFrames>(out / "episode.avi", res[0], res[1], idp);
-    session.set_frame_sink(
-        [&, n = 0](const hal::FrameBuffer& f, const rt::Observation& obs) mutable {
-          learning::State s;
-          for (int k = 0; k < 2; ++k) {
-            s.t[k] = {obs.ttp[k].u, obs.ttp[k].v};
-            s.d[k] = {idp[k][0], idp[k][1]};
-          }
-          char cap[96];
-          std::snprintf(cap, sizeof(cap), "%s test: action %d  |e| = %.1f px", scene.name.c_str(),
-                        n++, s.error().norm());
-          frames->add(f, obs, cap);
-        });
-  }
+  std::unique_ptr<EpisodeFrames> frames;
+  if (!o.no_video) frames = record_frames(session, scene, out, idp);
 
-  control::LockstepExecutor ex(session.clock(), &session, session.plant().step_ns());
-  apps::ProgressBar bar("test " + scene.name, static_cast<std::uint64_t>(cc.test_actions));
-  std::vector<control::DecisionRecord> rows;
-  control::LockstepResult r;
-  bool partial = false;
-  for (;;) {
-    r = ex.run(ctl, 2000);
-    control::DecisionRecord rec;
-    while (records->pop(rec)) rows.push_back(rec);
-    bar.update(rows.empty() ? 0 : static_cast<std::uint64_t>(rows.back().index));
-    if (r.outcome != rt::CycleOutcome::kContinue) break;
-    if (interrupted()) {
-      partial = true;
-      break;
-    }
-  }
-  bar.finish();
-  const bool failed = r.outcome == rt::CycleOutcome::kDeactivate;
-  partial = partial || failed;
+  const TestRun run = run_episode(session, ctl, *records, scene, cc.test_actions);
+  const auto& rows = run.rows;
+  const bool failed = run.r.outcome == rt::CycleOutcome::kDeactivate;
+  const bool partial = run.partial || failed;
   const auto& sum = ctl.summary();
   const double success_error_px = learning::error_norm_of_reward(lc.features.success_reward);
 
@@ -102,20 +138,11 @@ int run_test(const TestOptions& o) {
   if (!rows.empty()) write_error_plot(rows, scene.name, success_error_px, out / "error.png");
   if (frames) frames->finish(out / "frames.png");
 
-  // Ground truth the learner never sees: the IDP distance of the TTP markers'
-  // true projections at the end (the tracked final_error_px is what the
-  // controller judged by; a partly hidden marker biases it).
-  double true_err2 = 0.0;
-  for (int t = 0; t < rt::kTtps; ++t) {
-    const sim::Pixel p = session.camera().renderer().ttp_pixel(session.plant().tissue(), t);
-    const sim::Pixel d = session.idps()[static_cast<std::size_t>(t)];
-    true_err2 += (p.u - d.u) * (p.u - d.u) + (p.v - d.v) * (p.v - d.v);
-  }
   nlohmann::json j = {
       {"scene", scene.name},
       {"scene_file", o.scene},
       {"policy", o.policy},
-      {"true_final_error_px", std::sqrt(true_err2)},
+      {"true_final_error_px", true_final_error_px(session)},
       {"git_revision", git_revision()},
   };
   j.update(episode_summary_json(sum, rows, success_error_px, partial));

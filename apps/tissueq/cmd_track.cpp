@@ -146,38 +146,67 @@ void draw_overlay(const hal::FrameBuffer& fb, const rt::Observation& o, const vi
   }
 }
 
-int run_track(const TrackOptions& o) {
-  if (o.out.empty()) throw UsageError("--out: required");
-  if (o.max_frames < 0) throw UsageError("--max-frames: must be >= 0");
-  if (o.max_failures < 1) throw UsageError("--max-failures: must be >= 1");
-  const TrackerConfig cfg = o.scene.empty() ? TrackerConfig{} : load_scene(o.scene);
+// The video source named by --input; with a scene, its frames must have the
+// scene's camera.resolution.
+hal::video::OpenedSource open_source(const TrackOptions& o, const TrackerConfig& cfg) {
   hal::video::OpenedSource src = hal::video::open_video_source(o.input);
   if (!src.camera) throw std::runtime_error(src.error);
-  hal::Camera& cam = *src.camera;
+  const hal::Camera& cam = *src.camera;
   if (cfg.width > 0 && (cam.width() != cfg.width || cam.height() != cfg.height)) {
     throw std::runtime_error(o.input + ": frames are " + std::to_string(cam.width()) + "x" +
                              std::to_string(cam.height()) + ", the scene's camera.resolution is " +
                              std::to_string(cfg.width) + "x" + std::to_string(cfg.height));
   }
-  const fs::path out = o.out;
-  apps::ensure_dir(out);
-  if (!o.no_overlay) apps::ensure_dir(out / "overlay");
+  return src;
+}
 
-  vision::TtpTracker tracker(cfg);
+struct TrackCounts {
+  long frames = 0, refused = 0, camera_failures = 0;
+  long valid[2] = {0, 0};
+  std::string end_reason = "end of stream";
+};
+
+// One track.csv row (after the frame number); counts the frame's valid TTPs.
+void append_row(std::ostringstream& csv, const rt::Observation& obs, TrackCounts& n) {
+  csv << n.frames;
+  for (unsigned i = 0; i < 2; ++i) {
+    const auto& p = obs.ttp[i];
+    char row[128];
+    std::snprintf(row, sizeof row, ",%.3f,%.3f,%d,%s", p.u, p.v, p.valid ? 1 : 0,
+                  rt::to_string(p.why));
+    csv << row;
+    if (p.valid) ++n.valid[i];
+  }
+  csv << ',' << obs.frame_stamp_ns << ',' << rt::to_string(obs.frame_error) << '\n';
+}
+
+// overlay/frame_NNNNNN.png of one tracked frame (overlay and png: reused buffers).
+void write_overlay(const fs::path& out, long frame, const hal::FrameBuffer& fb,
+                   const rt::Observation& obs, const vision::TtpTracker& tracker, cv::Mat& overlay,
+                   std::vector<std::uint8_t>& png) {
+  draw_overlay(fb, obs, tracker, overlay);
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%06ld.png", frame);
+  if (!cv::imencode(".png", overlay, png))
+    throw std::runtime_error(std::string("overlay: cannot encode ") + name);
+  apps::write_file_atomic(out / "overlay" / name,
+                          std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+}
+
+// Grabs and tracks frames until the stream ends, --max-frames or
+// --max-failures grabs fail in a row; one csv row (and overlay) per frame.
+TrackCounts track_frames(const TrackOptions& o, hal::Camera& cam, vision::TtpTracker& tracker,
+                         const fs::path& out, std::ostringstream& csv) {
   std::vector<std::uint8_t> pixels(static_cast<std::size_t>(cam.width()) *
                                    static_cast<std::size_t>(cam.height()) * 3U);
-  std::ostringstream csv;
-  csv << "frame,ttp1_u,ttp1_v,ttp1_valid,ttp1_why,ttp2_u,ttp2_v,ttp2_valid,ttp2_why,stamp_ns,"
-         "frame_error\n";
   std::uint64_t total = 0;
   if (auto* seq = dynamic_cast<hal::video::ImageSequenceCamera*>(&cam)) total = seq->size();
   apps::ProgressBar bar("track", total);
-  long frames = 0, refused = 0, camera_failures = 0, consecutive = 0;
-  long valid[2] = {0, 0};
-  std::string end_reason = "end of stream";
+  TrackCounts n;
+  long consecutive = 0;
   cv::Mat overlay;
   std::vector<std::uint8_t> png;
-  while (o.max_frames == 0 || frames < o.max_frames) {
+  while (o.max_frames == 0 || n.frames < o.max_frames) {
     hal::FrameBuffer fb;
     fb.data = pixels.data();
     fb.capacity = pixels.size();
@@ -185,11 +214,11 @@ int run_track(const TrackOptions& o) {
     const rt::Status g = cam.grab(fb, info);
     if (g.reason == rt::Reason::kEndOfStream) break;
     if (!g.is_ok()) {
-      ++camera_failures;
-      std::fprintf(stderr, "tissueq: warning: %s: frame %ld: %s\n", o.input.c_str(), frames + 1,
+      ++n.camera_failures;
+      std::fprintf(stderr, "tissueq: warning: %s: frame %ld: %s\n", o.input.c_str(), n.frames + 1,
                    rt::to_string(g.reason));
       if (++consecutive >= o.max_failures) {
-        end_reason = "camera stopped delivering (" + std::to_string(consecutive) + " failures)";
+        n.end_reason = "camera stopped delivering (" + std::to_string(consecutive) + " failures)";
         break;
       }
       continue;
@@ -198,45 +227,47 @@ int run_track(const TrackOptions& o) {
     rt::Observation obs;
     const rt::Status t = tracker.track(fb, info, obs);
     if (!t.is_ok()) {
-      ++refused;
+      ++n.refused;
       std::fprintf(stderr, "tissueq: warning: %s: %s\n", o.input.c_str(), tracker.last_error());
     }
-    ++frames;
-    csv << frames;
-    for (unsigned i = 0; i < 2; ++i) {
-      const auto& p = obs.ttp[i];
-      char row[128];
-      std::snprintf(row, sizeof row, ",%.3f,%.3f,%d,%s", p.u, p.v, p.valid ? 1 : 0,
-                    rt::to_string(p.why));
-      csv << row;
-      if (p.valid) ++valid[i];
-    }
-    csv << ',' << obs.frame_stamp_ns << ',' << rt::to_string(obs.frame_error) << '\n';
-    if (!o.no_overlay && t.is_ok()) {
-      draw_overlay(fb, obs, tracker, overlay);
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%06ld.png", frames);
-      if (!cv::imencode(".png", overlay, png))
-        throw std::runtime_error(std::string("overlay: cannot encode ") + name);
-      apps::write_file_atomic(
-          out / "overlay" / name,
-          std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-    }
-    bar.update(static_cast<std::uint64_t>(frames));
+    ++n.frames;
+    append_row(csv, obs, n);
+    if (!o.no_overlay && t.is_ok()) write_overlay(out, n.frames, fb, obs, tracker, overlay, png);
+    bar.update(static_cast<std::uint64_t>(n.frames));
   }
   bar.finish();
+  return n;
+}
+
+int run_track(const TrackOptions& o) {
+  if (o.out.empty()) throw UsageError("--out: required");
+  if (o.max_frames < 0) throw UsageError("--max-frames: must be >= 0");
+  if (o.max_failures < 1) throw UsageError("--max-failures: must be >= 1");
+  const TrackerConfig cfg = o.scene.empty() ? TrackerConfig{} : load_scene(o.scene);
+  const hal::video::OpenedSource src = open_source(o, cfg);
+  hal::Camera& cam = *src.camera;
+  const fs::path out = o.out;
+  apps::ensure_dir(out);
+  if (!o.no_overlay) apps::ensure_dir(out / "overlay");
+
+  vision::TtpTracker tracker(cfg);
+  std::ostringstream csv;
+  csv << "frame,ttp1_u,ttp1_v,ttp1_valid,ttp1_why,ttp2_u,ttp2_v,ttp2_valid,ttp2_why,stamp_ns,"
+         "frame_error\n";
+  const TrackCounts n = track_frames(o, cam, tracker, out, csv);
   apps::write_file_atomic(out / "track.csv", csv.str());
+  const long frames = n.frames;
   const nlohmann::json j = {
       {"input", o.input},
       {"kind", src.kind},
       {"width", cam.width()},
       {"height", cam.height()},
       {"frames", frames},
-      {"frames_refused", refused},
-      {"camera_failures", camera_failures},
-      {"ttp1_valid_fraction", frames ? static_cast<double>(valid[0]) / frames : 0.0},
-      {"ttp2_valid_fraction", frames ? static_cast<double>(valid[1]) / frames : 0.0},
-      {"ended", end_reason},
+      {"frames_refused", n.refused},
+      {"camera_failures", n.camera_failures},
+      {"ttp1_valid_fraction", frames ? static_cast<double>(n.valid[0]) / frames : 0.0},
+      {"ttp2_valid_fraction", frames ? static_cast<double>(n.valid[1]) / frames : 0.0},
+      {"ended", n.end_reason},
   };
   const std::string text = j.dump(2) + "\n";
   apps::write_file_atomic(out / "summary.json", text);

@@ -5,6 +5,7 @@
 
 #include "run_output.hpp"
 #include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/firmware_if/bus_load.hpp"
 #include "tissueq/learning/policy_file.hpp"
 #include "tissueq/learning/reward.hpp"
 
@@ -111,6 +112,12 @@ void report_errors(const RunReport& r, const std::string& fault_text) {
 }
 
 }  // namespace
+
+void print_can_bus_load(const system::RunConfig& cfg) {
+  const auto load =
+      firmware_if::bus_load(hal::kAxes, 1e6 / cfg.arm.can.period_us, cfg.arm.can.bitrate);
+  std::printf("run: %s: %s\n", cfg.arm.iface.c_str(), load.message);
+}
 
 int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool quiet) {
   const control::ControllerSummary& sum = *r.summary;
