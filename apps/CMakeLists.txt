@@ -20,16 +20,15 @@ target_include_directories(tissueq_plot SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(tissueq_plot PUBLIC tissueq::appkit ${OpenCV_LIBS})
 tissueq_warnings(tissueq_plot)
 
-# `tissueq run`'s configuration loader and the cross-thread sim plant, in a
-# library so that the unit tests link them (tests/unit/apps).
-find_package(yaml-cpp REQUIRED)
-add_library(tissueq_run STATIC tissueq/run_config.cpp tissueq/run_config_names.cpp
-  tissueq/plant_link.cpp)
-add_library(tissueq::run ALIAS tissueq_run)
-target_include_directories(tissueq_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
-target_link_libraries(tissueq_run PUBLIC tissueq::hal_can tissueq::hal_sim tissueq::control
-  tissueq::firmware_if PRIVATE yaml-cpp)
-tissueq_warnings(tissueq_run)
+find_package(yaml-cpp REQUIRED)  # cmd_track reads a scene's vision: block
+
+# `tissueq can scan`'s table and JSON, in a library so that its unit test links it
+# (tests/unit/apps/test_can_scan_output.cpp).
+add_library(tissueq_can_scan_output STATIC tissueq/can_scan_output.cpp)
+target_include_directories(tissueq_can_scan_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
+target_link_libraries(tissueq_can_scan_output PUBLIC tissueq::hal_can tissueq::firmware_if
+  nlohmann_json::nlohmann_json)
+tissueq_warnings(tissueq_can_scan_output)
 
 add_executable(tissueq
   tissueq/main.cpp
@@ -41,21 +40,21 @@ add_executable(tissueq
   tissueq/cmd_track.cpp
   tissueq/bench_vision.cpp
   tissueq/bench_learner.cpp
-  tissueq/sim_session.cpp
+  tissueq/tuning_options.cpp
   tissueq/run_output.cpp
   tissueq/episode_frames.cpp
   tissueq/cmd_train.cpp
   tissueq/cmd_test.cpp
   tissueq/bench_can.cpp
-  tissueq/baseline_task.cpp
   tissueq/cmd_baseline.cpp
   tissueq/cmd_sweep.cpp
   tissueq/cmd_run.cpp
-  tissueq/run_report.cpp)
+  tissueq/run_report.cpp
+  tissueq/cmd_can_scan.cpp)
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
-  tissueq::sim_io tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
-  tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can tissueq::run
-  tissueq::hal_can_log
+  tissueq::system tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
+  tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can
+  tissueq::hal_can_log tissueq::firmware_if_socketcan tissueq_can_scan_output
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 # git_revision in summaries: regenerated at every build (not only at configure).
 set(TISSUEQ_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/tissueq_git_revision.hpp)

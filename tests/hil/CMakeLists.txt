@@ -97,15 +97,22 @@ if(TARGET tissueq)
     TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_hil_interop tissueq-drive-emu tissueq)
   tissueq_warnings(test_hil_interop)
-  add_test(NAME hil_interop_matrix
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
-            $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR}
-            --gtest_filter=HilInteropLog.*:*InteropMatrix*:InteropMixed*)
-  set_tests_properties(hil_interop_matrix PROPERTIES LABELS hil TIMEOUT 5700 SKIP_RETURN_CODE 77
-    ENVIRONMENT TISSUEQ_VM_TIMEOUT=5400)
-  add_test(NAME hil_interop_minimal
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
-            $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR} --gtest_filter=InteropMinimal*)
-  set_tests_properties(hil_interop_minimal PROPERTIES LABELS hil TIMEOUT 1800 SKIP_RETURN_CODE 77
-    ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
+  # Not in `make test` yet: at this load the matrix takes about 60 minutes of
+  # TCG VM (the sim camera's first OSMesa render and the wait for frames
+  # dominate each run), past CI's budget. Configure with
+  # -DTISSUEQ_HIL_INTEROP=ON and run `ctest -L hil-interop` (docs/hal_can.md).
+  option(TISSUEQ_HIL_INTEROP "Add the VM interop matrix (about an hour) to ctest" OFF)
+  if(TISSUEQ_HIL_INTEROP)
+    add_test(NAME hil_interop_matrix
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
+              $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR}
+              --gtest_filter=HilInteropLog.*:*InteropMatrix*:InteropMixed*)
+    set_tests_properties(hil_interop_matrix PROPERTIES LABELS hil-interop TIMEOUT 5700 SKIP_RETURN_CODE 77
+      ENVIRONMENT TISSUEQ_VM_TIMEOUT=5400)
+    add_test(NAME hil_interop_minimal
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
+              $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR} --gtest_filter=InteropMinimal*)
+    set_tests_properties(hil_interop_minimal PROPERTIES LABELS hil-interop TIMEOUT 1800 SKIP_RETURN_CODE 77
+      ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
+  endif()
 endif()

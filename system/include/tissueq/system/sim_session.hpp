@@ -1,0 +1,90 @@
+#pragma once
+// The wiring of one closed-loop run on the simulated plant (PX4 style: the
+// algorithm classes know nothing of this file). It owns the plant, its HAL
+// backends, the tracker and the mailbox, and plays the controller's
+// surroundings under the lockstep executor:
+//   EpisodeHooks   begin_episode() resets the plant; request_observation()
+//                  marks that a frame is wanted
+//   SimulatedTime  advance() renders and tracks the wanted frame (before the
+//                  plant moves on, so the frame shows the settled tissue),
+//                  publishes the Observation, then steps the plant
+// Without a frame sink (training), only the tracker's next search windows
+// (TtpTracker::plan_search, grown by the blur's reach) are rendered: the
+// tracker reads nothing else, so its Observations are the same as with whole
+// frames (docs/simulation.md, "Region-of-interest rendering").
+// Not real-time itself (rendering allocates nothing per frame but OSMesa and
+// OpenCV are not bounded); the controller's cycle it serves is.
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "tissueq/control/controller.hpp"
+#include "tissueq/hal_sim/plant_port.hpp"
+#include "tissueq/hal_sim/sim_arm.hpp"
+#include "tissueq/hal_sim/sim_camera.hpp"
+#include "tissueq/hal_sim/sim_plant.hpp"
+#include "tissueq/rt/clock.hpp"
+#include "tissueq/rt/mailbox.hpp"
+#include "tissueq/sim/scene.hpp"
+#include "tissueq/system/scene_setup.hpp"
+#include "tissueq/vision/ttp_tracker.hpp"
+
+namespace tissueq::system {
+
+// A frame the tracker saw, for people: called after each tracked frame.
+using FrameSink = std::function<void(const hal::FrameBuffer& frame, const rt::Observation& obs)>;
+
+class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime {
+ public:
+  // Builds everything for `scene` (allocates, creates the OSMesa context).
+  // Throws std::runtime_error naming the scene file when the renderer or the
+  // tracker cannot start.
+  explicit SimSession(const sim::Scene& scene, const SessionTuning& tuning = {});
+
+  rt::Status begin_episode(int episode, control::GrasperTargets& start) noexcept override;
+  void request_observation(std::int64_t not_before_ns) noexcept override;
+  rt::Status advance(std::int64_t dt_ns) noexcept override;
+
+  // A sink sees whole frames: with one set, every frame is rendered whole.
+  void set_frame_sink(FrameSink sink) { sink_ = std::move(sink); }
+
+  rt::SimClock& clock() noexcept { return clock_; }
+  hal::Arm& arm() noexcept { return arm_; }
+  rt::LatestMailbox<rt::Observation>& mailbox() noexcept { return mailbox_; }
+  const sim::Scene& scene() const noexcept { return scene_; }
+  const hal_sim::SimPlant& plant() const noexcept { return plant_; }
+  const hal_sim::SimCamera& camera() const noexcept { return camera_; }
+  const std::array<sim::Pixel, rt::kTtps>& idps() const noexcept { return geo_.idps; }
+  const SceneGeometry& geometry() const noexcept { return geo_; }
+  std::uint64_t frames() const noexcept { return frames_; }
+  std::uint64_t tracker_errors() const noexcept { return tracker_errors_; }
+  // Frames rendered as regions (the rest were whole).
+  std::uint64_t region_frames() const noexcept { return region_frames_; }
+  std::array<hal::Vec2, rt::kGraspers> home() const noexcept { return geo_.rest; }
+
+  // The controller's configuration and safety limits for this scene at the
+  // plant's step (scene_setup.hpp, with this session's tuning).
+  control::ControllerConfig controller_config(bool train) const;
+  control::SafetyLimits safety_limits() const;
+
+ private:
+  sim::Scene scene_;
+  SessionTuning tuning_;
+  rt::SimClock clock_;
+  hal_sim::SimPlant plant_;
+  hal_sim::DirectPlantPort port_;
+  hal_sim::SimArm arm_;
+  hal_sim::SimCamera camera_;
+  std::unique_ptr<vision::TtpTracker> tracker_;  // made once the TTPs are seen
+  rt::LatestMailbox<rt::Observation> mailbox_;
+  SceneGeometry geo_;
+  std::vector<std::uint8_t> pixels_;
+  hal::FrameBuffer frame_;
+  FrameSink sink_;
+  bool pending_ = false;
+  std::uint64_t frames_ = 0;
+  std::uint64_t tracker_errors_ = 0;
+  std::uint64_t region_frames_ = 0;
+};
+
+}  // namespace tissueq::system
