@@ -109,19 +109,7 @@ void CanMaster::build_finish(std::size_t a, const fi::PdoInfo& rx, const fi::Pdo
 }
 
 bool CanMaster::step_finish(std::uint64_t now_us, fi::Outbox& out) noexcept {
-  bool running = false;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
-    fi::CanFrame tx;
-    bool send = false;
-    const auto s = seq_[a].step(sdo_rx_valid_[a] ? &sdo_rx_[a] : nullptr, now_us, tx, send);
-    if (send) out.push(tx);
-    if (s == fi::SdoSequencer::State::kFailed) {
-      fail_sdo("mapping", a, finish_[a][seq_[a].failed_step()], seq_[a]);
-      return false;
-    }
-    running |= s == fi::SdoSequencer::State::kRunning;
-  }
-  return !running;
+  return step_sequencers("mapping", finish_, now_us, out) == SdoRound::kDone;
 }
 
 void CanMaster::step_mapping(std::uint64_t now_us, fi::Outbox& out) noexcept {

@@ -85,7 +85,9 @@ bool CanMaster::probe_done(std::size_t a, std::uint8_t k) const noexcept {
   return probe_pos_[a][k] != kNoStep && done(seq_[a], probe_pos_[a][k]);
 }
 
-void CanMaster::step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept {
+CanMaster::SdoRound CanMaster::step_sequencers(
+    const char* phase, const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes>& plans,
+    std::uint64_t now_us, fi::Outbox& out) noexcept {
   bool running = false;
   for (std::size_t a = 0; a < hal::kAxes; ++a) {
     fi::CanFrame tx;
@@ -93,12 +95,16 @@ void CanMaster::step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept {
     const auto s = seq_[a].step(sdo_rx_valid_[a] ? &sdo_rx_[a] : nullptr, now_us, tx, send);
     if (send) out.push(tx);
     if (s == fi::SdoSequencer::State::kFailed) {
-      fail_sdo("identity", a, plan_[a][seq_[a].failed_step()], seq_[a]);
-      return;
+      fail_sdo(phase, a, plans[a][seq_[a].failed_step()], seq_[a]);
+      return SdoRound::kFailed;
     }
     running |= s == fi::SdoSequencer::State::kRunning;
   }
-  if (running) return;
+  return running ? SdoRound::kRunning : SdoRound::kDone;
+}
+
+void CanMaster::step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  if (step_sequencers("identity", plan_, now_us, out) != SdoRound::kDone) return;
   for (std::size_t a = 0; a < hal::kAxes; ++a)
     if (!take_probe(a)) return;
   for (std::size_t a = 0; a < hal::kAxes; ++a) build_plan(a);
@@ -258,19 +264,7 @@ void CanMaster::build_plan(std::size_t a) noexcept {
 }
 
 void CanMaster::step_configure(std::uint64_t now_us, fi::Outbox& out) noexcept {
-  bool running = false;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
-    fi::CanFrame tx;
-    bool send = false;
-    const auto s = seq_[a].step(sdo_rx_valid_[a] ? &sdo_rx_[a] : nullptr, now_us, tx, send);
-    if (send) out.push(tx);
-    if (s == fi::SdoSequencer::State::kFailed) {
-      fail_sdo("configure", a, plan_[a][seq_[a].failed_step()], seq_[a]);
-      return;
-    }
-    running |= s == fi::SdoSequencer::State::kRunning;
-  }
-  if (running) return;
+  if (step_sequencers("configure", plan_, now_us, out) != SdoRound::kDone) return;
   for (std::size_t a = 0; a < hal::kAxes; ++a) {
     // Which PDO1 re-mapping went through (every step of its group done).
     const fi::SdoSequencer& q = seq_[a];

@@ -192,6 +192,12 @@ class CanMaster {
   bool probe_done(std::size_t a, std::uint8_t k) const noexcept;
   bool choose_pdos(std::size_t a) noexcept;  // false: fail() called
   void build_finish(std::size_t a, const fi::PdoInfo& rx, const fi::PdoInfo& tx) noexcept;
+  // One period of every axis' SDO sequencer (started with `plans`): sends what
+  // each wants; the first failed transfer fails the start-up naming `phase`.
+  enum class SdoRound : std::uint8_t { kRunning, kFailed, kDone };
+  SdoRound step_sequencers(const char* phase,
+                           const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes>& plans,
+                           std::uint64_t now_us, fi::Outbox& out) noexcept;
   void start_all(const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes>& plans,
                  const std::array<std::size_t, hal::kAxes>& lens) noexcept;
   // A failed SDO step: node, object, abort code and text, phase, what to change.
