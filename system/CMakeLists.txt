@@ -6,6 +6,7 @@
 # field; nothing here runs inside the cycle. What a user's own robot program
 # links (docs/architecture.md).
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)  # the sweep's run records
 
 tissueq_library(system
   SOURCES
@@ -18,7 +19,12 @@ tissueq_library(system
     src/sim_session.cpp
     src/system_build.cpp
     src/system.cpp
+    src/csv.cpp
+    src/sweep_plan.cpp
+    src/sweep_record.cpp
+    src/sweep_run.cpp
+    src/sweep_tables.cpp
   DEPS tissueq::control tissueq::vision tissueq::hal_sim tissueq::hal_can tissueq::hal_can_log tissueq::hal_video
        tissueq::firmware_if
        tissueq::sim tissueq::learning tissueq::learning_io
-  PRIVATE_DEPS yaml-cpp tissueq::firmware_if_eds)
+  PRIVATE_DEPS yaml-cpp tissueq::firmware_if_eds nlohmann_json::nlohmann_json)

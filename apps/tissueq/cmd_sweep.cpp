@@ -1,31 +1,31 @@
 // `tissueq sweep --scenes F... --seeds 1-20 --out DIR [--jobs N]`: train and
 // test every (scene, seed), and run the baselines (random actions, Broyden
 // servo) on the same scenes and seeds, each in a child process of this same
-// binary (at most N at once). Writes DIR/sweep.csv and DIR/sweep.md: per scene
-// and method, success rate, final error median / p90 and actions to success
-// (median over the successful runs), plus training wall time. Runs' own files
-// stay under DIR/<scene>/<method>/s<seed>/. Ctrl-C stops the children (they
-// mark their own results partial) and the tables say "partial".
+// binary (at most N at once). The plan, the children, the per-run records and
+// the tables are tissueq::system's sweep (system/sweep.hpp); this file parses
+// the options, calls it and prints. Writes DIR/runs.csv, DIR/sweep.csv,
+// DIR/sweep.md and DIR/sweep.json (docs/reproduction.md "Sweep files").
+// Exit: 0 every run measured; 1 a run failed to run (named in sweep.md);
+// 128 + signal when SIGINT/SIGTERM/SIGHUP stopped it (runs not finished are
+// "missing"; a re-run into DIR redoes only those and any stale ones).
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <algorithm>
-#include <cmath>
+#include <atomic>
 #include <cstdio>
-#include <fstream>
-#include <map>
+#include <cstring>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "commands.hpp"
 #include "run_output.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
+#include "tissueq/system/sweep.hpp"
 
 namespace tissueq::cli {
 
 namespace {
+
+namespace sys = tissueq::system;
 
 struct SweepOptions {
   std::vector<std::string> scenes;
@@ -35,250 +35,53 @@ struct SweepOptions {
   bool no_baselines = false;
 };
 
-std::vector<std::uint64_t> parse_seeds(const std::string& spec) {
-  std::vector<std::uint64_t> out;
-  std::stringstream ss(spec);
-  std::string part;
-  while (std::getline(ss, part, ',')) {
-    try {
-      const auto dash = part.find('-');
-      std::size_t used = 0;
-      if (dash == std::string::npos) {
-        out.push_back(std::stoull(part, &used));
-        if (used != part.size()) throw std::invalid_argument(part);
-      } else {
-        const std::uint64_t a = std::stoull(part.substr(0, dash));
-        const std::uint64_t b = std::stoull(part.substr(dash + 1));
-        if (b < a || b - a > 100000) throw std::invalid_argument(part);
-        for (std::uint64_t s = a; s <= b; ++s) out.push_back(s);
-      }
-    } catch (const std::exception&) {
-      throw UsageError("--seeds: '" + spec + "' is not a list like 1-20 or 1,4,7-9");
-    }
-  }
-  if (out.empty()) throw UsageError("--seeds: no seed given");
-  return out;
+std::atomic<int> g_stop_signal{0};
+extern "C" void on_sweep_stop_signal(int sig) {
+  g_stop_signal.store(sig);
 }
 
-// One run: a sequence of child commands (train then test, or one baseline).
-struct Job {
-  std::string scene_name;
-  std::string method;  // "qlearning", "random", "broyden"
-  std::uint64_t seed = 0;
-  std::filesystem::path dir;
-  std::vector<std::vector<std::string>> steps;
-  std::size_t next = 0;
-  bool failed = false;
-};
-
-pid_t spawn(const std::vector<std::string>& args, const std::filesystem::path& log) {
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("sweep: fork failed");
-  if (pid == 0) {
-    std::FILE* f = std::fopen(log.c_str(), "a");
-    if (f != nullptr) {
-      dup2(fileno(f), 1);
-      dup2(fileno(f), 2);
-    }
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv("/proc/self/exe", argv.data());
-    _exit(127);
-  }
-  return pid;
+// SIGINT, SIGTERM and SIGHUP stop the sweep: forwarded to every child's group.
+void install_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_sweep_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  for (const int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &sa, nullptr);
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  if (!in) return nullptr;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const std::exception&) {
-    return nullptr;
+template <class T>
+T value_or_throw(sys::SweepResult<T> r, bool usage) {
+  if (auto* e = std::get_if<sys::SweepError>(&r)) {
+    if (usage) throw UsageError(e->message);
+    throw std::runtime_error(e->message);
   }
-}
-
-std::string fmt(double v, int prec = 1) {
-  if (!std::isfinite(v)) return "-";
-  char b[32];
-  std::snprintf(b, sizeof(b), "%.*f", prec, v);
-  return b;
-}
-
-// Every (scene, seed) run: train + test for the Q-learner, one baseline
-// command each for random actions and Broyden's servo.
-std::vector<Job> plan_jobs(const SweepOptions& o, const std::vector<std::uint64_t>& seeds,
-                           const std::filesystem::path& out) {
-  std::vector<Job> jobs;
-  for (const auto& scene : o.scenes) {
-    const std::string name = std::filesystem::path(scene).stem().string();
-    for (std::uint64_t seed : seeds) {
-      const std::string s = std::to_string(seed);
-      Job q{name, "qlearning", seed, out / name / "qlearning" / ("s" + s), {}, 0, false};
-      q.steps.push_back({"tissueq", "train", "--scene", scene, "--seed", s, "--out",
-                         (q.dir / "train").string(), "--quiet"});
-      q.steps.push_back({"tissueq", "test", "--scene", scene, "--policy",
-                         (q.dir / "train" / "policy.json").string(), "--out",
-                         (q.dir / "test").string(), "--quiet", "--no-video"});
-      jobs.push_back(q);
-      if (o.no_baselines) continue;
-      for (const char* kind : {"random", "broyden"}) {
-        Job b{name, kind, seed, out / name / kind / ("s" + s), {}, 0, false};
-        b.steps.push_back({"tissueq", "baseline", "--scene", scene, "--kind", kind, "--seed", s,
-                           "--out", (b.dir / "test").string()});
-        jobs.push_back(b);
-      }
-    }
-  }
-
-  return jobs;
-}
-
-struct SweepProgress {
-  std::size_t done = 0;
-  bool partial = false;
-};
-
-// Runs the jobs' steps in at most o.jobs child processes; a signal stops them
-// (each child marks its own results partial).
-SweepProgress run_jobs(const SweepOptions& o, std::vector<Job>& jobs) {
-  apps::ProgressBar bar("sweep", jobs.size());
-  std::map<pid_t, std::size_t> running;
-  std::size_t next_job = 0, done = 0;
-  bool partial = false;
-  auto start_step = [&](std::size_t i) {
-    Job& j = jobs[i];
-    std::filesystem::create_directories(j.dir);
-    running[spawn(j.steps[j.next], j.dir / "log.txt")] = i;
-  };
-  while (done < jobs.size()) {
-    while (!partial && running.size() < static_cast<std::size_t>(o.jobs) && next_job < jobs.size())
-      start_step(next_job++);
-    if (running.empty()) break;
-    int status = 0;
-    // Polled: the interrupt handler restarts a blocking waitpid (SA_RESTART).
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid < 0) throw std::runtime_error("sweep: waitpid failed");
-    if (pid == 0) {
-      if (interrupted() && !partial) {
-        partial = true;  // a terminal's Ctrl-C reaches the children too; kill() covers kill -INT
-        for (const auto& [p, k] : running) kill(p, SIGINT);
-      }
-      usleep(20000);
-      continue;
-    }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const std::size_t i = it->second;
-    running.erase(it);
-    Job& j = jobs[i];
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (!ok) j.failed = true;
-    if (ok && !partial && ++j.next < j.steps.size()) {
-      start_step(i);
-      continue;
-    }
-    ++done;
-    bar.update(done, j.scene_name + " " + j.method + " s" + std::to_string(j.seed));
-    if (interrupted() && !partial) {
-      partial = true;
-      for (const auto& [p, k] : running) kill(p, SIGINT);
-    }
-  }
-  bar.finish();
-  partial = partial || interrupted() || done < jobs.size();
-  return {done, partial};
-}
-
-struct SweepTables {
-  std::string runs_csv, csv, md;
-};
-
-// Per (scene, method): success rate, final error median / p90, actions to
-// success, training wall time; and one row per run.
-SweepTables tabulate(const std::vector<Job>& jobs) {
-  struct Acc {
-    int runs = 0, successes = 0, missing = 0;
-    std::vector<double> final_err, to_success, wall;
-  };
-  std::map<std::pair<std::string, std::string>, Acc> acc;
-  std::vector<std::pair<std::string, std::string>> order;
-  std::ostringstream runs_csv;
-  runs_csv << "scene,method,seed,success,final_error_px,actions,actions_to_success,train_wall_s,"
-              "occluded\n";
-  for (const Job& j : jobs) {
-    const auto key = std::make_pair(j.scene_name, j.method);
-    if (acc.find(key) == acc.end()) order.push_back(key);
-    Acc& a = acc[key];
-    ++a.runs;
-    const nlohmann::json t = read_json(j.dir / "test" / "summary.json");
-    const nlohmann::json tr =
-        j.method == "qlearning" ? read_json(j.dir / "train" / "summary.json") : nullptr;
-    double wall = NAN;
-    if (tr.is_object() && tr.contains("wall_s")) wall = tr["wall_s"].get<double>();
-    if (std::isfinite(wall)) a.wall.push_back(wall);
-    if (!t.is_object() || t.value("partial", true)) {
-      ++a.missing;
-      runs_csv << j.scene_name << ',' << j.method << ',' << j.seed << ",,,,," << fmt(wall, 2)
-               << ",\n";
-      continue;
-    }
-    const bool success = t.value("success", false);
-    const double fe = t.value("final_error_px", NAN);
-    a.successes += success ? 1 : 0;
-    a.final_err.push_back(fe);
-    const bool has_ts = t.contains("actions_to_success") && !t["actions_to_success"].is_null();
-    if (success && has_ts) a.to_success.push_back(t["actions_to_success"].get<double>());
-    runs_csv << j.scene_name << ',' << j.method << ',' << j.seed << ',' << (success ? 1 : 0) << ','
-             << fmt(fe, 2) << ',' << t.value("actions", 0) << ','
-             << (has_ts ? std::to_string(t["actions_to_success"].get<int>()) : "") << ','
-             << fmt(wall, 2) << ',' << t.value("occluded", 0) << '\n';
-  }
-  std::ostringstream csv, md;
-  csv << "scene,method,runs,successes,success_rate,final_error_median_px,final_error_p90_px,"
-         "actions_to_success_median,train_wall_median_s,train_wall_max_s,missing\n";
-  md << "| scene | method | success | final error median (px) | final error p90 (px) | "
-        "actions to success (median) | train wall median / max (s) |\n"
-        "| --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& key : order) {
-    const Acc& a = acc[key];
-    const double rate = a.runs > 0 ? static_cast<double>(a.successes) / a.runs : 0.0;
-    const double wmax = a.wall.empty() ? NAN : *std::max_element(a.wall.begin(), a.wall.end());
-    csv << key.first << ',' << key.second << ',' << a.runs << ',' << a.successes << ','
-        << fmt(rate, 3) << ',' << fmt(quantile(a.final_err, 0.5), 2) << ','
-        << fmt(quantile(a.final_err, 0.9), 2) << ',' << fmt(quantile(a.to_success, 0.5), 1) << ','
-        << fmt(quantile(a.wall, 0.5), 2) << ',' << fmt(wmax, 2) << ',' << a.missing << '\n';
-    md << "| " << key.first << " | " << key.second << " | " << a.successes << "/" << a.runs << " ("
-       << fmt(100.0 * rate, 0) << " %) | " << fmt(quantile(a.final_err, 0.5)) << " | "
-       << fmt(quantile(a.final_err, 0.9)) << " | " << fmt(quantile(a.to_success, 0.5), 0) << " | "
-       << (a.wall.empty() ? std::string("-") : fmt(quantile(a.wall, 0.5)) + " / " + fmt(wmax))
-       << " |\n";
-  }
-  return {runs_csv.str(), csv.str(), md.str()};
+  return std::get<T>(std::move(r));
 }
 
 int run_sweep(const SweepOptions& o) {
-  if (o.jobs < 1) throw UsageError("--jobs: must be >= 1");
-  const auto seeds = parse_seeds(o.seeds);
+  if (o.jobs < 1 || o.jobs > 256) throw UsageError("--jobs: must be 1..256");
+  sys::SweepSpec spec;
+  spec.scenes = o.scenes;
+  spec.seeds = value_or_throw(sys::parse_seeds(o.seeds), true);
+  spec.baselines = !o.no_baselines;
+  spec.out = o.out;
+  const auto runs = value_or_throw(sys::plan_sweep(spec), true);
   apps::ensure_dir(o.out);
+  install_stop_signals();
+  apps::ProgressBar bar("sweep", runs.size());
+  sys::SweepRunOptions ro;
+  ro.jobs = o.jobs;
+  ro.revision = git_revision();
+  ro.stop_requested = [] { return g_stop_signal.load(); };
+  ro.on_done = [&bar](std::size_t done, std::size_t, const sys::SweepRun& r) {
+    bar.update(done, r.label());
+  };
+  const auto records = value_or_throw(sys::run_sweep(runs, ro), false);
+  bar.finish();
+  const int stop = g_stop_signal.load();
+  sys::SweepTables t = sys::tabulate_sweep(runs, records);
+  const bool partial = stop != 0 || t.counts.missing > 0;
+  t.md += "\nseeds " + o.seeds + ", git " + ro.revision + (partial ? ", PARTIAL" : "") + "\n";
   const std::filesystem::path out(o.out);
-  install_interrupt_handler();
-  std::vector<Job> jobs = plan_jobs(o, seeds, out);
-  const SweepProgress ran = run_jobs(o, jobs);
-  const std::size_t done = ran.done;
-  const bool partial = ran.partial;
-  SweepTables t = tabulate(jobs);
-  t.md += "\nseeds " + o.seeds + ", git " + git_revision() + (partial ? ", PARTIAL" : "") + "\n";
   apps::write_file_atomic(out / "runs.csv", t.runs_csv);
   apps::write_file_atomic(out / "sweep.csv", t.csv);
   apps::write_file_atomic(out / "sweep.md", t.md);
@@ -286,12 +89,22 @@ int run_sweep(const SweepOptions& o) {
                          {"seeds", o.seeds},
                          {"jobs", o.jobs},
                          {"partial", partial},
-                         {"runs", jobs.size()},
-                         {"finished", done},
-                         {"git_revision", git_revision()}};
+                         {"runs", t.counts.runs},
+                         {"measured", t.counts.measured},
+                         {"failed_to_run", t.counts.failed},
+                         {"missing", t.counts.missing},
+                         {"resumed", t.counts.resumed},
+                         {"git_revision", ro.revision}};
+  if (stop != 0) meta["stopped_by"] = sigabbrev_np(stop);
   apps::write_file_atomic(out / "sweep.json", meta.dump(2) + "\n");
   std::fputs(t.md.c_str(), stdout);
-  return partial ? 130 : 0;
+  if (stop != 0) return 128 + stop;
+  if (t.counts.failed > 0) {
+    std::fprintf(stderr, "tissueq: sweep: %zu run(s) failed to run (listed in %s)\n",
+                 t.counts.failed, (out / "sweep.md").c_str());
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace

@@ -43,3 +43,11 @@ add_dependencies(test_can_scan_cli tissueq)
 add_test(NAME example_echo_arm
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(example_echo_arm PROPERTIES LABELS integration TIMEOUT 600)
+
+# `tissueq sweep`: strict options, failed-to-run runs, stale records, CSV
+# quoting, children that die with the sweep (issue 15, item 3).
+tissueq_test(test_sweep_cli LABEL integration TIMEOUT 600 SOURCES test_sweep_cli.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_sweep_cli PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+add_dependencies(test_sweep_cli tissueq)

@@ -9,3 +9,7 @@ tissueq_test(test_scene_setup SOURCES test_scene_setup.cpp DEPS tissueq::system)
 target_compile_definitions(test_scene_setup PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 tissueq_test(test_system SOURCES test_system.cpp DEPS tissueq::system)
 target_compile_definitions(test_system PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# `tissueq sweep`'s library (system/sweep.hpp): seeds, plan, records, tables,
+# the CSV writer; and its children (fake ones: a shell script as the binary).
+tissueq_test(test_sweep SOURCES test_sweep.cpp DEPS tissueq::system)
+tissueq_test(test_sweep_run SOURCES test_sweep_run.cpp DEPS tissueq::system)
