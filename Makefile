@@ -1,7 +1,7 @@
 # tissueq — the two commands a user needs:
 #   make demo   install what is missing, build, run the main job
 #   make test   install what is missing, build, run every test (HIL included)
-# Other targets: deps, build, tsan, install (PREFIX=/usr/local), format, clean.
+# Other targets: deps, build, tsan, asan, install (PREFIX=/usr/local), format, clean.
 
 BUILD      ?= build
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
@@ -16,7 +16,7 @@ DEB_PACKAGES := \
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps build demo test tsan install format clean
+.PHONY: all deps build demo test tsan asan install format clean
 
 all: build
 
@@ -52,13 +52,26 @@ demo: build
 # case whose can log proves a stall runs once more: docs/hal_can.md); the
 # repeat stays for hil_can_arm, whose cases still count a stall against 5
 # missed TPDOs (hil_config). A test that fails twice still fails the run.
-test: build tsan
+test: build tsan asan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --repeat until-pass:2
 
 tsan: deps
 	cmake --preset tsan >/dev/null
 	cmake --build --preset tsan -j $(JOBS) --target test_rt_primitives
 	ctest --preset tsan -R test_rt_primitives
+
+# make test runs asan after tsan: ASan + UBSan (clang, preset asan,
+# build-asan/), the whole tree, then its unit and integration labels; the
+# same tree holds the libFuzzer targets the fuzz label runs
+# (docs/robustness.md "Sanitizers and fuzzers").
+# Left out: the three checks that build an outside project against the
+# installed libraries (instrumented here, the outside project is not: they
+# test packaging, which the main build's run covers).
+ASAN_SKIP := package_find_package|example_echo_arm|systemd_unit_verify
+asan: deps
+	cmake --preset asan >/dev/null
+	cmake --build --preset asan -j $(JOBS)
+	ctest --preset asan -L 'unit|integration' -E '$(ASAN_SKIP)' -j $(JOBS)
 
 # Libraries, headers, binaries and the CMake package (find_package(tissueq)).
 PREFIX ?= /usr/local

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang in build-fuzz/ (preset `fuzz`) and runs
+# Builds the libFuzzer targets with clang in build-asan/ (preset `fuzz`) and runs
 # each for TISSUEQ_FUZZ_SECONDS (default 12) from its seed corpus in
 # tests/fuzz/corpus/<target>/. Any crash, leak or sanitizer report fails.
 #   tests/fuzz/run-fuzzers.sh SOURCE_DIR TARGET...
@@ -17,7 +17,7 @@ for t in "$@"; do
   mkdir -p "$work/$t"
   start=$(date +%s)
   # New inputs go to the scratch dir; the committed seeds stay read-only.
-  if ! "$src/build-fuzz/bin/$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=1024 \
+  if ! "$src/build-asan/bin/$t" -max_total_time="$secs" -timeout=10 -rss_limit_mb=1024 \
       -print_final_stats=1 -artifact_prefix="$work/" "$work/$t" "$src/tests/fuzz/corpus/$t" \
       >"$work/$t.log" 2>&1; then
     tail -40 "$work/$t.log" >&2

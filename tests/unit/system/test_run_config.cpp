@@ -119,6 +119,11 @@ TEST(RunConfig, ErrorLinesNameFileLineAndField) {
             "/cfg/bad.yaml:3: camera.backend: expected sim, v4l2, video or images, got 'webcam'");
   EXPECT_EQ(error_of("scene: s.yaml\narm: { backend: sim }\ncamera: { backend: sim }\nfoo: 1\n"),
             "/cfg/bad.yaml:4: foo: unknown field");
+  // Found by fuzz_run_config: a key holding a newline or a NUL stays one line.
+  EXPECT_EQ(
+      error_of(
+          "scene: s.yaml\narm: { backend: sim }\ncamera: { backend: sim, \"ba\\nck\\0\": 1 }\n"),
+      "/cfg/bad.yaml:3: camera.ba\\nck\\x00: unknown field");
   std::string t = kCanArm;
   t.replace(t.find("{ node: 3 }"), 11, "{ node: 3, sign: 2 }");
   EXPECT_EQ(error_of(t), "/cfg/bad.yaml:9: arm.axes[2].sign: expected -1..1, got 2");

@@ -225,5 +225,23 @@ TEST(SceneLoader, CodeBuiltSceneErrorsNameTheScene) {
   }
 }
 
+// Found by fuzz_scene: yaml-cpp quotes the input in its message ("unknown
+// escape character: \x01"), which broke the one-line rule.
+TEST(SceneLoader, ErrorsStayOneLineWhateverTheInputHolds) {
+  try {
+    (void)parse_scene("name: \"\\\x01\"\n", "s.yaml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_STREQ(e.what(), "s.yaml:1: (yaml): unknown escape character: \\x01");
+  }
+  try {
+    (void)parse_scene("name: \"\\\n\\\x7f\"\n", "s.yaml");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()).find_first_of("\n\r"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(one_line(std::string("a\nb\tc\0d\x1b", 8)), "a\\nb\\tc\\x00d\\x1b");
+}
+
 }  // namespace
 }  // namespace tissueq::system

@@ -1,0 +1,1 @@
+arm: {backend: can}

@@ -1,0 +1,4 @@
+arm:
+  backend: can
+  axes:
+    - {node: 1, eds: drive.eds}

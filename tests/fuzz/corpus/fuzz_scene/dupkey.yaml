@@ -1,0 +1,3 @@
+tissue:
+  nodes: [25, 25, 1]
+  nodes: [2, 2, 1]

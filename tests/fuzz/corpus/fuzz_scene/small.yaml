@@ -1,0 +1,2 @@
+name: x
+tissue: {nodes: [3, 3, 1]}
