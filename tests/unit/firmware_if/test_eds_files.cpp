@@ -1,12 +1,16 @@
 // The personality EDS files in firmware_if/eds/: each parses without a
-// warning and its DriveFacts say what the personality is; full.eds matches
-// the emulator's dictionary (firmware_if::Drive) object by object.
+// warning and its DriveFacts say what the personality is; every file matches
+// the dictionary of firmware_if::Drive built with that personality object by
+// object (access, size, PDO mapping, value), so the files cannot drift from
+// the emulator.
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "tissueq/firmware_if/drive.hpp"
 #include "tissueq/firmware_if/eds.hpp"
+#include "tissueq/firmware_if/personality.hpp"
 
 namespace fi = tissueq::firmware_if;
 namespace eds = fi::eds;
@@ -55,8 +59,9 @@ bool is_access(fi::EdsAccess e, fi::Access a) {
   return false;
 }
 
-// Every entry of `e` is in the drive's dictionary with the same access, size
-// and (where the EDS gives one) value, and nothing the drive has is missing.
+// Every entry of `e` is in the drive's dictionary with the same access, size,
+// PDO mapping flag and (where the EDS gives one) value, and nothing the drive
+// has is missing.
 // 0x1008 is served by segmented upload outside the dictionary; 0x1001 and the
 // statusword are live values.
 void expect_matches_drive(const eds::Eds& e, const fi::Drive& d) {
@@ -69,6 +74,8 @@ void expect_matches_drive(const eds::Eds& e, const fi::Drive& d) {
     EXPECT_TRUE(is_access(en.access, od->access)) << std::hex << en.index << ":" << int(en.sub);
     EXPECT_EQ(fi::data_type_bytes(en.data_type) * 8, od->bits)
         << std::hex << en.index << ":" << int(en.sub);
+    EXPECT_EQ(en.pdo_mapping, od->mappable != fi::Mappable::kNo)
+        << e.source << " " << std::hex << en.index << ":" << int(en.sub);
     if (en.index == 0x1001) continue;
     if (!en.default_value) {  // only the statusword: its value is the drive's state
       EXPECT_EQ(en.index, 0x6041);
@@ -83,32 +90,41 @@ void expect_matches_drive(const eds::Eds& e, const fi::Drive& d) {
 
 }  // namespace
 
-TEST(EdsFiles, FullDescribesTheEmulatorsDrive) {
-  const std::uint8_t node = 3;
-  fi::Drive d{fi::DriveConfig{node}};
-  fi::Outbox o;
-  d.power_on(0, o);
-  expect_matches_drive(load("full", node), d);
-}
-
-#if __has_include("tissueq/firmware_if/personality.hpp")
-// With the personalities (dev/interop): every file against its Drive.
-#include "tissueq/firmware_if/personality.hpp"
+// Every personality the emulator has (kCount of them: a new one without a
+// file fails here), its file against its Drive, at two node ids ($NODEID).
 TEST(EdsFiles, EveryPersonalityDescribesTheEmulatorsDrive) {
-  for (const char* name :
-       {"full", "minimal", "fixed-mapping", "strict-remap", "boots-in-fault", "no-csp"}) {
-    fi::Personality p{};
-    ASSERT_TRUE(fi::parse_personality(name, p)) << name;
-    fi::DriveConfig cfg;
-    cfg.node = 3;
-    cfg.personality = p;
-    fi::Drive d{cfg};
-    fi::Outbox o;
-    d.power_on(0, o);
-    expect_matches_drive(load(name, 3), d);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(fi::Personality::kCount); ++i) {
+    const auto p = static_cast<fi::Personality>(i);
+    for (std::uint8_t node : {1, 3}) {
+      SCOPED_TRACE(std::string(fi::to_string(p)) + " node " + std::to_string(node));
+      fi::DriveConfig cfg;
+      cfg.node = node;
+      cfg.personality = p;
+      fi::Drive d{cfg};
+      fi::Outbox o;
+      d.power_on(0, o);
+      expect_matches_drive(load(fi::to_string(p), node), d);
+    }
   }
 }
-#endif
+
+// The comparison can fail: a file one object off the emulator is caught.
+TEST(EdsFiles, TheComparisonCatchesAFileOffTheEmulator) {
+  fi::DriveConfig cfg;
+  cfg.node = 1;
+  cfg.personality = fi::Personality::kHeartbeatAtBoot;
+  fi::Drive d{cfg};
+  fi::Outbox o;
+  d.power_on(0, o);
+  const eds::Eds full = load("full", 1);  // 0x1017 = 0 and 0x1018:4: not this drive
+  ::testing::TestPartResultArray failures;
+  {
+    ::testing::ScopedFakeTestPartResultReporter r(
+        ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
+    expect_matches_drive(full, d);
+  }
+  EXPECT_GT(failures.size(), 0);
+}
 
 TEST(EdsFiles, Full) {
   const fi::DriveFacts f = facts("full");
@@ -197,4 +213,46 @@ TEST(EdsFiles, NoCsp) {
   common(f);
   EXPECT_EQ(f.csp(), fi::CspSupport::kNo);
   EXPECT_EQ(f.get(0x6502, 0).value, 0x65u);
+}
+
+TEST(EdsFiles, HeartbeatAtBoot) {
+  const fi::DriveFacts f = facts("heartbeat-at-boot");
+  common(f);
+  EXPECT_EQ(f.get(0x1017, 0).value, 100u);  // heartbeats at power-on, before any master
+  EXPECT_EQ(f.identity_subs(), 0x0F);       // 0x1018 sub 0-3: no serial number
+  EXPECT_EQ(f.get(0x1018, 0).value, 3u);
+  EXPECT_FALSE(f.get(0x1018, 4).exists());
+  EXPECT_TRUE(f.get(0x1016, 1).writable());
+  EXPECT_TRUE(f.get(0x60C2, 1).writable() && f.get(0x60C2, 2).writable());
+  EXPECT_EQ(f.csp(), fi::CspSupport::kUnknown);
+  EXPECT_FALSE(f.mapping_fixed(true, 1) || f.mapping_fixed(false, 1));
+}
+
+TEST(EdsFiles, WriteOnlyMode) {
+  const fi::DriveFacts f = facts("write-only-mode");
+  common(f);
+  EXPECT_EQ(f.get(0x6060, 0).access, fi::EdsAccess::kWo);
+  EXPECT_FALSE(f.get(0x6060, 0).readable());
+  EXPECT_TRUE(check_write(f, 0x6060, 0, 1).allowed);  // mode 8 can still be set
+  EXPECT_TRUE(f.get(0x6061, 0).readable());           // and read back from the display
+  for (std::uint8_t s = 0; s <= 2; ++s) EXPECT_FALSE(f.get(0x60C2, s).exists()) << int(s);
+  EXPECT_EQ(f.identity_subs(), 0x03);  // 0x1018 sub 0-1 only
+  EXPECT_TRUE(f.get(0x1016, 1).writable());
+  EXPECT_TRUE(f.get(0x6065, 0).writable());
+}
+
+TEST(EdsFiles, MsPeriod) {
+  const fi::DriveFacts f = facts("ms-period", 2);
+  common(f);
+  EXPECT_EQ(static_cast<std::int8_t>(f.get(0x60C2, 2).value), -3);  // ms, fixed
+  EXPECT_FALSE(f.get(0x60C2, 2).writable());
+  EXPECT_STREQ(check_write(f, 0x60C2, 2, 1).reason, "0x60C2:2 is read-only (ro) in the EDS");
+  EXPECT_TRUE(check_write(f, 0x60C2, 1, 1).allowed);
+  EXPECT_TRUE(f.get(0x1006, 0).writable());  // the SYNC period the drive checks
+  EXPECT_EQ(f.get(0x1006, 0).data_type, 0x0007);
+  EXPECT_EQ(f.get(0x1800, 1).value, 0x40000182u);  // TPDO1 valid, no RTR (bit 30)
+  EXPECT_EQ(f.get(0x1801, 1).value, 0xC0000282u);  // TPDO2 disabled, no RTR
+  EXPECT_EQ(f.get(0x1400, 1).value, 0x202u);
+  EXPECT_EQ(f.identity_subs(), 0x1F);
+  EXPECT_FALSE(f.mapping_fixed(false, 1));
 }

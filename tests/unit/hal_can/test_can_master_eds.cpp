@@ -142,7 +142,8 @@ TEST_P(WithEds, StartsWithItsOwnEdsAndTheCycleDoesNotAllocate) {
 
 INSTANTIATE_TEST_SUITE_P(Personalities, WithEds,
                          ::testing::Values(P::kFull, P::kMinimal, P::kFixedMapping, P::kStrictRemap,
-                                           P::kBootsInFault),
+                                           P::kBootsInFault, P::kHeartbeatAtBoot, P::kWriteOnlyMode,
+                                           P::kMsPeriod),
                          name);
 
 TEST(CanMasterEds, NoCspDriveIsRefusedByItsEdsBeforeAnySdo) {
@@ -240,6 +241,40 @@ TEST(CanMasterEds, FixedMappingDriveStartsOnItsDeclaredPdosWithoutRemapAttempts)
     return mapping_object(q) && (q.index & 0xFF) != 2;
   };
   EXPECT_EQ(count(sdo_requests(*r), 1, false, other_mapping), 0);
+  hal::ArmState st;
+  ASSERT_TRUE(r->first(st));
+  std::int32_t lag = 0;
+  EXPECT_TRUE(tissueq::hal_can::test::ramp(*r, st, 100, 20, lag)) << r->m.failure_text();
+}
+
+TEST(CanMasterEds, TheFilesOfHeartbeatAtBootWriteOnlyModeAndMsPeriodShapeThePlan) {
+  // Nodes 1..3: heartbeat-at-boot (no 0x1018:4), write-only-mode (0x6060 wo,
+  // no 0x60C2), ms-period (0x60C2:2 ro = -3, 0x1006 present); node 4 full.
+  const Personalities ps = {P::kHeartbeatAtBoot, P::kWriteOnlyMode, P::kMsPeriod, P::kFull};
+  auto plain = make_rig(ps);
+  plain->record = true;
+  ASSERT_EQ(plain->startup(), Phase::kRunning) << plain->m.failure_text();
+  auto r = rig_with_eds(ps);
+  ASSERT_EQ(r->startup(), Phase::kRunning) << r->m.failure_text();
+  const auto serial = [](const SdoRequest& q) { return q.index == 0x1018 && q.sub == 4; };
+  const auto period = [](const SdoRequest& q) { return q.index == 0x60C2; };
+  const auto exponent = [](const SdoRequest& q) { return q.index == 0x60C2 && q.sub == 2; };
+  const auto sync_period = [](const SdoRequest& q) { return q.index == 0x1006; };
+  const auto mode = [](const SdoRequest& q) { return q.index == 0x6060; };
+  EXPECT_GT(count(sdo_requests(*plain), 1, false, serial), 0);
+  EXPECT_EQ(count(sdo_requests(*r), 1, false, serial), 0);  // the EDS has no 0x1018:4
+  EXPECT_GT(count(sdo_requests(*plain), 2, false, period), 0);
+  EXPECT_EQ(count(sdo_requests(*r), 2, false, period), 0);  // no 0x60C2 in its EDS
+  EXPECT_EQ(count(sdo_requests(*r), 2, true, mode), 1);     // 0x6060 = 8 written, never read
+  EXPECT_EQ(count(sdo_requests(*r), 2, false, mode), 1);
+  EXPECT_GT(count(sdo_requests(*plain), 3, true, exponent), 0);  // tried, refused (ro)
+  EXPECT_EQ(count(sdo_requests(*r), 3, true, exponent), 0);      // ro in the EDS: not tried
+  EXPECT_EQ(count(sdo_requests(*r), 3, true, sync_period), 1);
+  EXPECT_EQ(r->drives[2].od().get(0x1006, 0), r->cfg.period_us);  // no sync timeout to come
+  EXPECT_FALSE(r->m.interop(1).interpolation_period);
+  EXPECT_TRUE(r->m.interop(2).interpolation_period);
+  EXPECT_EQ(r->m.interop(2).period_exponent, -3);
+  EXPECT_FALSE(r->m.identity(0).has_serial);
   hal::ArmState st;
   ASSERT_TRUE(r->first(st));
   std::int32_t lag = 0;
