@@ -11,6 +11,7 @@ tissueq_library(hal_can CORE
     src/can_master_pdo.cpp
     src/can_master_text.cpp
     src/can_master_eds.cpp
+    src/eds_plan.cpp
     src/can_arm.cpp
   DEPS tissueq::hal tissueq::firmware_if tissueq::firmware_if_socketcan)
 # The commissioning scan (`tissueq can scan`): pure like CanMaster.

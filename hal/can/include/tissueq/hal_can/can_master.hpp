@@ -175,7 +175,6 @@ class CanMaster {
   // refuses before any frame what the file rules out (no CSP bit, a needed
   // object absent or not writable); false: refused (failure_ set).
   bool check_eds(std::size_t a) noexcept;
-  void fail_eds(std::size_t a, const char* what, const char* after, const char* change) noexcept;
   // true without an EDS, else when the EDS declares (index, sub) writable
   // with that size (check_write) / readable.
   bool eds_writes(std::size_t a, std::uint16_t index, std::uint8_t sub,
