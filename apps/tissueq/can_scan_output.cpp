@@ -197,6 +197,7 @@ std::string verdict_text(const hal_can::ScanVerdict& v, const std::string& confi
            "]): will start\n";
     else
       t += "  node " + std::to_string(n.node) + ": not in the config\n";
+    if (n.eds[0] != '\0') t += std::string("      plan from EDS ") + n.eds + "\n";
     for (const std::string& s : split_notes(n.notes))
       if (n.axis >= 0) t += "      " + s + "\n";
   }
@@ -225,6 +226,7 @@ nlohmann::json scan_json(const hal_can::BusScanner& s, const std::string& iface,
       vs.push_back({{"node", n.node},
                     {"axis", n.axis >= 0 ? nlohmann::json(n.axis) : nlohmann::json()},
                     {"will_start", n.will_start},
+                    {"eds", n.eds[0] != '\0' ? nlohmann::json(n.eds) : nlohmann::json()},
                     {"reason", n.reason},
                     {"notes", split_notes(n.notes)}});
     }

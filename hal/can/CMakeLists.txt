@@ -15,7 +15,8 @@ tissueq_library(hal_can CORE
     src/can_arm.cpp
   DEPS tissueq::hal tissueq::firmware_if tissueq::firmware_if_socketcan)
 # The commissioning scan (`tissueq can scan`): pure like CanMaster.
-target_sources(tissueq_hal_can PRIVATE src/bus_scanner.cpp src/scan_verdict.cpp)
+target_sources(tissueq_hal_can PRIVATE src/bus_scanner.cpp src/scan_verdict.cpp
+                                       src/scan_verdict_eds.cpp)
 
 # tissueq::hal_can_log — the non-real-time writer of the frame log (a thread,
 # stdio, exceptions): can-utils log files for `--can-log`. Not core.

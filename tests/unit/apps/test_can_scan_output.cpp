@@ -1,6 +1,8 @@
 // `tissueq can scan` output (table, verdict text, JSON) from a scan of in-process drives.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <memory>
 #include <string>
 
 #include "../hal_can/scan_rig.hpp"
@@ -76,6 +78,32 @@ TEST(CanScanOutput, TableVerdictAndJson) {
   EXPECT_EQ(j["verdict"]["nodes"][2]["axis"], 2);
   EXPECT_TRUE(j["verdict"]["nodes"][0]["notes"].is_array());
   EXPECT_TRUE(tissueq::cli::scan_json(s, "vcan0", nullptr, "")["verdict"].is_null());
+}
+
+TEST(CanScanOutput, TheEdsEachNodesPlanFollowsIsPrinted) {
+  auto v = std::make_unique<hc::ScanVerdict>();
+  v->count = 2;
+  v->will_start = true;
+  v->nodes[0].node = 1;
+  v->nodes[0].axis = 0;
+  v->nodes[0].will_start = true;
+  std::snprintf(v->nodes[0].eds, sizeof v->nodes[0].eds, "drives/x.eds");
+  std::snprintf(v->nodes[0].notes, sizeof v->nodes[0].notes, "EDS drives/x.eds: a note");
+  v->nodes[1].node = 2;
+  v->nodes[1].axis = 1;
+  v->nodes[1].will_start = true;
+  const std::string text = tissueq::cli::verdict_text(*v, "arm.yaml");
+  EXPECT_TRUE(contains(text,
+                       "  node 1 (arm.axes[0]): will start\n"
+                       "      plan from EDS drives/x.eds\n"
+                       "      EDS drives/x.eds: a note\n"
+                       "  node 2 (arm.axes[1]): will start\n"))
+      << text;
+  ScanRig rig;
+  ASSERT_EQ(rig.run(hc::test::nodes_1_to(2), 1000), hc::BusScanner::Phase::kDone);
+  const nlohmann::json j = tissueq::cli::scan_json(*rig.scanner, "vcan0", v.get(), "arm.yaml");
+  EXPECT_EQ(j["verdict"]["nodes"][0]["eds"], "drives/x.eds");
+  EXPECT_TRUE(j["verdict"]["nodes"][1]["eds"].is_null());
 }
 
 #if __has_include("tissueq/firmware_if/personality.hpp")

@@ -8,5 +8,6 @@ tissueq_test(test_hal_can_log
   SOURCES test_can_log.cpp
   DEPS tissueq::hal_can_log)
 tissueq_test(test_hal_can_scan
-  SOURCES test_bus_scanner.cpp test_scan_verdict.cpp
-  DEPS tissueq::hal_can tissueq::firmware_if tissueq_alloc_guard)
+  SOURCES test_bus_scanner.cpp test_scan_verdict.cpp test_scan_verdict_eds.cpp
+  DEPS tissueq::hal_can tissueq::firmware_if tissueq::firmware_if_eds tissueq_alloc_guard)
+target_compile_definitions(test_hal_can_scan PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -15,6 +15,16 @@
 // node on the bus with the master's heartbeat id. What the master tolerates
 // (absent 0x1018:2..4, 0x6502, 0x1016 by default, 0x60C2 with
 // allow_sync_only; 0x6060 write-only) is a note, not a refusal.
+//
+// With arm.axes[].eds the node is judged by the EDS-driven plan `tissueq run`
+// follows (eds_plan.hpp, the same rules as CanMaster): the file's own refusal
+// first (no CSP bit, a needed object absent or not writable: refused before
+// any frame, whatever the bus says); then the bus refusals with only what the
+// file declares (0x6502, 0x1018:2..3 for expect, 0x60C2 and 0x1016 used only
+// when declared and writable); a re-mapping the file rules out needs a PDO of
+// the read-back set that carries the cycle now. Notes add what the node
+// answers but the file lacks (left unused) and the reverse, and identity
+// values that differ from the file's.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -35,8 +45,9 @@ struct NodeVerdict {
   std::uint8_t node = 0;
   int axis = -1;            // arm.axes index, -1: on the bus but not configured
   bool will_start = false;  // configured and nothing refuses it
-  char reason[240] = {};    // one line: why not ("" when it will start)
+  char reason[512] = {};    // one line: why not ("" when it will start)
   char notes[1024] = {};    // "; "-separated observations that do not stop it
+  char eds[160] = {};       // arm.axes[].eds the plan follows ("" without one)
 };
 
 struct ScanVerdict {
