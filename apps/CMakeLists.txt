@@ -20,7 +20,12 @@ target_include_directories(tissueq_plot SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(tissueq_plot PUBLIC tissueq::appkit ${OpenCV_LIBS})
 tissueq_warnings(tissueq_plot)
 
-find_package(yaml-cpp REQUIRED)  # cmd_track reads a scene's vision: block
+# Strict option values and the usage-error exit, shared by both programs
+# (tissueq/option_checks.hpp).
+add_library(tissueq_cli_options STATIC tissueq/option_checks.cpp)
+target_include_directories(tissueq_cli_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
+target_link_libraries(tissueq_cli_options PUBLIC CLI11::CLI11)
+tissueq_warnings(tissueq_cli_options)
 
 # `tissueq can scan`'s table and JSON, in a library so that its unit test links it
 # (tests/unit/apps/test_can_scan_output.cpp).
@@ -52,7 +57,7 @@ add_executable(tissueq
   tissueq/run_report.cpp
   tissueq/cmd_can_scan.cpp)
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
-  tissueq::system tissueq::learning tissueq::appkit CLI11::CLI11 Eigen3::Eigen yaml-cpp
+  tissueq::system tissueq::learning tissueq::appkit CLI11::CLI11 tissueq_cli_options Eigen3::Eigen
   tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can
   tissueq::hal_can_log tissueq::firmware_if_socketcan tissueq_can_scan_output
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
@@ -71,7 +76,8 @@ install(TARGETS tissueq RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The drive emulator: CiA 402 drives on SocketCAN (firmware_if drive side).
 add_library(tissueq_drive_emu_options STATIC drive_emu/options.cpp)
 target_include_directories(tissueq_drive_emu_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/drive_emu)
-target_link_libraries(tissueq_drive_emu_options PUBLIC tissueq::firmware_if CLI11::CLI11)
+target_link_libraries(tissueq_drive_emu_options PUBLIC tissueq::firmware_if CLI11::CLI11
+  tissueq_cli_options)
 tissueq_warnings(tissueq_drive_emu_options)
 add_executable(tissueq-drive-emu drive_emu/main.cpp)
 target_link_libraries(tissueq-drive-emu PRIVATE tissueq_drive_emu_options

@@ -9,9 +9,12 @@ find_package(yaml-cpp REQUIRED)
 
 tissueq_library(system
   SOURCES
+    src/config_error.cpp
     src/yaml_reader.cpp
+    src/yaml_structure.cpp
     src/scene_loader.cpp
     src/scene_validate.cpp
+    src/scene_tracker.cpp
     src/run_config.cpp
     src/run_config_names.cpp
     src/scene_setup.cpp

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "../tissueq/commands.hpp"
+#include "../tissueq/option_checks.hpp"
 #include "options.hpp"
 #include "tissueq/firmware_if/drive.hpp"
 #include "tissueq/firmware_if/socketcan.hpp"
@@ -137,18 +139,26 @@ int main(int argc, char** argv) {
                  "drive personality (repeatable): NAME for every node, or N:NAME[,N:NAME...]; "
                  "names: " +
                      tissueq::drive_emu::personality_names() + " (default full)");
+  namespace cli = tissueq::cli;
   app.add_option("--heartbeat-ms", base.heartbeat_ms, "power-on heartbeat period 0x1017 (0 = off)")
+      ->check(cli::integer_in(0, 0xFFFF))
       ->capture_default_str();
   app.add_option("--position", base.initial_position, "initial position, counts")
+      ->check(cli::integer_in(INT32_MIN, INT32_MAX))
       ->capture_default_str();
-  app.add_option("--max-speed", base.max_speed, "0x6080 counts/s")->capture_default_str();
-  app.add_option("--max-accel", base.max_acceleration, "0x60C5 counts/s^2")->capture_default_str();
+  app.add_option("--max-speed", base.max_speed, "0x6080 counts/s")
+      ->check(cli::integer_in(1, UINT32_MAX))
+      ->capture_default_str();
+  app.add_option("--max-accel", base.max_acceleration, "0x60C5 counts/s^2")
+      ->check(cli::integer_in(1, UINT32_MAX))
+      ->capture_default_str();
   app.add_option("--seconds", seconds, "exit after this long (0 = until SIGTERM)")
+      ->check(cli::number_in(0, 1e9, false))
       ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return tissueq::cli::parse_error_exit(app, e, "tissueq-drive-emu");
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -160,9 +170,6 @@ int main(int argc, char** argv) {
     std::map<std::uint8_t, fi::Personality> profiles;
     for (std::uint8_t n : nodes) profiles[n] = fi::Personality::kFull;
     for (const std::string& s : profile_specs) tissueq::drive_emu::apply_profile(s, profiles);
-    if (base.max_speed == 0 || base.max_acceleration == 0) {
-      throw UsageError("--max-speed/--max-accel: must be > 0");
-    }
     return run(iface, nodes, plans, profiles, base, seconds);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "tissueq-drive-emu: %s\n", e.what());

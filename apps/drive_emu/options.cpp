@@ -55,7 +55,9 @@ std::vector<std::uint8_t> parse_nodes(const std::string& text) {
     for (int n = a; n <= b; ++n) nodes.push_back(static_cast<std::uint8_t>(n));
   }
   std::sort(nodes.begin(), nodes.end());
-  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  // A node given twice is a typo (two drives cannot share an id): refused.
+  if (const auto d = std::adjacent_find(nodes.begin(), nodes.end()); d != nodes.end())
+    throw UsageError("--nodes: node " + std::to_string(*d) + " given twice in '" + text + "'");
   if (nodes.empty()) throw UsageError("--nodes: no node given");
   return nodes;
 }

@@ -11,7 +11,8 @@
 
 namespace tissueq::drive_emu {
 
-// "1-4", "1,3,5", "2" -> sorted unique node ids in 1..127.
+// "1-4", "1,3,5", "2" -> sorted node ids in 1..127; a node given twice
+// ("1,1", "1-3,2") is a UsageError.
 std::vector<std::uint8_t> parse_nodes(const std::string& text);
 
 // One --fault spec applied to the plan of `node`:

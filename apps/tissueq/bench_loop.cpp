@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "cyclictest.hpp"
+#include "option_checks.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/control/realtime_executor.hpp"
@@ -151,13 +152,7 @@ nlohmann::json loop_json(const LoopOptions& o, const control::RealtimeConfig& cf
 }
 
 int run_loop(const LoopOptions& o) {
-  // Written as "not inside" so that NaN is refused too.
-  if (!(o.hz > 0 && o.hz <= 20000)) throw UsageError("--hz: must be in (0, 20000]");
-  if (!(o.seconds > 0 && o.seconds <= 3600)) throw UsageError("--seconds: must be in (0, 3600]");
-  if (o.rounds < 1 || o.rounds > 100) throw UsageError("--rounds: must be in [1, 100]");
-  if (o.priority < 0 || o.priority > 99) throw UsageError("--priority: must be in [0, 99]");
-  if (o.load < 0 || o.load > 1000) throw UsageError("--load: must be in [0, 1000]");
-
+  // --hz, --seconds, --rounds, --priority, --load: checked by their options.
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / o.hz));
   const double round_s = o.seconds / o.rounds;
   control::RealtimeConfig cfg;
@@ -187,15 +182,23 @@ int run_loop(const LoopOptions& o) {
 void register_bench_loop(CLI::App& bench, Registry& reg) {
   auto o = std::make_shared<LoopOptions>();
   CLI::App* sub = bench.add_subcommand("loop", "Realtime executor timing beside cyclictest's");
-  sub->add_option("--hz", o->hz, "servo rate")->capture_default_str();
-  sub->add_option("--seconds", o->seconds, "measuring time of each side")->capture_default_str();
+  // Checked before anything runs (a NaN rate once reached the executor).
+  sub->add_option("--hz", o->hz, "servo rate")->check(number_in(0, 20000))->capture_default_str();
+  sub->add_option("--seconds", o->seconds, "measuring time of each side")
+      ->check(number_in(0, 3600))
+      ->capture_default_str();
   sub->add_option("--priority", o->priority, "SCHED_FIFO priority (0: SCHED_OTHER)")
+      ->check(integer_in(0, 99))
       ->capture_default_str();
   sub->add_option("--cpu", o->cpu, "pin both loops to this CPU (-1: no pinning)")
+      ->check(integer_in(-1, 1023))
       ->capture_default_str();
   sub->add_option("--rounds", o->rounds, "alternate ours and cyclictest this many times")
+      ->check(integer_in(1, 100))
       ->capture_default_str();
-  sub->add_option("--load", o->load, "learner decisions computed per cycle")->capture_default_str();
+  sub->add_option("--load", o->load, "learner decisions computed per cycle")
+      ->check(integer_in(0, 1000))
+      ->capture_default_str();
   sub->add_flag("--no-mlock", o->no_mlock, "do not lock memory");
   sub->add_flag("--require-rt", o->require_rt,
                 "fail if SCHED_FIFO, pinning or mlockall is refused");

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "run_output.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/control/controller.hpp"
@@ -106,7 +107,9 @@ void register_baseline(CLI::App& root, Registry& reg) {
   sub->add_option("--kind", o->kind, "random or broyden")
       ->check(CLI::IsMember({"random", "broyden"}))
       ->capture_default_str();
-  sub->add_option("--seed", o->seed, "seed of the random actions")->capture_default_str();
+  sub->add_option("--seed", o->seed, "seed of the random actions")
+      ->check(seed_value())
+      ->capture_default_str();
   sub->add_option("--out", o->out, "output folder")->required();
   reg.add(sub, [o] { return run_baseline(*o); });
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "run_report.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
@@ -46,7 +47,6 @@ int run_run(const RunOptions& o) {
       cfg.policy.file.empty())
     throw UsageError("--policy: mode greedy needs a policy (--policy or policy.file in " +
                      o.config + ")");
-  if (o.sys.seconds < 0) throw UsageError("--seconds: must be >= 0");
   if (!o.sys.can_log.empty() && !can)
     throw UsageError("--can-log: only with arm backend can (" + o.config + " has sim)");
   if (can) print_can_bus_load(cfg);
@@ -70,7 +70,9 @@ void register_run(CLI::App& root, Registry& reg) {
   sub->add_option("--policy", o->sys.policy, "policy.json to execute (overrides policy.file)")
       ->check(CLI::ExistingFile);
   sub->add_option("--can-log", o->sys.can_log, "arm can: every CAN frame, can-utils log format");
-  sub->add_option("--seconds", o->sys.seconds, "stop after this many seconds of running (partial)");
+  sub->add_option("--seconds", o->sys.seconds,
+                  "stop after this many seconds of running (partial; default: no limit)")
+      ->check(number_in(0, 1e9));
   sub->add_flag("--quiet", o->quiet, "no closing line");
   reg.add(sub, [o] { return run_run(*o); });
 }

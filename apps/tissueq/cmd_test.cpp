@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.hpp"
 #include "episode_frames.hpp"
+#include "option_checks.hpp"
 #include "run_output.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
@@ -27,7 +29,7 @@ struct TestOptions {
   std::string scene;
   std::string policy;
   std::string out;
-  int actions = 0;  // 0: the scene's N_action
+  std::optional<int> actions;  // the scene's N_action unless given
   bool no_video = false;
   bool quiet = false;
   SessionTuning tuning;
@@ -103,7 +105,6 @@ int run_test(const TestOptions& o) {
   const learning::Policy policy = learning::load_policy(o.policy);
   const auto& res = scene.camera.resolution;
   system::check_policy_image(policy, o.policy, res[0], res[1], "scene " + o.scene);
-  if (o.actions < 0) throw UsageError("--actions: must be >= 1");
   apps::ensure_dir(o.out);
   const std::filesystem::path out(o.out);
   install_interrupt_handler();
@@ -117,7 +118,7 @@ int run_test(const TestOptions& o) {
   auto records = std::make_unique<control::Controller::Records>();
   control::Controller ctl(session.arm(), session.mailbox(), learner, session, *records);
   control::ControllerConfig cc = session.controller_config(false);
-  if (o.actions > 0) cc.test_actions = o.actions;
+  if (o.actions) cc.test_actions = *o.actions;
   if (!ctl.configure(cc, session.safety_limits()).is_ok()) {
     throw std::runtime_error(o.scene + ": actions: the controller refused the scene's settings");
   }
@@ -170,8 +171,10 @@ void register_test(CLI::App& root, Registry& reg) {
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "output folder")->required();
-  sub->add_option("--actions", o->actions,
-                  "most actions of the test episode (default: the scene's N_action)");
+  sub->add_option_function<int>(
+         "--actions", [o](int n) { o->actions = n; },
+         "most actions of the test episode (default: the scene's N_action)")
+      ->check(integer_in(1, sim::kMaxActionsPerEpisode));
   sub->add_flag("--no-video", o->no_video, "skip episode.avi and frames.png");
   sub->add_flag("--quiet", o->quiet, "no closing line");
   add_tuning_options(sub, o->tuning);

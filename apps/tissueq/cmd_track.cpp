@@ -3,13 +3,14 @@
 // frame), DIR/overlay/frame_NNNNNN.png (circles, ids, invalid reasons) and
 // DIR/summary.json. The scene file, when given, supplies camera.resolution, the
 // TTPs' initial positions (their projections at rest) and an optional `vision:`
-// block (docs/vision.md) with the tracker's settings.
-#include <yaml-cpp/yaml.h>
-
+// block (docs/vision.md) with the tracker's settings (system::load_scene_tracker).
+// A video file that ends before its container's frame count is "truncated": the
+// frames read are written, and the exit is 1.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -17,13 +18,13 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/hal/video/image_sequence_camera.hpp"
 #include "tissueq/hal/video/open_video_source.hpp"
-#include "tissueq/sim/camera.hpp"
-#include "tissueq/sim/tissue.hpp"
-#include "tissueq/system/scene_loader.hpp"
+#include "tissueq/hal/video/video_capture_camera.hpp"
+#include "tissueq/system/scene_tracker.hpp"
 #include "tissueq/vision/ttp_tracker.hpp"
 
 namespace tissueq::cli {
@@ -41,84 +42,6 @@ struct TrackOptions {
   int max_failures = 100;
   bool no_overlay = false;
 };
-
-template <typename T>
-T field(const YAML::Node& n, const std::string& file, const char* name) {
-  try {
-    return n.as<T>();
-  } catch (const YAML::Exception&) {
-    throw std::runtime_error(file + ":" + std::to_string(n.Mark().line + 1) + ": " + name +
-                             ": wrong type or value");
-  }
-}
-
-std::array<int, 3> triple(const YAML::Node& n, const std::string& file, const char* name) {
-  if (!n.IsSequence() || n.size() != 3)
-    throw std::runtime_error(file + ":" + std::to_string(n.Mark().line + 1) + ": " + name +
-                             ": expected [h, s, v]");
-  return {field<int>(n[0], file, name), field<int>(n[1], file, name), field<int>(n[2], file, name)};
-}
-
-// The tracker's settings from a scene file: the sim's loader checks the scene
-// (file:line: field errors); camera.resolution fixes the frame size; the TTPs'
-// projections at rest are the initial positions (video recorded from the scene
-// starts at rest) unless vision.initial_px says otherwise; vision.* tunes the rest.
-TrackerConfig load_scene(const std::string& file) {
-  TrackerConfig cfg;
-  const sim::Scene scene = system::load_scene(file);
-  cfg.width = scene.camera.resolution[0];
-  cfg.height = scene.camera.resolution[1];
-  {
-    const sim::Tissue rest(scene);
-    const sim::PinholeCamera camera(scene.camera);
-    cfg.assign.has_initial = true;
-    for (int t = 0; t < 2; ++t) {
-      const sim::Pixel p = camera.project(rest.ttp_position(t));
-      cfg.assign.initial_px[static_cast<std::size_t>(t)] = {p.u, p.v};
-    }
-  }
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw std::runtime_error(file + ": cannot read the scene file");
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  const YAML::Node v = root["vision"];
-  if (v) {
-    if (v["hsv_low"]) cfg.hsv.low = triple(v["hsv_low"], file, "vision.hsv_low");
-    if (v["hsv_high"]) cfg.hsv.high = triple(v["hsv_high"], file, "vision.hsv_high");
-    if (v["blur_kernel"])
-      cfg.blur_kernel = field<int>(v["blur_kernel"], file, "vision.blur_kernel");
-    if (v["blur_sigma"]) cfg.blur_sigma = field<double>(v["blur_sigma"], file, "vision.blur_sigma");
-    if (v["gate_px"]) cfg.assign.gate_px = field<double>(v["gate_px"], file, "vision.gate_px");
-    if (v["expected_area_px"])
-      cfg.assign.expected_area_px =
-          field<double>(v["expected_area_px"], file, "vision.expected_area_px");
-    if (v["centre"]) {
-      const auto c = field<std::string>(v["centre"], file, "vision.centre");
-      if (c == "min_enclosing_circle") {
-        cfg.centre = vision::CentreMethod::kMinEnclosingCircle;
-      } else if (c == "centroid") {
-        cfg.centre = vision::CentreMethod::kCentroid;
-      } else {
-        throw std::runtime_error(file + ": vision.centre: min_enclosing_circle or centroid");
-      }
-    }
-    if (const YAML::Node p = v["initial_px"]) {
-      if (!p.IsSequence() || p.size() != 2 || p[0].size() != 2 || p[1].size() != 2)
-        throw std::runtime_error(file + ": vision.initial_px: expected [[u1, v1], [u2, v2]]");
-      cfg.assign.has_initial = true;
-      for (std::size_t i = 0; i < 2; ++i)
-        for (std::size_t k = 0; k < 2; ++k)
-          (k == 0 ? cfg.assign.initial_px[i].u : cfg.assign.initial_px[i].v) =
-              field<double>(p[i][k], file, "vision.initial_px");
-    }
-  }
-  if (const char* bad = vision::validate(cfg)) throw std::runtime_error(file + ": vision: " + bad);
-  return cfg;
-}
 
 void draw_overlay(const hal::FrameBuffer& fb, const rt::Observation& o, const vision::TtpTracker& t,
                   cv::Mat& bgr) {
@@ -164,6 +87,7 @@ struct TrackCounts {
   long frames = 0, refused = 0, camera_failures = 0;
   long valid[2] = {0, 0};
   std::string end_reason = "end of stream";
+  bool truncated = false;  // a file ended before its container's frame count
 };
 
 // One track.csv row (after the frame number); counts the frame's valid TTPs.
@@ -212,7 +136,14 @@ TrackCounts track_frames(const TrackOptions& o, hal::Camera& cam, vision::TtpTra
     fb.capacity = pixels.size();
     hal::FrameInfo info;
     const rt::Status g = cam.grab(fb, info);
-    if (g.reason == rt::Reason::kEndOfStream) break;
+    if (g.reason == rt::Reason::kEndOfStream) {
+      const auto* file = dynamic_cast<const hal::video::VideoCaptureCamera*>(&cam);
+      if (file != nullptr && file->truncated()) {
+        n.truncated = true;
+        n.end_reason = file->last_error();
+      }
+      break;
+    }
     if (!g.is_ok()) {
       ++n.camera_failures;
       std::fprintf(stderr, "tissueq: warning: %s: frame %ld: %s\n", o.input.c_str(), n.frames + 1,
@@ -241,9 +172,7 @@ TrackCounts track_frames(const TrackOptions& o, hal::Camera& cam, vision::TtpTra
 
 int run_track(const TrackOptions& o) {
   if (o.out.empty()) throw UsageError("--out: required");
-  if (o.max_frames < 0) throw UsageError("--max-frames: must be >= 0");
-  if (o.max_failures < 1) throw UsageError("--max-failures: must be >= 1");
-  const TrackerConfig cfg = o.scene.empty() ? TrackerConfig{} : load_scene(o.scene);
+  const TrackerConfig cfg = o.scene.empty() ? TrackerConfig{} : system::load_scene_tracker(o.scene);
   const hal::video::OpenedSource src = open_source(o, cfg);
   hal::Camera& cam = *src.camera;
   const fs::path out = o.out;
@@ -272,6 +201,9 @@ int run_track(const TrackOptions& o) {
   const std::string text = j.dump(2) + "\n";
   apps::write_file_atomic(out / "summary.json", text);
   std::cout << text;
+  if (n.truncated)
+    throw std::runtime_error(o.input + ": " + n.end_reason + " (the " + std::to_string(frames) +
+                             " frames read are in " + o.out + ")");
   return frames > 0 ? 0 : 1;
 }
 
@@ -285,9 +217,11 @@ void register_track(CLI::App& root, Registry& reg) {
   sub->add_option("--scene", o->scene, "scene YAML (camera.resolution, vision: settings)");
   sub->add_option("--out", o->out, "output folder (track.csv, overlay/, summary.json)")->required();
   sub->add_option("--max-frames", o->max_frames, "stop after this many frames (0: all)")
+      ->check(integer_in(0, std::numeric_limits<std::int32_t>::max()))
       ->capture_default_str();
   sub->add_option("--max-failures", o->max_failures,
                   "give up after this many failed grabs in a row")
+      ->check(integer_in(1, 1000000))
       ->capture_default_str();
   sub->add_flag("--no-overlay", o->no_overlay, "do not write overlay frames");
   reg.add(sub, [o] { return run_track(*o); });

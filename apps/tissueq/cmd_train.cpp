@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "run_output.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
@@ -27,8 +29,8 @@ struct TrainOptions {
   std::string scene;
   std::uint64_t seed = 1;
   std::string out;
-  int episodes = 0;  // 0: the scene's
-  int actions = 0;   // 0: the scene's
+  std::optional<int> episodes;  // the scene's training.episodes unless given
+  std::optional<int> actions;   // the scene's training.actions_per_episode unless given
   bool quiet = false;
   SessionTuning tuning;
 };
@@ -38,10 +40,8 @@ constexpr std::uint64_t kChunkCycles = 2000;
 // The scene file with the command line's --episodes / --actions overrides.
 sim::Scene load_training_scene(const TrainOptions& o) {
   sim::Scene scene = system::load_scene(o.scene);
-  if (o.episodes < 0) throw UsageError("--episodes: must be >= 1");
-  if (o.actions < 0) throw UsageError("--actions: must be >= 1");
-  if (o.episodes > 0) scene.training.episodes = o.episodes;
-  if (o.actions > 0) scene.training.actions_per_episode = o.actions;
+  if (o.episodes) scene.training.episodes = *o.episodes;
+  if (o.actions) scene.training.actions_per_episode = *o.actions;
   return scene;
 }
 
@@ -186,10 +186,16 @@ void register_train(CLI::App& root, Registry& reg) {
   auto o = std::make_shared<TrainOptions>();
   CLI::App* sub = root.add_subcommand("train", "Train the Q-learner on a simulated scene");
   sub->add_option("--scene", o->scene, "scene file (YAML)")->required()->check(CLI::ExistingFile);
-  sub->add_option("--seed", o->seed, "seed of the weights and exploration")->capture_default_str();
+  sub->add_option("--seed", o->seed, "seed of the weights and exploration")
+      ->check(seed_value())
+      ->capture_default_str();
   sub->add_option("--out", o->out, "output folder")->required();
-  sub->add_option("--episodes", o->episodes, "override the scene's N_episode");
-  sub->add_option("--actions", o->actions, "override the scene's N_action");
+  sub->add_option_function<int>(
+         "--episodes", [o](int n) { o->episodes = n; }, "override the scene's N_episode")
+      ->check(integer_in(1, sim::kMaxEpisodes));
+  sub->add_option_function<int>(
+         "--actions", [o](int n) { o->actions = n; }, "override the scene's N_action")
+      ->check(integer_in(1, sim::kMaxActionsPerEpisode));
   sub->add_flag("--quiet", o->quiet, "no closing line");
   add_tuning_options(sub, o->tuning);
   reg.add(sub, [o] { return run_train(*o); });

@@ -3,6 +3,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 
 namespace tissueq::cli {
 
@@ -47,15 +48,8 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "tissueq: %s (see --help)\n", e.what());
-    return 2;
+    return parse_error_exit(app, e, "tissueq");
   }
   const Runner* run = reg.selected();
   if (run == nullptr) {

@@ -149,6 +149,9 @@ const char* describe_grants(const RealtimeConfig& cfg, const RealtimeGrants& g, 
     std::snprintf(fifo, sizeof(fifo), "SCHED_OTHER (not asked)");
   } else if (g.fifo) {
     std::snprintf(fifo, sizeof(fifo), "SCHED_FIFO %d granted", cfg.priority);
+  } else if (g.fifo_errno == 0) {
+    // No refusal was seen (the thread did not run, or ran without it): never "(Success)".
+    std::snprintf(fifo, sizeof(fifo), "SCHED_FIFO %d not in effect", cfg.priority);
   } else {
     std::snprintf(fifo, sizeof(fifo), "SCHED_FIFO %d refused (%s; need CAP_SYS_NICE or rtprio)",
                   cfg.priority, std::strerror(g.fifo_errno));

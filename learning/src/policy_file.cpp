@@ -6,9 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
+#include <set>
+#include <vector>
+
+#include "tissueq/rt/bounded_read.hpp"
 
 namespace tissueq::learning {
 
@@ -119,10 +122,37 @@ std::string policy_to_json(const Policy& p) {
   return j.dump(2) + "\n";
 }
 
+namespace {
+
+// nlohmann-json keeps the last of two equal keys; this callback sees each key
+// as it is read and refuses the second: "<source>: training.seed: duplicate key".
+json::parser_callback_t refuse_duplicate_keys(const std::string& source) {
+  struct Level {
+    std::set<std::string> keys;
+    std::string current;
+  };
+  auto levels = std::make_shared<std::vector<Level>>();
+  return [levels, source](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) levels->emplace_back();
+    if (event == json::parse_event_t::object_end && !levels->empty()) levels->pop_back();
+    if (event == json::parse_event_t::key && !levels->empty()) {
+      std::string key = parsed.get<std::string>();
+      Level& l = levels->back();
+      std::string path;
+      for (std::size_t i = 0; i + 1 < levels->size(); ++i) path += (*levels)[i].current + ".";
+      if (!l.keys.insert(key).second) fail(source, path + key, "duplicate key");
+      l.current = std::move(key);
+    }
+    return true;
+  };
+}
+
+}  // namespace
+
 Policy policy_from_json(std::string_view text, const std::string& source) {
   json j;
   try {
-    j = json::parse(text.begin(), text.end());
+    j = json::parse(text.begin(), text.end(), refuse_duplicate_keys(source));
   } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
     fail(source, "json", std::string("not valid JSON: ") + e.what());
   }
@@ -212,11 +242,10 @@ void save_policy(const std::filesystem::path& path, const Policy& p) {
 }
 
 Policy load_policy(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw PolicyError(path.string() + ": cannot open: " + std::strerror(errno));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return policy_from_json(ss.str(), path.string());
+  std::string text;
+  const std::string error = rt::read_file_bounded(path.string(), text);
+  if (!error.empty()) throw PolicyError(path.string() + ": " + error);
+  return policy_from_json(text, path.string());
 }
 
 }  // namespace tissueq::learning

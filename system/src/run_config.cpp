@@ -249,13 +249,13 @@ void Parser::parse_policy(const YAML::Node& n, PolicySection& p) {
     }
   });
   opt(n, "seed", "policy.seed", [&](const YAML::Node& v, const std::string& g) {
-    p.seed = static_cast<std::uint64_t>(integer(v, g, 0, kI32Max));
+    p.seed = static_cast<std::uint64_t>(integer(v, g, 0, std::numeric_limits<std::int64_t>::max()));
   });
   opt(n, "episodes", "policy.episodes", [&](const YAML::Node& v, const std::string& g) {
-    p.episodes = static_cast<int>(integer(v, g, 1, 100000));
+    p.episodes = static_cast<int>(integer(v, g, 1, sim::kMaxEpisodes));
   });
   opt(n, "actions", "policy.actions", [&](const YAML::Node& v, const std::string& g) {
-    p.actions = static_cast<int>(integer(v, g, 1, 1000000));
+    p.actions = static_cast<int>(integer(v, g, 1, sim::kMaxActionsPerEpisode));
   });
   if (p.mode == PolicyMode::kGreedy && n["episodes"].IsDefined())
     fail(n["episodes"], "policy.episodes", "only for mode train (greedy runs one episode)");
@@ -291,7 +291,8 @@ void Parser::parse_tracker(const YAML::Node& n, TrackerSection& t) {
 }
 
 RunConfig Parser::parse(const YAML::Node& root) {
-  only_keys(root, "", {"scene", "arm", "camera", "policy", "realtime", "tracker"});
+  // Top-level keys: checked by parse_yaml (kSections) before the tree is built.
+  if (!root.IsMap()) fail(root, "(top level)", "expected a mapping");
   RunConfig c;
   c.source = source();
   c.scene = path(child(root, "scene", "scene", true), "scene");
@@ -318,8 +319,14 @@ RunConfig Parser::parse(const YAML::Node& root) {
 }  // namespace
 
 RunConfig parse_run_config(const std::string& yaml_text, const std::string& source) {
-  return detail::parse_yaml(yaml_text, source,
-                            [&](const YAML::Node& root) { return Parser(source).parse(root); });
+  static const std::vector<std::string> kSections = {"scene",  "arm",      "camera",
+                                                     "policy", "realtime", "tracker"};
+  FieldLines lines;
+  RunConfig c = detail::parse_yaml(yaml_text, source, kSections, [&](const YAML::Node& root) {
+    return Parser(source, &lines).parse(root);
+  });
+  c.lines = std::move(lines);
+  return c;
 }
 
 RunConfig load_run_config(const std::string& path) {

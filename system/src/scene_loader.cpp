@@ -127,16 +127,16 @@ void SceneParser::camera(const YAML::Node& c, sim::CameraSpec& cs) const {
 }
 
 // actions and training belong to the controller and learner; defaults apply
-// when absent and other keys are left for them.
+// when absent, and a key they do not have is an error like anywhere else.
 void SceneParser::controller_sections(const YAML::Node& root, Scene& s) const {
   r_.with(root, "actions", "actions", [&](const YAML::Node& a, const std::string& f) {
-    if (!a.IsMap()) r_.fail(a, f, "expected a mapping");
+    r_.only_keys(a, f, {"step_m", "move_s", "settle_s"});
     s.actions.step_m = r_.number_or(a, "step_m", "actions.step_m", s.actions.step_m);
     s.actions.move_s = r_.number_or(a, "move_s", "actions.move_s", s.actions.move_s);
     s.actions.settle_s = r_.number_or(a, "settle_s", "actions.settle_s", s.actions.settle_s);
   });
   r_.with(root, "training", "training", [&](const YAML::Node& tr, const std::string& f) {
-    if (!tr.IsMap()) r_.fail(tr, f, "expected a mapping");
+    r_.only_keys(tr, f, {"episodes", "actions_per_episode", "gamma", "success_reward"});
     r_.with(tr, "episodes", "training.episodes",
             [&](const YAML::Node& n, const std::string& h) { s.training.episodes = count(n, h); });
     r_.with(tr, "actions_per_episode", "training.actions_per_episode",
@@ -171,7 +171,7 @@ void SceneParser::workspace(const YAML::Node& root, Scene& s) const {
 }
 
 Scene SceneParser::parse(const YAML::Node& root) const {
-  // Top-level keys are not checked: sections of other readers may sit there.
+  // Top-level keys: kSceneSections, checked by parse_yaml before the tree is built.
   if (!root.IsMap()) r_.fail(root, "(top level)", "expected a mapping of scene sections");
   Scene s;
   s.source = r_.source();
@@ -188,11 +188,23 @@ Scene SceneParser::parse(const YAML::Node& root) const {
 
 }  // namespace
 
+namespace detail {
+
+const std::vector<std::string> kSceneSections = {
+    "name",   "tissue",  "graspers", "targets",   "desired",
+    "camera", "actions", "training", "workspace", "vision"};  // vision: scene_tracker.hpp
+
+sim::Scene parse_scene_root(const YAML::Node& root, const std::string& source, FieldLines& lines) {
+  return SceneParser(source, lines).parse(root);
+}
+
+}  // namespace detail
+
 sim::Scene parse_scene(const std::string& yaml_text, const std::string& source) {
   FieldLines lines;
-  const Scene s = detail::parse_yaml(yaml_text, source, [&](const YAML::Node& root) {
-    return SceneParser(source, lines).parse(root);
-  });
+  const Scene s = detail::parse_yaml(
+      yaml_text, source, detail::kSceneSections,
+      [&](const YAML::Node& root) { return detail::parse_scene_root(root, source, lines); });
   validate_scene(s, lines);
   return s;
 }

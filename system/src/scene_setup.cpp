@@ -2,6 +2,7 @@
 #include "tissueq/system/scene_setup.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "tissueq/sim/camera.hpp"
@@ -9,6 +10,33 @@
 #include "tissueq/sim/tissue.hpp"
 
 namespace tissueq::system {
+
+std::string Bounds::text() const {
+  char b[64];
+  std::snprintf(b, sizeof b, "%c%g, %g%c", lo_open ? '(' : '[', lo, hi, hi_open ? ')' : ']');
+  return b;
+}
+
+void check_tuning(const SessionTuning& t) {
+  namespace b = tuning_bounds;
+  const struct {
+    const char* field;
+    double value;
+    Bounds bounds;
+  } numbers[] = {{"error_scale_px", t.error_scale_px, b::kErrorScalePx},
+                 {"lr_gain", t.lr_gain, b::kLrGain},
+                 {"lr_k", t.lr_k, b::kLrK},
+                 {"max_stretch_m", t.max_stretch_m, b::kMaxStretchM},
+                 {"min_area_fraction", t.min_area_fraction, b::kFraction},
+                 {"min_fill_ratio", t.min_fill_ratio, b::kFraction}};
+  for (const auto& n : numbers) {
+    if (n.bounds.contains(n.value)) continue;
+    char v[32];
+    std::snprintf(v, sizeof v, "%g", n.value);
+    throw ConfigError(std::string("tuning.") + n.field + ": " + v + " is outside " +
+                      n.bounds.text());
+  }
+}
 
 SceneGeometry scene_geometry(const sim::Scene& scene) {
   SceneGeometry g;
@@ -42,9 +70,8 @@ control::ControllerConfig controller_config(const sim::Scene& scene, const Scene
   c.shaper = control::limits_for_move(c.step_m, c.move_s, period_s);
   c.observation_timeout_ns =
       static_cast<std::int64_t>(std::llround(defaults::kObservationTimeoutS * 1e9));
-  c.retreat_on_occlusion = tuning.retreat < 0 ? defaults::kRetreatOnOcclusion : tuning.retreat > 0;
-  c.mask_refused_moves =
-      tuning.action_mask < 0 ? defaults::kMaskRefusedMoves : tuning.action_mask != 0;
+  c.retreat_on_occlusion = tuning.retreat;
+  c.mask_refused_moves = tuning.action_mask;
   return c;
 }
 
@@ -61,26 +88,23 @@ control::SafetyLimits safety_limits(const sim::Scene& scene, const SceneGeometry
     l.workspace[k].min = {scene.workspace.min_m[0], scene.workspace.min_m[1]};
     l.workspace[k].max = {scene.workspace.max_m[0], scene.workspace.max_m[1]};
   }
-  l.max_stretch_m = tuning.max_stretch_m > 0 ? tuning.max_stretch_m : defaults::kMaxStretchM;
+  l.max_stretch_m = tuning.max_stretch_m;
   l.max_step_m = max_step_m(shaper);
   return l;
 }
 
 learning::LearnerConfig learner_config(const sim::Scene& scene, std::uint64_t seed,
                                        const SessionTuning& tuning) {
+  check_tuning(tuning);
   learning::LearnerConfig cfg;
-  cfg.features.error_scale_px =
-      tuning.error_scale_px > 0 ? tuning.error_scale_px : defaults::kErrorScalePx;
-  cfg.learning_rate.k = defaults::kLearningRateK;
-  if (tuning.lr_gain > 0) cfg.learning_rate.gain = tuning.lr_gain;
-  if (tuning.lr_k > 0) cfg.learning_rate.k = tuning.lr_k;
-  cfg.normalized_step =
-      tuning.normalized_step < 0 ? defaults::kNormalizedStep : tuning.normalized_step != 0;
+  cfg.features.error_scale_px = tuning.error_scale_px;
+  cfg.learning_rate.k = tuning.lr_k;
+  cfg.learning_rate.gain = tuning.lr_gain;
+  cfg.normalized_step = tuning.normalized_step;
   cfg.seed = seed;
   cfg.gamma = scene.training.gamma;
   cfg.features.success_reward = scene.training.success_reward;
-  const bool stop_prior = tuning.stop_prior < 0 ? defaults::kStopPrior : tuning.stop_prior != 0;
-  if (stop_prior) cfg.stop_weight_init = cfg.features.success_reward / (1.0 - cfg.gamma);
+  if (tuning.stop_prior) cfg.stop_weight_init = cfg.features.success_reward / (1.0 - cfg.gamma);
   cfg.set_budget(scene.training.episodes, scene.training.actions_per_episode);
   if (const char* bad = cfg.validate()) {
     throw std::runtime_error(scene.source + ": training: " + bad);
@@ -100,9 +124,7 @@ vision::TrackerConfig tracker_config(const std::array<rt::Pixel, rt::kTtps>& ini
 
 vision::TrackerConfig tracker_config(const std::array<rt::Pixel, rt::kTtps>& initial_px,
                                      const SessionTuning& t) {
-  return tracker_config(initial_px,
-                        t.min_area_fraction > 0 ? t.min_area_fraction : defaults::kMinAreaFraction,
-                        t.min_fill_ratio > 0 ? t.min_fill_ratio : defaults::kMinFillFraction);
+  return tracker_config(initial_px, t.min_area_fraction, t.min_fill_ratio);
 }
 
 void check_policy_image(const learning::Policy& policy, const std::string& policy_path, int width,

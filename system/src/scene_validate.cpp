@@ -21,18 +21,8 @@ class Checker {
   Checker(const Scene& s, const FieldLines& lines) : s_(s), lines_(lines) {}
 
   [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    // The line of the field, else of its nearest parent that has one.
-    int line = 0;
-    for (std::string f = field; !f.empty();) {
-      if (auto it = lines_.find(f); it != lines_.end()) {
-        line = it->second;
-        break;
-      }
-      const auto cut = f.find_last_of(".[");
-      f = cut == std::string::npos ? std::string() : f.substr(0, cut);
-    }
     const std::string src = s_.source.empty() ? (s_.name.empty() ? "scene" : s_.name) : s_.source;
-    throw SceneError(src + ":" + std::to_string(line) + ": " + field + ": " + what);
+    fail_at_field(src, lines_, field, what);
   }
 
   void range(double v, double lo, double hi, const std::string& field, const char* unit) const {
@@ -135,13 +125,19 @@ void Checker::run() const {
         fail("targets[" + std::to_string(i) + "].node",
              "same node as graspers[" + std::to_string(g) + "]");
 
+  // The bound that fails names its field: damping for h*damping, the
+  // stiffness (with the springs and the mass) for h*omega_max.
   const StabilityReport st = sim::check_stability(t, s_.graspers);
+  const std::string h = "unstable: substep h = " + num(st.substep_s) + " s gives ";
+  if (!(st.h_damping <= sim::kMaxDtDamping))
+    fail("tissue.damping", h + "h*damping = " + num(st.h_damping) + " (max " +
+                               num(sim::kMaxDtDamping) +
+                               "); lower the damping or raise tissue.substeps");
   if (!st.ok)
     fail("tissue.stiffness_n_per_m",
-         "unstable: substep h = " + num(st.substep_s) +
-             " s gives h*omega_max = " + num(st.h_omega) + " (max " + num(sim::kMaxDtOmega) +
-             ") and h*damping = " + num(st.h_damping) + " (max " + num(sim::kMaxDtDamping) +
-             "); lower the stiffness or raise tissue.substeps");
+         h + "h*omega_max = " + num(st.h_omega) + " (max " + num(sim::kMaxDtOmega) +
+             "); lower the stiffness (or the grasper springs), raise the node mass or "
+             "tissue.substeps");
 
   const WorkspaceSpec& w = s_.workspace;
   const double ext_x = (nx - 1) * t.spacing_m, ext_y = (ny - 1) * t.spacing_m;
@@ -201,8 +197,12 @@ void Checker::run() const {
   positive(s_.actions.step_m, 0.01, "actions.step_m", "m");
   positive(s_.actions.move_s, 10, "actions.move_s", "s");
   range(s_.actions.settle_s, 0, 10, "actions.settle_s", "s");
-  if (s_.training.episodes < 1) fail("training.episodes", "must be >= 1");
-  if (s_.training.actions_per_episode < 1) fail("training.actions_per_episode", "must be >= 1");
+  if (s_.training.episodes < 1 || s_.training.episodes > sim::kMaxEpisodes)
+    fail("training.episodes", "must be in [1, " + std::to_string(sim::kMaxEpisodes) + "]");
+  if (s_.training.actions_per_episode < 1 ||
+      s_.training.actions_per_episode > sim::kMaxActionsPerEpisode)
+    fail("training.actions_per_episode",
+         "must be in [1, " + std::to_string(sim::kMaxActionsPerEpisode) + "]");
   if (!(s_.training.gamma >= 0 && s_.training.gamma < 1))
     fail("training.gamma", "must be in [0, 1)");
   positive(s_.training.success_reward, 1e6, "training.success_reward", "");

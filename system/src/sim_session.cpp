@@ -37,6 +37,7 @@ SimSession::SimSession(const sim::Scene& scene, const SessionTuning& tuning)
       port_(plant_, clock_),
       arm_(port_),
       camera_(plant_, clock_) {
+  check_tuning(tuning_);
   if (!camera_.renderer().ok()) {
     throw std::runtime_error(scene_.source + ": cannot create the OSMesa off-screen context");
   }

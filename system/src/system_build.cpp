@@ -1,5 +1,8 @@
 // System's construction (system.hpp): the parts in order, each error one line.
+#include <sched.h>
+
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <vector>
 
@@ -12,6 +15,51 @@
 
 namespace tissueq::system {
 
+namespace {
+
+// realtime.cpu must be one this process may run on: else the executor's
+// pinning would be refused only in summary.json, after the arm was enabled.
+void check_cpu(const RunConfig& c) {
+  if (c.realtime.cpu < 0) return;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof set, &set) != 0) return;  // cannot know: the executor says
+  if (c.realtime.cpu < CPU_SETSIZE && CPU_ISSET(c.realtime.cpu, &set)) return;
+  // "0-3,6": the allowed CPUs as ranges (snprintf: GCC 12 warns falsely on
+  // chains of std::string +).
+  std::string allowed;
+  for (int k = 0; k < CPU_SETSIZE; ++k) {
+    if (!CPU_ISSET(k, &set) || (k > 0 && CPU_ISSET(k - 1, &set))) continue;
+    int end = k;
+    while (end + 1 < CPU_SETSIZE && CPU_ISSET(end + 1, &set)) ++end;
+    char range[32];
+    if (end > k)
+      std::snprintf(range, sizeof range, "%s%d-%d", allowed.empty() ? "" : ",", k, end);
+    else
+      std::snprintf(range, sizeof range, "%s%d", allowed.empty() ? "" : ",", k);
+    allowed += range;
+  }
+  char what[256];
+  std::snprintf(what, sizeof what, "CPU %d is not one this process may run on (CPUs %s)",
+                c.realtime.cpu, allowed.c_str());
+  fail_at_field(c.source, c.lines, "realtime.cpu", what);
+}
+
+// camera.initial_ttp_px must lie inside the camera's image.
+void check_initial_px(const RunConfig& c, int width, int height) {
+  if (!c.camera.initial_ttp_px) return;
+  for (std::size_t t = 0; t < rt::kTtps; ++t) {
+    const auto& p = (*c.camera.initial_ttp_px)[t];
+    if (p[0] >= 0 && p[0] <= width - 1 && p[1] >= 0 && p[1] <= height - 1) continue;
+    char what[160];
+    std::snprintf(what, sizeof what, "(%g, %g) is outside the camera's %d x %d image", p[0], p[1],
+                  width, height);
+    fail_at_field(c.source, c.lines, "camera.initial_ttp_px[" + std::to_string(t) + "]", what);
+  }
+}
+
+}  // namespace
+
 // The controller's and safety's settings exactly as `tissueq train/test` use
 // them, at this run's period, and what the config says of the camera.
 void System::Parts::derive() {
@@ -19,6 +67,7 @@ void System::Parts::derive() {
   external = options.arm != nullptr;
   can = !external && config.arm.backend == ArmBackend::kCan;
   policy_path = options.policy.empty() ? config.policy.file : options.policy;
+  check_cpu(config);
   if (!train && policy_path.empty())
     throw std::runtime_error(config.source + ": policy.file: mode greedy needs a policy");
   if (train) {
@@ -84,6 +133,7 @@ void System::Parts::open_camera() {
     else
       camera = std::move(cam);
   }
+  check_initial_px(config, camera->width(), camera->height());
   if (!train)
     check_policy_image(policy, policy_path, camera->width(), camera->height(), "the camera");
   tracker = std::make_unique<vision::TtpTracker>(tracker_config(
@@ -153,6 +203,8 @@ void System::Parts::open_controller() {
 
 System::System(const RunConfig& config, const SystemOptions& options)
     : p_(std::make_unique<Parts>()) {
+  if (!(options.seconds > 0))  // NaN too
+    throw ConfigError("SystemOptions.seconds: must be > 0 (infinity: no budget)");
   p_->config = config;
   p_->options = options;
   p_->scene = load_scene(config.scene);

@@ -1,9 +1,10 @@
 // The YAML field reader (yaml_reader.hpp).
 #include "yaml_reader.hpp"
 
+#include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+
+#include "tissueq/rt/bounded_read.hpp"
 
 namespace tissueq::system::detail {
 
@@ -55,11 +56,25 @@ double YamlReader::number(const YAML::Node& n, const std::string& field) const {
 
 std::int64_t YamlReader::integer(const YAML::Node& n, const std::string& field, std::int64_t lo,
                                  std::int64_t hi) const {
-  const double v = number(n, field);
-  if (v != std::floor(v)) fail(n, field, "expected an integer, got '" + n.Scalar() + "'");
-  if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
+  auto range = [&] {
     fail(n, field,
          "expected " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + n.Scalar());
+  };
+  // Plain decimals exactly (a double would round 2^63 - 1); others as numbers.
+  if (n.IsScalar()) {
+    const std::string& t = n.Scalar();
+    std::int64_t x = 0;
+    const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
+    if (!t.empty() && p == t.data() + t.size()) {
+      if (ec != std::errc() || x < lo || x > hi) range();
+      return x;
+    }
+  }
+  const double v = number(n, field);
+  if (v != std::floor(v)) fail(n, field, "expected an integer, got '" + n.Scalar() + "'");
+  // 2^63 as a double is above every int64: compare below it.
+  if (v < static_cast<double>(lo) || v >= 9223372036854775808.0 || v > static_cast<double>(hi))
+    range();
   return static_cast<std::int64_t>(v);
 }
 
@@ -87,11 +102,10 @@ void YamlReader::list_of(const YAML::Node& n, const std::string& field, std::siz
 }
 
 std::string read_text_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ":0: (file): cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::string text;
+  const std::string error = rt::read_file_bounded(path, text);
+  if (!error.empty()) throw ConfigError(path + ":0: (file): " + error);
+  return text;
 }
 
 }  // namespace tissueq::system::detail

@@ -11,7 +11,9 @@
 #include <initializer_list>
 #include <string>
 #include <utility>
+#include <vector>
 
+#include "tissueq/sim/scene.hpp"
 #include "tissueq/system/config_error.hpp"
 
 namespace tissueq::system::detail {
@@ -96,20 +98,49 @@ class YamlReader {
   FieldLines* lines_;
 };
 
-// The text of a file; ConfigError "path:0: (file): cannot be read".
+// The text of a file, at most rt::kMaxInputFileBytes (4 MiB); ConfigError
+// "path:0: (file): cannot be read: <why>" or "path:0: (file): larger than the
+// 4 MiB cap" (so /dev/zero fails at once).
 std::string read_text_file(const std::string& path);
 
-// Runs parse(root) on the YAML text `text`; a yaml-cpp exception (bad syntax,
-// or a conversion while parsing) becomes "source:line: (yaml): what".
+// A scene or configuration has a few hundred nodes; more is not one of them
+// (and would cost yaml-cpp's tree ~200 bytes each).
+inline constexpr std::size_t kMaxYamlNodes = 100000;
+
+// What yaml-cpp's tree would hide, checked on its event stream before any
+// node is built: a duplicate key in any mapping (yaml-cpp keeps the first)
+// "source:line: field: duplicate key (first at line N)"; a key that is not a
+// name; more than one document; more than kMaxYamlNodes nodes; and, when
+// `top_keys` is not empty, a top-level key not in it "source:line: key:
+// unknown field" (found as the parser reaches it: a huge unknown section is
+// refused before it is read). Throws ConfigError.
+void check_yaml_structure(const std::string& text, const std::string& source,
+                          const std::vector<std::string>& top_keys = {});
+
+// Runs parse(root) on the YAML text `text` after check_yaml_structure (with
+// `top_keys`); a yaml-cpp exception (bad syntax, or a conversion while
+// parsing) becomes "source:line: (yaml): what".
 template <typename F>
-auto parse_yaml(const std::string& text, const std::string& source, F&& parse)
+auto parse_yaml(const std::string& text, const std::string& source,
+                const std::vector<std::string>& top_keys, F&& parse)
     -> decltype(parse(YAML::Node())) {
   try {
+    check_yaml_structure(text, source, top_keys);
     const YAML::Node root = YAML::Load(text);
     return std::forward<F>(parse)(root);
   } catch (const YAML::Exception& e) {
     throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": (yaml): " + e.msg);
   }
 }
+template <typename F>
+auto parse_yaml(const std::string& text, const std::string& source, F&& parse)
+    -> decltype(parse(YAML::Node())) {
+  return parse_yaml(text, source, {}, std::forward<F>(parse));
+}
+
+// The scene file's top-level sections, and its parser on a checked tree
+// (scene_loader.cpp; the vision: section is scene_tracker.cpp's).
+extern const std::vector<std::string> kSceneSections;
+sim::Scene parse_scene_root(const YAML::Node& root, const std::string& source, FieldLines& lines);
 
 }  // namespace tissueq::system::detail

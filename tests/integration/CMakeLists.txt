@@ -43,3 +43,13 @@ add_dependencies(test_can_scan_cli tissueq)
 add_test(NAME example_echo_arm
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(example_echo_arm PROPERTIES LABELS integration TIMEOUT 600)
+
+# Issue 15 items 4-5 on the command line: strict option values, usage errors
+# exit 2 with the program's name (both programs), /dev/zero inputs, videos.
+find_package(OpenCV REQUIRED COMPONENTS core videoio)
+tissueq_test(test_strict_cli LABEL integration SOURCES test_strict_cli.cpp
+  DEPS opencv_core opencv_videoio)
+target_include_directories(test_strict_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(test_strict_cli PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_DRIVE_EMU="$<TARGET_FILE:tissueq-drive-emu>" TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_strict_cli tissueq tissueq-drive-emu)

@@ -205,9 +205,16 @@ TtpTracker::TtpTracker(const TrackerConfig& cfg) : impl_(std::make_unique<Impl>(
 TtpTracker::~TtpTracker() = default;
 
 rt::Status TtpTracker::configure(int width, int height) noexcept {
-  if (impl_->config_error != nullptr) return rt::Status::error(rt::Reason::kNotConfigured);
-  if (width < 1 || height < 1 || width > 16384 || height > 16384)
+  // Every refusal says why in last_error() (it once left it empty: "tracker: ").
+  if (impl_->config_error != nullptr) {
+    std::snprintf(impl_->error, sizeof impl_->error, "tracker config: %s", impl_->config_error);
+    return rt::Status::error(rt::Reason::kNotConfigured);
+  }
+  if (width < 1 || height < 1 || width > 16384 || height > 16384) {
+    std::snprintf(impl_->error, sizeof impl_->error, "configure %dx%d: outside 1..16384", width,
+                  height);
     return rt::Status::error(rt::Reason::kInvalidArgument);
+  }
   try {
     impl_->allocate(width, height);
   } catch (const std::exception& e) {

@@ -1,7 +1,9 @@
 #include "tissueq/hal/video/video_capture_camera.hpp"
 
+#include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -17,15 +19,42 @@ struct VideoCaptureCamera::Impl {
   rt::MonotonicClock clock;
 };
 
+namespace {
+
+// OpenCV's own log lines (a backend that could not open a file prints five of
+// them) are silenced while it opens and reads: our one line says what failed.
+// FFmpeg's (av_log: "[mjpeg @ 0x...] overread 8" on a cut file) too: OpenCV
+// sets FFmpeg's level from OPENCV_FFMPEG_LOGLEVEL when it first loads it; -8
+// is AV_LOG_QUIET. A value the user set (to debug) is kept.
+class QuietOpenCv {
+ public:
+  QuietOpenCv() : old_(cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT)) {
+    ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+  }
+  ~QuietOpenCv() { cv::utils::logging::setLogLevel(old_); }
+  QuietOpenCv(const QuietOpenCv&) = delete;
+  QuietOpenCv& operator=(const QuietOpenCv&) = delete;
+
+ private:
+  cv::utils::logging::LogLevel old_;
+};
+
+}  // namespace
+
 VideoCaptureCamera::VideoCaptureCamera() : impl_(std::make_unique<Impl>()) {}
 VideoCaptureCamera::~VideoCaptureCamera() = default;
 
 rt::Status VideoCaptureCamera::open(const std::string& source) noexcept {
   try {
+    const QuietOpenCv quiet;
     device_ = source.rfind("/dev/video", 0) == 0;
     width_ = height_ = 0;
     sequence_ = 0;
-    const bool ok = device_ ? impl_->cap.open(source, cv::CAP_V4L2) : impl_->cap.open(source);
+    declared_frames_ = 0;
+    truncated_ = false;
+    // Files through FFmpeg only: its frame count is the container's (the
+    // truncation check below), and no other backend is tried (and logs).
+    const bool ok = impl_->cap.open(source, device_ ? cv::CAP_V4L2 : cv::CAP_FFMPEG);
     if (!ok || !impl_->cap.isOpened()) {
       error_ = source + ": cannot open " + (device_ ? "the video device" : "the video file");
       return rt::Status::error(rt::Reason::kIoError);
@@ -34,6 +63,10 @@ rt::Status VideoCaptureCamera::open(const std::string& source) noexcept {
       error_ = source + ": opened but delivered no frame";
       impl_->cap.release();
       return rt::Status::error(rt::Reason::kIoError);
+    }
+    if (!device_) {
+      const double n = impl_->cap.get(cv::CAP_PROP_FRAME_COUNT);
+      declared_frames_ = n > 0 && n < 1e12 ? static_cast<std::int64_t>(n) : 0;
     }
     const double fps = impl_->cap.get(cv::CAP_PROP_FPS);
     impl_->fps = fps > 0.0 && fps < 1000.0 ? fps : 30.0;
@@ -50,6 +83,7 @@ rt::Status VideoCaptureCamera::open(const std::string& source) noexcept {
 
 rt::Status VideoCaptureCamera::grab(FrameBuffer& buf, FrameInfo& info) noexcept {
   try {
+    const QuietOpenCv quiet;
     if (!impl_->cap.isOpened()) return rt::Status::error(rt::Reason::kNotConfigured);
     if (!impl_->pending) {
       if (!impl_->cap.read(impl_->frame) || impl_->frame.empty()) {
@@ -58,6 +92,11 @@ rt::Status VideoCaptureCamera::grab(FrameBuffer& buf, FrameInfo& info) noexcept 
           return rt::Status::error(rt::Reason::kIoError);
         }
         error_ = "end of video file";
+        if (declared_frames_ > 0 && static_cast<std::int64_t>(sequence_) < declared_frames_) {
+          truncated_ = true;
+          error_ = "truncated: the file ended after " + std::to_string(sequence_) + " of the " +
+                   std::to_string(declared_frames_) + " frames its container declares";
+        }
         return rt::Status::error(rt::Reason::kEndOfStream);
       }
     }

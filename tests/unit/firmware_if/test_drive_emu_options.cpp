@@ -12,7 +12,7 @@ using tissueq::drive_emu::parse_nodes;
 
 TEST(DriveEmuOptions, NodeLists) {
   EXPECT_EQ(parse_nodes("1-4"), (std::vector<std::uint8_t>{1, 2, 3, 4}));
-  EXPECT_EQ(parse_nodes("5,1,3-4,1"), (std::vector<std::uint8_t>{1, 3, 4, 5}));
+  EXPECT_EQ(parse_nodes("5,1,3-4"), (std::vector<std::uint8_t>{1, 3, 4, 5}));
   EXPECT_EQ(parse_nodes("127"), (std::vector<std::uint8_t>{127}));
   EXPECT_THROW(parse_nodes("0"), UsageError);
   EXPECT_THROW(parse_nodes("128"), UsageError);
@@ -20,6 +20,10 @@ TEST(DriveEmuOptions, NodeLists) {
   EXPECT_THROW(parse_nodes("a"), UsageError);
   EXPECT_THROW(parse_nodes(""), UsageError);
   EXPECT_THROW(parse_nodes("1,"), UsageError);
+  // A node given twice is refused, not merged (issue 15: `--nodes 1,1` passed).
+  EXPECT_THROW(parse_nodes("1,1"), UsageError);
+  EXPECT_THROW(parse_nodes("1-3,2"), UsageError);
+  EXPECT_THROW(parse_nodes("5,1,3-4,1"), UsageError);
 }
 
 TEST(DriveEmuOptions, FaultSpecs) {

@@ -168,7 +168,7 @@ TEST(PolicyFile, RefusesToWriteNonFiniteWeightsAndReportsMissingFiles) {
     load_policy("/nonexistent/dir/policy.json");
     FAIL();
   } catch (const PolicyError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/policy.json: cannot open"),
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/policy.json: cannot be read"),
               std::string::npos);
   }
   EXPECT_THROW(save_policy("/nonexistent/dir/policy.json", sample()), PolicyError);
@@ -193,4 +193,24 @@ TEST(PolicyFile, ATrainedLearnerSurvivesTheRoundTripAndActsTheSame) {
   EXPECT_EQ(loaded.weights(), trained.weights());
   for (int a = 0; a < kActions; ++a) EXPECT_EQ(loaded.q(s, a), trained.q(s, a));
   EXPECT_EQ(loaded.greedy(s), trained.greedy(s));
+}
+
+// Issue 15: nlohmann-json keeps the last of two equal keys; a policy with a
+// key given twice is refused, naming it, and /dev/zero is refused at the cap.
+TEST(PolicyFile, DuplicateKeysAndEndlessFilesAreRefused) {
+  const std::string text = policy_to_json(sample());
+  std::string twice = text;
+  twice.insert(twice.find("\"gamma\""), "\"gamma\": 0.5,\n  ");
+  EXPECT_EQ(error_of(twice), "p.json: gamma: duplicate key");
+  std::string nested = text;
+  nested.insert(nested.find("\"seed\""), "\"seed\": 3,\n    ");
+  EXPECT_EQ(error_of(nested), "p.json: training.seed: duplicate key");
+  EXPECT_EQ(error_of(text), "");
+  try {
+    load_policy("/dev/zero");
+    FAIL();
+  } catch (const PolicyError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/zero: larger than the 4 MiB cap"), std::string::npos)
+        << e.what();
+  }
 }

@@ -182,7 +182,8 @@ TEST(RunConfig, MissingFileIsOneLine) {
     (void)load_run_config("/nonexistent/run.yaml");
     FAIL();
   } catch (const RunConfigError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/run.yaml:0: (file): cannot be read");
+    EXPECT_STREQ(e.what(),
+                 "/nonexistent/run.yaml:0: (file): cannot be read: No such file or directory");
   }
 }
 

@@ -128,7 +128,8 @@ TEST(SceneLoader, TypeAndShapeErrors) {
   expect_error(edit("resolution: [640, 480]", "resolution: 640"), 22, "camera.resolution",
                "list of 2");
   expect_error(edit("name: c1", "name: [c1]"), 1, "name", "expected a non-empty string");
-  expect_error(edit("camera:", "camera: 3\ncamera2:"), 17, "camera", "expected a mapping");
+  // (vision: holds the old camera block: a known section load_scene does not read.)
+  expect_error(edit("camera:", "camera: 3\nvision:"), 17, "camera", "expected a mapping");
   expect_error("name: x\ntissue: {nodes: [3, 3\n", 3, "(yaml)", "");
 }
 
@@ -210,7 +211,8 @@ TEST(SceneLoader, MissingFile) {
     load_scene("/nonexistent/x.yaml");
     FAIL();
   } catch (const SceneError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/x.yaml:0: (file): cannot be read");
+    EXPECT_STREQ(e.what(),
+                 "/nonexistent/x.yaml:0: (file): cannot be read: No such file or directory");
   }
 }
 

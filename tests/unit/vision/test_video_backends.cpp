@@ -111,6 +111,20 @@ TEST(ImageSequenceCamera, BadFoldersAndBadImages) {
   EXPECT_EQ(cam.grab(fb, info).reason, rt::Reason::kEndOfStream);
 }
 
+// Grabs 64 x 48 frames until one fails, calling on_frame(pixels, info) for
+// each; returns the failing grab's status.
+template <typename F>
+rt::Status grab_all(VideoCaptureCamera& cam, F&& on_frame) {
+  std::vector<std::uint8_t> px(64 * 48 * 3);
+  for (;;) {
+    hal::FrameBuffer fb{px.data(), 0, 0, px.size()};
+    hal::FrameInfo info;
+    const rt::Status st = cam.grab(fb, info);
+    if (!st.is_ok()) return st;
+    on_frame(px, info);
+  }
+}
+
 TEST(VideoCaptureCamera, ReadsAVideoFileThenEnds) {
   TempDir d;
   const std::string file = (d.path / "clip.avi").string();
@@ -123,21 +137,48 @@ TEST(VideoCaptureCamera, ReadsAVideoFileThenEnds) {
   ASSERT_TRUE(cam.open(file).is_ok()) << cam.last_error();
   EXPECT_FALSE(cam.is_device());
   EXPECT_EQ(cam.width(), 64);
-  std::vector<std::uint8_t> px(64 * 48 * 3);
   int frames = 0;
-  rt::Status st;
-  for (;;) {
-    hal::FrameBuffer fb{px.data(), 0, 0, px.size()};
-    hal::FrameInfo info;
-    st = cam.grab(fb, info);
-    if (!st.is_ok()) break;
-    EXPECT_NEAR(px[0], 40 * frames + 20, 6) << "red channel first (JPEG is lossy)";
-    EXPECT_EQ(info.sequence, static_cast<std::uint64_t>(frames) + 1);
-    EXPECT_EQ(info.stamp_ns, frames * 40'000'000LL) << "media time at 25 fps";
-    ++frames;
-  }
+  const rt::Status st =
+      grab_all(cam, [&](const std::vector<std::uint8_t>& px, const hal::FrameInfo& info) {
+        EXPECT_NEAR(px[0], 40 * frames + 20, 6) << "red channel first (JPEG is lossy)";
+        EXPECT_EQ(info.sequence, static_cast<std::uint64_t>(frames) + 1);
+        EXPECT_EQ(info.stamp_ns, frames * 40'000'000LL) << "media time at 25 fps";
+        ++frames;
+      });
   EXPECT_EQ(frames, 5);
   EXPECT_EQ(st.reason, rt::Reason::kEndOfStream);
+  EXPECT_EQ(cam.declared_frames(), 5);
+  EXPECT_FALSE(cam.truncated()) << cam.last_error();
+}
+
+// Issue 15: a cut .avi was tracked to "end of stream" as if whole. Its
+// container still declares 60 frames; fewer arrive: truncated.
+TEST(VideoCaptureCamera, ATruncatedFileSaysSo) {
+  TempDir d;
+  const std::string file = (d.path / "cut.avi").string();
+  {
+    cv::VideoWriter w(file, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0, cv::Size(64, 48));
+    ASSERT_TRUE(w.isOpened());
+    cv::Mat noise(48, 64, CV_8UC3);
+    for (int k = 0; k < 60; ++k) {
+      cv::randu(noise, 0, 255);
+      w.write(noise);
+    }
+  }
+  std::filesystem::resize_file(file, std::filesystem::file_size(file) / 2);
+  VideoCaptureCamera cam;
+  ASSERT_TRUE(cam.open(file).is_ok()) << cam.last_error();
+  EXPECT_EQ(cam.declared_frames(), 60);
+  int frames = 0;
+  const rt::Status st =
+      grab_all(cam, [&](const std::vector<std::uint8_t>&, const hal::FrameInfo&) { ++frames; });
+  EXPECT_LT(frames, 60);
+  EXPECT_EQ(st.reason, rt::Reason::kEndOfStream);
+  EXPECT_TRUE(cam.truncated());
+  EXPECT_NE(cam.last_error().find("truncated: the file ended after " + std::to_string(frames) +
+                                  " of the 60 frames"),
+            std::string::npos)
+      << cam.last_error();
 }
 
 TEST(VideoCaptureCamera, SourcesThatDoNotOpen) {

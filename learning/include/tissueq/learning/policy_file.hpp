@@ -42,7 +42,7 @@ struct PolicyTraining {
   int episodes = 0;
   int actions_per_episode = 0;
   std::string git_revision;
-  int image_width = 0;   // camera resolution of the training frames; 0: unknown
+  int image_width = 0;  // camera resolution of the training frames; 0: unknown
   int image_height = 0;
 };
 
@@ -64,14 +64,18 @@ std::string policy_to_json(const Policy& p);
 // Parses and checks text; `source` names it in messages (a path). Rejects, with
 // one line: not JSON, wrong format or version, unknown feature or action set,
 // wrong weight count, NaN/infinite/non-numeric weights, bad thresholds, a
-// missing field, checksum mismatch. Throws PolicyError.
+// missing field, checksum mismatch, a key given twice in one object
+// ("<source>: training.seed: duplicate key"; nlohmann-json would keep the
+// last). Throws PolicyError.
 Policy policy_from_json(std::string_view text, const std::string& source);
 
 // Writes atomically: "<path>.tmp.<pid>" in the same folder, fsync, rename.
 // Throws PolicyError naming the path and the OS error.
 void save_policy(const std::filesystem::path& path, const Policy& p);
 
-// Reads and checks path (policy_from_json). Throws PolicyError.
+// Reads and checks path (policy_from_json), at most rt::kMaxInputFileBytes
+// (4 MiB: "<path>: larger than the 4 MiB cap", so /dev/zero fails at once).
+// Throws PolicyError.
 Policy load_policy(const std::filesystem::path& path);
 
 // The policy of a trained learner: its weights, feature configuration and gamma.

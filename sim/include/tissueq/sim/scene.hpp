@@ -77,6 +77,11 @@ struct ActionSpec {
   double settle_s = 0.15;
 };
 
+// The largest training budget a scene, a run configuration or an option may
+// ask for (a bound, not a tuned value: 10 x 200 is the paper's).
+inline constexpr int kMaxEpisodes = 100000;
+inline constexpr int kMaxActionsPerEpisode = 1000000;
+
 struct TrainingSpec {
   int episodes = 10;
   int actions_per_episode = 200;

@@ -19,4 +19,10 @@ struct ConfigError : std::runtime_error {
 // that checks made after parsing can name the line too.
 using FieldLines = std::map<std::string, int>;
 
+// Throws ConfigError "source:line: field: what" with the line of `field` in
+// `lines`, else of its nearest parent there ("a.b[2].c", "a.b[2]", "a.b",
+// "a"), else 0.
+[[noreturn]] void fail_at_field(const std::string& source, const FieldLines& lines,
+                                const std::string& field, const std::string& what);
+
 }  // namespace tissueq::system

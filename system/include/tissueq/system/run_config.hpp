@@ -84,6 +84,9 @@ struct RunConfig {
   // Warnings the loader printed on stderr ("arm.axes[1].eds: file:line:
   // [section] key: text": the EDS reader's, not fatal), for callers and tests.
   std::vector<std::string> warnings;
+  // Field path -> line, for the checks System makes once it knows the
+  // machine and the camera (realtime.cpu, camera.initial_ttp_px).
+  FieldLines lines;
 };
 
 // Reads and checks a run configuration. Throws RunConfigError (one line).

@@ -7,37 +7,67 @@
 // scene's pinhole camera (sim::PinholeCamera, sim::desired_pixels), so a robot
 // run builds no OSMesa context. Not real-time (allocates, throws at bring-up).
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
 #include "tissueq/control/controller.hpp"
 #include "tissueq/learning/policy_file.hpp"
 #include "tissueq/learning/q_learner.hpp"
+#include "tissueq/learning/schedules.hpp"
 #include "tissueq/rt/task.hpp"
 #include "tissueq/sim/scene.hpp"
+#include "tissueq/system/config_error.hpp"
 #include "tissueq/system/defaults.hpp"
 #include "tissueq/vision/tracker_config.hpp"
 
 namespace tissueq::system {
 
-// Overrides of the closed loop's tuning for experiments (0 / -1: the default
-// of defaults.hpp). The options exist so that each row of
+// An admissible range of a number: finite and within (lo|[lo, hi)|hi].
+struct Bounds {
+  double lo = 0.0;
+  double hi = 0.0;
+  bool lo_open = true;  // lo itself excluded
+  bool hi_open = false;
+  bool contains(double v) const noexcept {
+    return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  // "(0, 1]", "[0, 1e+06)" (%g).
+  std::string text() const;
+};
+
+// The closed loop's tuning for experiments, each field starting at the
+// method's default (defaults.hpp): an override names its value explicitly,
+// there is no "0 means default". The options exist so that each row of
 // docs/reproduction.md is one command (apps: add_tuning_options).
 struct SessionTuning {
-  double error_scale_px = 0.0;     // learner's feature scale
-  double lr_gain = 0.0;            // learning-rate gain
-  double lr_k = 0.0;               // learning-rate K of K / (K + n)
-  double max_stretch_m = 0.0;      // safety stretch cap
-  int normalized_step = -1;        // -1: default (on), 0 off, 1 on
-  double min_area_fraction = 0.0;  // tracker: least visible fraction of a TTP
-  double min_fill_ratio = 0.0;     // tracker: least roundness of a TTP blob
-  int retreat = -1;                // undo a move that hid a TTP: -1 default (off), 0 off, 1 on
-  int stop_prior = -1;   // w_17 starts at success_reward / (1 - gamma): -1 default (on), 0 off
-  int action_mask = -1;  // offer only the moves safety leaves whole: -1 default (on), 0 off, 1 on
+  double error_scale_px = defaults::kErrorScalePx;         // learner's feature scale
+  double lr_gain = learning::LearningRateSchedule{}.gain;  // learning-rate gain
+  double lr_k = defaults::kLearningRateK;                  // learning-rate K of K / (K + n)
+  double max_stretch_m = defaults::kMaxStretchM;           // safety stretch cap
+  bool normalized_step = defaults::kNormalizedStep;        // TD step / max(1, |f|^2)
+  double min_area_fraction = defaults::kMinAreaFraction;   // tracker: least visible fraction
+  double min_fill_ratio = defaults::kMinFillFraction;      // tracker: least roundness of a blob
+  bool retreat = defaults::kRetreatOnOcclusion;            // undo a move that hid a TTP
+  bool stop_prior = defaults::kStopPrior;          // w_17 starts at success_reward / (1 - gamma)
+  bool action_mask = defaults::kMaskRefusedMoves;  // offer only the moves safety leaves whole
   // Render whole frames even when no frame sink looks at them (by default only
   // the tracker's search windows are rendered then; same results, faster).
   bool full_frames = false;
 };
+
+// What each number of SessionTuning may be (the apps' options check the same).
+namespace tuning_bounds {
+inline constexpr Bounds kErrorScalePx{0.0, 1e6};
+inline constexpr Bounds kLrGain{0.0, 1e6, true, true};  // LearningRateSchedule::valid()
+inline constexpr Bounds kLrK{0.0, 1e9};
+inline constexpr Bounds kMaxStretchM{0.0, 1.0};
+inline constexpr Bounds kFraction{0.0, 1.0};  // min_area_fraction, min_fill_ratio
+}  // namespace tuning_bounds
+
+// Throws ConfigError "tuning.<field>: <value> is outside <bounds>" for the
+// first field out of its bounds (SimSession and learner_config call it).
+void check_tuning(const SessionTuning& tuning);
 
 // What the controller is told of a scene, computed without rendering.
 struct SceneGeometry {

@@ -17,6 +17,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,9 +30,11 @@
 namespace tissueq::system {
 
 struct SystemOptions {
-  std::string policy;    // greedy: overrides policy.file
-  std::string can_log;   // arm can: every CAN frame to this can-utils log file
-  double seconds = 0.0;  // stop after this long running (0: no budget)
+  std::string policy;   // greedy: overrides policy.file
+  std::string can_log;  // arm can: every CAN frame to this can-utils log file
+  // Stop after this long running; > 0 (NaN is refused), infinity (the
+  // default) is no budget.
+  double seconds = std::numeric_limits<double>::infinity();
   // Your own arm (not owned; it must outlive the System), in place of the
   // config's arm section. It is run as a real arm: each episode starts where
   // it measures itself (within the safety stretch of rest_pose(), else the

@@ -17,7 +17,7 @@ class VideoCaptureCamera final : public Camera {
   VideoCaptureCamera();
   ~VideoCaptureCamera() override;
 
-  // Opens `source`: "/dev/videoN" (V4L2) or a video file path.
+  // Opens `source`: "/dev/videoN" (V4L2) or a video file path (FFmpeg).
   // ok; error(kIoError) when it cannot be opened or delivers no first frame
   // (message in last_error()). The first frame fixes width()/height().
   rt::Status open(const std::string& source) noexcept;
@@ -25,12 +25,19 @@ class VideoCaptureCamera final : public Camera {
   int width() const noexcept override { return width_; }
   int height() const noexcept override { return height_; }
   // ok / error(kInvalidArgument: buffer too small, or the stream changed size) /
-  // error(kEndOfStream: a file ended) / error(kIoError: a device stopped
+  // error(kEndOfStream: a file ended; truncated() says whether early) /
+  // error(kIoError: a device stopped
   // delivering; retry may help) / error(kNotConfigured: not open).
   rt::Status grab(FrameBuffer& buf, FrameInfo& info) noexcept override;
 
   const std::string& last_error() const noexcept { return error_; }
   bool is_device() const noexcept { return device_; }
+  // A file's frame count as its container's metadata declares it
+  // (CAP_PROP_FRAME_COUNT; 0: unknown, or a device).
+  std::int64_t declared_frames() const noexcept { return declared_frames_; }
+  // True once a file ended before declared_frames() frames were delivered
+  // (last_error() then says "truncated: ... N of the M frames ...").
+  bool truncated() const noexcept { return truncated_; }
 
  private:
   struct Impl;
@@ -38,6 +45,8 @@ class VideoCaptureCamera final : public Camera {
   int width_ = 0;
   int height_ = 0;
   bool device_ = false;
+  bool truncated_ = false;
+  std::int64_t declared_frames_ = 0;
   std::uint64_t sequence_ = 0;
   std::string error_;
 };
