@@ -306,7 +306,7 @@ RunConfig Parser::parse(const YAML::Node& root) {
       [&](const YAML::Node& v, const std::string&) { parse_tracker(v, c.tracker); });
   if (c.arm.backend == ArmBackend::kCan) {
     const YAML::Node rt = root["realtime"];
-    if (c.realtime.period_us != 0 && c.realtime.period_us != c.arm.can.period_us)
+    if (c.realtime.period_us && *c.realtime.period_us != c.arm.can.period_us)
       fail(rt["period_us"], "realtime.period_us",
            "must equal arm.period_us (" + std::to_string(c.arm.can.period_us) +
                " us): the servo cycle is the SYNC period");

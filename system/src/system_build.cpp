@@ -71,15 +71,15 @@ void System::Parts::derive() {
   if (!train && policy_path.empty())
     throw std::runtime_error(config.source + ": policy.file: mode greedy needs a policy");
   if (train) {
-    if (config.policy.episodes > 0) scene.training.episodes = config.policy.episodes;
-    if (config.policy.actions > 0) scene.training.actions_per_episode = config.policy.actions;
+    if (config.policy.episodes) scene.training.episodes = *config.policy.episodes;
+    if (config.policy.actions) scene.training.actions_per_episode = *config.policy.actions;
   }
   geo = scene_geometry(scene);
-  period_ns = config.realtime.period_us != 0 ? std::int64_t{config.realtime.period_us} * 1000
-                                             : geo.plant_step_ns;
+  period_ns = config.realtime.period_us ? std::int64_t{*config.realtime.period_us} * 1000
+                                        : geo.plant_step_ns;
   cc = controller_config(scene, geo, train, period_ns);
   limits = safety_limits(scene, geo, cc.shaper);
-  if (!train && config.policy.actions > 0) cc.test_actions = config.policy.actions;
+  if (!train && config.policy.actions) cc.test_actions = *config.policy.actions;
   cc.observation_timeout_ns =
       static_cast<std::int64_t>(std::llround(config.camera.observation_timeout_s * 1e9));
   if (config.camera.initial_ttp_px) {

@@ -52,9 +52,9 @@ struct CameraSection {
 struct PolicySection {
   std::string file;  // greedy: the policy to execute (--policy overrides)
   PolicyMode mode = PolicyMode::kGreedy;
-  std::uint64_t seed = 1;  // train
-  int episodes = 0;        // train: N_episode (0: the scene's)
-  int actions = 0;         // decisions per episode (0: the scene's N_action)
+  std::uint64_t seed = 1;       // train
+  std::optional<int> episodes;  // train: N_episode (absent: the scene's)
+  std::optional<int> actions;   // decisions per episode (absent: the scene's N_action)
 };
 
 struct RealtimeSection {
@@ -64,7 +64,8 @@ struct RealtimeSection {
   bool require_realtime = false;
   // Servo period. Arm can: must equal arm.period_us (the SYNC period), which
   // is the default; arm sim: default the plant's step (1 ms in the scenes).
-  std::uint32_t period_us = 0;
+  // After loading, set for arm can (arm.period_us); absent for arm sim.
+  std::optional<std::uint32_t> period_us;
 };
 
 struct TrackerSection {
