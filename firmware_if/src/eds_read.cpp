@@ -8,7 +8,6 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "eds_raw.hpp"
@@ -118,13 +117,22 @@ bool read_file(const std::string& path, std::string& text, std::string& error) {
     return false;
   }
   in.seekg(0, std::ios::beg);
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // At most one byte past the cap: a device says size 0 and may never end
+  // (/dev/zero grew memory until killed, issue 15).
+  text.clear();
+  char buf[65536];
+  while (text.size() <= kMaxFileBytes && in.read(buf, sizeof buf).gcount() > 0)
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
   if (in.bad()) {
     error = path + ": read error: " + std::strerror(errno);
     return false;
   }
-  text = ss.str();
+  if (text.size() > kMaxFileBytes) {
+    text.clear();
+    error = path + ": over the " + std::to_string(kMaxFileBytes) +
+            "-byte cap of an EDS/DCF (a device or pipe?)";
+    return false;
+  }
   return true;
 }
 

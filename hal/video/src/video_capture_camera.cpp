@@ -23,14 +23,11 @@ namespace {
 
 // OpenCV's own log lines (a backend that could not open a file prints five of
 // them) are silenced while it opens and reads: our one line says what failed.
-// FFmpeg's (av_log: "[mjpeg @ 0x...] overread 8" on a cut file) too: OpenCV
-// sets FFmpeg's level from OPENCV_FFMPEG_LOGLEVEL when it first loads it; -8
-// is AV_LOG_QUIET. A value the user set (to debug) is kept.
+// FFmpeg's (av_log: "[mjpeg @ 0x...] overread 8" on a cut file) are silenced
+// in open(), see there.
 class QuietOpenCv {
  public:
-  QuietOpenCv() : old_(cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT)) {
-    ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
-  }
+  QuietOpenCv() : old_(cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT)) {}
   ~QuietOpenCv() { cv::utils::logging::setLogLevel(old_); }
   QuietOpenCv(const QuietOpenCv&) = delete;
   QuietOpenCv& operator=(const QuietOpenCv&) = delete;
@@ -46,6 +43,10 @@ VideoCaptureCamera::~VideoCaptureCamera() = default;
 
 rt::Status VideoCaptureCamera::open(const std::string& source) noexcept {
   try {
+    // OpenCV sets FFmpeg's log level from OPENCV_FFMPEG_LOGLEVEL when it first
+    // loads it; -8 is AV_LOG_QUIET. A value the user set (to debug) is kept.
+    // Here, at configure time, not in grab() (setenv races with getenv).
+    ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
     const QuietOpenCv quiet;
     device_ = source.rfind("/dev/video", 0) == 0;
     width_ = height_ = 0;

@@ -257,6 +257,10 @@ TEST(EdsParse, FileOverTheCapIsAnError) {
   const eds::EdsLoad r = eds::load_eds(big.string());
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.error, big.string() + ": 4194305 bytes, over the 4194304-byte cap of an EDS/DCF");
+  // A device has no size and may never end: read to one byte past the cap.
+  const eds::EdsLoad z = eds::load_eds("/dev/zero");
+  EXPECT_FALSE(z.ok);
+  EXPECT_EQ(z.error, "/dev/zero: over the 4194304-byte cap of an EDS/DCF (a device or pipe?)");
   const eds::EdsLoad s = eds::load_eds(ok.string(), 2);
   EXPECT_TRUE(s.ok) << s.error;
   EXPECT_EQ(s.eds.value(0x1800, 1).value(), 0x182);
