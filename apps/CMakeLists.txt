@@ -6,6 +6,7 @@ find_package(nlohmann_json REQUIRED)
 
 add_library(tissueq_appkit STATIC
   common/src/atomic_file.cpp
+  common/src/output_dir.cpp
   common/src/progress.cpp)
 add_library(tissueq::appkit ALIAS tissueq_appkit)
 target_include_directories(tissueq_appkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)

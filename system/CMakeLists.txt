@@ -16,8 +16,10 @@ tissueq_library(system
     src/run_config_names.cpp
     src/scene_setup.cpp
     src/sim_session.cpp
+    src/checkpoint.cpp
     src/system_build.cpp
     src/system.cpp
+    src/system_checkpoint.cpp
   DEPS tissueq::control tissueq::vision tissueq::hal_sim tissueq::hal_can tissueq::hal_can_log tissueq::hal_video
        tissueq::firmware_if
        tissueq::sim tissueq::learning tissueq::learning_io

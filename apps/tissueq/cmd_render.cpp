@@ -1,5 +1,6 @@
 // `tissueq render --scene F --out PNG`: the scene camera's view written as PNG
-// (atomically) and the true TTP pixel positions printed as JSON:
+// (encoded in memory, written atomically; a full disk is an error) and the true TTP pixel positions
+// printed as JSON:
 //   {"ttp": [[u, v], [u, v]], "visible": [true, true], "idp": [[u, v], [u, v]], ...}
 // "visible" is false when a grasper or the image border hides (part of) the
 // marker. By default the tissue is at rest (the start of every episode);
@@ -7,12 +8,11 @@
 // the IDPs (a picture for people, not a tracker frame).
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
 #include "commands.hpp"
-#include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/apps/plot.hpp"
 #include "tissueq/sim/camera.hpp"
 #include "tissueq/sim/desired.hpp"
 #include "tissueq/system/scene_loader.hpp"
@@ -54,9 +54,9 @@ int run_render(const RenderCmdOptions& o) {
 
   cv::Mat rgb(h, w, CV_8UC3, pixels.data()), bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  const auto tmp = apps::temp_path_for(o.out);
-  if (!cv::imwrite(tmp.string(), bgr)) throw std::runtime_error(o.out + ": cannot write PNG");
-  apps::commit_atomic(tmp, o.out);
+  // Encoded in memory, then written, fsynced and renamed: cv::imwrite said
+  // success on a full disk and left a truncated PNG.
+  apps::write_png_atomic(bgr, o.out);
 
   nlohmann::json j;
   j["ttp"] = nlohmann::json::array();

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "run_output.hpp"
 #include "run_report.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
@@ -18,6 +19,7 @@ struct RunOptions {
   std::string config;
   std::string out = "tissueq-run";
   system::SystemOptions sys;
+  std::string resume;  // folder whose checkpoint.bin to continue from (train mode)
   bool quiet = false;
 };
 
@@ -35,8 +37,13 @@ struct Console final : system::SystemObserver {
   }
   void progress(std::size_t decisions, std::uint64_t) override { bar.update(decisions); }
   void stopped() override { bar.finish(); }
+  // Before the first checkpoint lands in --out, the old run's summary goes.
+  void checkpointing(int) override {
+    if (out != nullptr) out->invalidate();
+  }
   apps::ProgressBar bar;
   const char* arm;
+  apps::OutputDir* out = nullptr;
 };
 
 int run_run(const RunOptions& o) {
@@ -50,11 +57,19 @@ int run_run(const RunOptions& o) {
   if (!o.sys.can_log.empty() && !can)
     throw UsageError("--can-log: only with arm backend can (" + o.config + " has sim)");
   if (can) print_can_bus_load(cfg);
-  apps::ensure_dir(o.out);
-  system::System sys(cfg, o.sys);
+  apps::OutputDir out(o.out, {"summary.json", "run.csv", "policy.json", "reward.png", "error.png"});
+  system::SystemOptions so = o.sys;
+  const bool train = cfg.policy.mode == system::PolicyMode::kTrain;
+  if (!o.resume.empty() && !train)
+    throw UsageError("--resume: only with policy.mode train (" + o.config + ")");
+  if (train) so.checkpoint = (out.dir() / "checkpoint.bin").string();
+  if (!o.resume.empty()) so.resume = (std::filesystem::path(o.resume) / "checkpoint.bin").string();
+  so.binary_id = git_revision();
+  system::System sys(cfg, so);
   Console console(sys, to_string(cfg.arm.backend));
+  console.out = &out;
   system::System::install_stop_handler(sys);  // SIGINT, SIGTERM: sys.request_stop()
-  return write_run_outputs(sys.run(&console), o.out, o.quiet);
+  return write_run_outputs(sys.run(&console), out, o.quiet);
 }
 
 }  // namespace
@@ -71,6 +86,9 @@ void register_run(CLI::App& root, Registry& reg) {
       ->check(CLI::ExistingFile);
   sub->add_option("--can-log", o->sys.can_log, "arm can: every CAN frame, can-utils log format");
   sub->add_option("--seconds", o->sys.seconds, "stop after this many seconds of running (partial)");
+  sub->add_option("--resume", o->resume,
+                  "train mode: continue from DIR/checkpoint.bin (same config and scene)")
+      ->check(CLI::ExistingDirectory);
   sub->add_flag("--quiet", o->quiet, "no closing line");
   reg.add(sub, [o] { return run_run(*o); });
 }

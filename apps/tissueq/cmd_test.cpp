@@ -2,7 +2,8 @@
 // (epsilon = 0, alpha = 0) of a trained policy on the simulated plant, ending
 // when the paper's stop feature holds. Writes summary.json (final_error_px,
 // success, actions, actions_to_success), test.csv, error.png, frames.png and
-// episode.avi.
+// episode.avi as one transaction (apps::OutputDir): summary.json goes in last,
+// so the folder never shows a video or a CSV without their summary.
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include "episode_frames.hpp"
 #include "run_output.hpp"
 #include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/apps/output_dir.hpp"
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/control/lockstep_executor.hpp"
 #include "tissueq/learning/policy_file.hpp"
@@ -38,9 +40,9 @@ using Idp = std::array<std::array<double, 2>, 2>;
 // Records every rendered frame with a caption (action number, |e|) for
 // episode.avi and frames.png (the session keeps a pointer to the recorder).
 std::unique_ptr<EpisodeFrames> record_frames(system::SimSession& session, const sim::Scene& scene,
-                                             const std::filesystem::path& out, const Idp& idp) {
+                                             const std::filesystem::path& video, const Idp& idp) {
   const auto& res = scene.camera.resolution;
-  auto frames = std::make_unique<EpisodeFrames>(out / "episode.avi", res[0], res[1], idp);
+  auto frames = std::make_unique<EpisodeFrames>(video, res[0], res[1], idp);
   session.set_frame_sink([&scene, idp, rec = frames.get(), n = 0](
                              const hal::FrameBuffer& f, const rt::Observation& obs) mutable {
     learning::State s;
@@ -104,8 +106,7 @@ int run_test(const TestOptions& o) {
   const auto& res = scene.camera.resolution;
   system::check_policy_image(policy, o.policy, res[0], res[1], "scene " + o.scene);
   if (o.actions < 0) throw UsageError("--actions: must be >= 1");
-  apps::ensure_dir(o.out);
-  const std::filesystem::path out(o.out);
+  apps::OutputDir od(o.out, {"summary.json", "test.csv", "error.png", "frames.png", "episode.avi"});
   install_interrupt_handler();
 
   system::SimSession session(scene, o.tuning);
@@ -125,7 +126,7 @@ int run_test(const TestOptions& o) {
   const Idp idp{
       {{session.idps()[0].u, session.idps()[0].v}, {session.idps()[1].u, session.idps()[1].v}}};
   std::unique_ptr<EpisodeFrames> frames;
-  if (!o.no_video) frames = record_frames(session, scene, out, idp);
+  if (!o.no_video) frames = record_frames(session, scene, od.staged("episode.avi"), idp);
 
   const TestRun run = run_episode(session, ctl, *records, scene, cc.test_actions);
   const auto& rows = run.rows;
@@ -134,9 +135,16 @@ int run_test(const TestOptions& o) {
   const auto& sum = ctl.summary();
   const double success_error_px = learning::error_norm_of_reward(lc.features.success_reward);
 
-  apps::write_file_atomic(out / "test.csv", decisions_csv(rows));
-  if (!rows.empty()) write_error_plot(rows, scene.name, success_error_px, out / "error.png");
-  if (frames) frames->finish(out / "frames.png");
+  od.attempt_text("test.csv", decisions_csv(rows));
+  if (!rows.empty()) {
+    od.attempt("error.png", [&](const std::filesystem::path& p) {
+      write_error_plot(rows, scene.name, success_error_px, p);
+    });
+  }
+  if (frames) {
+    od.attempt("episode.avi", [&](const std::filesystem::path&) { frames->finish_video(); });
+    od.attempt("frames.png", [&](const std::filesystem::path& p) { frames->write_strip(p); });
+  }
 
   nlohmann::json j = {
       {"scene", scene.name},
@@ -147,7 +155,10 @@ int run_test(const TestOptions& o) {
   };
   j.update(episode_summary_json(sum, rows, success_error_px, partial));
   if (failed) j["fail_safe_reason"] = rt::to_string(sum.status.reason);
-  apps::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
+  j["outputs_failed"] = od.failures();
+  od.attempt_text("summary.json", j.dump(2) + "\n");
+  od.commit();
+  for (const std::string& f : od.failures()) std::fprintf(stderr, "tissueq: %s\n", f.c_str());
   if (!o.quiet) {
     std::printf("test %s: final error %.1f px, %s after %d actions; results in %s\n",
                 scene.name.c_str(), sum.final_error_px, sum.success ? "success" : "no success",
@@ -157,6 +168,8 @@ int run_test(const TestOptions& o) {
     throw std::runtime_error(o.scene + ": test stopped by a safe stop (" +
                              rt::to_string(sum.status.reason) + ")");
   }
+  if (!od.failures().empty())
+    throw std::runtime_error(o.out + ": outputs incomplete (each named above)");
   return partial ? 130 : 0;
 }
 

@@ -1,7 +1,8 @@
 // `tissueq track --input (DIR|FILE|/dev/videoN) [--scene F] --out DIR`: runs the
 // TTP tracker over recorded or live video and writes DIR/track.csv (one row per
 // frame), DIR/overlay/frame_NNNNNN.png (circles, ids, invalid reasons) and
-// DIR/summary.json. The scene file, when given, supplies camera.resolution, the
+// DIR/summary.json, as one transaction (apps::OutputDir: staged, summary.json
+// renamed in last). The scene file, when given, supplies camera.resolution, the
 // TTPs' initial positions (their projections at rest) and an optional `vision:`
 // block (docs/vision.md) with the tracker's settings.
 #include <yaml-cpp/yaml.h>
@@ -18,6 +19,7 @@
 
 #include "commands.hpp"
 #include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/apps/output_dir.hpp"
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/hal/video/image_sequence_camera.hpp"
 #include "tissueq/hal/video/open_video_source.hpp"
@@ -246,8 +248,8 @@ int run_track(const TrackOptions& o) {
   const TrackerConfig cfg = o.scene.empty() ? TrackerConfig{} : load_scene(o.scene);
   const hal::video::OpenedSource src = open_source(o, cfg);
   hal::Camera& cam = *src.camera;
-  const fs::path out = o.out;
-  apps::ensure_dir(out);
+  apps::OutputDir od(o.out, {"summary.json", "track.csv", "overlay"});
+  const fs::path out = od.staging_dir();
   if (!o.no_overlay) apps::ensure_dir(out / "overlay");
 
   vision::TtpTracker tracker(cfg);
@@ -255,7 +257,7 @@ int run_track(const TrackOptions& o) {
   csv << "frame,ttp1_u,ttp1_v,ttp1_valid,ttp1_why,ttp2_u,ttp2_v,ttp2_valid,ttp2_why,stamp_ns,"
          "frame_error\n";
   const TrackCounts n = track_frames(o, cam, tracker, out, csv);
-  apps::write_file_atomic(out / "track.csv", csv.str());
+  apps::write_file_atomic(od.staged("track.csv"), csv.str());
   const long frames = n.frames;
   const nlohmann::json j = {
       {"input", o.input},
@@ -270,7 +272,8 @@ int run_track(const TrackOptions& o) {
       {"ended", n.end_reason},
   };
   const std::string text = j.dump(2) + "\n";
-  apps::write_file_atomic(out / "summary.json", text);
+  apps::write_file_atomic(od.staged("summary.json"), text);
+  od.commit();
   std::cout << text;
   return frames > 0 ? 0 : 1;
 }

@@ -1,7 +1,10 @@
-// `tissueq train --scene F --seed N --out DIR`: Algorithm 1 on the simulated
-// plant under the lockstep executor. Writes summary.json, train.csv,
-// policy.json and reward.png (each atomically); an interrupted run writes what
-// it has with "partial": true and no policy.json.
+// `tissueq train --scene F --seed N --out DIR [--resume DIR]`: Algorithm 1 on
+// the simulated plant under the lockstep executor. Writes policy.json, then
+// train.csv and reward.png, then summary.json, as one transaction
+// (apps::OutputDir), and DIR/checkpoint.bin after every episode
+// (system/checkpoint.hpp); an interrupted run writes what it has with
+// "partial": true, no policy.json and its last checkpoint, from which
+// --resume continues (byte-identical to an uninterrupted run).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,10 +14,12 @@
 #include "commands.hpp"
 #include "run_output.hpp"
 #include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/apps/output_dir.hpp"
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/control/lockstep_executor.hpp"
 #include "tissueq/learning/policy_file.hpp"
 #include "tissueq/sim/camera.hpp"
+#include "tissueq/system/checkpoint.hpp"
 #include "tissueq/system/scene_loader.hpp"
 #include "tissueq/system/sim_session.hpp"
 #include "tuning_options.hpp"
@@ -30,8 +35,24 @@ struct TrainOptions {
   int episodes = 0;  // 0: the scene's
   int actions = 0;   // 0: the scene's
   bool quiet = false;
+  std::string resume;  // folder whose checkpoint.bin to continue from
+  int stop_after = 0;  // stop as an interrupt would once this many episodes are checkpointed
   SessionTuning tuning;
 };
+
+// What shapes the run besides the scene file and the binary (--full-frames
+// and --quiet do not: same results).
+std::string train_settings(const TrainOptions& o, const sim::Scene& scene) {
+  const SessionTuning& t = o.tuning;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "train seed=%llu episodes=%d actions=%d %a %a %a %a %d %a %a %d %d %d",
+                static_cast<unsigned long long>(o.seed), scene.training.episodes,
+                scene.training.actions_per_episode, t.error_scale_px, t.lr_gain, t.lr_k,
+                t.max_stretch_m, t.normalized_step, t.min_area_fraction, t.min_fill_ratio,
+                t.retreat, t.stop_prior, t.action_mask);
+  return buf;
+}
 
 constexpr std::uint64_t kChunkCycles = 2000;
 
@@ -48,28 +69,55 @@ sim::Scene load_training_scene(const TrainOptions& o) {
 struct TrainRun {
   std::vector<control::DecisionRecord> rows;
   control::LockstepResult r;
-  bool partial = false;  // interrupted by a signal
+  bool partial = false;  // interrupted by a signal or --stop-after
+  int checkpoint = -1;   // episodes in the last checkpoint written (-1: none)
+  std::string checkpoint_error;
 };
 
-// Runs the controller kChunkCycles at a time, draining its decision records
-// and updating the progress bar, until training ends, a safe stop or a signal.
+// The checkpoints: DIR/checkpoint.bin after each episode, between chunks (off
+// the cycle). A failed write is said once and the training goes on.
+struct Checkpointer {
+  apps::OutputDir& out;
+  system::CheckpointTap& tap;
+  std::uint64_t fingerprint;
+  // Writes the newest snapshot if there is one; returns its episode count.
+  void poll(TrainRun& run) {
+    system::EpisodeSnapshot snap;
+    if (!tap.take(snap)) return;
+    try {
+      out.invalidate();  // the old run's summary must not vouch for this checkpoint
+      system::save_checkpoint(out.dir() / "checkpoint.bin",
+                              system::checkpoint_of(snap, run.rows, fingerprint));
+      run.checkpoint = snap.progress.episode;
+    } catch (const std::exception& e) {
+      if (run.checkpoint_error.empty())
+        std::fprintf(stderr, "tissueq: %s; training goes on\n", e.what());
+      run.checkpoint_error = e.what();
+    }
+  }
+};
+
+// Runs the controller kChunkCycles at a time, draining its decision records,
+// writing checkpoints and updating the progress bar, until training ends, a
+// safe stop, a signal or --stop-after.
 TrainRun run_chunks(control::LockstepExecutor& ex, control::Controller& ctl,
-                    control::Controller::Records& records, const sim::Scene& scene) {
+                    control::Controller::Records& records, const sim::Scene& scene,
+                    Checkpointer& cps, TrainRun run, int stop_after) {
   const auto total = static_cast<std::uint64_t>(scene.training.episodes) *
                      static_cast<std::uint64_t>(scene.training.actions_per_episode);
   apps::ProgressBar bar("train " + scene.name, total);
-  TrainRun run;
   run.rows.reserve(total);
   for (;;) {
     run.r = ex.run(ctl, kChunkCycles);
     control::DecisionRecord rec;
     while (records.pop(rec)) run.rows.push_back(rec);
+    cps.poll(run);
     char note[64];
     std::snprintf(note, sizeof(note), "ep %d R %.3f", ctl.episode() + 1,
                   run.rows.empty() ? 0.0 : run.rows.back().reward);
     bar.update(run.rows.size(), note);
     if (run.r.outcome != rt::CycleOutcome::kContinue) break;
-    if (interrupted()) {
+    if (interrupted() || (stop_after > 0 && run.checkpoint >= stop_after)) {
       run.partial = true;
       break;
     }
@@ -125,10 +173,52 @@ nlohmann::json train_summary(const TrainContext& c, const TrainRun& run, double 
   };
 }
 
+// The outputs, policy first (a failed plot never costs it), the summary last;
+// each failure is one line on stderr. Returns whether every output was written.
+bool write_train_outputs(apps::OutputDir& od, const TrainContext& c, const TrainRun& run,
+                         double wall_s, bool partial, bool failed) {
+  const auto& sum = c.ctl.summary();
+  const bool usable = !partial && !sum.diverged;
+  bool policy_ok = false;
+  if (usable) {
+    const learning::Policy policy = learning::policy_of(
+        c.learner,
+        {c.scene.name, c.o.seed, c.scene.training.episodes, c.scene.training.actions_per_episode,
+         git_revision(), c.scene.camera.resolution[0], c.scene.camera.resolution[1]});
+    policy_ok = od.attempt(
+        "policy.json", [&](const std::filesystem::path& p) { learning::save_policy(p, policy); });
+  }
+  od.attempt_text("train.csv", decisions_csv(run.rows));
+  if (!run.rows.empty()) {
+    od.attempt("reward.png", [&](const std::filesystem::path& p) {
+      write_reward_plot(run.rows, c.scene.name, c.scene.training.success_reward, p);
+    });
+  }
+  nlohmann::json j = train_summary(c, run, wall_s, partial,
+                                   policy_ok ? (od.dir() / "policy.json").string() : std::string());
+  if (failed) j["fail_safe_reason"] = rt::to_string(sum.status.reason);
+  j["checkpoint"] = run.checkpoint >= 0
+                        ? nlohmann::json{{"episode", run.checkpoint},
+                                         {"file", (od.dir() / "checkpoint.bin").string()}}
+                        : nlohmann::json(nullptr);
+  if (!run.checkpoint_error.empty()) j["checkpoint_error"] = run.checkpoint_error;
+  j["resumed_from"] = c.o.resume.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.o.resume);
+  j["outputs_failed"] = od.failures();  // written before the summary
+  od.attempt_text("summary.json", j.dump(2) + "\n");
+  od.commit();
+  for (const std::string& f : od.failures()) std::fprintf(stderr, "tissueq: %s\n", f.c_str());
+  return od.failures().empty();
+}
+
 int run_train(const TrainOptions& o) {
   const sim::Scene scene = load_training_scene(o);
-  apps::ensure_dir(o.out);
-  const std::filesystem::path out(o.out);
+  if (o.stop_after < 0) throw UsageError("--stop-after: must be >= 1");
+  const std::uint64_t fp =
+      system::checkpoint_fingerprint({o.scene}, train_settings(o, scene), git_revision());
+  system::TrainingCheckpoint cp;
+  if (!o.resume.empty())
+    cp = system::load_checkpoint(std::filesystem::path(o.resume) / "checkpoint.bin", fp);
+  apps::OutputDir od(o.out, {"summary.json", "train.csv", "policy.json", "reward.png"});
   install_interrupt_handler();
 
   // Region frames (the default here: no frame sink) rasterise faster on this
@@ -143,40 +233,40 @@ int run_train(const TrainOptions& o) {
     throw std::runtime_error(o.scene +
                              ": actions/training: the controller refused the scene's settings");
   }
+  system::CheckpointTap tap(learner, &session);
+  ctl.set_episode_observer(&tap);
   control::LockstepExecutor ex(session.clock(), &session, session.plant().step_ns());
-
-  const TrainRun run = run_chunks(ex, ctl, *records, scene);
+  TrainRun start;
+  if (!o.resume.empty()) {
+    system::resume_session(cp, session, ctl, learner, ex.period_ns());
+    start.rows = std::move(cp.rows);
+    start.checkpoint = cp.episode();
+  }
+  Checkpointer cps{od, tap, fp};
+  const TrainRun run = run_chunks(ex, ctl, *records, scene, cps, std::move(start), o.stop_after);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& sum = ctl.summary();
   const bool failed = run.r.outcome == rt::CycleOutcome::kDeactivate;
   const bool partial = run.partial || failed || records->dropped() > 0;
-
-  apps::write_file_atomic(out / "train.csv", decisions_csv(run.rows));
-  if (!run.rows.empty())
-    write_reward_plot(run.rows, scene.name, scene.training.success_reward, out / "reward.png");
-
-  const learning::Policy policy = learning::policy_of(
-      learner, {scene.name, o.seed, scene.training.episodes, scene.training.actions_per_episode,
-                git_revision(), scene.camera.resolution[0], scene.camera.resolution[1]});
-  const bool usable = !partial && !sum.diverged;
-  if (usable) learning::save_policy(out / "policy.json", policy);
-
-  nlohmann::json j =
-      train_summary({o, scene, session, learner, ctl, records->dropped()}, run, wall_s, partial,
-                    usable ? (out / "policy.json").string() : std::string());
-  if (failed) j["fail_safe_reason"] = rt::to_string(sum.status.reason);
-  apps::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
+  const bool whole = write_train_outputs(od, {o, scene, session, learner, ctl, records->dropped()},
+                                         run, wall_s, partial, failed);
   if (!o.quiet) {
     std::printf("trained %s seed %llu: %zu actions in %.1f s, occluded %llu; results in %s\n",
                 scene.name.c_str(), static_cast<unsigned long long>(o.seed), run.rows.size(),
                 wall_s, static_cast<unsigned long long>(sum.occluded), o.out.c_str());
+  }
+  if (partial && run.checkpoint >= 0) {
+    std::fprintf(stderr,
+                 "tissueq: train: stopped; checkpoint after episode %d kept in %s (--resume %s)\n",
+                 run.checkpoint, (od.dir() / "checkpoint.bin").c_str(), o.out.c_str());
   }
   if (failed) {
     throw std::runtime_error(o.scene + ": training stopped by a safe stop (" +
                              rt::to_string(sum.status.reason) + "); partial results in " + o.out);
   }
   if (sum.diverged) throw std::runtime_error(o.scene + ": the weights diverged; no policy written");
+  if (!whole) throw std::runtime_error(o.out + ": outputs incomplete (each named above)");
   return partial ? 130 : 0;
 }
 
@@ -191,6 +281,11 @@ void register_train(CLI::App& root, Registry& reg) {
   sub->add_option("--episodes", o->episodes, "override the scene's N_episode");
   sub->add_option("--actions", o->actions, "override the scene's N_action");
   sub->add_flag("--quiet", o->quiet, "no closing line");
+  sub->add_option("--resume", o->resume,
+                  "continue from DIR/checkpoint.bin (same scene, seed and options)")
+      ->check(CLI::ExistingDirectory);
+  sub->add_option("--stop-after", o->stop_after,
+                  "stop as Ctrl-C would once this many episodes are checkpointed");
   add_tuning_options(sub, o->tuning);
   reg.add(sub, [o] { return run_train(*o); });
 }

@@ -1,6 +1,12 @@
 #include "episode_frames.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -15,6 +21,27 @@ namespace {
 const cv::Scalar kIdpColour(0, 0, 0);        // black, as the paper's IDPs
 const cv::Scalar kTtpColour(0, 200, 255);    // amber cross on the green marker
 const cv::Scalar kInvalidColour(0, 0, 255);  // red: TTP invalid this frame
+
+// "" when `path` is a whole video of `frames` frames, flushed to disk; else why not.
+std::string check_video(const std::filesystem::path& path, long frames) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return std::string("video not written: ") + std::strerror(errno);
+  const bool synced = ::fsync(fd) == 0;
+  const int err = errno;
+  ::close(fd);
+  if (!synced) return std::string("write failed: ") + std::strerror(err);
+  cv::VideoCapture cap;
+  long n = -1;
+  try {
+    if (cap.open(path.string(), cv::CAP_ANY)) n = std::lround(cap.get(cv::CAP_PROP_FRAME_COUNT));
+  } catch (const cv::Exception&) {
+    n = -1;
+  }
+  if (n != frames)
+    return "write failed: the closed video has " + std::to_string(n) + " of " +
+           std::to_string(frames) + " frames (disk full?)";
+  return {};
+}
 }  // namespace
 
 EpisodeFrames::EpisodeFrames(const std::filesystem::path& video, int width, int height,
@@ -70,10 +97,19 @@ void EpisodeFrames::add(const hal::FrameBuffer& frame, const rt::Observation& ob
   thumbs_.push_back(small);
 }
 
-void EpisodeFrames::finish(const std::filesystem::path& strip, int panels) {
+void EpisodeFrames::finish_video() {
   writer_->release();
-  apps::commit_atomic(video_tmp_, video_);
   finished_ = true;
+  const std::string why = check_video(video_tmp_, static_cast<long>(thumbs_.size()));
+  if (!why.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(video_tmp_, ec);
+    throw std::runtime_error(video_.string() + ": " + why);
+  }
+  apps::commit_atomic(video_tmp_, video_);
+}
+
+void EpisodeFrames::write_strip(const std::filesystem::path& strip, int panels) const {
   if (thumbs_.empty()) return;
   std::vector<cv::Mat> chosen;
   const int n = static_cast<int>(thumbs_.size());

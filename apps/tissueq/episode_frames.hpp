@@ -27,8 +27,13 @@ class EpisodeFrames {
 
   // Adds one frame (RGB) with its observation; `caption` is drawn on it.
   void add(const hal::FrameBuffer& frame, const rt::Observation& obs, const std::string& caption);
-  // Closes the video into place and writes the strip of `panels` frames.
-  void finish(const std::filesystem::path& strip, int panels = 4);
+  // Closes the video, checks it (it reopens with as many frames as were
+  // added: cv::VideoWriter reports no write error, a full disk leaves a
+  // truncated file), fsyncs it and renames it into place. Throws naming the
+  // video when it is not whole (the temporary file is removed).
+  void finish_video();
+  // Writes the strip of `panels` frames (PNG, atomically). Throws.
+  void write_strip(const std::filesystem::path& strip, int panels = 4) const;
   std::size_t count() const noexcept;
 
  private:

@@ -60,15 +60,24 @@ nlohmann::json fault_json(const RunReport& r, std::string& text) {
 }
 
 // policy.json after a training that finished whole and did not diverge.
-bool save_whole_policy(const RunReport& r, const std::filesystem::path& out) {
+bool save_whole_policy(const RunReport& r, apps::OutputDir& out) {
   if (!r.policy_complete()) return false;
   const sim::Scene& s = *r.scene;
-  learning::save_policy(
-      out / "policy.json",
-      learning::policy_of(*r.learner, {s.name, r.config->policy.seed, s.training.episodes,
-                                       s.training.actions_per_episode, git_revision(),
-                                       r.image_width, r.image_height}));
-  return true;
+  const learning::Policy policy = learning::policy_of(
+      *r.learner, {s.name, r.config->policy.seed, s.training.episodes,
+                   s.training.actions_per_episode, git_revision(), r.image_width, r.image_height});
+  return out.attempt("policy.json",
+                     [&](const std::filesystem::path& p) { learning::save_policy(p, policy); });
+}
+
+nlohmann::json checkpoint_json(const RunReport& r) {
+  if (r.checkpoint_path.empty() && r.resumed_from.empty()) return nullptr;
+  nlohmann::json j = {{"episode", r.checkpoint_episode},
+                      {"file", r.checkpoint_path},
+                      {"resumed_from", r.resumed_from},
+                      {"write_ms_max", r.checkpoint_write_ms_max}};
+  if (!r.checkpoint_error.empty()) j["error"] = r.checkpoint_error;
+  return j;
 }
 
 // The plant's, the CAN bus's and the frame log's figures, when there are some.
@@ -119,17 +128,19 @@ void print_can_bus_load(const system::RunConfig& cfg) {
   std::printf("run: %s: %s\n", cfg.arm.iface.c_str(), load.message);
 }
 
-int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool quiet) {
+int write_run_outputs(const RunReport& r, apps::OutputDir& out, bool quiet) {
   const control::ControllerSummary& sum = *r.summary;
   const bool train = r.config->policy.mode == system::PolicyMode::kTrain;
   const double success_error_px = learning::error_norm_of_reward(r.success_reward);
   const bool policy_written = save_whole_policy(r, out);
-  apps::write_file_atomic(out / "run.csv", decisions_csv(r.rows));
+  out.attempt_text("run.csv", decisions_csv(r.rows));
   if (!r.rows.empty()) {
-    if (train)
-      write_reward_plot(r.rows, r.scene->name, r.success_reward, out / "reward.png");
-    else
-      write_error_plot(r.rows, r.scene->name, success_error_px, out / "error.png");
+    out.attempt(train ? "reward.png" : "error.png", [&](const std::filesystem::path& p) {
+      if (train)
+        write_reward_plot(r.rows, r.scene->name, r.success_reward, p);
+      else
+        write_error_plot(r.rows, r.scene->name, success_error_px, p);
+    });
   }
   std::string fault_text;
   const nlohmann::json fault = fault_json(r, fault_text);
@@ -160,25 +171,32 @@ int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool
       {"run_s", r.run_s},
       {"shutdown", {{"acknowledged", r.shutdown_ok}, {"error", r.shutdown_error}}},
       {"policy_written", policy_written},
+      {"checkpoint", checkpoint_json(r)},
       {"git_revision", git_revision()},
   };
   j.update(episode_summary_json(sum, r.rows, success_error_px, partial));
   if (r.ran.is_ok()) j["realtime"] = realtime_json(r);
   add_backend_json(r, j);
+  j["outputs_failed"] = out.failures();
   int code = 0;
-  if (!r.ran.is_ok() || !r.can_log_error.empty()) code = 1;
+  if (!r.ran.is_ok() || !r.can_log_error.empty() || !out.failures().empty()) code = 1;
   if (r.fail_safe()) code = kExitFailSafe;
   if (!r.shutdown_ok) code = kExitShutdown;
   j["exit_code"] = code;
-  apps::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
+  if (!out.attempt_text("summary.json", j.dump(2) + "\n") && code == 0) code = 1;
+  out.commit();
 
+  for (const std::string& f : out.failures()) std::fprintf(stderr, "tissueq: run: %s\n", f.c_str());
   report_errors(r, fault_text);
+  if (partial && r.checkpoint_episode >= 0 && !r.checkpoint_path.empty())
+    std::fprintf(stderr, "tissueq: run: checkpoint after episode %d kept in %s (--resume %s)\n",
+                 r.checkpoint_episode, r.checkpoint_path.c_str(), out.dir().string().c_str());
   if (!quiet) {
     std::printf("run %s: final error %.1f px, %s after %d actions%s; results in %s\n",
                 r.scene->name.c_str(), sum.final_error_px,
                 sum.success && !partial ? "success" : "no success",
                 r.rows.empty() ? 0 : r.rows.back().index, partial ? " (partial)" : "",
-                out.string().c_str());
+                out.dir().string().c_str());
   }
   return code;
 }

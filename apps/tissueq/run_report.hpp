@@ -10,6 +10,7 @@
 // Before the run, an arm on CAN gets a bus-load line.
 #include <filesystem>
 
+#include "tissueq/apps/output_dir.hpp"
 #include "tissueq/system/run_config.hpp"
 #include "tissueq/system/run_result.hpp"
 
@@ -24,9 +25,11 @@ using RunReport = system::RunResult;
 // bitrate>" on stdout.
 void print_can_bus_load(const system::RunConfig& cfg);
 
-// Writes the outputs atomically (policy.json too after a whole training),
-// prints the closing line (unless quiet) and any fault / shutdown failure on
-// stderr; returns the exit code.
-int write_run_outputs(const RunReport& r, const std::filesystem::path& out, bool quiet);
+// Writes the outputs as one transaction (policy.json first after a whole
+// training, then run.csv, the plot, summary.json last), prints the closing
+// line (unless quiet), each output that failed and any fault / shutdown
+// failure on stderr; returns the exit code (1 also when an output failed,
+// unless 3 or 4 apply).
+int write_run_outputs(const RunReport& r, apps::OutputDir& out, bool quiet);
 
 }  // namespace tissueq::cli

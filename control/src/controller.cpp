@@ -186,8 +186,21 @@ void Controller::aim(int action, std::int64_t now) noexcept {
   phase_ = Phase::kMoving;
 }
 
-bool Controller::end_episode() noexcept {
+rt::Status Controller::resume(const ControllerProgress& p) noexcept {
+  if (!cfg_.train || p.episode < 1 || p.episode >= cfg_.episodes)
+    return rt::Status::error(rt::Reason::kInvalidArgument);
+  episode_ = p.episode;
+  summary_ = p.summary;
+  summary_.status = rt::Status::ok();
+  safety_.restore_counters(p.safety);
+  phase_ = Phase::kStartEpisode;
+  return rt::Status::ok();
+}
+
+bool Controller::end_episode(std::int64_t now) noexcept {
   ++episode_;
+  if (cfg_.train && observer_ != nullptr && !summary_.diverged)
+    observer_->episode_ended({episode_, now, summary_, safety_.counters()});
   if (!cfg_.train || episode_ >= cfg_.episodes || summary_.diverged) {
     phase_ = Phase::kDone;
     return false;
@@ -206,7 +219,7 @@ bool Controller::decide(const rt::Observation& o, std::int64_t now) noexcept {
   int action = learning::kStillAction;
   const bool go_on = choose(s, r, valid, mask, rec, action);
   if (have_prev_ || !cfg_.train) records_.push(rec);
-  if (!go_on) return end_episode();
+  if (!go_on) return end_episode(now);
   aim(action, now);
   s_prev_ = s;
   prev_valid_ = valid;

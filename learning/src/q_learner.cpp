@@ -126,3 +126,23 @@ StepResult QLearner::learn(const Transition& t) noexcept {
 }
 
 }  // namespace tissueq::learning
+
+namespace tissueq::learning {
+
+LearnerState QLearner::snapshot() const noexcept {
+  LearnerState st;
+  for (int i = 0; i < kFeatures; ++i) st.w[static_cast<std::size_t>(i)] = w_(i);
+  st.rng = rng_.state();
+  st.point = point_;
+  st.diverged = diverged_;
+  return st;
+}
+
+void QLearner::restore(const LearnerState& st) noexcept {
+  for (int i = 0; i < kFeatures; ++i) w_(i) = st.w[static_cast<std::size_t>(i)];
+  rng_.set_state(st.rng);
+  point_ = st.point;
+  diverged_ = st.diverged;
+}
+
+}  // namespace tissueq::learning

@@ -114,7 +114,7 @@ const RunResult& System::run(SystemObserver* observer) {
   control::DecisionRecord rec;
   while (!done.load(std::memory_order_acquire)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    while (p.records->pop(rec)) r.rows.push_back(rec);
+    p.poll_checkpoint(observer);  // drains the records itself, snapshot first
     if (observer != nullptr) observer->progress(r.rows.size(), decision_budget());
     // RealtimeExecutor::run clears its stop flag when it starts: a request
     // that came before (during the arm's start-up) is passed on again here.
@@ -142,6 +142,7 @@ const RunResult& System::run(SystemObserver* observer) {
   }
   p.vision->stop();
   if (p.plant) p.plant->stop();
+  p.poll_checkpoint(observer);  // an episode that ended just before the stop
   while (p.records->pop(rec)) r.rows.push_back(rec);
 
   r.ran = ran;

@@ -158,9 +158,11 @@ System::System(const RunConfig& config, const SystemOptions& options)
   p_->scene = load_scene(config.scene);
   p_->derive();
   p_->open_learner();
+  p_->open_checkpoint();
   p_->open_camera();
   p_->open_arm();
   p_->open_controller();
+  p_->wire_checkpoint();
 }
 
 System::~System() {

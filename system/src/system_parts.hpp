@@ -17,6 +17,7 @@
 #include "tissueq/hal_sim/sim_arm.hpp"
 #include "tissueq/learning/policy_file.hpp"
 #include "tissueq/learning/q_learner.hpp"
+#include "tissueq/system/checkpoint.hpp"
 #include "tissueq/system/run_result.hpp"
 #include "tissueq/system/scene_setup.hpp"
 #include "tissueq/system/system.hpp"
@@ -60,6 +61,10 @@ struct System::Parts {
   control::RealtimeResult rt_result;
   RunResult result;
   bool ran = false;
+  // Train mode with SystemOptions::checkpoint or ::resume (system_checkpoint.cpp).
+  std::uint64_t fingerprint = 0;
+  std::unique_ptr<TrainingCheckpoint> resume_from;
+  std::unique_ptr<CheckpointTap> checkpoints;
 
   // system_build.cpp: each builds its part from the ones before.
   void derive();
@@ -67,6 +72,12 @@ struct System::Parts {
   void open_camera();
   void open_arm();
   void open_controller();
+  // system_checkpoint.cpp: loads SystemOptions::resume (after open_learner),
+  // then wires the checkpoints into the controller (after open_controller);
+  // poll_checkpoint() writes the newest snapshot (run()'s thread).
+  void open_checkpoint();
+  void wire_checkpoint();
+  void poll_checkpoint(SystemObserver* observer);
 };
 
 }  // namespace tissueq::system

@@ -43,3 +43,11 @@ add_dependencies(test_can_scan_cli tissueq)
 add_test(NAME example_echo_arm
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-example.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(example_echo_arm PROPERTIES LABELS integration TIMEOUT 600)
+
+# Checkpoints and resume: stop after k episodes (and SIGTERM), resume, cmp with
+# an uninterrupted run; refusals; no mixed folders (docs/robustness.md).
+tissueq_test(test_resume_identity LABEL integration TIMEOUT 900 SOURCES test_resume_identity.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_resume_identity PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+add_dependencies(test_resume_identity tissueq)

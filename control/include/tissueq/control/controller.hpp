@@ -95,6 +95,23 @@ struct ControllerSummary {
   bool diverged = false;
 };
 
+// Where a training stands after a whole episode: what a checkpoint keeps of
+// the controller (system/checkpoint.hpp). Fixed-size.
+struct ControllerProgress {
+  int episode = 0;            // episodes done = the next episode's index
+  std::int64_t t_ns = 0;      // time of the cycle that ended the episode
+  ControllerSummary summary;  // counters so far
+  SafetyCounters safety;
+};
+
+// Told of every whole training episode (not after a divergence), from the
+// cycle: episode_ended must be real-time safe (copy, publish, return).
+class EpisodeObserver {
+ public:
+  virtual ~EpisodeObserver() = default;
+  virtual void episode_ended(const ControllerProgress& progress) noexcept = 0;
+};
+
 class Controller final : public rt::CycleTask {
  public:
   using Records = rt::LogRing<DecisionRecord, 8192>;
@@ -108,6 +125,14 @@ class Controller final : public rt::CycleTask {
   // Not real-time. ok, or error(kInvalidArgument) naming nothing: check the
   // config's fields (counts > 0, times > 0, step > 0, limits valid).
   rt::Status configure(const ControllerConfig& cfg, const SafetyLimits& limits) noexcept;
+
+  // Continues a training from a checkpoint: after configure(), before the
+  // first cycle. The next cycle starts episode p.episode with the summary and
+  // safety counters of p. Not real-time. ok, or error(kInvalidArgument) when
+  // not training or p.episode is outside [1, episodes).
+  rt::Status resume(const ControllerProgress& p) noexcept;
+  // Null: none (the default). Set before the run; not owned.
+  void set_episode_observer(EpisodeObserver* observer) noexcept { observer_ = observer; }
 
   rt::CycleOutcome cycle(const rt::CycleContext& ctx) noexcept override;
 
@@ -135,8 +160,8 @@ class Controller final : public rt::CycleTask {
   // Targets of `action` (pulled inside the safety limits), the move it makes
   // in action steps, and the move phase.
   void aim(int action, std::int64_t now) noexcept;
-  // Ends the episode; false when the run is over.
-  bool end_episode() noexcept;
+  // Ends the episode (at time now); false when the run is over.
+  bool end_episode(std::int64_t now) noexcept;
   // The moves the safety limits let each grasper make from targets_ (all of
   // them unless cfg_.mask_refused_moves).
   learning::MoveMask allowed_moves() const noexcept;
@@ -146,6 +171,7 @@ class Controller final : public rt::CycleTask {
   learning::DecisionRule& rule_;
   EpisodeHooks& hooks_;
   Records& records_;
+  EpisodeObserver* observer_ = nullptr;
 
   ControllerConfig cfg_;
   ActionMapper mapper_;

@@ -89,6 +89,8 @@ class SafetySupervisor {
   bool latched() const noexcept { return latched_; }
   rt::Reason latched_reason() const noexcept { return latch_reason_; }
   const SafetyCounters& counters() const noexcept { return counters_; }
+  // A resumed run's counters go on from its checkpoint's. Not real-time.
+  void restore_counters(const SafetyCounters& c) noexcept { counters_ = c; }
   const hal::ArmCommand& last_command() const noexcept { return last_; }
   const SafetyLimits& limits() const noexcept { return lim_; }
 

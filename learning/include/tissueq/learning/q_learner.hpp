@@ -68,6 +68,17 @@ struct LearnerConfig {
   const char* validate() const noexcept;
 };
 
+// Everything of a QLearner that determines its future besides its config: the
+// weights, the exploration stream's state, the schedule point (epsilon and the
+// cyclical learning rate are functions of it) and the divergence latch. A
+// fixed-size value (no heap): a checkpoint's copy (system/checkpoint.hpp).
+struct LearnerState {
+  std::array<double, kFeatures> w{};
+  Rng::State rng{};
+  SchedulePoint point{};
+  bool diverged = false;
+};
+
 // A DecisionRule (decision_rule.hpp): learn() is update(), choose() is select(),
 // the stop rule is the paper's f17 (greedy "both still" with R(s) > success_reward).
 class QLearner final : public DecisionRule {
@@ -145,6 +156,12 @@ class QLearner final : public DecisionRule {
     diverged_ = false;
   }
   bool diverged() const noexcept { return diverged_; }
+
+  // The learner's state (a copy, no allocation) and back: restore() after
+  // reset()/construction with the same config continues exactly where
+  // snapshot() was taken (mode is not part of it). Real-time safe.
+  LearnerState snapshot() const noexcept;
+  void restore(const LearnerState& st) noexcept;
 
  private:
   LearnerConfig cfg_{};

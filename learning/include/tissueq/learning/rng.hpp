@@ -3,6 +3,8 @@
 // SplitMix64, with uniform doubles and integers written out here instead of
 // std::*_distribution, whose algorithms differ between standard libraries. One
 // seed gives the same sequence on every machine and compiler.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace tissueq::learning {
@@ -48,6 +50,13 @@ class Rng {
   // Uniform integer in [0, n) for 0 < n <= 2^32 (n <= 0 gives 0): the top 32
   // bits times n, shifted (Lemire's multiply-shift without the rejection step,
   // so the call is branch-free and bounded; the bias is below n / 2^32).
+  // The four state words (a checkpoint's copy) and back. Real-time safe.
+  using State = std::array<std::uint64_t, 4>;
+  constexpr State state() const noexcept { return {s_[0], s_[1], s_[2], s_[3]}; }
+  constexpr void set_state(const State& st) noexcept {
+    for (int i = 0; i < 4; ++i) s_[i] = st[static_cast<std::size_t>(i)];
+  }
+
   constexpr int below(int n) noexcept {
     if (n <= 0) return 0;
     return static_cast<int>(((next() >> 32) * static_cast<std::uint64_t>(n)) >> 32);

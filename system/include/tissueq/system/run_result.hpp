@@ -45,6 +45,11 @@ struct RunResult {
   std::string can_log_error;
   std::uint64_t can_log_written = 0;
   std::uint64_t can_log_dropped = 0;
+  std::string checkpoint_path;   // SystemOptions::checkpoint ("" if none)
+  int checkpoint_episode = -1;   // episodes in the last checkpoint written (-1: none)
+  std::string checkpoint_error;  // the last checkpoint write's failure
+  double checkpoint_write_ms_max = 0.0;
+  std::string resumed_from;  // SystemOptions::resume
 
   // The loop ended by a safe stop (CycleOutcome::kDeactivate).
   bool fail_safe() const noexcept {

@@ -26,6 +26,7 @@
 #include "tissueq/rt/clock.hpp"
 #include "tissueq/rt/mailbox.hpp"
 #include "tissueq/sim/scene.hpp"
+#include "tissueq/system/checkpoint.hpp"
 #include "tissueq/system/scene_setup.hpp"
 #include "tissueq/vision/ttp_tracker.hpp"
 
@@ -61,6 +62,13 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   // Frames rendered as regions (the rest were whole).
   std::uint64_t region_frames() const noexcept { return region_frames_; }
   std::array<hal::Vec2, rt::kGraspers> home() const noexcept { return geo_.rest; }
+  // The three counters above together (a checkpoint's), and back (a resume).
+  SessionCounters counters() const noexcept { return {frames_, region_frames_, tracker_errors_}; }
+  void restore_counters(const SessionCounters& c) noexcept {
+    frames_ = c.frames;
+    region_frames_ = c.region_frames;
+    tracker_errors_ = c.tracker_errors;
+  }
 
   // The controller's configuration and safety limits for this scene at the
   // plant's step (scene_setup.hpp, with this session's tuning).

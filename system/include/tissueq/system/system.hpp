@@ -39,6 +39,14 @@ struct SystemOptions {
   // measured positions. Its cycle calls (read, write, quick_stop) run on
   // "tq-rt" and must be real-time safe (docs/backends.md).
   hal::Arm* arm = nullptr;
+  // Train mode: after every whole episode the training's state goes to this
+  // file (system/checkpoint.hpp; written on run()'s thread, never on "tq-rt").
+  std::string checkpoint;
+  // Train mode: continue from this checkpoint file (refused, one line, when it
+  // was written for another config, scene or binary).
+  std::string resume;
+  // The build's identity for the checkpoints' fingerprint (the git revision).
+  std::string binary_id;
 };
 
 // What a caller is told while run() runs (on run()'s thread).
@@ -54,6 +62,8 @@ class SystemObserver {
   virtual void progress(std::size_t /*decisions*/, std::uint64_t /*budget*/) {}
   // The loop ended; the arm is shut down, vision and plant not yet stopped.
   virtual void stopped() {}
+  // A checkpoint of `episodes` whole episodes is about to be written.
+  virtual void checkpointing(int /*episodes*/) {}
 };
 
 class System {
