@@ -157,7 +157,8 @@ int run_test(const TestOptions& o) {
   if (failed) j["fail_safe_reason"] = rt::to_string(sum.status.reason);
   j["outputs_failed"] = od.failures();
   od.attempt_text("summary.json", j.dump(2) + "\n");
-  od.commit();
+  // No video or CSV without their summary: on its failure the folder keeps the old run.
+  od.commit(apps::OutputDir::Without::kAllOrNothing);
   for (const std::string& f : od.failures()) std::fprintf(stderr, "tissueq: %s\n", f.c_str());
   if (!o.quiet) {
     std::printf("test %s: final error %.1f px, %s after %d actions; results in %s\n",

@@ -51,3 +51,9 @@ tissueq_test(test_resume_identity LABEL integration TIMEOUT 900 SOURCES test_res
 target_compile_definitions(test_resume_identity PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
   TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 add_dependencies(test_resume_identity tissueq)
+
+# Full disks (tmpfs in a mount namespace) and one file too big (RLIMIT_FSIZE):
+# named failures, the policy kept, no folder of two runs (docs/robustness.md).
+add_test(NAME full_disk_outputs
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-full-disk.sh $<TARGET_FILE:tissueq> ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(full_disk_outputs PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77)

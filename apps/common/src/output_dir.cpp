@@ -92,7 +92,8 @@ bool OutputDir::attempt_text(const std::string& name, std::string_view content) 
   return attempt(name, [content](const fs::path& p) { write_file_atomic(p, content); });
 }
 
-void OutputDir::commit() {
+void OutputDir::commit(Without without_summary) {
+  if (without_summary == Without::kAllOrNothing && !fs::exists(staged(summary_))) return;
   invalidated_ = false;  // the summary may have been written since: remove it again
   invalidate();
   for (const std::string& name : owned_) {

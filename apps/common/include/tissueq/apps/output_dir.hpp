@@ -45,10 +45,14 @@ class OutputDir {
   bool attempt_text(const std::string& name, std::string_view content);
   const std::vector<std::string>& failures() const noexcept { return failures_; }
 
-  // Moves the staged outputs into dir, the summary last (only if it was
-  // staged), and removes the staging folder. Throws when a rename fails (the
-  // folder then has no summary).
-  void commit();
+  // Moves the staged outputs into dir, the summary last, and removes the
+  // staging folder. When the summary was not staged (its write failed):
+  // kKeepOutputs still moves the rest in (a trained policy is worth more than
+  // the rule; the folder then has no summary.json, i.e. is not a whole run),
+  // kAllOrNothing moves nothing (the folder keeps the old run). Throws when a
+  // rename fails (the folder then has no summary).
+  enum class Without { kKeepOutputs, kAllOrNothing };
+  void commit(Without without_summary = Without::kKeepOutputs);
 
  private:
   std::filesystem::path dir_;
