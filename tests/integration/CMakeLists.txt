@@ -57,3 +57,10 @@ add_dependencies(test_resume_identity tissueq)
 add_test(NAME full_disk_outputs
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-full-disk.sh $<TARGET_FILE:tissueq> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(full_disk_outputs PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# `tissueq run` in train mode: checkpoint per episode, SIGTERM, --resume.
+tissueq_test(test_run_resume LABEL integration TIMEOUT 600 SOURCES test_run_resume.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_run_resume PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_run_resume tissueq)

@@ -198,3 +198,75 @@ TEST(Controller, RejectsBadConfiguration) {
   lim.max_step_m = 1e-7;  // tighter than the shaper: every move would be cut
   EXPECT_FALSE(rig.ctl->configure(rig.cfg, lim).is_ok());
 }
+
+// What a checkpoint does in the cycle (system::CheckpointTap): the learner's
+// fixed-size state into a mailbox.
+struct SnapshotObserver final : control::EpisodeObserver {
+  struct Snap {
+    control::ControllerProgress progress;
+    learning::LearnerState learner;
+  };
+  explicit SnapshotObserver(const learning::QLearner& l) : learner(l) {}
+  void episode_ended(const control::ControllerProgress& p) noexcept override {
+    box.publish({p, learner.snapshot()});
+    ++calls;
+    if (p.episode == keep_episode) kept = {p, learner.snapshot()};
+  }
+  const learning::QLearner& learner;
+  rt::LatestMailbox<Snap> box;
+  int calls = 0;
+  int keep_episode = 1;
+  Snap kept;
+};
+
+TEST(Controller, EpisodeObserverSeesEveryEpisodeWithoutAllocating) {
+  Rig rig(6, true, 3, 30);
+  SnapshotObserver obs(rig.learner);
+  rig.ctl->set_episode_observer(&obs);
+  ASSERT_TRUE(rig.ctl->configure(rig.cfg, rig.limits()).is_ok());
+  control::LockstepExecutor ex(rig.clock, &rig.cam, 1'000'000);
+  test::AllocGuard g;
+  const auto r = ex.run(*rig.ctl, 10'000'000);
+  const auto n = g.count();
+  EXPECT_EQ(r.outcome, CycleOutcome::kFinished);
+  EXPECT_EQ(n, 0u);
+  EXPECT_EQ(obs.calls, 3);
+  EXPECT_EQ(obs.kept.progress.episode, 1);
+  EXPECT_EQ(obs.kept.learner.point.n_episode, 0);
+  EXPECT_EQ(obs.kept.learner.point.n_action, 30);
+}
+
+TEST(Controller, ResumedFromAnEpisodeSnapshotGoesOnAsTheWholeRun) {
+  Rig whole(8, true, 3, 30);
+  SnapshotObserver obs(whole.learner);
+  whole.ctl->set_episode_observer(&obs);
+  whole.run();
+  const auto all = whole.drain();
+
+  Rig resumed(8, true, 3, 30);
+  ASSERT_TRUE(resumed.ctl->configure(resumed.cfg, resumed.limits()).is_ok());
+  ASSERT_TRUE(resumed.ctl->resume(obs.kept.progress).is_ok());
+  resumed.learner.restore(obs.kept.learner);
+  resumed.clock.set(obs.kept.progress.t_ns + 1'000'000);
+  control::LockstepExecutor ex(resumed.clock, &resumed.cam, 1'000'000);
+  EXPECT_EQ(ex.run(*resumed.ctl, 10'000'000).outcome, CycleOutcome::kFinished);
+  const auto rest = resumed.drain();
+  std::vector<control::DecisionRecord> tail;
+  for (const auto& r : all)
+    if (r.episode >= 1) tail.push_back(r);
+  ASSERT_EQ(rest.size(), tail.size());
+  ASSERT_FALSE(rest.empty());
+  EXPECT_EQ(rest.front().episode, 1);
+  for (std::size_t i = 0; i < rest.size(); ++i) {
+    EXPECT_EQ(rest[i].t_ns, tail[i].t_ns) << i;
+    EXPECT_EQ(rest[i].next_action, tail[i].next_action) << i;
+    EXPECT_EQ(rest[i].q, tail[i].q) << i;
+  }
+  for (int i = 0; i < learning::kFeatures; ++i)
+    EXPECT_EQ(resumed.learner.weights()(i), whole.learner.weights()(i));
+  EXPECT_EQ(resumed.ctl->summary().decisions, whole.ctl->summary().decisions);
+  // Outside the budget, or not training: refused.
+  auto bad = obs.kept.progress;
+  bad.episode = 3;
+  EXPECT_FALSE(resumed.ctl->resume(bad).is_ok());
+}

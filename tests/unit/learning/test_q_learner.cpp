@@ -280,3 +280,30 @@ TEST(QLearner, SelectAndUpdateDoNotAllocate) {
   }
   EXPECT_EQ(guard.count(), 0u);
 }
+
+TEST(QLearner, RestoredSnapshotContinuesTheSameStream) {
+  LearnerConfig cfg;
+  cfg.seed = 21;
+  QLearner a(cfg);
+  State s;
+  s.t[0] = {300, 200};
+  s.t[1] = {340, 260};
+  s.d[0] = {310, 215};
+  s.d[1] = {330, 250};
+  for (int i = 0; i < 50; ++i) {
+    const Decision d = a.select(s);
+    a.update(s, d.action, -0.3, s);
+  }
+  const LearnerState snap = a.snapshot();
+  QLearner b(cfg);  // fresh: other weights, stream at its start
+  b.restore(snap);
+  for (int i = 0; i < 50; ++i) {
+    const Decision da = a.select(s), db = b.select(s);
+    ASSERT_EQ(da.action, db.action) << i;
+    ASSERT_EQ(a.update(s, da.action, -0.2, s).td_error, b.update(s, db.action, -0.2, s).td_error);
+  }
+  EXPECT_EQ(a.weights(), b.weights());
+  EXPECT_EQ(a.point().n_action, b.point().n_action);
+  EXPECT_EQ(a.epsilon(), b.epsilon());
+  EXPECT_EQ(a.alpha(), b.alpha());
+}
