@@ -5,6 +5,7 @@
 // (system/checkpoint.hpp); an interrupted run writes what it has with
 // "partial": true, no policy.json and its last checkpoint, from which
 // --resume continues (byte-identical to an uninterrupted run).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -72,6 +73,9 @@ struct TrainRun {
   bool partial = false;  // interrupted by a signal or --stop-after
   int checkpoint = -1;   // episodes in the last checkpoint written (-1: none)
   std::string checkpoint_error;
+  int checkpoints_written = 0;  // by this process
+  double checkpoint_ms_total = 0.0, checkpoint_ms_max = 0.0;
+  std::uintmax_t checkpoint_bytes = 0;
 };
 
 // The checkpoints: DIR/checkpoint.bin after each episode, between chunks (off
@@ -84,11 +88,18 @@ struct Checkpointer {
   void poll(TrainRun& run) {
     system::EpisodeSnapshot snap;
     if (!tap.take(snap)) return;
+    const auto t0 = std::chrono::steady_clock::now();
     try {
       out.invalidate();  // the old run's summary must not vouch for this checkpoint
       system::save_checkpoint(out.dir() / "checkpoint.bin",
                               system::checkpoint_of(snap, run.rows, fingerprint));
       run.checkpoint = snap.progress.episode;
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      ++run.checkpoints_written;
+      run.checkpoint_ms_total += ms;
+      run.checkpoint_ms_max = std::max(run.checkpoint_ms_max, ms);
+      run.checkpoint_bytes = std::filesystem::file_size(out.dir() / "checkpoint.bin");
     } catch (const std::exception& e) {
       if (run.checkpoint_error.empty())
         std::fprintf(stderr, "tissueq: %s; training goes on\n", e.what());
@@ -199,7 +210,11 @@ bool write_train_outputs(apps::OutputDir& od, const TrainContext& c, const Train
   if (failed) j["fail_safe_reason"] = rt::to_string(sum.status.reason);
   j["checkpoint"] = run.checkpoint >= 0
                         ? nlohmann::json{{"episode", run.checkpoint},
-                                         {"file", (od.dir() / "checkpoint.bin").string()}}
+                                         {"file", (od.dir() / "checkpoint.bin").string()},
+                                         {"written", run.checkpoints_written},
+                                         {"bytes", run.checkpoint_bytes},
+                                         {"write_ms_max", run.checkpoint_ms_max},
+                                         {"write_ms_total", run.checkpoint_ms_total}}
                         : nlohmann::json(nullptr);
   if (!run.checkpoint_error.empty()) j["checkpoint_error"] = run.checkpoint_error;
   j["resumed_from"] = c.o.resume.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.o.resume);

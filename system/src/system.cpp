@@ -74,6 +74,31 @@ std::uint64_t System::decision_budget() const noexcept {
                    : static_cast<std::uint64_t>(p_->cc.test_actions);
 }
 
+// What the run leaves for the caller once every thread is stopped.
+void System::Parts::collect(rt::Status ran_status, rt::Status off) {
+  RunResult& r = result;
+  Parts& p = *this;
+  r.ran = ran_status;
+  r.result = &p.rt_result;
+  r.rt_config = &p.rt_config;
+  r.summary = &p.controller->summary();
+  r.safety = &p.controller->safety().counters();
+  r.learner = p.learner.get();
+  r.image_width = p.camera->width();
+  r.image_height = p.camera->height();
+  r.vision = p.vision->stats();
+  if (p.plant) r.plant = p.plant->stats();
+  r.has_plant = p.plant != nullptr;
+  r.success_reward = p.lc.features.success_reward;
+  r.shutdown_ok = off.is_ok();
+  if (p.can) {
+    r.can = &p.can_arm->master();
+    if (!off.is_ok()) r.shutdown_error = p.can_arm->last_error();
+  } else if (!off.is_ok()) {
+    r.shutdown_error = rt::to_string(off.reason);
+  }
+}
+
 const RunResult& System::run(SystemObserver* observer) {
   Parts& p = *p_;
   if (p.ran) throw std::runtime_error(p.config.source + ": a System runs once");
@@ -145,26 +170,8 @@ const RunResult& System::run(SystemObserver* observer) {
   p.poll_checkpoint(observer);  // an episode that ended just before the stop
   while (p.records->pop(rec)) r.rows.push_back(rec);
 
-  r.ran = ran;
-  r.result = &p.rt_result;
-  r.rt_config = &p.rt_config;
-  r.summary = &p.controller->summary();
-  r.safety = &p.controller->safety().counters();
-  r.learner = p.learner.get();
-  r.image_width = p.camera->width();
-  r.image_height = p.camera->height();
-  r.vision = p.vision->stats();
-  if (p.plant) r.plant = p.plant->stats();
-  r.has_plant = p.plant != nullptr;
+  p.collect(ran, off);
   r.interrupted = stop_requested_.load(std::memory_order_relaxed);
-  r.success_reward = p.lc.features.success_reward;
-  r.shutdown_ok = off.is_ok();
-  if (p.can) {
-    r.can = &p.can_arm->master();
-    if (!off.is_ok()) r.shutdown_error = p.can_arm->last_error();
-  } else if (!off.is_ok()) {
-    r.shutdown_error = rt::to_string(off.reason);
-  }
   return r;
 }
 

@@ -78,6 +78,8 @@ struct System::Parts {
   void open_checkpoint();
   void wire_checkpoint();
   void poll_checkpoint(SystemObserver* observer);
+  // system.cpp: fills `result` from the parts once the run's threads are stopped.
+  void collect(rt::Status ran_status, rt::Status off);
 };
 
 }  // namespace tissueq::system
