@@ -231,8 +231,13 @@ int run_train(const TrainOptions& o) {
   const std::uint64_t fp =
       system::checkpoint_fingerprint({o.scene}, train_settings(o, scene), git_revision());
   system::TrainingCheckpoint cp;
-  if (!o.resume.empty())
-    cp = system::load_checkpoint(std::filesystem::path(o.resume) / "checkpoint.bin", fp);
+  if (!o.resume.empty()) {
+    const auto file = std::filesystem::path(o.resume) / "checkpoint.bin";
+    cp = system::load_checkpoint(file, fp);
+    if (cp.episode() >= scene.training.episodes)
+      throw std::runtime_error(file.string() + ": its training is whole (" +
+                               std::to_string(cp.episode()) + " episodes); nothing to resume");
+  }
   apps::OutputDir od(o.out, {"summary.json", "train.csv", "policy.json", "reward.png"});
   install_interrupt_handler();
 
