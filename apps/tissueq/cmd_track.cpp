@@ -256,8 +256,13 @@ int run_track(const TrackOptions& o) {
   std::ostringstream csv;
   csv << "frame,ttp1_u,ttp1_v,ttp1_valid,ttp1_why,ttp2_u,ttp2_v,ttp2_valid,ttp2_why,stamp_ns,"
          "frame_error\n";
-  const TrackCounts n = track_frames(o, cam, tracker, out, csv);
-  apps::write_file_atomic(od.staged("track.csv"), csv.str());
+  TrackCounts n;
+  try {
+    n = track_frames(o, cam, tracker, out, csv);
+    apps::write_file_atomic(od.staged("track.csv"), csv.str());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(od.outside(e.what()));  // name D/..., not the staging folder
+  }
   const long frames = n.frames;
   const nlohmann::json j = {
       {"input", o.input},
@@ -272,7 +277,11 @@ int run_track(const TrackOptions& o) {
       {"ended", n.end_reason},
   };
   const std::string text = j.dump(2) + "\n";
-  apps::write_file_atomic(od.staged("summary.json"), text);
+  try {
+    apps::write_file_atomic(od.staged("summary.json"), text);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(od.outside(e.what()));
+  }
   od.commit();
   std::cout << text;
   return frames > 0 ? 0 : 1;

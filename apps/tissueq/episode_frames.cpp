@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -30,13 +31,31 @@ std::string check_video(const std::filesystem::path& path, long frames) {
   const int err = errno;
   ::close(fd);
   if (!synced) return std::string("write failed: ") + std::strerror(err);
+  // Read back with OpenCV's own MJPEG/AVI reader (the writer's format),
+  // silently: a damaged file must be our one line, not GStreamer's five.
+  // (The AVI parser also prints to stderr itself: fd 2 goes to /dev/null meanwhile.)
+  const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  std::fflush(stderr);
+  const int saved = ::dup(2);
+  const int null = ::open("/dev/null", O_WRONLY);
+  if (saved >= 0 && null >= 0) ::dup2(null, 2);
+  if (null >= 0) ::close(null);
   cv::VideoCapture cap;
   long n = -1;
   try {
-    if (cap.open(path.string(), cv::CAP_ANY)) n = std::lround(cap.get(cv::CAP_PROP_FRAME_COUNT));
+    if (cap.open(path.string(), cv::CAP_OPENCV_MJPEG))
+      n = std::lround(cap.get(cv::CAP_PROP_FRAME_COUNT));
   } catch (const cv::Exception&) {
     n = -1;
   }
+  cap.release();
+  std::fflush(stderr);
+  if (saved >= 0) {
+    ::dup2(saved, 2);
+    ::close(saved);
+  }
+  cv::utils::logging::setLogLevel(level);
+  if (n < 0) return "write failed: the closed video cannot be read back (disk full?)";
   if (n != frames)
     return "write failed: the closed video has " + std::to_string(n) + " of " +
            std::to_string(frames) + " frames (disk full?)";

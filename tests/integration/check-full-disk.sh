@@ -55,6 +55,7 @@ check_folder "$work/plot" 4
 rc=$?
 [[ $rc -eq 1 ]] || die "test with a video too big: exit $rc, want 1"
 grep -q "episode.avi: write failed" "$work/test.err" || die "no episode.avi line: $(cat "$work/test.err")"
+grep -v '^tissueq: ' "$work/test.err" | grep -q . && die "test with a video too big: stray stderr: $(cat "$work/test.err")"
 [[ -f "$work/test/episode.avi" ]] && die "a truncated episode.avi was left"
 [[ -f "$work/test/summary.json" ]] || die "test.csv without a summary"
 
@@ -135,6 +136,7 @@ on_small_disk 0 - "$bin" test --scene "$scene" --policy "$work/pol/policy.json" 
   --quiet --out "$work/disk/D" >"$work/x.out" 2>"$work/x.err"
 rc=$?
 [[ $rc -eq 1 ]] || die "test on a full disk: exit $rc, want 1"
+grep -v '^tissueq: ' "$work/x.err" | grep -q . && die "test on a full disk: stray stderr: $(cat "$work/x.err")"
 if grep -qE '^ls: (episode.avi|test.csv)$' "$work/x.out"; then
   grep -q '^ls: summary.json$' "$work/x.out" || die "test left outputs without a summary"
 fi

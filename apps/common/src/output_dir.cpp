@@ -75,10 +75,7 @@ bool OutputDir::attempt(const std::string& name,
     return true;
   } catch (const std::exception& e) {
     // The writers name the staged path; say the folder's name instead.
-    std::string what = e.what();
-    const std::string tmp = staged(name).string();
-    const std::size_t at = what.find(tmp);
-    if (at != std::string::npos) what.replace(at, tmp.size(), (dir_ / name).string());
+    std::string what = outside(e.what());
     if (what.find((dir_ / name).string()) == std::string::npos)
       what = (dir_ / name).string() + ": " + what;
     failures_.push_back(what);
@@ -86,6 +83,14 @@ bool OutputDir::attempt(const std::string& name,
     fs::remove_all(staged(name), ec);
     return false;
   }
+}
+
+std::string OutputDir::outside(std::string message) const {
+  const std::string from = staging_.string(), to = dir_.string();
+  for (std::size_t at = message.find(from); at != std::string::npos;
+       at = message.find(from, at + to.size()))
+    message.replace(at, from.size(), to);
+  return message;
 }
 
 bool OutputDir::attempt_text(const std::string& name, std::string_view content) {

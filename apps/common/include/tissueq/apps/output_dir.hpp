@@ -32,6 +32,9 @@ class OutputDir {
   // Where output `name` is written before commit().
   std::filesystem::path staged(std::string_view name) const { return staging_ / name; }
   const std::filesystem::path& staging_dir() const noexcept { return staging_; }
+  // `message` with the staging folder's path replaced by the output folder's
+  // (errors name the file as the user knows it).
+  std::string outside(std::string message) const;
 
   // Removes dir/summary now (once): before this run writes anything into dir
   // itself (a checkpoint), the old run's summary must not vouch for the folder.
