@@ -1,6 +1,13 @@
 #include "episode_frames.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -15,6 +22,45 @@ namespace {
 const cv::Scalar kIdpColour(0, 0, 0);        // black, as the paper's IDPs
 const cv::Scalar kTtpColour(0, 200, 255);    // amber cross on the green marker
 const cv::Scalar kInvalidColour(0, 0, 255);  // red: TTP invalid this frame
+
+// "" when `path` is a whole video of `frames` frames, flushed to disk; else why not.
+std::string check_video(const std::filesystem::path& path, long frames) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return std::string("video not written: ") + std::strerror(errno);
+  const bool synced = ::fsync(fd) == 0;
+  const int err = errno;
+  ::close(fd);
+  if (!synced) return std::string("write failed: ") + std::strerror(err);
+  // Read back with OpenCV's own MJPEG/AVI reader (the writer's format),
+  // silently: a damaged file must be our one line, not GStreamer's five.
+  // (The AVI parser also prints to stderr itself: fd 2 goes to /dev/null meanwhile.)
+  const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  std::fflush(stderr);
+  const int saved = ::dup(2);
+  const int null = ::open("/dev/null", O_WRONLY);
+  if (saved >= 0 && null >= 0) ::dup2(null, 2);
+  if (null >= 0) ::close(null);
+  cv::VideoCapture cap;
+  long n = -1;
+  try {
+    if (cap.open(path.string(), cv::CAP_OPENCV_MJPEG))
+      n = std::lround(cap.get(cv::CAP_PROP_FRAME_COUNT));
+  } catch (const cv::Exception&) {
+    n = -1;
+  }
+  cap.release();
+  std::fflush(stderr);
+  if (saved >= 0) {
+    ::dup2(saved, 2);
+    ::close(saved);
+  }
+  cv::utils::logging::setLogLevel(level);
+  if (n < 0) return "write failed: the closed video cannot be read back (disk full?)";
+  if (n != frames)
+    return "write failed: the closed video has " + std::to_string(n) + " of " +
+           std::to_string(frames) + " frames (disk full?)";
+  return {};
+}
 }  // namespace
 
 EpisodeFrames::EpisodeFrames(const std::filesystem::path& video, int width, int height,
@@ -70,10 +116,19 @@ void EpisodeFrames::add(const hal::FrameBuffer& frame, const rt::Observation& ob
   thumbs_.push_back(small);
 }
 
-void EpisodeFrames::finish(const std::filesystem::path& strip, int panels) {
+void EpisodeFrames::finish_video() {
   writer_->release();
-  apps::commit_atomic(video_tmp_, video_);
   finished_ = true;
+  const std::string why = check_video(video_tmp_, static_cast<long>(thumbs_.size()));
+  if (!why.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(video_tmp_, ec);
+    throw std::runtime_error(video_.string() + ": " + why);
+  }
+  apps::commit_atomic(video_tmp_, video_);
+}
+
+void EpisodeFrames::write_strip(const std::filesystem::path& strip, int panels) const {
   if (thumbs_.empty()) return;
   std::vector<cv::Mat> chosen;
   const int n = static_cast<int>(thumbs_.size());

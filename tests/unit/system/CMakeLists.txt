@@ -11,3 +11,5 @@ tissueq_test(test_system SOURCES test_system.cpp DEPS tissueq::system)
 target_compile_definitions(test_system PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tissueq_test(test_strict_inputs SOURCES test_strict_inputs.cpp DEPS tissueq::system)
 target_compile_definitions(test_strict_inputs PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+tissueq_test(test_checkpoint SOURCES test_checkpoint.cpp DEPS tissueq::system tissueq_alloc_guard)
