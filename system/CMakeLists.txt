@@ -10,13 +10,17 @@ find_package(nlohmann_json REQUIRED)  # the sweep's run records
 
 tissueq_library(system
   SOURCES
+    src/config_error.cpp
     src/yaml_reader.cpp
+    src/yaml_structure.cpp
     src/scene_loader.cpp
     src/scene_validate.cpp
+    src/scene_tracker.cpp
     src/run_config.cpp
     src/run_config_names.cpp
     src/scene_setup.cpp
     src/sim_session.cpp
+    src/checkpoint.cpp
     src/system_build.cpp
     src/system.cpp
     src/csv.cpp
@@ -24,6 +28,7 @@ tissueq_library(system
     src/sweep_record.cpp
     src/sweep_run.cpp
     src/sweep_tables.cpp
+    src/system_checkpoint.cpp
   DEPS tissueq::control tissueq::vision tissueq::hal_sim tissueq::hal_can tissueq::hal_can_log tissueq::hal_video
        tissueq::firmware_if
        tissueq::sim tissueq::learning tissueq::learning_io

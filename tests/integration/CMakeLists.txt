@@ -51,3 +51,33 @@ tissueq_test(test_sweep_cli LABEL integration TIMEOUT 600 SOURCES test_sweep_cli
 target_compile_definitions(test_sweep_cli PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
   TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 add_dependencies(test_sweep_cli tissueq)
+# Issue 15 items 4-5 on the command line: strict option values, usage errors
+# exit 2 with the program's name (both programs), /dev/zero inputs, videos.
+find_package(OpenCV REQUIRED COMPONENTS core videoio)
+tissueq_test(test_strict_cli LABEL integration SOURCES test_strict_cli.cpp
+  DEPS opencv_core opencv_videoio)
+target_include_directories(test_strict_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(test_strict_cli PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_DRIVE_EMU="$<TARGET_FILE:tissueq-drive-emu>" TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_strict_cli tissueq tissueq-drive-emu)
+
+# Checkpoints and resume: stop after k episodes (and SIGTERM), resume, cmp with
+# an uninterrupted run; refusals; no mixed folders (docs/robustness.md).
+tissueq_test(test_resume_identity LABEL integration TIMEOUT 900 SOURCES test_resume_identity.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_resume_identity PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+add_dependencies(test_resume_identity tissueq)
+
+# Full disks (tmpfs in a mount namespace) and one file too big (RLIMIT_FSIZE):
+# named failures, the policy kept, no folder of two runs (docs/robustness.md).
+add_test(NAME full_disk_outputs
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check-full-disk.sh $<TARGET_FILE:tissueq> ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(full_disk_outputs PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# `tissueq run` in train mode: checkpoint per episode, SIGTERM, --resume.
+tissueq_test(test_run_resume LABEL integration TIMEOUT 600 SOURCES test_run_resume.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_run_resume PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_run_resume tissueq)

@@ -13,3 +13,7 @@ target_compile_definitions(test_system PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOU
 # the CSV writer; and its children (fake ones: a shell script as the binary).
 tissueq_test(test_sweep SOURCES test_sweep.cpp DEPS tissueq::system)
 tissueq_test(test_sweep_run SOURCES test_sweep_run.cpp DEPS tissueq::system)
+tissueq_test(test_strict_inputs SOURCES test_strict_inputs.cpp DEPS tissueq::system)
+target_compile_definitions(test_strict_inputs PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+tissueq_test(test_checkpoint SOURCES test_checkpoint.cpp DEPS tissueq::system tissueq_alloc_guard)

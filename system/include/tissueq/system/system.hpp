@@ -17,6 +17,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,9 +30,11 @@
 namespace tissueq::system {
 
 struct SystemOptions {
-  std::string policy;    // greedy: overrides policy.file
-  std::string can_log;   // arm can: every CAN frame to this can-utils log file
-  double seconds = 0.0;  // stop after this long running (0: no budget)
+  std::string policy;   // greedy: overrides policy.file
+  std::string can_log;  // arm can: every CAN frame to this can-utils log file
+  // Stop after this long running; > 0 (NaN is refused), infinity (the
+  // default) is no budget.
+  double seconds = std::numeric_limits<double>::infinity();
   // Your own arm (not owned; it must outlive the System), in place of the
   // config's arm section. It is run as a real arm: each episode starts where
   // it measures itself (within the safety stretch of rest_pose(), else the
@@ -39,6 +42,14 @@ struct SystemOptions {
   // measured positions. Its cycle calls (read, write, quick_stop) run on
   // "tq-rt" and must be real-time safe (docs/backends.md).
   hal::Arm* arm = nullptr;
+  // Train mode: after every whole episode the training's state goes to this
+  // file (system/checkpoint.hpp; written on run()'s thread, never on "tq-rt").
+  std::string checkpoint;
+  // Train mode: continue from this checkpoint file (refused, one line, when it
+  // was written for another config, scene or binary).
+  std::string resume;
+  // The build's identity for the checkpoints' fingerprint (the git revision).
+  std::string binary_id;
 };
 
 // What a caller is told while run() runs (on run()'s thread).
@@ -54,6 +65,8 @@ class SystemObserver {
   virtual void progress(std::size_t /*decisions*/, std::uint64_t /*budget*/) {}
   // The loop ended; the arm is shut down, vision and plant not yet stopped.
   virtual void stopped() {}
+  // A checkpoint of `episodes` whole episodes is about to be written.
+  virtual void checkpointing(int /*episodes*/) {}
 };
 
 class System {
