@@ -29,8 +29,8 @@ endif()
 
 # Dependencies point down only (docs/architecture.md; tests/layering/check-layers.sh
 # fails the build's tests when an #include points up):
-#   apps -> system -> control -> vision, learning, hal -> sim, firmware_if -> rt
-foreach(dir rt learning firmware_if sim hal vision control system apps)
+#   apps -> system -> control -> vision, learning, hal -> sim, firmware_if, kinematics -> rt
+foreach(dir rt kinematics learning firmware_if sim hal vision control system apps)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -8,4 +8,4 @@ tissueq_library(control CORE
     src/realtime_executor.cpp
     src/safety.cpp
     src/setpoint_shaper.cpp
-  DEPS tissueq::hal tissueq::learning Threads::Threads)
+  DEPS tissueq::hal tissueq::kinematics tissueq::learning Threads::Threads)

@@ -51,8 +51,49 @@ SafetyLimits limits_around(const std::array<hal::Vec2, rt::kGraspers>& rest, dou
   return l;
 }
 
+kinematics::Refused SafetySupervisor::boxes_reachable(const SafetyLimits& l) const noexcept {
+  if (kin_.mode() == kinematics::Mode::kCartesian) return {};
+  constexpr int kGrid = 33;
+  for (int k = 0; k < rt::kGraspers; ++k) {
+    const Box& b = l.workspace[k];
+    const kinematics::Vec3 port = l.kinematics.graspers[k].instrument.port_m;
+    // The grid, plus the box's lines through the port's x and y (inside it).
+    std::array<double, kGrid + 1> xs{}, ys{};
+    for (int i = 0; i < kGrid; ++i) {
+      xs[i] = b.min.x + (b.max.x - b.min.x) * i / (kGrid - 1);
+      ys[i] = b.min.y + (b.max.y - b.min.y) * i / (kGrid - 1);
+    }
+    xs[kGrid] = std::clamp(port.x, b.min.x, b.max.x);
+    ys[kGrid] = std::clamp(port.y, b.min.y, b.max.y);
+    for (double x : xs) {
+      for (double y : ys) {
+        std::array<hal::Vec2, rt::kGraspers> tips = l.rest;
+        tips[k] = {x, y};
+        kinematics::Joints q{};
+        const kinematics::Refused r = kin_.inverse(tips, q);
+        if (r) return r;
+      }
+    }
+  }
+  return {};
+}
+
+kinematics::Refused SafetySupervisor::joints_allowed(const hal::ArmCommand& out) noexcept {
+  if (kin_.mode() == kinematics::Mode::kCartesian) return {};
+  kinematics::Joints q{};
+  kinematics::Refused r = kin_.inverse(out.position_m, q);
+  if (!r && has_last_q_ && lim_.joint_rate_period_s > 0.0)
+    r = kin_.check_rate(last_q_, q, lim_.joint_rate_period_s);
+  if (!r) {
+    last_q_ = q;
+    has_last_q_ = true;
+  }
+  return r;
+}
+
 rt::Status SafetySupervisor::configure(const SafetyLimits& l) noexcept {
-  if (!(l.max_stretch_m > 0.0) || !(l.max_step_m > 0.0) || l.observation_timeout_ns <= 0) {
+  if (!(l.max_stretch_m > 0.0) || !(l.max_step_m > 0.0) || l.observation_timeout_ns <= 0 ||
+      !(l.joint_rate_period_s >= 0.0)) {
     return rt::Status::error(rt::Reason::kInvalidArgument);
   }
   for (int k = 0; k < rt::kGraspers; ++k) {
@@ -63,6 +104,12 @@ rt::Status SafetySupervisor::configure(const SafetyLimits& l) noexcept {
       return rt::Status::error(rt::Reason::kInvalidArgument);
     }
   }
+  if (!kin_.configure(l.kinematics)) return rt::Status::error(rt::Reason::kInvalidArgument);
+  refused_ = boxes_reachable(l);
+  if (refused_) {
+    (void)kin_.configure(kinematics::ArmKinematicsConfig{});
+    return rt::Status::error(rt::Reason::kJointLimit);
+  }
   lim_ = l;
   return rt::Status::ok();
 }
@@ -72,6 +119,8 @@ void SafetySupervisor::reset(const std::array<hal::Vec2, rt::kGraspers>& at) noe
   counters_ = {};
   latched_ = false;
   latch_reason_ = rt::Reason::kNone;
+  refused_ = {};
+  has_last_q_ = false;
 }
 
 void SafetySupervisor::latch(rt::Reason why) noexcept {
@@ -125,6 +174,12 @@ rt::Status SafetySupervisor::filter(const hal::ArmCommand& wanted, rt::Status ar
     // Step: at most max_step_m from the last command, along the same direction.
     if (clamp_to_radius(last_.position_m[k], lim_.max_step_m, p)) ++counters_.step_limits;
     out.position_m[k] = p;
+  }
+  refused_ = joints_allowed(out);
+  if (refused_) {
+    latch(rt::Reason::kJointLimit);
+    out = last_;
+    return rt::Status::fail_safe(latch_reason_);
   }
   last_ = out;
   return rt::Status::ok();

@@ -42,6 +42,8 @@ const char* to_string(Reason r) noexcept {
       return "fault_latched";
     case Reason::kPermission:
       return "permission";
+    case Reason::kJointLimit:
+      return "joint_limit";
     case Reason::kCount:
       break;
   }

@@ -6,7 +6,7 @@
 # examples/ and apps/ use whatever they need (apps sit on top).
 #
 #   layer 0  rt
-#   layer 1  hal (interfaces), learning, firmware_if
+#   layer 1  hal (interfaces), learning, firmware_if, kinematics
 #   layer 2  sim
 #   layer 3  hal_sim, hal_can, hal_video, vision
 #   layer 4  control
@@ -22,7 +22,7 @@ cd "$root"
 rank() {
   case $1 in
     rt) echo 0 ;;
-    hal | learning | firmware_if) echo 1 ;;
+    hal | learning | firmware_if | kinematics) echo 1 ;;
     sim) echo 2 ;;
     hal_sim | hal_can | hal_video | vision) echo 3 ;;
     control) echo 4 ;;
@@ -41,6 +41,7 @@ module_of_file() {
     hal/video/*) echo hal_video ;;
     hal/*) echo hal ;;
     learning/*) echo learning ;;
+    kinematics/*) echo kinematics ;;
     firmware_if/*) echo firmware_if ;;
     sim/*) echo sim ;;
     vision/*) echo vision ;;
@@ -60,6 +61,7 @@ module_of_include() {
     tissueq/hal_sim/*) echo hal_sim ;;
     tissueq/hal_can/*) echo hal_can ;;
     tissueq/learning/*) echo learning ;;
+    tissueq/kinematics/*) echo kinematics ;;
     tissueq/firmware_if/*) echo firmware_if ;;
     tissueq/sim/*) echo sim ;;
     tissueq/vision/*) echo vision ;;
@@ -88,7 +90,7 @@ while IFS= read -r file; do
     fi
   done < <(grep -n -o -E '^[[:space:]]*#[[:space:]]*include[[:space:]]+"tissueq/[^"]+"' "$file" |
            sed -E 's/^([0-9]+):.*"(tissueq\/[^"]+)"/\1:\2/')
-done < <(find rt hal learning firmware_if sim vision control system -type f \
+done < <(find rt hal learning kinematics firmware_if sim vision control system -type f \
            \( -name '*.hpp' -o -name '*.cpp' -o -name '*.h' \) 2>/dev/null | sort)
 
 if [ "$bad" -ne 0 ]; then

@@ -14,4 +14,11 @@ grep -q 'rt/include/tissueq/rt/up.hpp:1: rt (layer 0) includes tissueq/control/c
 rm "$tmp/rt/include/tissueq/rt/up.hpp"
 printf '#include "tissueq/hal_sim/sim_arm.hpp"\n' >"$tmp/hal/can/src/side.cpp"
 if "$check" "$tmp" >/dev/null 2>&1; then echo "self-test: a sideways include passed" >&2; exit 1; fi
+rm "$tmp/hal/can/src/side.cpp"
+# The kinematics layer (1) is below the backends and may not reach the plant (2).
+mkdir -p "$tmp/kinematics/src"
+printf '#include "tissueq/kinematics/rcm.hpp"\n' >"$tmp/hal/can/src/down.cpp"
+"$check" "$tmp" >/dev/null || { echo "self-test: hal_can -> kinematics was refused" >&2; exit 1; }
+printf '#include "tissueq/sim/scene.hpp"\n' >"$tmp/kinematics/src/up.cpp"
+if "$check" "$tmp" >/dev/null 2>&1; then echo "self-test: kinematics -> sim passed" >&2; exit 1; fi
 echo "layering self-test: upward and sideways includes are refused"

@@ -1,4 +1,4 @@
-foreach(dir rt hal_can control learning sim firmware_if vision system apps)
+foreach(dir rt kinematics hal_can control learning sim firmware_if vision system apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -11,12 +11,9 @@ namespace tissueq::hal {
 inline constexpr int kAxesPerGrasper = 2;  // x, y in the robot base frame
 inline constexpr int kAxes = rt::kGraspers * kAxesPerGrasper;
 
-// A point or displacement in the robot base frame's motion plane, metres.
-struct Vec2 {
-  double x = 0.0;
-  double y = 0.0;
-  friend constexpr bool operator==(Vec2, Vec2) noexcept = default;
-};
+// A point or displacement in the robot base frame's motion plane, metres
+// (rt::Vec2, so that the kinematics layer below the HAL speaks the same type).
+using Vec2 = rt::Vec2;
 
 // What the controller asks of the arm in one servo cycle: the position setpoint
 // of each grasper in the robot base frame.

@@ -34,6 +34,8 @@ enum class Reason : std::uint16_t {
   kUnsupported,      // the backend does not offer this
   kFaultLatched,     // a safety fault is latched; reset needed
   kPermission,       // the OS refused a right (SCHED_FIFO, mlockall, affinity, socket)
+  kJointLimit,       // the kinematics refused a pose: a joint limit, the insertion range,
+                // a joint speed or the singularity at the port (kinematics::Refusal says which)
   kCount
 };
 
