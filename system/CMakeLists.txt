@@ -14,6 +14,7 @@ tissueq_library(system
     src/scene_validate.cpp
     src/run_config.cpp
     src/run_config_names.cpp
+    src/kinematics_reader.cpp
     src/scene_setup.cpp
     src/sim_session.cpp
     src/system_build.cpp

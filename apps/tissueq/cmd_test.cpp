@@ -154,8 +154,8 @@ int run_test(const TestOptions& o) {
                 rows.empty() ? 0 : rows.back().index, o.out.c_str());
   }
   if (failed) {
-    throw std::runtime_error(o.scene + ": test stopped by a safe stop (" +
-                             rt::to_string(sum.status.reason) + ")");
+    throw std::runtime_error(o.scene + ": test stopped by a safe stop (" + safe_stop_text(ctl) +
+                             ")");
   }
   return partial ? 130 : 0;
 }

@@ -174,7 +174,7 @@ int run_train(const TrainOptions& o) {
   }
   if (failed) {
     throw std::runtime_error(o.scene + ": training stopped by a safe stop (" +
-                             rt::to_string(sum.status.reason) + "); partial results in " + o.out);
+                             safe_stop_text(ctl) + "); partial results in " + o.out);
   }
   if (sum.diverged) throw std::runtime_error(o.scene + ": the weights diverged; no policy written");
   return partial ? 130 : 0;

@@ -130,4 +130,14 @@ void write_error_plot(const std::vector<control::DecisionRecord>& rows, const st
   apps::write_chart_png(c, path);
 }
 
+std::string safe_stop_text(const control::Controller& ctl) {
+  std::string text = rt::to_string(ctl.summary().status.reason);
+  if (ctl.safety().refused()) {
+    char why[64];
+    kinematics::describe(ctl.safety().refused(), why, sizeof why);
+    text += std::string(": ") + why;
+  }
+  return text;
+}
+
 }  // namespace tissueq::cli

@@ -34,6 +34,10 @@ nlohmann::json episode_summary_json(const control::ControllerSummary& sum,
                                     const std::vector<control::DecisionRecord>& rows,
                                     double success_error_px, bool partial);
 
+// Why a safe stop stopped `ctl`: the reason's name, and for a kinematics
+// refusal which grasper and limit ("joint_limit: grasper 2: yaw_limit").
+std::string safe_stop_text(const control::Controller& ctl);
+
 // Ctrl-C: the first SIGINT/SIGTERM sets the flag; runs stop at the next chunk
 // and mark their results partial.
 void install_interrupt_handler();

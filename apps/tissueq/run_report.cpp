@@ -54,6 +54,11 @@ nlohmann::json fault_json(const RunReport& r, std::string& text) {
   }
   if (r.fail_safe()) {
     text = std::string("fault ") + rt::to_string(r.summary->status.reason);
+    if (r.refusal) {  // the kinematics refused a setpoint: which grasper, which limit
+      char why[64];
+      kinematics::describe(r.refusal, why, sizeof why);
+      text += std::string(": ") + why;
+    }
     return {{"reason", rt::to_string(r.summary->status.reason)}, {"text", text}};
   }
   return nullptr;
@@ -115,7 +120,7 @@ void report_errors(const RunReport& r, const std::string& fault_text) {
 
 void print_can_bus_load(const system::RunConfig& cfg) {
   const auto load =
-      firmware_if::bus_load(hal::kAxes, 1e6 / cfg.arm.can.period_us, cfg.arm.can.bitrate);
+      firmware_if::bus_load(cfg.arm.can.axis_count, 1e6 / cfg.arm.can.period_us, cfg.arm.can.bitrate);
   std::printf("run: %s: %s\n", cfg.arm.iface.c_str(), load.message);
 }
 

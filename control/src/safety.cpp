@@ -52,28 +52,10 @@ SafetyLimits limits_around(const std::array<hal::Vec2, rt::kGraspers>& rest, dou
 }
 
 kinematics::Refused SafetySupervisor::boxes_reachable(const SafetyLimits& l) const noexcept {
-  if (kin_.mode() == kinematics::Mode::kCartesian) return {};
-  constexpr int kGrid = 33;
   for (int k = 0; k < rt::kGraspers; ++k) {
-    const Box& b = l.workspace[k];
-    const kinematics::Vec3 port = l.kinematics.graspers[k].instrument.port_m;
-    // The grid, plus the box's lines through the port's x and y (inside it).
-    std::array<double, kGrid + 1> xs{}, ys{};
-    for (int i = 0; i < kGrid; ++i) {
-      xs[i] = b.min.x + (b.max.x - b.min.x) * i / (kGrid - 1);
-      ys[i] = b.min.y + (b.max.y - b.min.y) * i / (kGrid - 1);
-    }
-    xs[kGrid] = std::clamp(port.x, b.min.x, b.max.x);
-    ys[kGrid] = std::clamp(port.y, b.min.y, b.max.y);
-    for (double x : xs) {
-      for (double y : ys) {
-        std::array<hal::Vec2, rt::kGraspers> tips = l.rest;
-        tips[k] = {x, y};
-        kinematics::Joints q{};
-        const kinematics::Refused r = kin_.inverse(tips, q);
-        if (r) return r;
-      }
-    }
+    hal::Vec2 where{};
+    const kinematics::Refused r = kin_.reaches(k, l.workspace[k].min, l.workspace[k].max, where);
+    if (r) return r;
   }
   return {};
 }

@@ -1,5 +1,6 @@
 #include "tissueq/firmware_if/bus_load.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 namespace tissueq::firmware_if {
@@ -23,6 +24,18 @@ BusLoad bus_load(int axes, double servo_hz, double bitrate) noexcept {
                 100.0 * b.load, b.frames_per_cycle, b.bits_per_cycle, axes, servo_hz, bitrate,
                 b.fits ? "is within" : "exceeds");
   return b;
+}
+
+std::uint32_t min_period_us(int axes, double bitrate, double other_load) noexcept {
+  if (axes < 1 || axes > 127 || !(bitrate > 0.0) || !(other_load >= 0.0) ||
+      !(other_load < kMaxBusLoad))
+    return 0;
+  const auto n = static_cast<std::uint32_t>(axes);
+  const double bits = worst_case_frame_bits(0) + 2.0 * n * worst_case_frame_bits(6);
+  // bits * 1e6 / (P * bitrate) + other_load <= kMaxBusLoad, P a whole number of us.
+  double p = std::ceil(bits * 1.0e6 / (bitrate * (kMaxBusLoad - other_load)));
+  if (bits * 1.0e6 / (p * bitrate) + other_load > kMaxBusLoad) p += 1.0;  // rounding
+  return p > 4.0e9 ? 0u : static_cast<std::uint32_t>(p);
 }
 
 }  // namespace tissueq::firmware_if

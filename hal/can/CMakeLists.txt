@@ -12,7 +12,7 @@ tissueq_library(hal_can CORE
     src/can_master_text.cpp
     src/can_master_eds.cpp
     src/can_arm.cpp
-  DEPS tissueq::hal tissueq::firmware_if tissueq::firmware_if_socketcan)
+  DEPS tissueq::hal tissueq::kinematics tissueq::firmware_if tissueq::firmware_if_socketcan)
 # The commissioning scan (`tissueq can scan`): pure like CanMaster.
 target_sources(tissueq_hal_can PRIVATE src/bus_scanner.cpp src/scan_verdict.cpp)
 

@@ -1,6 +1,7 @@
 #include "tissueq/kinematics/arm_kinematics.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace tissueq::kinematics {
 
@@ -26,6 +27,15 @@ const char* to_string(AxisRole r) noexcept {
       return "jaw";
   }
   return "unknown";
+}
+
+void describe(const Refused& r, char* buf, std::size_t n) noexcept {
+  if (buf == nullptr || n == 0) return;
+  if (!r) {
+    buf[0] = '\0';
+    return;
+  }
+  std::snprintf(buf, n, "grasper %d: %s", r.grasper + 1, to_string(r.refusal));
 }
 
 ArmKinematics::ArmKinematics() noexcept {
@@ -118,6 +128,31 @@ Refused ArmKinematics::check(const Joints& q) const noexcept {
       r = rcm_check(cfg_.graspers[at(g)].instrument.limits, rcm_joints(q, g));
     }
     if (r != Refusal::kNone) return Refused{r, g};
+  }
+  return Refused{};
+}
+
+Refused ArmKinematics::reaches(int grasper, rt::Vec2 lo, rt::Vec2 hi,
+                               rt::Vec2& where) const noexcept {
+  if (cfg_.mode == Mode::kCartesian) return Refused{};
+  constexpr int kGrid = 33;
+  const GrasperKinematics& gk = cfg_.graspers[at(grasper)];
+  std::array<double, kGrid + 1> xs{}, ys{};
+  for (int i = 0; i < kGrid; ++i) {
+    xs[at(i)] = lo.x + (hi.x - lo.x) * i / (kGrid - 1);
+    ys[at(i)] = lo.y + (hi.y - lo.y) * i / (kGrid - 1);
+  }
+  xs[kGrid] = std::fmin(std::fmax(gk.instrument.port_m.x, lo.x), hi.x);
+  ys[kGrid] = std::fmin(std::fmax(gk.instrument.port_m.y, lo.y), hi.y);
+  for (double x : xs) {
+    for (double y : ys) {
+      RcmJoints q{};
+      const Refusal r = rcm_inverse(gk.instrument, Vec3{x, y, gk.plane_z_m}, q);
+      if (r != Refusal::kNone) {
+        where = rt::Vec2{x, y};
+        return Refused{r, grasper};
+      }
+    }
   }
   return Refused{};
 }

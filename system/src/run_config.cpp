@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "kinematics_reader.hpp"
 #include "run_config_ids.hpp"
 #include "tissueq/firmware_if/bus_load.hpp"
 #include "tissueq/firmware_if/eds.hpp"
@@ -25,7 +26,8 @@ class Parser : public YamlReader {
  private:
   std::vector<std::string> warnings;  // printed as they come, then RunConfig::warnings
   void parse_arm(const YAML::Node& n, ArmSection& a);
-  void parse_axis(const YAML::Node& n, const std::string& f, hal_can::AxisConfig& ax);
+  // `angular`: a yaw or pitch axis, whose keys are counts_per_rad, min_rad, max_rad.
+  void parse_axis(const YAML::Node& n, const std::string& f, bool angular, hal_can::AxisConfig& ax);
   void parse_eds(const YAML::Node& v, const std::string& g, hal_can::AxisConfig& ax);
   void parse_camera(const YAML::Node& n, CameraSection& c);
   void parse_policy(const YAML::Node& n, PolicySection& p);
@@ -39,15 +41,42 @@ class Parser : public YamlReader {
 };
 
 constexpr std::int64_t kU32 = std::numeric_limits<std::uint32_t>::max();
+
+// "expected a list of 6 axes (grasper 1 yaw, pitch, insertion, grasper 2 ...)".
+std::string axes_expected(const kinematics::ArmKinematics& k) {
+  std::string s = "expected a list of " + std::to_string(k.axes()) + " axes (";
+  for (int a = 0; a < k.axes(); ++a) {
+    for (int g = 0; g < rt::kGraspers; ++g)
+      if (k.first_axis(g) == a)
+        s += std::string(a > 0 ? ", " : "") + "grasper " + std::to_string(g + 1) + " ";
+    if (s.back() != ' ') s += ", ";
+    s += kinematics::to_string(k.role(a));
+  }
+  return s + (k.mode() == kinematics::Mode::kRcm ? ") for arm.kinematics rcm" : ")");
+}
 constexpr std::int64_t kI32Min = std::numeric_limits<std::int32_t>::min();
 constexpr std::int64_t kI32Max = std::numeric_limits<std::int32_t>::max();
 
-void Parser::parse_axis(const YAML::Node& n, const std::string& f, hal_can::AxisConfig& ax) {
-  only_keys(n, f,
-            {"node", "counts_per_m", "sign", "offset_counts", "min_m", "max_m", "expect", "eds"});
+void Parser::parse_axis(const YAML::Node& n, const std::string& f, bool angular,
+                        hal_can::AxisConfig& ax) {
+  if (angular)
+    only_keys(
+        n, f,
+        {"node", "counts_per_rad", "sign", "offset_counts", "min_rad", "max_rad", "expect", "eds"});
+  else
+    only_keys(n, f,
+              {"node", "counts_per_m", "sign", "offset_counts", "min_m", "max_m", "expect", "eds"});
+  const char* per = angular ? "counts_per_rad" : "counts_per_m";
+  const char* lo = angular ? "min_rad" : "min_m";
+  const char* hi = angular ? "max_rad" : "max_m";
+  if (angular) {  // the cartesian defaults (+-5 cm) mean nothing for an angle
+    ax.min_m = -1.0;
+    ax.max_m = 1.0;
+    ax.counts_per_m = 1.0e5;
+  }
   ax.node =
       static_cast<std::uint8_t>(integer(child(n, "node", f + ".node", true), f + ".node", 1, 127));
-  opt(n, "counts_per_m", f + ".counts_per_m", [&](const YAML::Node& v, const std::string& g) {
+  opt(n, per, f + "." + per, [&](const YAML::Node& v, const std::string& g) {
     ax.counts_per_m = number(v, g);
     if (ax.counts_per_m <= 0) fail(v, g, "expected > 0, got " + v.Scalar());
   });
@@ -58,11 +87,11 @@ void Parser::parse_axis(const YAML::Node& n, const std::string& f, hal_can::Axis
   opt(n, "offset_counts", f + ".offset_counts", [&](const YAML::Node& v, const std::string& g) {
     ax.offset_counts = static_cast<std::int32_t>(integer(v, g, kI32Min, kI32Max));
   });
-  opt(n, "min_m", f + ".min_m",
+  opt(n, lo, f + "." + lo,
       [&](const YAML::Node& v, const std::string& g) { ax.min_m = number(v, g); });
-  opt(n, "max_m", f + ".max_m",
+  opt(n, hi, f + "." + hi,
       [&](const YAML::Node& v, const std::string& g) { ax.max_m = number(v, g); });
-  if (ax.min_m >= ax.max_m) fail(n, f, "min_m must be below max_m");
+  if (ax.min_m >= ax.max_m) fail(n, f, std::string(lo) + " must be below " + hi);
   // expect: {vendor_id, product_code, revision}, each optional (never by default).
   opt(n, "expect", f + ".expect", [&](const YAML::Node& e, const std::string& g) {
     if (!e.IsMap()) fail(e, g, "expected a map {vendor_id, product_code, revision}");
@@ -104,17 +133,17 @@ void Parser::parse_eds(const YAML::Node& v, const std::string& g, hal_can::AxisC
 }
 
 void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
-  only_keys(
-      n, "arm",
-      {"backend", "iface", "bitrate", "period_us", "heartbeat_ms", "heartbeat_timeout_us",
-       "max_missed_tpdo", "following_error_window", "sdo_timeout_us", "boot_timeout_us",
-       "enable_timeout_us", "shutdown_timeout_us", "master_node", "master_heartbeat_ms",
-       "master_heartbeat_timeout_ms", "allow_sync_only", "require_drive_supervision", "axes"});
+  only_keys(n, "arm",
+            {"backend", "iface", "bitrate", "period_us", "heartbeat_ms", "heartbeat_timeout_us",
+             "max_missed_tpdo", "following_error_window", "sdo_timeout_us", "boot_timeout_us",
+             "enable_timeout_us", "shutdown_timeout_us", "master_node", "master_heartbeat_ms",
+             "master_heartbeat_timeout_ms", "allow_sync_only", "require_drive_supervision",
+             "kinematics", "axes"});
   const YAML::Node b = child(n, "backend", "arm.backend", true);
   const std::string kind = text(b, "arm.backend");
   if (kind == "sim") {
     a.backend = ArmBackend::kSim;
-    for (const char* k : {"iface", "axes", "bitrate", "period_us"})
+    for (const char* k : {"iface", "axes", "bitrate", "period_us", "kinematics"})
       if (n[k].IsDefined()) fail(n[k], std::string("arm.") + k, "only for backend can");
     return;
   }
@@ -159,12 +188,21 @@ void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
              ? n["heartbeat_timeout_us"]
              : n,
          "arm.heartbeat_timeout_us", "must exceed heartbeat_ms (one heartbeat period)");
+  opt(n, "kinematics", "arm.kinematics", [&](const YAML::Node& v, const std::string& g) {
+    detail::read_kinematics(*this, v, g, c.kinematics);
+  });
+  kinematics::ArmKinematics kin;
+  (void)kin.configure(c.kinematics);  // read_kinematics refused what it would not take
+  c.axis_count = kin.axes();
   const YAML::Node axes = child(n, "axes", "arm.axes", true);
-  if (!axes.IsSequence() || axes.size() != static_cast<std::size_t>(hal::kAxes))
-    fail(axes, "arm.axes", "expected a list of 4 axes (grasper 1 x, y, grasper 2 x, y)");
+  if (!axes.IsSequence() || axes.size() != static_cast<std::size_t>(c.axis_count))
+    fail(axes, "arm.axes", axes_expected(kin));
   for (std::size_t i = 0; i < axes.size(); ++i) {
     const std::string f = "arm.axes[" + std::to_string(i) + "]";
-    parse_axis(axes[i], f, c.axes[i]);
+    const kinematics::AxisRole role = kin.role(static_cast<int>(i));
+    parse_axis(axes[i], f,
+               role == kinematics::AxisRole::kYaw || role == kinematics::AxisRole::kPitch,
+               c.axes[i]);
     for (std::size_t k = 0; k < i; ++k)
       if (c.axes[k].node == c.axes[i].node)
         fail(axes[i]["node"], f + ".node",
@@ -172,15 +210,21 @@ void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
                  std::to_string(k) + "]");
   }
   if (c.master_heartbeat_ms != 0)
-    for (std::size_t i = 0; i < c.axes.size(); ++i)
+    for (std::size_t i = 0; i < axes.size(); ++i)
       if (c.axes[i].node == c.master_node)
         fail(n["master_node"].IsDefined() ? n["master_node"] : axes[i]["node"], "arm.master_node",
              "node " + std::to_string(c.master_node) + " is arm.axes[" + std::to_string(i) +
                  "]'s id: the master's heartbeat needs its own");
-  const firmware_if::BusLoad load = firmware_if::bus_load(hal::kAxes, 1e6 / c.period_us, c.bitrate);
-  if (!load.fits) {
+  const std::uint32_t min_us = hal_can::min_period_us(c);
+  if (c.period_us < min_us) {
+    const firmware_if::BusLoad load =
+        firmware_if::bus_load(c.axis_count, 1e6 / c.period_us, c.bitrate);
     const YAML::Node at = n["period_us"].IsDefined() ? n["period_us"] : n;
-    fail(at, "arm.period_us", load.message);
+    fail(at, "arm.period_us",
+         std::string(load.message) + (load.fits ? " (with the master heartbeat: over 70%)" : "") +
+             "; " + std::to_string(c.axis_count) +
+             " axes need period_us >= " + std::to_string(min_us) + " at " +
+             std::to_string(static_cast<long>(c.bitrate)) + " bit/s");
   }
   if (!hal_can::validate(c).is_ok()) fail(n, "arm", "rejected by the CAN arm's checks");
 }

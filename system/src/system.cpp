@@ -93,7 +93,7 @@ const RunResult& System::run(SystemObserver* observer) {
   }
   if (p.can && observer != nullptr) {
     std::vector<std::string> lines;
-    for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    for (std::size_t a = 0; a < p.can_arm->master().n_axes(); ++a) {
       char line[320];
       p.can_arm->master().describe_interop(a, line, sizeof line);
       lines.emplace_back(line);
@@ -149,6 +149,7 @@ const RunResult& System::run(SystemObserver* observer) {
   r.rt_config = &p.rt_config;
   r.summary = &p.controller->summary();
   r.safety = &p.controller->safety().counters();
+  r.refusal = p.controller->safety().refused();
   r.learner = p.learner.get();
   r.image_width = p.camera->width();
   r.image_height = p.camera->height();

@@ -30,6 +30,11 @@ void System::Parts::derive() {
                                              : geo.plant_step_ns;
   cc = controller_config(scene, geo, train, period_ns);
   limits = safety_limits(scene, geo, cc.shaper);
+  if (can) {
+    // The supervisor gains the instruments' joint limits (cartesian: none).
+    limits.kinematics = config.arm.can.kinematics;
+    limits.joint_rate_period_s = static_cast<double>(period_ns) * 1e-9;
+  }
   if (!train && config.policy.actions > 0) cc.test_actions = config.policy.actions;
   cc.observation_timeout_ns =
       static_cast<std::int64_t>(std::llround(config.camera.observation_timeout_s * 1e9));

@@ -66,7 +66,8 @@ TEST(HilCanArm, StartupMoveAndCleanShutdown) {
   EXPECT_NEAR(s.st.position_m[0].x, start.position_m[0].x + 0.001, 2e-6);
   EXPECT_NEAR(s.st.position_m[1].y, start.position_m[1].y - 0.0005, 2e-6);
   EXPECT_NEAR(s.st.position_m[0].y, start.position_m[0].y, 2e-6);
-  for (const hal::AxisState& ax : s.st.axes) EXPECT_TRUE(ax.enabled);
+  for (int a = 0; a < s.st.axis_count; ++a)
+    EXPECT_TRUE(s.st.axes[static_cast<std::size_t>(a)].enabled) << a;
   const rt::Status off = s.arm.disable();
   EXPECT_TRUE(off) << s.arm.last_error();
 }

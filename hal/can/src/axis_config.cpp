@@ -23,9 +23,25 @@ std::uint16_t consumer_time_ms(const CanArmConfig& c) noexcept {
   return static_cast<std::uint16_t>(ms > 65535u ? 65535u : ms);
 }
 
+double heartbeat_load(const CanArmConfig& c) noexcept {
+  if (c.master_heartbeat_ms == 0) return 0.0;
+  // One 1-byte frame per heartbeat period on top of the cycle's frames.
+  return static_cast<double>(firmware_if::worst_case_frame_bits(1)) * 1000.0 /
+         static_cast<double>(c.master_heartbeat_ms) / c.bitrate;
+}
+
+std::uint32_t min_period_us(const CanArmConfig& c) noexcept {
+  return firmware_if::min_period_us(c.axis_count, c.bitrate, heartbeat_load(c));
+}
+
 rt::Status validate(const CanArmConfig& c) noexcept {
   const auto bad = rt::Status::error(rt::Reason::kInvalidArgument);
-  for (std::size_t i = 0; i < c.axes.size(); ++i) {
+  kinematics::ArmKinematics kin;
+  if (c.axis_count < 1 || c.axis_count > hal::kMaxAxes || !kin.configure(c.kinematics) ||
+      kin.axes() != c.axis_count)
+    return bad;
+  const auto n = static_cast<std::size_t>(c.axis_count);
+  for (std::size_t i = 0; i < n; ++i) {
     const AxisConfig& a = c.axes[i];
     if (a.node < 1 || a.node > 127) return bad;
     for (std::size_t j = 0; j < i; ++j)
@@ -41,18 +57,15 @@ rt::Status validate(const CanArmConfig& c) noexcept {
   if (c.period_us == 0 || c.heartbeat_ms == 0 || c.following_error_window == 0) return bad;
   if (c.heartbeat_timeout_us <= static_cast<std::uint32_t>(c.heartbeat_ms) * 1000u) return bad;
   const double hz = 1.0e6 / static_cast<double>(c.period_us);
-  const firmware_if::BusLoad load = firmware_if::bus_load(hal::kAxes, hz, c.bitrate);
+  const firmware_if::BusLoad load = firmware_if::bus_load(c.axis_count, hz, c.bitrate);
   if (!load.fits) return bad;
   if (c.master_heartbeat_ms != 0) {
     if (c.master_node < 1 || c.master_node > 127) return bad;
-    for (const AxisConfig& a : c.axes)
-      if (a.node == c.master_node) return bad;
+    for (std::size_t i = 0; i < n; ++i)
+      if (c.axes[i].node == c.master_node) return bad;
     const std::uint64_t timeout_us = 1000ull * consumer_time_ms(c);
     if (timeout_us <= 1000ull * c.master_heartbeat_ms + c.period_us) return bad;
-    // One 1-byte frame per heartbeat period on top of the cycle's frames.
-    const double hb_load = static_cast<double>(firmware_if::worst_case_frame_bits(1)) * 1000.0 /
-                           static_cast<double>(c.master_heartbeat_ms) / c.bitrate;
-    if (load.load + hb_load > firmware_if::kMaxBusLoad) return bad;
+    if (load.load + heartbeat_load(c) > firmware_if::kMaxBusLoad) return bad;
   }
   return rt::Status::ok();
 }

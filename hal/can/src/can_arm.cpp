@@ -33,13 +33,14 @@ rt::Status CanArm::configure(const char* iface, const CanArmConfig& cfg) noexcep
   const int fd = bus_.fd();
   // Our COB-ids only: heartbeat, EMCY, TPDO1..4 (the feedback may be in any of
   // them: a fixed mapping is used as the drive has it) and SDO responses.
-  std::array<can_filter, 7 * hal::kAxes> filters{};
+  std::array<can_filter, 7 * hal::kMaxAxes> filters{};
   std::size_t n = 0;
-  for (const AxisConfig& a : cfg.axes)
+  for (std::size_t i = 0; i < static_cast<std::size_t>(cfg.axis_count); ++i)
     for (std::uint32_t base :
          {fi::cob::kHeartbeat, fi::cob::kEmcy, fi::cob::tpdo(1), fi::cob::tpdo(2), fi::cob::tpdo(3),
           fi::cob::tpdo(4), fi::cob::kSdoTx})
-      filters[n++] = can_filter{base + a.node, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG};
+      filters[n++] =
+          can_filter{base + cfg.axes[i].node, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG};
   const can_err_mask_t err = CAN_ERR_BUSOFF | CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_ACK;
   const int flags = ::fcntl(fd, F_GETFL, 0);
   if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),

@@ -67,9 +67,10 @@ rt::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
   if (!v) return v;
   if (!encode_period(cfg.period_us, pv, pe)) return rt::Status::error(rt::Reason::kInvalidArgument);
   cfg_ = cfg;
+  if (!kin_.configure(cfg.kinematics)) return rt::Status::error(rt::Reason::kInvalidArgument);
   period_value_ = pv;
   period_exponent_ = pe;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+  for (std::size_t a = 0; a < n_axes(); ++a) {
     const AxisConfig& ax = cfg_.axes[a];
     sup_[a].configure(ax.node, cfg_.heartbeat_timeout_us, cfg_.max_missed_tpdo);
     sdo_[a] = fi::SdoClient(cfg_.sdo_timeout_us);
@@ -82,7 +83,7 @@ rt::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
 }
 
 int CanMaster::axis_of(std::uint8_t node) const noexcept {
-  for (std::size_t a = 0; a < hal::kAxes; ++a)
+  for (std::size_t a = 0; a < n_axes(); ++a)
     if (cfg_.axes[a].node == node) return static_cast<int>(a);
   return -1;
 }
@@ -145,7 +146,7 @@ void CanMaster::begin_startup(std::uint64_t now_us) noexcept {
   const CanArmConfig c = cfg_;
   (void)configure(c);  // fresh supervisors, sequencers, counters
   // What an EDS rules out is refused before any frame is sent.
-  for (std::size_t a = 0; a < hal::kAxes; ++a)
+  for (std::size_t a = 0; a < n_axes(); ++a)
     if (!check_eds(a)) return;
   phase_ = Phase::kWaitBoot;
   phase_start_us_ = now_us;
@@ -212,12 +213,12 @@ CanMaster::Phase CanMaster::step(std::uint64_t now_us, fi::Outbox& out) noexcept
 
 void CanMaster::step_boot(std::uint64_t now_us, fi::Outbox& out) noexcept {
   int missing = -1;
-  for (std::size_t a = 0; a < hal::kAxes; ++a)
+  for (std::size_t a = 0; a < n_axes(); ++a)
     if (!sup_[a].heartbeat().seen() && missing < 0) missing = static_cast<int>(a);
   if (missing < 0) {
     // Configuration only in pre-operational (CiA 301 PDO rules; a drive still
     // operational from an earlier run refuses re-mapping), then the probe.
-    for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    for (std::size_t a = 0; a < n_axes(); ++a) {
       fi::CanFrame f;
       if (fi::encode_nmt({fi::NmtCommand::kEnterPreOperational, cfg_.axes[a].node}, f) ==
           fi::Result::kOk)
@@ -238,7 +239,7 @@ void CanMaster::step_boot(std::uint64_t now_us, fi::Outbox& out) noexcept {
   // communication, which makes them send boot-up.
   if (!reset_sent_ && now_us >= phase_start_us_ + cfg_.boot_timeout_us / 2) {
     reset_sent_ = true;
-    for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    for (std::size_t a = 0; a < n_axes(); ++a) {
       if (sup_[a].heartbeat().seen()) continue;
       fi::CanFrame f;
       if (fi::encode_nmt({fi::NmtCommand::kResetCommunication, cfg_.axes[a].node}, f) ==
@@ -251,7 +252,7 @@ void CanMaster::step_boot(std::uint64_t now_us, fi::Outbox& out) noexcept {
 void CanMaster::step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept {
   bool all = true;
   int first_off = -1;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+  for (std::size_t a = 0; a < n_axes(); ++a) {
     const fi::AxisSupervisor& s = sup_[a];
     if (!s.has_feedback()) {
       all = false;

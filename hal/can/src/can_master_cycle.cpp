@@ -31,7 +31,7 @@ void CanMaster::sync(fi::Outbox& out) noexcept {
 }
 
 void CanMaster::queue_all(std::uint16_t controlword, fi::Outbox& out) noexcept {
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+  for (std::size_t a = 0; a < n_axes(); ++a) {
     fi::CanFrame f;
     if (fi::encode_csp_rpdo(rx_layout_[a], controlword, hold_[a], f) == fi::Result::kOk)
       out.push(f);
@@ -66,7 +66,7 @@ rt::Status CanMaster::read_cycle(std::uint64_t now_us, hal::ArmState& out,
 rt::Status CanMaster::evaluate(std::uint64_t now_us, hal::ArmState& out, fi::Outbox& tx) noexcept {
   rt::Status st = rt::Status::ok();
   const bool was_running = phase_ == Phase::kRunning;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+  for (std::size_t a = 0; a < n_axes(); ++a) {
     fi::AxisSupervisor& s = sup_[a];
     const fi::AxisHealth h = s.end_cycle(now_us);
     const bool fresh = s.missed_in_a_row() == 0;
@@ -98,11 +98,12 @@ rt::Status CanMaster::evaluate(std::uint64_t now_us, hal::ArmState& out, fi::Out
     if (was_running) latch(rt::Reason::kBusOff, 0, now_us);
     st = rt::worst(st, rt::Status::fail_safe(rt::Reason::kBusOff));
   }
-  for (int g = 0; g < rt::kGraspers; ++g) {
-    const auto x = static_cast<std::size_t>(2 * g);
-    out.position_m[static_cast<std::size_t>(g)] = {to_metres(cfg_.axes[x], hold_[x]),
-                                                   to_metres(cfg_.axes[x + 1], hold_[x + 1])};
-  }
+  kinematics::Joints q{};
+  for (std::size_t a = 0; a < n_axes(); ++a) q.q[a] = to_metres(cfg_.axes[a], hold_[a]);
+  kin_.forward(q, out.position_m);
+  out.axis_count = cfg_.axis_count;
+  out.has_joints = kin_.mode() != kinematics::Mode::kCartesian;
+  if (out.has_joints) out.joints = q.q;
   out.stamp_ns = static_cast<std::int64_t>(now_us) * 1000;
   if (phase_ == Phase::kFailSafe) {
     // Already stopping: keep reporting, and keep saying why.
@@ -124,13 +125,19 @@ rt::Status CanMaster::write_cycle(const hal::ArmCommand& cmd, fi::Outbox& out) n
                                                                     : rt::Reason::kFaultLatched);
   }
   if (phase_ != Phase::kRunning) return rt::Status::error(rt::Reason::kNotEnabled);
-  std::array<std::int32_t, hal::kAxes> counts{};
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
-    const hal::Vec2& p = cmd.position_m[a / 2];
-    const rt::Status s = to_counts(cfg_.axes[a], a % 2 == 0 ? p.x : p.y, counts[a]);
+  kinematics::Joints q{};
+  refusal_ = kin_.inverse(cmd.position_m, q);
+  if (refusal_) return rt::Status::error(rt::Reason::kJointLimit);  // nothing queued
+  std::array<std::int32_t, hal::kMaxAxes> counts{};
+  for (std::size_t a = 0; a < n_axes(); ++a) {
+    if (kin_.role(static_cast<int>(a)) == kinematics::AxisRole::kJaw) {
+      counts[a] = hold_[a];  // the jaw keeps what it holds (its own commands: not yet)
+      continue;
+    }
+    const rt::Status s = to_counts(cfg_.axes[a], q.q[a], counts[a]);
     if (!s) return s;  // nothing queued: the drives keep their last target
   }
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+  for (std::size_t a = 0; a < n_axes(); ++a) {
     fi::CanFrame f;
     if (fi::encode_csp_rpdo(rx_layout_[a], fi::controlword::kEnableOperation, counts[a], f) ==
         fi::Result::kOk)
@@ -162,7 +169,7 @@ void CanMaster::begin_shutdown(std::uint64_t now_us) noexcept {
 void CanMaster::step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept {
   int pending = -1;
   if (shutdown_stage_ < 2) {
-    for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    for (std::size_t a = 0; a < n_axes(); ++a) {
       (void)sup_[a].end_cycle(now_us);
       const fi::DriveState s = sup_[a].state();
       const bool fresh = sup_[a].missed_in_a_row() == 0;
@@ -186,7 +193,7 @@ void CanMaster::step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept {
     } else if (phase_ == Phase::kFailed) {
       return;
     } else {
-      for (std::size_t a = 0; a < hal::kAxes && pending < 0; ++a)
+      for (std::size_t a = 0; a < n_axes() && pending < 0; ++a)
         if (interop_[a].consumer_heartbeat && sdo_[a].state() != fi::SdoClient::State::kDone)
           pending = static_cast<int>(a);
     }
@@ -194,7 +201,7 @@ void CanMaster::step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept {
   if (shutdown_stage_ == 3) {
     if (!preop_sent_) {
       preop_sent_ = true;
-      for (std::size_t a = 0; a < hal::kAxes; ++a) {
+      for (std::size_t a = 0; a < n_axes(); ++a) {
         fi::CanFrame f;
         if (fi::encode_nmt({fi::NmtCommand::kEnterPreOperational, cfg_.axes[a].node}, f) ==
             fi::Result::kOk)
@@ -202,7 +209,7 @@ void CanMaster::step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept {
       }
       return;
     }
-    for (std::size_t a = 0; a < hal::kAxes; ++a)
+    for (std::size_t a = 0; a < n_axes(); ++a)
       if (sup_[a].heartbeat().state() != fi::NmtState::kPreOperational && pending < 0)
         pending = static_cast<int>(a);
     if (pending < 0) {
@@ -226,7 +233,7 @@ void CanMaster::step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept {
 
 bool CanMaster::step_consumer_off(std::uint64_t now_us, fi::Outbox& out) noexcept {
   bool all = true;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+  for (std::size_t a = 0; a < n_axes(); ++a) {
     fi::SdoClient& c = sdo_[a];
     if (sdo_rx_valid_[a]) c.on_frame(sdo_rx_[a]);
     fi::CanFrame tx;

@@ -115,7 +115,7 @@ bool CanMaster::step_finish(std::uint64_t now_us, fi::Outbox& out) noexcept {
 void CanMaster::step_mapping(std::uint64_t now_us, fi::Outbox& out) noexcept {
   if (!finishing_) {
     bool running = false;
-    for (std::size_t a = 0; a < hal::kAxes; ++a) {
+    for (std::size_t a = 0; a < n_axes(); ++a) {
       fi::PdoReader& r = pdo_reader_[a];
       fi::CanFrame tx;
       bool send = false;
@@ -129,13 +129,13 @@ void CanMaster::step_mapping(std::uint64_t now_us, fi::Outbox& out) noexcept {
       running |= s == fi::PdoReader::State::kRunning;
     }
     if (running) return;
-    for (std::size_t a = 0; a < hal::kAxes; ++a)
+    for (std::size_t a = 0; a < n_axes(); ++a)
       if (!choose_pdos(a)) return;
     start_all(finish_, finish_len_);
     finishing_ = true;
   }
   if (!step_finish(now_us, out) || phase_ == Phase::kFailed) return;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+  for (std::size_t a = 0; a < n_axes(); ++a) {
     fi::CanFrame f;
     if (fi::encode_nmt({fi::NmtCommand::kStart, cfg_.axes[a].node}, f) == fi::Result::kOk)
       out.push(f);

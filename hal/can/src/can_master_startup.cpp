@@ -44,9 +44,9 @@ bool done(const fi::SdoSequencer& q, std::size_t i) noexcept {
 }
 }  // namespace
 
-void CanMaster::start_all(const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes>& plans,
-                          const std::array<std::size_t, hal::kAxes>& lens) noexcept {
-  for (std::size_t a = 0; a < hal::kAxes; ++a)
+void CanMaster::start_all(const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kMaxAxes>& plans,
+                          const std::array<std::size_t, hal::kMaxAxes>& lens) noexcept {
+  for (std::size_t a = 0; a < n_axes(); ++a)
     seq_[a].start(cfg_.axes[a].node, plans[a].data(), lens[a]);
 }
 
@@ -86,10 +86,10 @@ bool CanMaster::probe_done(std::size_t a, std::uint8_t k) const noexcept {
 }
 
 CanMaster::SdoRound CanMaster::step_sequencers(
-    const char* phase, const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes>& plans,
+    const char* phase, const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kMaxAxes>& plans,
     std::uint64_t now_us, fi::Outbox& out) noexcept {
   bool running = false;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+  for (std::size_t a = 0; a < n_axes(); ++a) {
     fi::CanFrame tx;
     bool send = false;
     const auto s = seq_[a].step(sdo_rx_valid_[a] ? &sdo_rx_[a] : nullptr, now_us, tx, send);
@@ -105,9 +105,9 @@ CanMaster::SdoRound CanMaster::step_sequencers(
 
 void CanMaster::step_identity(std::uint64_t now_us, fi::Outbox& out) noexcept {
   if (step_sequencers("identity", plan_, now_us, out) != SdoRound::kDone) return;
-  for (std::size_t a = 0; a < hal::kAxes; ++a)
+  for (std::size_t a = 0; a < n_axes(); ++a)
     if (!take_probe(a)) return;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) build_plan(a);
+  for (std::size_t a = 0; a < n_axes(); ++a) build_plan(a);
   start_all(plan_, plan_len_);
   phase_ = Phase::kConfigure;
   step_configure(now_us, out);
@@ -265,7 +265,7 @@ void CanMaster::build_plan(std::size_t a) noexcept {
 
 void CanMaster::step_configure(std::uint64_t now_us, fi::Outbox& out) noexcept {
   if (step_sequencers("configure", plan_, now_us, out) != SdoRound::kDone) return;
-  for (std::size_t a = 0; a < hal::kAxes; ++a) {
+  for (std::size_t a = 0; a < n_axes(); ++a) {
     // Which PDO1 re-mapping went through (every step of its group done).
     const fi::SdoSequencer& q = seq_[a];
     DriveInterop& io = interop_[a];

@@ -120,7 +120,7 @@ void CanMaster::fail_sdo(const char* phase, std::size_t a, const fi::SdoStep& st
 }
 
 void CanMaster::describe_interop(std::size_t axis, char* buf, std::size_t n) const noexcept {
-  if (buf == nullptr || n == 0 || axis >= hal::kAxes) return;
+  if (buf == nullptr || n == 0 || axis >= n_axes()) return;
   const DriveIdentity& id = ident_[axis];
   const DriveInterop& io = interop_[axis];
   char product[12] = "-", revision[12] = "-";

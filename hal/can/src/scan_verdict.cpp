@@ -254,7 +254,7 @@ void judge(const BusScanner& scan, const ScanPlan& plan, ScanVerdict& out) noexc
   out.count = 0;
   out.will_start = true;
   const std::uint32_t listen_ms = scan.options().listen_us / 1000;
-  for (std::size_t a = 0; a < plan.arm.axes.size(); ++a) {
+  for (std::size_t a = 0; a < static_cast<std::size_t>(plan.arm.axis_count); ++a) {
     const std::uint8_t node = plan.arm.axes[a].node;
     if (node == 0 || node > 127 || !scan.options().nodes[node]) {
       NodeVerdict& v = out.nodes[out.count++];
@@ -273,7 +273,8 @@ void judge(const BusScanner& scan, const ScanPlan& plan, ScanVerdict& out) noexc
   for (std::size_t i = 0; i < scan.found() && out.count < out.nodes.size(); ++i) {
     const NodeReport& r = scan.report(i);
     bool configured = false;
-    for (const AxisConfig& a : plan.arm.axes) configured = configured || a.node == r.node;
+    for (int a = 0; a < plan.arm.axis_count; ++a)
+      configured = configured || plan.arm.axes[static_cast<std::size_t>(a)].node == r.node;
     if (configured) continue;
     NodeVerdict& v = out.nodes[out.count++];
     v = NodeVerdict{};

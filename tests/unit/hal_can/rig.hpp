@@ -1,5 +1,6 @@
 #pragma once
-// CanMaster against four in-process firmware_if::Drive on the loopback bus.
+// CanMaster against in-process firmware_if::Drive (four, or any count up to
+// hal::kMaxAxes: Rig(std::vector)) on the loopback bus.
 // One period: the drives' time advances, the master takes what they sent,
 // then steps (start-up) or runs read_cycle + write_cycle, and its frames go out.
 #include <array>
@@ -14,7 +15,7 @@ namespace tissueq::hal_can::test {
 namespace fi = tissueq::firmware_if;
 
 struct Rig {
-  std::array<fi::Drive, 4> drives;
+  std::vector<fi::Drive> drives;  // reserved: the bus keeps pointers to them
   fi::test::Loopback bus;
   CanMaster m;
   CanArmConfig cfg;
@@ -30,8 +31,16 @@ struct Rig {
   explicit Rig(std::array<std::int32_t, 4> initial = {1000, -2000, 3000, 0},
                std::array<fi::Personality, 4> p = {fi::Personality::kFull, fi::Personality::kFull,
                                                    fi::Personality::kFull, fi::Personality::kFull})
-      : drives{fi::Drive{drive(1, initial[0], p[0])}, fi::Drive{drive(2, initial[1], p[1])},
-               fi::Drive{drive(3, initial[2], p[2])}, fi::Drive{drive(4, initial[3], p[3])}} {
+      : Rig(std::vector<std::int32_t>(initial.begin(), initial.end()),
+            std::vector<fi::Personality>(p.begin(), p.end())) {}
+  // Drives on nodes 1..initial.size() at those positions (kFull past the end of
+  // `p`); cfg.axis_count is set to the count, the kinematics left to the test.
+  Rig(const std::vector<std::int32_t>& initial, std::vector<fi::Personality> p) {
+    drives.reserve(initial.size());
+    p.resize(initial.size(), fi::Personality::kFull);
+    for (std::size_t a = 0; a < initial.size(); ++a)
+      drives.emplace_back(drive(static_cast<std::uint8_t>(a + 1), initial[a], p[a]));
+    cfg.axis_count = static_cast<int>(initial.size());
     bus.rx.reserve(4096);
     for (auto& d : drives) bus.drives.push_back(&d);
   }

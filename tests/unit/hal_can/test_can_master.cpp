@@ -53,7 +53,9 @@ TEST(CanMaster, StartupConfiguresEveryDriveAndEnablesWithoutAJump) {
     EXPECT_TRUE(w);
   }
   EXPECT_EQ(r.drives[1].position(), -2000);
-  for (const hal::AxisState& ax : st.axes) {
+  ASSERT_EQ(st.axis_count, 4);
+  for (int a = 0; a < st.axis_count; ++a) {
+    const hal::AxisState& ax = st.axes[static_cast<std::size_t>(a)];
     EXPECT_TRUE(ax.enabled);
     EXPECT_TRUE(ax.feedback_fresh);
     EXPECT_FALSE(ax.fault);

@@ -65,9 +65,8 @@ class SafetySupervisor {
   // Not real-time. ok, or error(kInvalidArgument) for an empty box, a rest
   // point outside its box, non-positive limits, kinematics that do not
   // configure, or (rcm) a workspace box with a point the joints cannot reach
-  // (checked on a 33 x 33 grid, its corners, and where it crosses the port's
-  // x and y: the pitch limit's tightest points). error(kJointLimit) for the
-  // last; refused() then names the grasper and the limit.
+  // (kinematics::ArmKinematics::reaches). error(kJointLimit) for the last;
+  // refused() then names the grasper and the limit.
   rt::Status configure(const SafetyLimits& limits) noexcept;
 
   // Starts from a known safe setpoint (normally the measured positions).

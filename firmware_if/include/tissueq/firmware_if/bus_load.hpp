@@ -31,4 +31,11 @@ struct BusLoad {
 // a message saying which. Pure, noexcept, no allocation; real-time safe.
 BusLoad bus_load(int axes, double servo_hz, double bitrate) noexcept;
 
+// The shortest whole-microsecond servo period at which `axes` CSP drives fit
+// under kMaxBusLoad on a `bitrate` bus that already carries `other_load` (a
+// fraction of the bitrate: the master heartbeat's frames, say). 0 when no
+// period fits (invalid inputs, or other_load alone at the limit). At 1 Mbit/s,
+// nothing else: 4 axes 1393 us, 6 axes 2050 us, 8 axes 2708 us. Pure, noexcept.
+std::uint32_t min_period_us(int axes, double bitrate, double other_load = 0.0) noexcept;
+
 }  // namespace tissueq::firmware_if

@@ -8,8 +8,11 @@
 
 namespace tissueq::hal {
 
-inline constexpr int kAxesPerGrasper = 2;  // x, y in the robot base frame
-inline constexpr int kAxes = rt::kGraspers * kAxesPerGrasper;
+inline constexpr int kAxesPerGrasper = 2;  // cartesian kinematics: x, y in the robot base frame
+inline constexpr int kAxes = rt::kGraspers * kAxesPerGrasper;  // the cartesian arm's count (4)
+// Every per-axis array is this long (rt::kMaxAxes, 8: two RCM instruments with
+// jaws); how many are in use is the arm's configuration (ArmState::axis_count).
+inline constexpr int kMaxAxes = rt::kMaxAxes;
 
 // A point or displacement in the robot base frame's motion plane, metres
 // (rt::Vec2, so that the kinematics layer below the HAL speaks the same type).
@@ -32,9 +35,15 @@ struct AxisState {
 };
 
 // What the arm reports each cycle.
+// Axes are in the kinematics' order (kinematics/arm_kinematics.hpp): cartesian
+// grasper 1 x, y, grasper 2 x, y; rcm grasper 1 yaw, pitch, insertion [, jaw],
+// then grasper 2's. Only the first axis_count entries are meaningful.
 struct ArmState {
-  std::array<Vec2, rt::kGraspers> position_m{};  // measured grasper positions
-  std::array<AxisState, kAxes> axes{};           // grasper1 x, y, grasper2 x, y
+  std::array<Vec2, rt::kGraspers> position_m{};  // measured grasper positions (tips, by FK)
+  std::array<AxisState, kMaxAxes> axes{};
+  std::array<double, kMaxAxes> joints{};  // measured joints (m, rad) when has_joints
+  int axis_count = kAxes;
+  bool has_joints = false;    // joints filled (a joint-space backend: CAN with rcm)
   std::int64_t stamp_ns = 0;  // time of the measurement (CLOCK_MONOTONIC or sim time)
 };
 

@@ -54,6 +54,10 @@ struct Refused {
   explicit operator bool() const noexcept { return refusal != Refusal::kNone; }
 };
 
+// "grasper 2: yaw_limit" ("" for none) into buf (cut to n - 1 characters).
+// Not real-time (snprintf); never allocates.
+void describe(const Refused& r, char* buf, std::size_t n) noexcept;
+
 class ArmKinematics {
  public:
   ArmKinematics() noexcept;
@@ -83,6 +87,12 @@ class ArmKinematics {
   // Whether measured or commanded joints are inside the joint limits and away
   // from the port (cartesian: only NaN is refused).
   Refused check(const Joints& q) const noexcept;
+  // Whether grasper g reaches every point of the box [lo, hi] of its plane,
+  // checked on a 33 x 33 grid plus the box's lines through the port's x and
+  // y (the pitch limit's tightest points); the other grasper is not looked
+  // at. Refused{} (cartesian: always), or the first refusal, `where` the
+  // point. Not for the cycle (about 1200 inverse kinematics); never allocates.
+  Refused reaches(int grasper, rt::Vec2 lo, rt::Vec2 hi, rt::Vec2& where) const noexcept;
   // Whether going from `from` to `to` in dt_s keeps every joint under its
   // velocity limit (cartesian: never refused).
   Refused check_rate(const Joints& from, const Joints& to, double dt_s) const noexcept;

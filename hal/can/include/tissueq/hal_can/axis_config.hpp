@@ -11,6 +11,7 @@
 
 #include "tissueq/firmware_if/drive_facts.hpp"
 #include "tissueq/hal/types.hpp"
+#include "tissueq/kinematics/arm_kinematics.hpp"
 #include "tissueq/rt/status.hpp"
 
 namespace tissueq::hal_can {
@@ -37,23 +38,33 @@ struct AxisEds {
 // Fills `e` with `facts` and `file` (cut to 159 characters). Real-time safe.
 void set_axis_eds(AxisEds& e, const firmware_if::DriveFacts& facts, const char* file) noexcept;
 
+// One drive axis. Its unit is its joint's (kinematics::AxisRole): metres for
+// x, y and insertion, radians for yaw and pitch, the jaw's own for a jaw; the
+// fields named _m hold that unit (the names are from the cartesian arm).
 struct AxisConfig {
   std::uint8_t node = 0;           // CANopen node id 1..127
-  double counts_per_m = 1.0e6;     // drive counts per metre of grasper travel (> 0)
-  int sign = 1;                    // +1 or -1: drive direction vs. the base-frame axis
-  std::int32_t offset_counts = 0;  // drive counts at 0 m
-  double min_m = -0.05;            // travel of the axis in the base frame, metres
+  double counts_per_m = 1.0e6;     // drive counts per unit of the joint (> 0)
+  int sign = 1;                    // +1 or -1: drive direction vs. the joint's
+  std::int32_t offset_counts = 0;  // drive counts at joint 0 (the joint's zero offset)
+  double min_m = -0.05;            // travel of the joint, its unit
   double max_m = 0.05;             //   (min_m < max_m); also written to 0x607D
   IdentityExpect expect{};         // start-up refuses a drive whose identity differs
   AxisEds eds{};                   // with facts: the start-up plan follows the EDS
 };
 
 struct CanArmConfig {
-  // Grasper 1 x, y, grasper 2 x, y (hal::ArmState::axes order): nodes 1, 2, 3, 4.
-  std::array<AxisConfig, hal::kAxes> axes{AxisConfig{1}, AxisConfig{2}, AxisConfig{3},
-                                          AxisConfig{4}};
+  // The axes in the kinematics' order (hal::ArmState::axes): cartesian
+  // grasper 1 x, y, grasper 2 x, y on nodes 1..4; rcm yaw, pitch, insertion
+  // [, jaw] of grasper 1, then grasper 2's. The first axis_count are used;
+  // axis_count must be the kinematics' axes() (4 cartesian, 6 rcm, 7-8 jaws).
+  std::array<AxisConfig, hal::kMaxAxes> axes{AxisConfig{1}, AxisConfig{2}, AxisConfig{3},
+                                             AxisConfig{4}, AxisConfig{5}, AxisConfig{6},
+                                             AxisConfig{7}, AxisConfig{8}};
+  int axis_count = hal::kAxes;
+  kinematics::ArmKinematicsConfig kinematics{};  // cartesian (the default) or rcm
   // Servo period: SYNC interval and 0x60C2. 2 ms (500 Hz): four CSP axes at
   // 1 kHz would need 97.5 % of a 1 Mbit/s bus (firmware_if::bus_load), refused.
+  // Six (rcm) need 2.07 ms, eight 2.74 ms at 1 Mbit/s (firmware_if::min_period_us).
   std::uint32_t period_us = 2000;
   double bitrate = 1000000.0;                   // bit/s of the bus, for the bus-load check
   std::uint16_t heartbeat_ms = 20;              // drive heartbeat producer 0x1017
@@ -95,7 +106,14 @@ struct CanArmConfig {
 // or (0) heartbeat_timeout_us rounded up to ms, at most 65535. Real-time safe.
 std::uint16_t consumer_time_ms(const CanArmConfig& c) noexcept;
 
-// ok, or error(kInvalidArgument) for: node outside 1..127 or repeated, counts_per_m
+// The shortest servo period this configuration's bus carries (axis_count
+// drives, the master heartbeat's frames included): firmware_if::min_period_us.
+// 0: none. Real-time safe.
+std::uint32_t min_period_us(const CanArmConfig& c) noexcept;
+
+// ok, or error(kInvalidArgument) for: axis_count outside 1..hal::kMaxAxes or
+// not the kinematics' axes(), kinematics that do not configure, node
+// outside 1..127 or repeated, counts_per_m
 // not finite and > 0, sign not +-1, min_m >= max_m, a limit outside int32 counts,
 // period 0, heartbeat_ms 0 or timeout <= heartbeat period, window 0, a
 // worst-case bus load above firmware_if::kMaxBusLoad (70 %) at period and bitrate

@@ -26,6 +26,7 @@
 #include "tissueq/firmware_if/pdo_reader.hpp"
 #include "tissueq/hal/types.hpp"
 #include "tissueq/hal_can/axis_config.hpp"
+#include "tissueq/kinematics/arm_kinematics.hpp"
 #include "tissueq/rt/status.hpp"
 
 namespace tissueq::hal_can {
@@ -97,6 +98,10 @@ class CanMaster {
   // ok, or error(kInvalidArgument) (see validate()). Resets everything.
   rt::Status configure(const CanArmConfig& cfg) noexcept;
   const CanArmConfig& config() const noexcept { return cfg_; }
+  // The drives in use (config().axis_count), and the kinematics between the
+  // grasper positions and their joints.
+  std::size_t n_axes() const noexcept { return static_cast<std::size_t>(cfg_.axis_count); }
+  const kinematics::ArmKinematics& kinematics() const noexcept { return kin_; }
 
   void begin_startup(std::uint64_t now_us) noexcept;
   void begin_shutdown(std::uint64_t now_us) noexcept;
@@ -111,7 +116,8 @@ class CanMaster {
   // missing ACK latch a bus fault (seen by the next read_cycle).
   void on_frame(const fi::CanFrame& f, std::uint64_t now_us) noexcept;
 
-  // Evaluates the TPDOs of the last SYNC into `out`. Real-time safe. When the
+  // Evaluates the TPDOs of the last SYNC into `out` (positions: the joints
+  // through the kinematics' forward; rcm: out.joints too). Real-time safe. When the
   // master heartbeat is due (config().master_heartbeat_ms) it is put in `tx`
   // too, whatever the status: send `tx` every cycle.
   // ok: fresh, healthy feedback of every axis. error(kMissingFeedback): some TPDO
@@ -122,16 +128,21 @@ class CanMaster {
   // fault() records it, the phase is kFailSafe and the quick stop to every axis
   // is in `tx` (send it now: the stop leaves in the cycle the fault was seen).
   rt::Status read_cycle(std::uint64_t now_us, hal::ArmState& out, fi::Outbox& tx) noexcept;
-  // Frames of this cycle into `out`: RPDO1 to every drive, then SYNC. ok: queued.
+  // Frames of this cycle into `out`: the grasper positions through the
+  // kinematics' inverse to joints (cartesian: x, y themselves), RPDO1 to every
+  // drive (a jaw axis keeps its target), then SYNC. ok: queued.
   // error(kNotEnabled): not running, nothing queued. error(kInvalidArgument /
   // kOutOfRange): a setpoint is not finite / outside its axis travel, nothing
-  // queued. fail_safe(reason): in fail-safe; the quick-stop RPDOs + SYNC are queued.
+  // queued. error(kJointLimit): the kinematics refused the pose (near the port,
+  // beyond a joint limit; last_refusal() says which), nothing queued. fail_safe(reason): in fail-safe; the quick-stop RPDOs + SYNC are queued.
   rt::Status write_cycle(const hal::ArmCommand& cmd, fi::Outbox& out) noexcept;
   // Quick stop to every axis (RPDO1 controlword 0x02, target = last actual) then
   // SYNC, and enters kFailSafe (reason kNone if no fault was seen). Always ok.
   rt::Status quick_stop(fi::Outbox& out) noexcept;
 
   Phase phase() const noexcept { return phase_; }
+  // The refusal of the last write_cycle that returned error(kJointLimit).
+  const kinematics::Refused& last_refusal() const noexcept { return refusal_; }
   const FaultRecord& fault() const noexcept { return fault_; }
   const BusCounters& counters() const noexcept { return counters_; }
   BusCounters& counters() noexcept { return counters_; }
@@ -196,10 +207,10 @@ class CanMaster {
   // each wants; the first failed transfer fails the start-up naming `phase`.
   enum class SdoRound : std::uint8_t { kRunning, kFailed, kDone };
   SdoRound step_sequencers(const char* phase,
-                           const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes>& plans,
+                           const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kMaxAxes>& plans,
                            std::uint64_t now_us, fi::Outbox& out) noexcept;
-  void start_all(const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes>& plans,
-                 const std::array<std::size_t, hal::kAxes>& lens) noexcept;
+  void start_all(const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kMaxAxes>& plans,
+                 const std::array<std::size_t, hal::kMaxAxes>& lens) noexcept;
   // A failed SDO step: node, object, abort code and text, phase, what to change.
   void fail_sdo(const char* phase, std::size_t a, const fi::SdoStep& st,
                 const fi::SdoSequencer& seq) noexcept;
@@ -222,39 +233,41 @@ class CanMaster {
   std::uint64_t deadline_us_ = 0;
   std::uint64_t phase_start_us_ = 0;
   bool reset_sent_ = false;
-  std::array<fi::AxisSupervisor, hal::kAxes> sup_{};
-  std::array<fi::SdoClient, hal::kAxes> sdo_;
-  std::array<fi::SdoSequencer, hal::kAxes> seq_;
-  std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes> plan_{};
-  std::array<std::size_t, hal::kAxes> plan_len_{};
+  kinematics::ArmKinematics kin_{};
+  kinematics::Refused refusal_{};
+  std::array<fi::AxisSupervisor, hal::kMaxAxes> sup_{};
+  std::array<fi::SdoClient, hal::kMaxAxes> sdo_;
+  std::array<fi::SdoSequencer, hal::kMaxAxes> seq_;
+  std::array<std::array<fi::SdoStep, kPlanCap>, hal::kMaxAxes> plan_{};
+  std::array<std::size_t, hal::kMaxAxes> plan_len_{};
   static constexpr std::uint8_t kNoStep = 0xFF;
   // Plan position of each probe read (kNoStep: left out, the EDS lacks it).
-  std::array<std::array<std::uint8_t, 10>, hal::kAxes> probe_pos_{};
-  std::array<std::array<std::uint8_t, 2>, hal::kAxes> remap_last_{};  // RPDO1, TPDO1 groups
-  std::array<std::uint8_t, hal::kAxes> remap_steps_{};
-  std::array<std::array<fi::SdoStep, kPlanCap>, hal::kAxes> finish_{};
-  std::array<std::size_t, hal::kAxes> finish_len_{};
-  std::array<fi::PdoReader, hal::kAxes> pdo_reader_;
+  std::array<std::array<std::uint8_t, 10>, hal::kMaxAxes> probe_pos_{};
+  std::array<std::array<std::uint8_t, 2>, hal::kMaxAxes> remap_last_{};  // RPDO1, TPDO1 groups
+  std::array<std::uint8_t, hal::kMaxAxes> remap_steps_{};
+  std::array<std::array<fi::SdoStep, kPlanCap>, hal::kMaxAxes> finish_{};
+  std::array<std::size_t, hal::kMaxAxes> finish_len_{};
+  std::array<fi::PdoReader, hal::kMaxAxes> pdo_reader_;
   bool finishing_ = false;  // kMapping: the finish plans run
   std::uint8_t period_value_ = 0;
   std::int8_t period_exponent_ = 0;
-  std::array<std::uint8_t, hal::kAxes> period_values_{};  // 0x60C2:1 per drive
-  std::array<DriveIdentity, hal::kAxes> ident_{};
-  std::array<DriveInterop, hal::kAxes> interop_{};
-  std::array<fi::PdoLayout, hal::kAxes> rx_layout_{};
-  std::array<fi::EnableSequencer, hal::kAxes> en_{};
-  std::array<std::uint32_t, hal::kAxes> reset_cycles_{};  // cycles since the fault reset
-  std::array<bool, hal::kAxes> reset_used_{};
-  std::array<std::uint16_t, hal::kAxes> last_cw_{};  // enable phase
-  std::array<std::uint16_t, hal::kAxes> last_emcy_{};
-  std::array<std::int32_t, hal::kAxes> hold_{};  // target while stopping
+  std::array<std::uint8_t, hal::kMaxAxes> period_values_{};  // 0x60C2:1 per drive
+  std::array<DriveIdentity, hal::kMaxAxes> ident_{};
+  std::array<DriveInterop, hal::kMaxAxes> interop_{};
+  std::array<fi::PdoLayout, hal::kMaxAxes> rx_layout_{};
+  std::array<fi::EnableSequencer, hal::kMaxAxes> en_{};
+  std::array<std::uint32_t, hal::kMaxAxes> reset_cycles_{};  // cycles since the fault reset
+  std::array<bool, hal::kMaxAxes> reset_used_{};
+  std::array<std::uint16_t, hal::kMaxAxes> last_cw_{};  // enable phase
+  std::array<std::uint16_t, hal::kMaxAxes> last_emcy_{};
+  std::array<std::int32_t, hal::kMaxAxes> hold_{};  // target while stopping
   // SDO answers of this step, per axis (one per transfer at a time).
-  std::array<fi::CanFrame, hal::kAxes> sdo_rx_{};
-  std::array<bool, hal::kAxes> sdo_rx_valid_{};
+  std::array<fi::CanFrame, hal::kMaxAxes> sdo_rx_{};
+  std::array<bool, hal::kMaxAxes> sdo_rx_valid_{};
   bool bus_fault_ = false;
   std::uint8_t shutdown_stage_ = 0;
   bool preop_sent_ = false;
-  std::array<bool, hal::kAxes> consumer_off_sent_{};
+  std::array<bool, hal::kMaxAxes> consumer_off_sent_{};
   std::uint64_t next_master_hb_us_ = 0;  // 0: the next call sends one
   FaultRecord fault_{};
   BusCounters counters_{};

@@ -40,7 +40,7 @@ struct NodeVerdict {
 };
 
 struct ScanVerdict {
-  static constexpr std::size_t kMax = hal::kAxes + 127;
+  static constexpr std::size_t kMax = hal::kMaxAxes + 127;
   std::array<NodeVerdict, kMax> nodes{};  // configured axes first, then unconfigured nodes
   std::size_t count = 0;
   bool will_start = false;  // every configured node will start

@@ -1,0 +1,88 @@
+#include "kinematics_reader.hpp"
+
+#include <cmath>
+
+namespace tissueq::system::detail {
+
+namespace {
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+
+std::string limits_error(const kinematics::RcmLimits& l) {
+  if (!(l.yaw_min_rad < l.yaw_max_rad)) return "yaw_deg: expected [min, max] with min < max";
+  if (!(l.pitch_min_rad < l.pitch_max_rad)) return "pitch_deg: expected [min, max] with min < max";
+  if (l.yaw_min_rad < -3.14159265358979323846 || l.yaw_max_rad > 3.14159265358979323846)
+    return "yaw_deg: outside [-180, 180] deg";
+  if (!(l.pitch_min_rad > -kRadPerDeg * 90) || !(l.pitch_max_rad < kRadPerDeg * 90))
+    return "pitch_deg: must lie inside (-90, 90) deg (at +-90 the yaw is undefined)";
+  if (!(l.insertion_min_m < l.insertion_max_m))
+    return "insertion_m: expected [min, max] with min < max";
+  if (!(l.near_port_m > 0.0) || l.near_port_m > l.insertion_min_m)
+    return "near_port_m: expected 0 < near_port_m <= the insertion minimum";
+  return "rates must be > 0";
+}
+}  // namespace
+
+void read_instrument(const YamlReader& r, const YAML::Node& n, const std::string& field,
+                     bool need_port, kinematics::GrasperKinematics& g) {
+  kinematics::RcmLimits& l = g.instrument.limits;
+  const YAML::Node port = r.child(n, "port_m", field + ".port_m", need_port);
+  if (port.IsDefined()) {
+    const auto p = r.numbers<3>(port, field + ".port_m");
+    g.instrument.port_m = kinematics::Vec3{p[0], p[1], p[2]};
+  }
+  r.with(n, "plane_z_m", field + ".plane_z_m",
+         [&](const YAML::Node& v, const std::string& f) { g.plane_z_m = r.number(v, f); });
+  auto pair = [&](const char* key, double scale, double& lo, double& hi) {
+    r.with(n, key, field + "." + key, [&](const YAML::Node& v, const std::string& f) {
+      const auto a = r.numbers<2>(v, f);
+      lo = a[0] * scale;
+      hi = a[1] * scale;
+    });
+  };
+  pair("yaw_deg", kRadPerDeg, l.yaw_min_rad, l.yaw_max_rad);
+  pair("pitch_deg", kRadPerDeg, l.pitch_min_rad, l.pitch_max_rad);
+  pair("insertion_m", 1.0, l.insertion_min_m, l.insertion_max_m);
+  pair("max_rate_deg_s", kRadPerDeg, l.max_yaw_rate_rad_s, l.max_pitch_rate_rad_s);
+  r.with(n, "near_port_m", field + ".near_port_m",
+         [&](const YAML::Node& v, const std::string& f) { l.near_port_m = r.number(v, f); });
+  r.with(n, "max_insertion_m_s", field + ".max_insertion_m_s",
+         [&](const YAML::Node& v, const std::string& f) {
+           l.max_insertion_rate_m_s = r.number(v, f);
+         });
+  r.with(n, "jaw", field + ".jaw",
+         [&](const YAML::Node& v, const std::string& f) { g.jaw = r.boolean(v, f); });
+  if (!kinematics::valid(l)) r.fail(n, field, limits_error(l));
+  if (!(g.instrument.port_m.z - g.plane_z_m > l.near_port_m))
+    r.fail(port.IsDefined() ? port : n, field + ".port_m",
+           "the port must be above its plane (plane_z_m) by more than near_port_m");
+}
+
+void read_kinematics(const YamlReader& r, const YAML::Node& n, const std::string& field,
+                     kinematics::ArmKinematicsConfig& out) {
+  if (!n.IsMap()) r.fail(n, field, "expected a map {type, instruments}");
+  r.only_keys(n, field, {"type", "instruments"});
+  const YAML::Node t = r.child(n, "type", field + ".type", true);
+  const std::string type = r.text(t, field + ".type");
+  if (type == "cartesian") {
+    out = kinematics::ArmKinematicsConfig{};
+    if (n["instruments"].IsDefined())
+      r.fail(n["instruments"], field + ".instruments", "only for type rcm");
+    return;
+  }
+  if (type != "rcm") r.fail(t, field + ".type", "expected cartesian or rcm, got '" + type + "'");
+  out.mode = kinematics::Mode::kRcm;
+  const YAML::Node list = r.child(n, "instruments", field + ".instruments", true);
+  if (!list.IsSequence() || list.size() != static_cast<std::size_t>(rt::kGraspers))
+    r.fail(list, field + ".instruments", "expected a list of 2 instruments (grasper 1, grasper 2)");
+  for (std::size_t g = 0; g < list.size(); ++g) {
+    const std::string f = YamlReader::indexed(field + ".instruments", g);
+    r.record(f, list[g]);
+    if (!list[g].IsMap()) r.fail(list[g], f, "expected a map {port_m, plane_z_m, ...}");
+    r.only_keys(list[g], f,
+                {"port_m", "plane_z_m", "yaw_deg", "pitch_deg", "insertion_m", "near_port_m",
+                 "max_rate_deg_s", "max_insertion_m_s", "jaw"});
+    read_instrument(r, list[g], f, true, out.graspers[g]);
+  }
+}
+
+}  // namespace tissueq::system::detail

@@ -1,0 +1,37 @@
+#pragma once
+// Reads the kinematics of an arm from YAML (private to tissueq::system): the
+// run config's arm.kinematics and the scene's graspers[].port_m share the one
+// instrument reader, so both give the same fields, units and errors.
+// Not real-time (yaml-cpp).
+//
+//   arm.kinematics:
+//     type: rcm                      # cartesian (the default) or rcm
+//     instruments:                   # rcm: one per grasper, grasper 1 first
+//       - port_m: [x, y, z]          # the port (remote centre), base frame
+//         plane_z_m: 0.002           # z of the tip's motion plane
+//         yaw_deg: [-60, 60]         # joint limits (default +-57.3 deg = 1 rad)
+//         pitch_deg: [-60, 60]
+//         insertion_m: [0.02, 0.25]  # insertion range
+//         near_port_m: 0.01          # refused closer than this to the port
+//         max_rate_deg_s: [115, 115] # yaw, pitch velocity limits
+//         max_insertion_m_s: 0.1
+//         jaw: false                 # one more axis after insertion
+#include <string>
+
+#include "tissueq/kinematics/arm_kinematics.hpp"
+#include "yaml_reader.hpp"
+
+namespace tissueq::system::detail {
+
+// One instrument's fields of mapping `n` (path `field`) into `g`; fields that
+// are absent keep g's values. port_m is required when `need_port`. Unknown
+// keys are not checked here (the caller's only_keys does). Throws ConfigError
+// for a bad value or limits kinematics::valid() refuses.
+void read_instrument(const YamlReader& r, const YAML::Node& n, const std::string& field,
+                     bool need_port, kinematics::GrasperKinematics& g);
+
+// arm.kinematics (mapping `n`, path `field`) into `out`; throws ConfigError.
+void read_kinematics(const YamlReader& r, const YAML::Node& n, const std::string& field,
+                     kinematics::ArmKinematicsConfig& out);
+
+}  // namespace tissueq::system::detail
