@@ -12,7 +12,7 @@ tissueq_library(sim CORE
     src/pinhole.cpp
     src/renderer.cpp
     src/desired.cpp
-  DEPS tissueq::hal
+  DEPS tissueq::hal tissueq::kinematics
   PRIVATE_DEPS PkgConfig::OSMESA)
 # sqrt without errno lets the link loops vectorise; results are unchanged.
 target_compile_options(tissueq_sim PRIVATE -fno-math-errno)

@@ -173,8 +173,8 @@ int run_train(const TrainOptions& o) {
                 wall_s, static_cast<unsigned long long>(sum.occluded), o.out.c_str());
   }
   if (failed) {
-    throw std::runtime_error(o.scene + ": training stopped by a safe stop (" +
-                             safe_stop_text(ctl) + "); partial results in " + o.out);
+    throw std::runtime_error(o.scene + ": training stopped by a safe stop (" + safe_stop_text(ctl) +
+                             "); partial results in " + o.out);
   }
   if (sum.diverged) throw std::runtime_error(o.scene + ": the weights diverged; no policy written");
   return partial ? 130 : 0;

@@ -119,8 +119,8 @@ void report_errors(const RunReport& r, const std::string& fault_text) {
 }  // namespace
 
 void print_can_bus_load(const system::RunConfig& cfg) {
-  const auto load =
-      firmware_if::bus_load(cfg.arm.can.axis_count, 1e6 / cfg.arm.can.period_us, cfg.arm.can.bitrate);
+  const auto load = firmware_if::bus_load(cfg.arm.can.axis_count, 1e6 / cfg.arm.can.period_us,
+                                          cfg.arm.can.bitrate);
   std::printf("run: %s: %s\n", cfg.arm.iface.c_str(), load.message);
 }
 

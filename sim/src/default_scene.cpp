@@ -16,6 +16,17 @@ Scene default_scene() {
   return s;
 }
 
+kinematics::ArmKinematicsConfig scene_kinematics(const Scene& s) noexcept {
+  kinematics::ArmKinematicsConfig k;
+  if (!s.graspers[0].has_port || !s.graspers[1].has_port) return k;
+  k.mode = kinematics::Mode::kRcm;
+  for (std::size_t g = 0; g < k.graspers.size(); ++g) {
+    k.graspers[g].instrument = s.graspers[g].instrument;
+    k.graspers[g].plane_z_m = s.workspace.grasper_height_m;  // the top layer rests at z = 0
+  }
+  return k;
+}
+
 double shaft_azimuth_deg(const GrasperSpec& spec, int g) noexcept {
   if (!std::isnan(spec.shaft_azimuth_deg)) return spec.shaft_azimuth_deg;
   return g == 0 ? 180.0 : 0.0;  // away from each other along x

@@ -316,13 +316,23 @@ void Renderer::draw_graspers(const Tissue& t) noexcept {
     const double top = t.rest_position(t.tgp_node(g)).z;  // the surface's rest height
     const Vec3 a{p.x, p.y, top + kJawBottom_m}, b{p.x, p.y, top + hgt};
     cylinder(a, b, r);  // the jaw head, down to just above the tissue
-    // The shaft leans toward its entry port (scene: shaft_azimuth_deg/lean_deg).
+    // The shaft leans toward its entry port (scene: shaft_azimuth_deg/lean_deg),
+    // or passes through the port itself (scene: port_m).
     const GrasperSpec& gs = scene_.graspers[static_cast<std::size_t>(g)];
-    const double az = shaft_azimuth_deg(gs, g) * M_PI / 180.0;
-    const double lean = gs.shaft_lean_deg * M_PI / 180.0;
-    const double run = kShaftLength_m * std::sin(lean);
-    const Vec3 c{b.x + run * std::cos(az), b.y + run * std::sin(az),
-                 b.z + kShaftLength_m * std::cos(lean)};
+    Vec3 c{};
+    if (gs.has_port) {
+      const Vec3 q = gs.instrument.port_m;
+      const double len = std::sqrt((q.x - b.x) * (q.x - b.x) + (q.y - b.y) * (q.y - b.y) +
+                                   (q.z - b.z) * (q.z - b.z));
+      const double s = std::fmax(kShaftLength_m, 1.2 * len) / len;  // on through the port
+      c = Vec3{b.x + s * (q.x - b.x), b.y + s * (q.y - b.y), b.z + s * (q.z - b.z)};
+    } else {
+      const double az = shaft_azimuth_deg(gs, g) * M_PI / 180.0;
+      const double lean = gs.shaft_lean_deg * M_PI / 180.0;
+      const double run = kShaftLength_m * std::sin(lean);
+      c = Vec3{b.x + run * std::cos(az), b.y + run * std::sin(az),
+               b.z + kShaftLength_m * std::cos(lean)};
+    }
     glColor3f(0.50F, 0.51F, 0.54F);
     cylinder(b, c, 0.7 * r);
   }

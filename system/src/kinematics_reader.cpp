@@ -23,13 +23,11 @@ std::string limits_error(const kinematics::RcmLimits& l) {
 }  // namespace
 
 void read_instrument(const YamlReader& r, const YAML::Node& n, const std::string& field,
-                     bool need_port, kinematics::GrasperKinematics& g) {
+                     bool check_plane, kinematics::GrasperKinematics& g) {
   kinematics::RcmLimits& l = g.instrument.limits;
-  const YAML::Node port = r.child(n, "port_m", field + ".port_m", need_port);
-  if (port.IsDefined()) {
-    const auto p = r.numbers<3>(port, field + ".port_m");
-    g.instrument.port_m = kinematics::Vec3{p[0], p[1], p[2]};
-  }
+  const YAML::Node port = r.child(n, "port_m", field + ".port_m", true);
+  const auto p = r.numbers<3>(port, field + ".port_m");
+  g.instrument.port_m = kinematics::Vec3{p[0], p[1], p[2]};
   r.with(n, "plane_z_m", field + ".plane_z_m",
          [&](const YAML::Node& v, const std::string& f) { g.plane_z_m = r.number(v, f); });
   auto pair = [&](const char* key, double scale, double& lo, double& hi) {
@@ -52,8 +50,8 @@ void read_instrument(const YamlReader& r, const YAML::Node& n, const std::string
   r.with(n, "jaw", field + ".jaw",
          [&](const YAML::Node& v, const std::string& f) { g.jaw = r.boolean(v, f); });
   if (!kinematics::valid(l)) r.fail(n, field, limits_error(l));
-  if (!(g.instrument.port_m.z - g.plane_z_m > l.near_port_m))
-    r.fail(port.IsDefined() ? port : n, field + ".port_m",
+  if (check_plane && !(g.instrument.port_m.z - g.plane_z_m > l.near_port_m))
+    r.fail(port, field + ".port_m",
            "the port must be above its plane (plane_z_m) by more than near_port_m");
 }
 

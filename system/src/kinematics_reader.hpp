@@ -24,11 +24,13 @@
 namespace tissueq::system::detail {
 
 // One instrument's fields of mapping `n` (path `field`) into `g`; fields that
-// are absent keep g's values. port_m is required when `need_port`. Unknown
-// keys are not checked here (the caller's only_keys does). Throws ConfigError
-// for a bad value or limits kinematics::valid() refuses.
+// are absent keep g's values; port_m is required. Unknown keys are not
+// checked here (the caller's only_keys does). Throws ConfigError for a bad
+// value, limits kinematics::valid() refuses, or (with `check_plane`) a port
+// not above g.plane_z_m by more than near_port_m (a scene's plane is its
+// workspace's: validate_scene checks it).
 void read_instrument(const YamlReader& r, const YAML::Node& n, const std::string& field,
-                     bool need_port, kinematics::GrasperKinematics& g);
+                     bool check_plane, kinematics::GrasperKinematics& g);
 
 // arm.kinematics (mapping `n`, path `field`) into `out`; throws ConfigError.
 void read_kinematics(const YamlReader& r, const YAML::Node& n, const std::string& field,

@@ -29,6 +29,8 @@ class Parser : public YamlReader {
   // `angular`: a yaw or pitch axis, whose keys are counts_per_rad, min_rad, max_rad.
   void parse_axis(const YAML::Node& n, const std::string& f, bool angular, hal_can::AxisConfig& ax);
   void parse_eds(const YAML::Node& v, const std::string& g, hal_can::AxisConfig& ax);
+  void parse_axes(const YAML::Node& n, hal_can::CanArmConfig& c);
+  void check_period(const YAML::Node& n, const hal_can::CanArmConfig& c);
   void parse_camera(const YAML::Node& n, CameraSection& c);
   void parse_policy(const YAML::Node& n, PolicySection& p);
   void parse_realtime(const YAML::Node& n, RealtimeSection& r);
@@ -188,6 +190,13 @@ void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
              ? n["heartbeat_timeout_us"]
              : n,
          "arm.heartbeat_timeout_us", "must exceed heartbeat_ms (one heartbeat period)");
+  parse_axes(n, c);
+  check_period(n, c);
+  if (!hal_can::validate(c).is_ok()) fail(n, "arm", "rejected by the CAN arm's checks");
+}
+
+// arm.kinematics, then arm.axes in the kinematics' order and units.
+void Parser::parse_axes(const YAML::Node& n, hal_can::CanArmConfig& c) {
   opt(n, "kinematics", "arm.kinematics", [&](const YAML::Node& v, const std::string& g) {
     detail::read_kinematics(*this, v, g, c.kinematics);
   });
@@ -215,6 +224,10 @@ void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
         fail(n["master_node"].IsDefined() ? n["master_node"] : axes[i]["node"], "arm.master_node",
              "node " + std::to_string(c.master_node) + " is arm.axes[" + std::to_string(i) +
                  "]'s id: the master's heartbeat needs its own");
+}
+
+// The bus must carry the cycle at arm.period_us: else the period that would.
+void Parser::check_period(const YAML::Node& n, const hal_can::CanArmConfig& c) {
   const std::uint32_t min_us = hal_can::min_period_us(c);
   if (c.period_us < min_us) {
     const firmware_if::BusLoad load =
@@ -226,7 +239,6 @@ void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
              " axes need period_us >= " + std::to_string(min_us) + " at " +
              std::to_string(static_cast<long>(c.bitrate)) + " bit/s");
   }
-  if (!hal_can::validate(c).is_ok()) fail(n, "arm", "rejected by the CAN arm's checks");
 }
 
 void Parser::parse_camera(const YAML::Node& n, CameraSection& c) {

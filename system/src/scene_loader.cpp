@@ -1,6 +1,7 @@
 // Scene YAML -> sim::Scene on the shared field reader (scene_loader.hpp).
 #include "tissueq/system/scene_loader.hpp"
 
+#include "kinematics_reader.hpp"
 #include "yaml_reader.hpp"
 
 namespace tissueq::system {
@@ -22,6 +23,7 @@ class SceneParser {
  private:
   void tissue(const YAML::Node& t, sim::TissueSpec& ts) const;
   void graspers(const YAML::Node& gl, Scene& s) const;
+  void port(const YAML::Node& n, const std::string& f, sim::GrasperSpec& gs) const;
   void targets(const YAML::Node& tl, Scene& s) const;
   void desired(const YAML::Node& d, sim::DesiredSpec& ds) const;
   void camera(const YAML::Node& c, sim::CameraSpec& cs) const;
@@ -68,9 +70,10 @@ void SceneParser::graspers(const YAML::Node& gl, Scene& s) const {
   for (std::size_t g = 0; g < rt::kGraspers; ++g) {
     const std::string f = YamlReader::indexed("graspers", g);
     r_.record(f, gl[g]);
-    r_.only_keys(
-        gl[g], f,
-        {"node", "spring_n_per_m", "jaw_radius_nodes", "shaft_azimuth_deg", "shaft_lean_deg"});
+    r_.only_keys(gl[g], f,
+                 {"node", "spring_n_per_m", "jaw_radius_nodes", "shaft_azimuth_deg",
+                  "shaft_lean_deg", "port_m", "yaw_deg", "pitch_deg", "insertion_m", "near_port_m",
+                  "max_rate_deg_s", "max_insertion_m_s"});
     sim::GrasperSpec& gs = s.graspers[g];
     gs.node = node(gl[g], f);
     gs.spring_n_per_m = r_.number_at(gl[g], "spring_n_per_m", f + ".spring_n_per_m");
@@ -80,7 +83,26 @@ void SceneParser::graspers(const YAML::Node& gl, Scene& s) const {
         r_.number_or(gl[g], "shaft_azimuth_deg", f + ".shaft_azimuth_deg", gs.shaft_azimuth_deg);
     gs.shaft_lean_deg =
         r_.number_or(gl[g], "shaft_lean_deg", f + ".shaft_lean_deg", gs.shaft_lean_deg);
+    port(gl[g], f, gs);
   }
+}
+
+// graspers[].port_m and the instrument's limits (issue 16; the run config's
+// arm.kinematics fields, kinematics_reader.hpp), instead of the shaft angles.
+void SceneParser::port(const YAML::Node& n, const std::string& f, sim::GrasperSpec& gs) const {
+  if (!n["port_m"].IsDefined()) {
+    for (const char* k : {"yaw_deg", "pitch_deg", "insertion_m", "near_port_m", "max_rate_deg_s",
+                          "max_insertion_m_s"})
+      if (n[k].IsDefined()) r_.fail(n[k], f + "." + k, "only with port_m");
+    return;
+  }
+  for (const char* k : {"shaft_azimuth_deg", "shaft_lean_deg"})
+    if (n[k].IsDefined())
+      r_.fail(n[k], f + "." + k, "not with port_m: the shaft passes through the port");
+  kinematics::GrasperKinematics k;  // the plane: checked against the workspace by validate_scene
+  detail::read_instrument(r_, n, f, false, k);
+  gs.has_port = true;
+  gs.instrument = k.instrument;
 }
 
 void SceneParser::targets(const YAML::Node& tl, Scene& s) const {

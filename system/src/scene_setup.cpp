@@ -63,6 +63,10 @@ control::SafetyLimits safety_limits(const sim::Scene& scene, const SceneGeometry
   }
   l.max_stretch_m = tuning.max_stretch_m > 0 ? tuning.max_stretch_m : defaults::kMaxStretchM;
   l.max_step_m = max_step_m(shaper);
+  // The scene's ports make the arm an RCM one: the supervisor gains its joint
+  // limits and speeds (cartesian, without ports: nothing is checked).
+  l.kinematics = sim::scene_kinematics(scene);
+  l.joint_rate_period_s = shaper.period_s;
   return l;
 }
 

@@ -51,6 +51,8 @@ class Checker {
   void run() const;
 
  private:
+  void ports() const;  // graspers[].port_m: both or neither, above the plane, reaching the box
+
   const Scene& s_;
   const FieldLines& lines_;
 };
@@ -206,6 +208,39 @@ void Checker::run() const {
   if (!(s_.training.gamma >= 0 && s_.training.gamma < 1))
     fail("training.gamma", "must be in [0, 1)");
   positive(s_.training.success_reward, 1e6, "training.success_reward", "");
+  ports();
+}
+
+// The ports (issue 16): the instruments must reach the whole workspace box in
+// the grasper plane, so that the supervisor's Cartesian limits keep the
+// controller clear of the joint limits (its configure() refuses otherwise).
+void Checker::ports() const {
+  const bool a = s_.graspers[0].has_port, b = s_.graspers[1].has_port;
+  if (a != b)
+    fail(std::string("graspers[") + (a ? "1" : "0") + "]",
+         "port_m: give both graspers a port or neither");
+  if (!a) return;
+  kinematics::ArmKinematics k;
+  for (int g = 0; g < rt::kGraspers; ++g) {
+    const std::string f = "graspers[" + std::to_string(g) + "].port_m";
+    const kinematics::RcmInstrument& in = s_.graspers[static_cast<std::size_t>(g)].instrument;
+    if (!(in.port_m.z - s_.workspace.grasper_height_m > in.limits.near_port_m))
+      fail(f, "z = " + num(in.port_m.z) + " m: the port must be above the grasper plane (z = " +
+                  num(s_.workspace.grasper_height_m) + " m) by more than near_port_m (" +
+                  num(in.limits.near_port_m) + " m)");
+  }
+  if (!k.configure(sim::scene_kinematics(s_))) fail("graspers", "port_m: invalid instruments");
+  const WorkspaceSpec& w = s_.workspace;
+  for (int g = 0; g < rt::kGraspers; ++g) {
+    rt::Vec2 at{};
+    const kinematics::Refused r =
+        k.reaches(g, {w.min_m[0], w.min_m[1]}, {w.max_m[0], w.max_m[1]}, at);
+    if (r)
+      fail("graspers[" + std::to_string(g) + "].port_m",
+           std::string("the instrument cannot reach the workspace point (") + num(at.x) + ", " +
+               num(at.y) + ") m: " + kinematics::to_string(r.refusal) +
+               " (move the port or widen its limits)");
+  }
 }
 
 }  // namespace

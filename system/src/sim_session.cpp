@@ -35,7 +35,7 @@ SimSession::SimSession(const sim::Scene& scene, const SessionTuning& tuning)
       tuning_(tuning),
       plant_(scene_),
       port_(plant_, clock_),
-      arm_(port_),
+      arm_(port_, 100'000'000, sim::scene_kinematics(scene_)),
       camera_(plant_, clock_) {
   if (!camera_.renderer().ok()) {
     throw std::runtime_error(scene_.source + ": cannot create the OSMesa off-screen context");

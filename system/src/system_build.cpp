@@ -119,7 +119,8 @@ void System::Parts::open_arm() {
   }
   if (!can) {
     sim_port = std::make_unique<hal_sim::ThreadedPlantPort>(*plant);
-    sim_arm = std::make_unique<hal_sim::SimArm>(*sim_port);
+    sim_arm =
+        std::make_unique<hal_sim::SimArm>(*sim_port, 100'000'000, sim::scene_kinematics(scene));
     arm = sim_arm.get();
     return;
   }

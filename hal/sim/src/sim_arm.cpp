@@ -30,7 +30,15 @@ rt::Status SimArm::read(hal::ArmState& out) noexcept {
   if (!have_sample_) return rt::Status::error(rt::Reason::kNotEnabled);
   out.position_m = last_.grasper_m;
   out.stamp_ns = last_.stamp_ns;
-  for (auto& a : out.axes) {
+  out.axis_count = kin_.axes();
+  out.has_joints = false;
+  if (kin_.mode() != kinematics::Mode::kCartesian) {
+    kinematics::Joints q{};
+    out.has_joints = !kin_.inverse(last_.grasper_m, q);
+    if (out.has_joints) out.joints = q.q;
+  }
+  for (int i = 0; i < out.axis_count; ++i) {
+    hal::AxisState& a = out.axes[static_cast<std::size_t>(i)];
     a.enabled = enabled_ && !last_.failed;
     a.fault = last_.failed;
     a.following_error = false;
@@ -53,7 +61,13 @@ rt::Status SimArm::write(const hal::ArmCommand& cmd) noexcept {
     if (p.x < w.min_m[0] || p.x > w.max_m[0] || p.y < w.min_m[1] || p.y > w.max_m[1])
       return rt::Status::error(rt::Reason::kOutOfRange);
   }
-  port_.move_graspers(cmd.position_m);
+  // Joint space: the joints the pose needs, and the graspers where they put them.
+  kinematics::Joints q{};
+  refusal_ = kin_.inverse(cmd.position_m, q);
+  if (refusal_) return rt::Status::error(rt::Reason::kJointLimit);
+  std::array<hal::Vec2, rt::kGraspers> tips{};
+  kin_.forward(q, tips);
+  port_.move_graspers(tips);
   return rt::Status::ok();
 }
 

@@ -50,7 +50,9 @@ Rig rcm_rig() {
   return r;
 }
 
-std::int32_t counts(double v, double per) { return static_cast<std::int32_t>(std::round(v * per)); }
+std::int32_t counts(double v, double per) {
+  return static_cast<std::int32_t>(std::round(v * per));
+}
 
 }  // namespace
 

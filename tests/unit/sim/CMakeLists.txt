@@ -6,7 +6,7 @@ tissueq_test(test_sim_render
   DEPS tissueq::system)
 target_compile_definitions(test_sim_render PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 tissueq_test(test_hal_sim
-  SOURCES test_hal_sim.cpp
+  SOURCES test_hal_sim.cpp test_sim_arm_rcm.cpp
   DEPS tissueq::hal_sim tissueq::system tissueq::control tissueq_alloc_guard)
 target_compile_definitions(test_hal_sim PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 tissueq_test(test_sim_render_roi

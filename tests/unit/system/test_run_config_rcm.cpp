@@ -65,6 +65,17 @@ TEST(RunConfigRcm, RobotRcmVcanLoadsWithSixDrives) {
   EXPECT_EQ(c.arm.can.axes[3].offset_counts, 46365);
 }
 
+TEST(RunConfigRcm, TheRavenClassExampleLoads) {
+  const auto c = load_run_config(kDir + "robot-rcm-example.yaml");
+  EXPECT_EQ(c.arm.can.axis_count, 6);
+  EXPECT_EQ(c.arm.can.period_us, 2500u);
+  EXPECT_NEAR(c.arm.can.kinematics.graspers[0].instrument.limits.pitch_min_rad, -M_PI / 4, 1e-12);
+  EXPECT_DOUBLE_EQ(c.arm.can.kinematics.graspers[1].instrument.limits.near_port_m, 0.02);
+  EXPECT_EQ(c.arm.can.axes[1].sign, -1);
+  EXPECT_DOUBLE_EQ(c.arm.can.axes[2].counts_per_m, 8.192e6);
+  EXPECT_TRUE(tissueq::hal_can::validate(c.arm.can));
+}
+
 TEST(RunConfigRcm, AxesCountAndUnitsFollowTheKinematics) {
   const auto c = parse_run_config(kRcm, "/cfg/ok.yaml");
   EXPECT_EQ(c.arm.can.axis_count, 6);

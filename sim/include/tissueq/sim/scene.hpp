@@ -13,6 +13,7 @@
 #include <limits>
 #include <string>
 
+#include "tissueq/kinematics/arm_kinematics.hpp"
 #include "tissueq/rt/task.hpp"
 
 namespace tissueq::sim {
@@ -46,10 +47,24 @@ struct GrasperSpec {
   // (NaN): grasper 1 leans to -x (180), grasper 2 to +x (0).
   double shaft_azimuth_deg = std::numeric_limits<double>::quiet_NaN();
   double shaft_lean_deg = 28.64788975654116;  // 0.5 rad
+  // added (issue 16): the instrument enters through a port (port_m: its
+  // remote centre of motion, robot base frame) instead: has_port. Then the
+  // shaft is drawn through the port, and the arm is an RCM instrument (yaw,
+  // pitch, insertion; kinematics/rcm.hpp) whose joints move the grasper:
+  // its joint limits refuse (safety supervisor) what it cannot reach. Both
+  // graspers have a port or neither; the shaft angles are then not given.
+  bool has_port = false;
+  kinematics::RcmInstrument instrument{};
 };
 
 // The azimuth grasper g's shaft is drawn toward (the default when unset).
 double shaft_azimuth_deg(const GrasperSpec& spec, int g) noexcept;
+
+struct Scene;
+// The arm's kinematics the scene implies: cartesian without ports; with
+// them rcm, each instrument's tip in the grasper plane (z = the tissue's top,
+// 0, + workspace.grasper_height_m). Not real-time (a copy).
+kinematics::ArmKinematicsConfig scene_kinematics(const Scene& s) noexcept;
 
 struct TargetSpec {
   std::array<int, 2> node{0, 0};  // marked node (i, j) on the top layer (TTP)

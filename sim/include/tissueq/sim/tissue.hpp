@@ -36,15 +36,12 @@
 #include <vector>
 
 #include "tissueq/hal/types.hpp"
+#include "tissueq/kinematics/rcm.hpp"
 #include "tissueq/sim/scene.hpp"
 
 namespace tissueq::sim {
 
-struct Vec3 {
-  double x = 0.0;
-  double y = 0.0;
-  double z = 0.0;
-};
+using Vec3 = kinematics::Vec3;  // a point of the robot base frame, metres
 
 inline constexpr double kMaxDtOmega = 1.0;
 inline constexpr double kMaxDtDamping = 0.5;

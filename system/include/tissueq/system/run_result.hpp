@@ -27,7 +27,7 @@ struct RunResult {
   const control::RealtimeConfig* rt_config = nullptr;
   const control::ControllerSummary* summary = nullptr;
   const control::SafetyCounters* safety = nullptr;
-  kinematics::Refused refusal{};  // a kJointLimit safe stop: which grasper and limit
+  kinematics::Refused refusal{};                // a kJointLimit safe stop: which grasper and limit
   const learning::QLearner* learner = nullptr;  // train: what to save
   int image_width = 0;                          // the camera's frames
   int image_height = 0;

@@ -134,7 +134,8 @@ class CanMaster {
   // error(kNotEnabled): not running, nothing queued. error(kInvalidArgument /
   // kOutOfRange): a setpoint is not finite / outside its axis travel, nothing
   // queued. error(kJointLimit): the kinematics refused the pose (near the port,
-  // beyond a joint limit; last_refusal() says which), nothing queued. fail_safe(reason): in fail-safe; the quick-stop RPDOs + SYNC are queued.
+  // beyond a joint limit; last_refusal() says which), nothing queued. fail_safe(reason): in
+  // fail-safe; the quick-stop RPDOs + SYNC are queued.
   rt::Status write_cycle(const hal::ArmCommand& cmd, fi::Outbox& out) noexcept;
   // Quick stop to every axis (RPDO1 controlword 0x02, target = last actual) then
   // SYNC, and enters kFailSafe (reason kNone if no fault was seen). Always ok.
@@ -206,9 +207,9 @@ class CanMaster {
   // One period of every axis' SDO sequencer (started with `plans`): sends what
   // each wants; the first failed transfer fails the start-up naming `phase`.
   enum class SdoRound : std::uint8_t { kRunning, kFailed, kDone };
-  SdoRound step_sequencers(const char* phase,
-                           const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kMaxAxes>& plans,
-                           std::uint64_t now_us, fi::Outbox& out) noexcept;
+  SdoRound step_sequencers(
+      const char* phase, const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kMaxAxes>& plans,
+      std::uint64_t now_us, fi::Outbox& out) noexcept;
   void start_all(const std::array<std::array<fi::SdoStep, kPlanCap>, hal::kMaxAxes>& plans,
                  const std::array<std::size_t, hal::kMaxAxes>& lens) noexcept;
   // A failed SDO step: node, object, abort code and text, phase, what to change.

@@ -18,11 +18,19 @@
 //   - feedback_fresh is the port's word: always true on the direct port, true
 //     on the threaded port only when the plant thread published this cycle.
 //
+// Joint space (issue 16): every command goes through the kinematics layer
+// (kinematics/arm_kinematics.hpp), as on the CAN arm: inverse to joints, which
+// are what the arm holds, then forward to the grasper positions the plant
+// gets. Cartesian (the default) is the identity, bit for bit; rcm (a scene
+// with ports) refuses a pose the instruments cannot take, and reports the
+// joints of the measured positions.
+//
 // Not thread-safe: one thread (the cycle's) owns the arm.
 #include <cstdint>
 
 #include "tissueq/hal/arm.hpp"
 #include "tissueq/hal_sim/plant_port.hpp"
+#include "tissueq/kinematics/arm_kinematics.hpp"
 
 namespace tissueq::hal_sim {
 
@@ -31,8 +39,11 @@ class SimArm final : public hal::Arm {
   // `port` must outlive the arm. `stale_ns`: a newest sample older than this
   // (port.now_ns() - its stamp) makes read() error(kMissingFeedback); on the
   // direct port samples are stamped when taken, so they are never stale.
-  explicit SimArm(PlantPort& port, std::int64_t stale_ns = 100'000'000) noexcept
-      : port_(port), stale_ns_(stale_ns) {}
+  // `kinematics`: the arm's (sim::scene_kinematics of the scene; it must
+  // configure, else the arm stays cartesian and configured() is false).
+  explicit SimArm(PlantPort& port, std::int64_t stale_ns = 100'000'000,
+                  const kinematics::ArmKinematicsConfig& kinematics = {}) noexcept
+      : port_(port), stale_ns_(stale_ns), kinematics_ok_(kin_.configure(kinematics).is_ok()) {}
 
   // ok at once, and clears a quick stop (the plant's graspers are ideal
   // servos: no start-up). Real-time safe here, though the contract does not
@@ -44,9 +55,10 @@ class SimArm final : public hal::Arm {
   // they are. Real-time safe: yes.
   rt::Status quick_stop() noexcept override;
   // Real-time safe: yes. Fills out from the newest plant sample: positions,
-  // stamp, per axis enabled (enabled() and the plant sound), fault (the plant
-  // failed), feedback_fresh (a new sample this call), following_error false,
-  // device_word 0.
+  // stamp, per axis (axis_count: the kinematics' axes) enabled (enabled() and
+  // the plant sound), fault (the plant failed), feedback_fresh (a new sample
+  // this call), following_error false, device_word 0; rcm: the joints of the
+  // positions (has_joints).
   // ok: a sound plant and a sample newer than stale_ns.
   // fail_safe(kDeviceFault): the plant failed (out still filled).
   // error(kMissingFeedback): the newest sample is older than stale_ns (out
@@ -60,15 +72,23 @@ class SimArm final : public hal::Arm {
   // error(kInvalidArgument): a non-finite position.
   // error(kOutOfRange): a position outside the scene's workspace box (the
   // arm's travel).
+  // error(kJointLimit): the kinematics refused the pose (near a port, beyond
+  // a joint limit; last_refusal() says which).
   // ok: the command went to the port (direct: the graspers are at cmd now;
   // threaded: at the plant thread's next step).
   rt::Status write(const hal::ArmCommand& cmd) noexcept override;
 
   bool enabled() const noexcept { return enabled_; }
+  bool configured() const noexcept { return kinematics_ok_; }
+  const kinematics::ArmKinematics& kinematics() const noexcept { return kin_; }
+  const kinematics::Refused& last_refusal() const noexcept { return refusal_; }
 
  private:
   PlantPort& port_;
   std::int64_t stale_ns_;
+  kinematics::ArmKinematics kin_{};
+  bool kinematics_ok_ = true;
+  kinematics::Refused refusal_{};
   PlantSample last_{};
   bool have_sample_ = false;
   bool enabled_ = false;
