@@ -282,8 +282,8 @@ int run_train(const TrainOptions& o) {
                  run.checkpoint, (od.dir() / "checkpoint.bin").c_str(), o.out.c_str());
   }
   if (failed) {
-    throw std::runtime_error(o.scene + ": training stopped by a safe stop (" +
-                             rt::to_string(sum.status.reason) + "); partial results in " + o.out);
+    throw std::runtime_error(o.scene + ": training stopped by a safe stop (" + safe_stop_text(ctl) +
+                             "); partial results in " + o.out);
   }
   if (sum.diverged) throw std::runtime_error(o.scene + ": the weights diverged; no policy written");
   if (!whole) throw std::runtime_error(o.out + ": outputs incomplete (each named above)");

@@ -51,8 +51,31 @@ SafetyLimits limits_around(const std::array<hal::Vec2, rt::kGraspers>& rest, dou
   return l;
 }
 
+kinematics::Refused SafetySupervisor::boxes_reachable(const SafetyLimits& l) const noexcept {
+  for (int k = 0; k < rt::kGraspers; ++k) {
+    hal::Vec2 where{};
+    const kinematics::Refused r = kin_.reaches(k, l.workspace[k].min, l.workspace[k].max, where);
+    if (r) return r;
+  }
+  return {};
+}
+
+kinematics::Refused SafetySupervisor::joints_allowed(const hal::ArmCommand& out) noexcept {
+  if (kin_.mode() == kinematics::Mode::kCartesian) return {};
+  kinematics::Joints q{};
+  kinematics::Refused r = kin_.inverse(out.position_m, q);
+  if (!r && has_last_q_ && lim_.joint_rate_period_s > 0.0)
+    r = kin_.check_rate(last_q_, q, lim_.joint_rate_period_s);
+  if (!r) {
+    last_q_ = q;
+    has_last_q_ = true;
+  }
+  return r;
+}
+
 rt::Status SafetySupervisor::configure(const SafetyLimits& l) noexcept {
-  if (!(l.max_stretch_m > 0.0) || !(l.max_step_m > 0.0) || l.observation_timeout_ns <= 0) {
+  if (!(l.max_stretch_m > 0.0) || !(l.max_step_m > 0.0) || l.observation_timeout_ns <= 0 ||
+      !(l.joint_rate_period_s >= 0.0)) {
     return rt::Status::error(rt::Reason::kInvalidArgument);
   }
   for (int k = 0; k < rt::kGraspers; ++k) {
@@ -63,6 +86,12 @@ rt::Status SafetySupervisor::configure(const SafetyLimits& l) noexcept {
       return rt::Status::error(rt::Reason::kInvalidArgument);
     }
   }
+  if (!kin_.configure(l.kinematics)) return rt::Status::error(rt::Reason::kInvalidArgument);
+  refused_ = boxes_reachable(l);
+  if (refused_) {
+    (void)kin_.configure(kinematics::ArmKinematicsConfig{});
+    return rt::Status::error(rt::Reason::kJointLimit);
+  }
   lim_ = l;
   return rt::Status::ok();
 }
@@ -72,6 +101,8 @@ void SafetySupervisor::reset(const std::array<hal::Vec2, rt::kGraspers>& at) noe
   counters_ = {};
   latched_ = false;
   latch_reason_ = rt::Reason::kNone;
+  refused_ = {};
+  has_last_q_ = false;
 }
 
 void SafetySupervisor::latch(rt::Reason why) noexcept {
@@ -125,6 +156,12 @@ rt::Status SafetySupervisor::filter(const hal::ArmCommand& wanted, rt::Status ar
     // Step: at most max_step_m from the last command, along the same direction.
     if (clamp_to_radius(last_.position_m[k], lim_.max_step_m, p)) ++counters_.step_limits;
     out.position_m[k] = p;
+  }
+  refused_ = joints_allowed(out);
+  if (refused_) {
+    latch(rt::Reason::kJointLimit);
+    out = last_;
+    return rt::Status::fail_safe(latch_reason_);
   }
   last_ = out;
   return rt::Status::ok();

@@ -79,6 +79,11 @@ void System::Parts::derive() {
                                         : geo.plant_step_ns;
   cc = controller_config(scene, geo, train, period_ns);
   limits = safety_limits(scene, geo, cc.shaper);
+  if (can) {
+    // The supervisor gains the instruments' joint limits (cartesian: none).
+    limits.kinematics = config.arm.can.kinematics;
+    limits.joint_rate_period_s = static_cast<double>(period_ns) * 1e-9;
+  }
   if (!train && config.policy.actions) cc.test_actions = *config.policy.actions;
   cc.observation_timeout_ns =
       static_cast<std::int64_t>(std::llround(config.camera.observation_timeout_s * 1e9));
@@ -164,7 +169,8 @@ void System::Parts::open_arm() {
   }
   if (!can) {
     sim_port = std::make_unique<hal_sim::ThreadedPlantPort>(*plant);
-    sim_arm = std::make_unique<hal_sim::SimArm>(*sim_port);
+    sim_arm =
+        std::make_unique<hal_sim::SimArm>(*sim_port, 100'000'000, sim::scene_kinematics(scene));
     arm = sim_arm.get();
     return;
   }
