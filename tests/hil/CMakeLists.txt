@@ -1,6 +1,8 @@
 # HIL tests on a real SocketCAN bus (vcan0). ctest runs the suite through
 # run-in-vm.sh: natively where the kernel has vcan, otherwise in a qemu VM.
 # A missing VM prerequisite fails the test (TISSUEQ_HIL_OPT_OUT=1 skips it).
+# One VM at a time (RESOURCE_LOCK qemu_vm): two TCG guests on a 2-core host
+# stall each other's vCPUs, and the fault cases time supervision in them.
 add_executable(test_hil_canopen
   hil_support.cpp test_hil_codec.cpp test_hil_emulator.cpp test_hil_faults.cpp)
 set_target_properties(test_hil_canopen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
@@ -12,7 +14,7 @@ add_dependencies(test_hil_canopen tissueq-drive-emu)
 tissueq_warnings(test_hil_canopen)
 add_test(NAME hil_canopen
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm.sh $<TARGET_FILE:test_hil_canopen>)
-set_tests_properties(hil_canopen PROPERTIES LABELS hil TIMEOUT 1200 SKIP_RETURN_CODE 77)
+set_tests_properties(hil_canopen PROPERTIES LABELS hil RESOURCE_LOCK qemu_vm TIMEOUT 1200 SKIP_RETURN_CODE 77)
 
 # hal_can::CanArm against four emulated drives, run the same way (VM if needed).
 if(TARGET tissueq_hal_can)
@@ -36,7 +38,7 @@ if(TARGET tissueq_hal_can)
   add_dependencies(test_hil_can_arm tissueq-hil-hold)
   add_test(NAME hil_can_arm
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm.sh $<TARGET_FILE:test_hil_can_arm>)
-  set_tests_properties(hil_can_arm PROPERTIES LABELS hil TIMEOUT 1200 SKIP_RETURN_CODE 77)
+  set_tests_properties(hil_can_arm PROPERTIES LABELS hil RESOURCE_LOCK qemu_vm TIMEOUT 1200 SKIP_RETURN_CODE 77)
 endif()
 
 # `tissueq run --config configs/robot-vcan.yaml`: the learner over CAN (the
@@ -56,7 +58,7 @@ if(TARGET tissueq)
   add_test(NAME hil_run_closed_loop
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-closed-loop.sh $<TARGET_FILE:tissueq>
             $<TARGET_FILE:test_hil_run> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(hil_run_closed_loop PROPERTIES LABELS hil TIMEOUT 1800 SKIP_RETURN_CODE 77
+  set_tests_properties(hil_run_closed_loop PROPERTIES LABELS hil RESOURCE_LOCK qemu_vm TIMEOUT 1800 SKIP_RETURN_CODE 77
     ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
 endif()
 
@@ -75,16 +77,18 @@ if(TARGET tissueq)
   add_test(NAME hil_run_faults
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-faults.sh $<TARGET_FILE:tissueq>
             $<TARGET_FILE:test_hil_run_faults> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(hil_run_faults PROPERTIES LABELS hil TIMEOUT 1800 SKIP_RETURN_CODE 77
+  set_tests_properties(hil_run_faults PROPERTIES LABELS hil RESOURCE_LOCK qemu_vm TIMEOUT 1800 SKIP_RETURN_CODE 77
     ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
 endif()
 
 # The interop matrix (issue 14 item 6): every drive personality through
 # `tissueq run` and the emulator in the VM, a mixed bus, the minimal
 # personality's C1 episode (docs/hal_can.md "Interop matrix in the VM").
-# One VM boot per ctest case; the figures are its "[matrix]" lines. Measured
-# at host load 6-7: 100-150 s of VM per `tissueq run` (most of it before the
-# arm start-up), i.e. about 60 minutes for the 26 runs of hil_interop_matrix.
+# One VM boot per ctest case; the figures are its "[matrix]" lines. The matrix
+# runs on the `images` camera (C1's rest frame rendered on the host), so a run
+# costs the bus and `tissueq run`'s start-up, not the sim plant's OSMesa render
+# under qemu TCG; hil_interop_minimal keeps the sim plant (its episode must
+# reach success). Measured at host load 10-11: docs/hal_can.md.
 if(TARGET tissueq)
   add_executable(test_hil_interop hil_support.cpp interop_log.cpp interop_run.cpp
                                   interop_checks.cpp test_hil_interop_log.cpp test_hil_interop_matrix.cpp
@@ -97,22 +101,15 @@ if(TARGET tissueq)
     TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_hil_interop tissueq-drive-emu tissueq)
   tissueq_warnings(test_hil_interop)
-  # Not in `make test` yet: at this load the matrix takes about 60 minutes of
-  # TCG VM (the sim camera's first OSMesa render and the wait for frames
-  # dominate each run), past CI's budget. Configure with
-  # -DTISSUEQ_HIL_INTEROP=ON and run `ctest -L hil-interop` (docs/hal_can.md).
-  option(TISSUEQ_HIL_INTEROP "Add the VM interop matrix (about an hour) to ctest" OFF)
-  if(TISSUEQ_HIL_INTEROP)
-    add_test(NAME hil_interop_matrix
-      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
-              $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR}
-              --gtest_filter=HilInteropLog.*:*InteropMatrix*:InteropMixed*)
-    set_tests_properties(hil_interop_matrix PROPERTIES LABELS hil-interop TIMEOUT 5700 SKIP_RETURN_CODE 77
-      ENVIRONMENT TISSUEQ_VM_TIMEOUT=5400)
-    add_test(NAME hil_interop_minimal
-      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
-              $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR} --gtest_filter=InteropMinimal*)
-    set_tests_properties(hil_interop_minimal PROPERTIES LABELS hil-interop TIMEOUT 1800 SKIP_RETURN_CODE 77
-      ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
-  endif()
+  add_test(NAME hil_interop_matrix
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
+            $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR}
+            --gtest_filter=HilInteropLog.*:*InteropMatrix*:InteropMixed*)
+  set_tests_properties(hil_interop_matrix PROPERTIES LABELS hil RESOURCE_LOCK qemu_vm TIMEOUT 3600 SKIP_RETURN_CODE 77
+    ENVIRONMENT TISSUEQ_VM_TIMEOUT=3300)
+  add_test(NAME hil_interop_minimal
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-interop.sh $<TARGET_FILE:tissueq>
+            $<TARGET_FILE:test_hil_interop> ${PROJECT_SOURCE_DIR} --gtest_filter=InteropMinimal*)
+  set_tests_properties(hil_interop_minimal PROPERTIES LABELS hil RESOURCE_LOCK qemu_vm TIMEOUT 1800 SKIP_RETURN_CODE 77
+    ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
 endif()

@@ -101,6 +101,7 @@ Follow follow(const std::vector<LogFrame>& bus, std::uint64_t until_us, int hold
   std::array<bool, 5> have{}, moved{};
   std::array<std::int32_t, 5> first{}, latest{};
   std::array<int, 5> held{};
+  std::array<bool, 5> counted{};  // this target's hold already checked
   for (const LogFrame& f : bus) {
     if (until_us != 0 && f.t_us >= until_us) break;
     if (enable_operation(f)) {
@@ -109,6 +110,7 @@ Follow follow(const std::vector<LogFrame>& bus, std::uint64_t until_us, int hold
       if (!have[n]) first[n] = t;
       if (have[n] && t != latest[n]) {
         held[n] = 0;
+        counted[n] = false;
         moved[n] = true;
       }
       have[n] = true;
@@ -120,7 +122,10 @@ Follow follow(const std::vector<LogFrame>& bus, std::uint64_t until_us, int hold
       const int n = node_of(f);
       const std::int32_t err = std::abs(value_at(f) - latest[n]);
       r.worst_lag = std::max(r.worst_lag, err);
-      if (moved[n] && held[n] == hold_syncs) {
+      // The first feedback after the hold (a late PDO answers a later SYNC:
+      // under TCG 10-40 % do; the position must be on target all the same).
+      if (moved[n] && held[n] >= hold_syncs && !counted[n]) {
+        counted[n] = true;
         ++r.holds;
         r.worst_error = std::max(r.worst_error, err);
       }

@@ -40,7 +40,7 @@ Feedback missed_feedback(const std::vector<LogFrame>& bus, std::uint64_t until_u
 
 // The ramp check: the largest move of a target from its first enable-operation
 // value, and every "hold" (a drive's target unchanged for `hold_syncs` SYNCs
-// after it moved) with the feedback that answered the hold's last SYNC.
+// after it moved) with the first feedback after those SYNCs (once per target).
 struct Follow {
   std::int32_t largest_move = 0;  // counts, any drive
   int holds = 0;                  // holds checked (after a move)

@@ -54,6 +54,29 @@ std::string stall_tolerant_config(const std::string& dir) {
   return config_copy(dir, {{"max_missed_tpdo: 5", "max_missed_tpdo: 50"}});
 }
 
+std::string frames_dir() {
+  return (fs::path(g_policy).parent_path().parent_path() / "frames").string();
+}
+
+std::string image_camera_config(const std::string& dir) {
+  const std::string frames = frames_dir();
+  const nlohmann::json r =
+      nlohmann::json::parse(read_text(frames + "/render.json"), nullptr, false);
+  if (!r.is_object() || !r["ttp"].is_array()) {
+    std::fprintf(stderr, "image_camera_config: no TTP pixels in %s/render.json\n", frames.c_str());
+    std::abort();  // hil-run-interop.sh renders it before the VM starts
+  }
+  char camera[256];
+  std::snprintf(camera, sizeof camera,
+                "backend: images\n  path: %s\n  initial_ttp_px: [[%.3f, %.3f], [%.3f, %.3f]]",
+                frames.c_str(), r["ttp"][0][0].get<double>(), r["ttp"][0][1].get<double>(),
+                r["ttp"][1][0].get<double>(), r["ttp"][1][1].get<double>());
+  return config_copy(
+      dir, {{"max_missed_tpdo: 5", "max_missed_tpdo: 50"},
+            {"backend: sim   # the plant watching the drives, rendered at 30 frames/s", camera},
+            {"fps: 30", "fps: 2"}});
+}
+
 namespace {
 
 // candump on vcan0 until a marker frame of ours shows it is listening.

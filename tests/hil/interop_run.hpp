@@ -11,6 +11,8 @@
 
 namespace tissueq::hil::interop {
 
+extern std::string g_policy;  // argv[1]: the C1 policy (interop_checks.cpp)
+
 // robot-vcan.yaml: 10 ms period, 500 ms heartbeat timeout, 20 ms producer.
 constexpr double kPeriodMs = 10.0;
 constexpr double kHeartbeatTimeoutMs = 500.0;
@@ -49,6 +51,16 @@ std::string config_copy(const std::string& dir,
 // The run-time cases' copy: 50 missed TPDOs tolerated (500 ms, the heartbeat
 // timeout) as test_hil_run_faults; everything else as shipped.
 std::string stall_tolerant_config(const std::string& dir);
+// The folder hil-run-interop.sh rendered the C1 rest frame into (0000.png and
+// render.json, `tissueq render`'s line), beside the policy's folder.
+std::string frames_dir();
+// As stall_tolerant_config, with the `images` camera on that frame instead of
+// the sim plant: the tracker sees the rest pose whatever the drives do, so a
+// run exercises the bus (start-up, ramp, faults, shutdown) without the sim
+// plant's OSMesa render, which under qemu TCG costs a minute per run. At 2
+// frames/s: under TCG a PNG decode and its tracking take 100-200 ms of vCPU, so
+// 10 frames/s starved the emulator and the loop (157 feedback PDOs late in a row).
+std::string image_camera_config(const std::string& dir);
 
 Outcome run(const RunSpec& spec, const std::string& policy);
 

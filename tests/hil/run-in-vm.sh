@@ -87,7 +87,7 @@ mount -t proc proc /proc
 mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev
 for m in $modules; do insmod /lib/modules/\$m.ko || echo "vm: insmod \$m failed"; done
-mount -t 9p -o trans=virtio,version=9p2000.L,ro hostroot /mnt || echo "vm: hostroot mount failed"
+mount -t 9p -o trans=virtio,version=9p2000.L,ro,cache=loose hostroot /mnt || echo "vm: hostroot mount failed"
 mount -t proc proc /mnt/proc
 mount -t sysfs sys /mnt/sys
 mount -t devtmpfs dev /mnt/dev
@@ -143,7 +143,7 @@ timeout "${TISSUEQ_VM_TIMEOUT:-900}" qemu-system-x86_64 -accel tcg -m 1024 -smp 
   -no-reboot -nic none -kernel "$kernel" -initrd "$initrd" -append "console=ttyS0 quiet panic=-1" \
   -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap \
   -virtfs "local,path=$out,mount_tag=vmout,security_model=none,multidevs=remap" \
-  </dev/null | tr -d '\r' || echo "run-in-vm: qemu exited with $?" >&2
+  </dev/null | stdbuf -oL tr -d '\r' || echo "run-in-vm: qemu exited with $?" >&2
 end=$(date +%s%N)
 ms=$(( (end - start) / 1000000 ))
 printf 'run-in-vm: VM ran %d.%03d s\n' $((ms / 1000)) $((ms % 1000))

@@ -24,7 +24,7 @@ iop::RunSpec spec(const char* name, const char* profile) {
   iop::RunSpec s;
   s.name = name;
   s.profile = profile;
-  s.config = iop::stall_tolerant_config(iop::run_dir(s.name));
+  s.config = iop::image_camera_config(iop::run_dir(s.name));
   return s;
 }
 

@@ -21,7 +21,7 @@ std::string at(int ms, const char* frame) {
 // Node 1 commanded in RPDO1 and answering in TPDO1, node 2 in RPDO3 / TPDO3
 // (fixed-mapping); 3 and 4 answer every SYNC. Node 2's target ramps 0 -> 1000
 // in cycles 2..3 and holds; node 1's feedback is missing in cycle 4.
-std::string log_text() {
+std::string log_text(int node2_missing_cycle = -1) {
   std::string l;
   for (int c = 0; c < 10; ++c) {
     const int t = 10 * c;
@@ -29,7 +29,7 @@ std::string log_text() {
     l += at(t, c < 2 ? "402#0F0000000000" : c == 2 ? "402#0F00F4010000" : "402#0F00E8030000");
     l += at(t + 1, "080#");
     if (c != 4) l += at(t + 2, "181#270600000000");
-    l += at(t + 2, c < 3 ? "382#270600000000" : "382#2706E8030000");
+    if (c != node2_missing_cycle) l += at(t + 2, c < 3 ? "382#270600000000" : "382#2706E8030000");
     l += at(t + 3, "183#270600000000");
     l += at(t + 3, "184#270600000000");
     l += at(t + 3, "282#2706000000");  // TPDO2 of fixed-mapping: 5 bytes, not feedback
@@ -68,4 +68,16 @@ TEST(HilInteropLog, RampThenHoldAndFollow) {
   EXPECT_EQ(fw.worst_lag, 500);  // cycle 2: target 500, actual 0
   iop::RampWatch never(2000, 5);
   for (const auto& f : bus) EXPECT_FALSE(never.feed(f));
+}
+
+// Under TCG 10-40 % of the feedback PDOs answer a later SYNC: a hold whose
+// feedback after its 5th SYNC (cycle 7) is late is checked on the next one,
+// once per target.
+TEST(HilInteropLog, AHoldWhoseFeedbackIsLateIsCheckedOnTheNextOne) {
+  const iop::Follow on_time = iop::follow(tissueq::hil::parse_log_text(log_text()), 0, 5);
+  EXPECT_EQ(on_time.holds, 1);
+  const auto bus = tissueq::hil::parse_log_text(log_text(7));
+  const iop::Follow fw = iop::follow(bus, iop::first_stop(bus), 5);
+  EXPECT_EQ(fw.holds, 1);
+  EXPECT_EQ(fw.worst_error, 0);
 }

@@ -24,7 +24,7 @@ class InteropMatrix : public ::testing::TestWithParam<const char*> {
     iop::RunSpec s;
     s.name = std::string(GetParam()) + "-" + what;
     s.profile = GetParam();
-    s.config = iop::stall_tolerant_config(iop::run_dir(s.name));
+    s.config = iop::image_camera_config(iop::run_dir(s.name));
     return s;
   }
   void TearDown() override {
@@ -95,7 +95,7 @@ TEST(InteropMatrixRefused, NoCspIsRefusedAtStartUpNamingTheModesObject) {
   iop::RunSpec s;
   s.name = "no-csp";
   s.profile = "no-csp";
-  s.config = iop::stall_tolerant_config(iop::run_dir(s.name));
+  s.config = iop::image_camera_config(iop::run_dir(s.name));
   const iop::Outcome o = iop::run(s, iop::g_policy);
   iop::expect_refused(
       o,
