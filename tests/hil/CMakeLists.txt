@@ -81,6 +81,15 @@ if(TARGET tissueq)
     ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
 endif()
 
+# `tissueq can scan` on a four-personality bus and on one it must refuse.
+if(TARGET tissueq)
+  add_test(NAME hil_can_scan
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm.sh ${CMAKE_CURRENT_SOURCE_DIR}/hil-can-scan.sh
+            $<TARGET_FILE:tissueq> $<TARGET_FILE:tissueq-drive-emu> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(hil_can_scan PROPERTIES LABELS hil RESOURCE_LOCK qemu_vm TIMEOUT 900
+    SKIP_RETURN_CODE 77)
+endif()
+
 # The interop matrix (issue 14 item 6): every drive personality through
 # `tissueq run` and the emulator in the VM, a mixed bus, the minimal
 # personality's C1 episode (docs/hal_can.md "Interop matrix in the VM").
