@@ -71,8 +71,12 @@ std::string image_camera_config(const std::string& dir) {
                 "backend: images\n  path: %s\n  initial_ttp_px: [[%.3f, %.3f], [%.3f, %.3f]]",
                 frames.c_str(), r["ttp"][0][0].get<double>(), r["ttp"][0][1].get<double>(),
                 r["ttp"][1][0].get<double>(), r["ttp"][1][1].get<double>());
+  // SDO time-out 2 s, not 500 ms: at host load 10-14 one run in 30 timed out
+  // the shutdown's 0x1016:1 write (strict-remap, after an EMCY stop), within
+  // the ~400 ms guest stalls measured there (docs/hal_can.md).
   return config_copy(
       dir, {{"max_missed_tpdo: 5", "max_missed_tpdo: 50"},
+            {"sdo_timeout_us: 500000", "sdo_timeout_us: 2000000"},
             {"backend: sim   # the plant watching the drives, rendered at 30 frames/s", camera},
             {"fps: 30", "fps: 2"}});
 }
