@@ -52,7 +52,10 @@ demo: build
 # case whose can log proves a stall runs once more: docs/hal_can.md); the
 # repeat stays for hil_can_arm, whose cases still count a stall against 5
 # missed TPDOs (hil_config). A test that fails twice still fails the run.
-test: build tsan asan
+# `make asan` (ASan+UBSan over the unit and integration labels) is not in
+# `make test` yet: its whole-tree clang build has not been run to the end here
+# (issue 15 item 7, docs/robustness.md "Sanitizers and fuzzers").
+test: build tsan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --repeat until-pass:2
 
 tsan: deps
