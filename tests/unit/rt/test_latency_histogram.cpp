@@ -11,7 +11,6 @@ namespace rt = tissueq::rt;
 using tissueq::rt::LatencyHistogram;
 
 TEST(LatencyHistogram, SmallValuesAreExact) {
-  LatencyHistogram h;
   for (int v = 0; v < 128; ++v)
     EXPECT_EQ(LatencyHistogram::bin_upper(LatencyHistogram::bin_of(v)), v);
 }
