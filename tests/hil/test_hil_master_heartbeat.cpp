@@ -24,7 +24,6 @@ using tissueq::hil::Rx;
 
 namespace {
 
-constexpr int kHbMs = 20;
 // 500 ms: the VM's own stalls (up to ~400 ms at load 9 on 2 cores) must not
 // trip the consumer while the controller runs; a robot PC uses 50 ms.
 constexpr int kConsumerMs = 500;
