@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "run_config_errors.hpp"
 #include "tissueq/system/run_config.hpp"
 
 using tissueq::system::ArmBackend;
@@ -13,19 +14,11 @@ using tissueq::system::parse_run_config;
 using tissueq::system::PolicyMode;
 using tissueq::system::RunConfigError;
 
+using tissueq::system::testing::error_of;
+
 namespace {
 
-const std::string kDir = std::string(TISSUEQ_SOURCE_DIR) + "/configs/";
-
-// The error line parsing `text` (as /cfg/bad.yaml) gives; "" if it loads.
-std::string error_of(const std::string& text) {
-  try {
-    (void)parse_run_config(text, "/cfg/bad.yaml");
-  } catch (const RunConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+const std::string& kDir = tissueq::system::testing::kConfigsDir;
 
 const char* kCanArm = R"(scene: s.yaml
 arm:

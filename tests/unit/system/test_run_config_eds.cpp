@@ -9,11 +9,14 @@
 #include <fstream>
 #include <string>
 
+#include "run_config_errors.hpp"
 #include "tissueq/system/run_config.hpp"
 
 namespace fs = std::filesystem;
 using tissueq::system::parse_run_config;
 using tissueq::system::RunConfigError;
+
+using tissueq::system::testing::error_of;
 
 namespace {
 
@@ -32,15 +35,6 @@ std::string config(const std::string& axis1) {
          "    - { node: 3 }\n"
          "    - { node: 4 }\n"
          "camera: { backend: sim }\n";
-}
-
-std::string error_of(const std::string& text, const std::string& source) {
-  try {
-    (void)parse_run_config(text, source);
-  } catch (const RunConfigError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // A fresh folder under the temporary directory, removed at the end.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "run_config_errors.hpp"
 #include "tissueq/system/run_config.hpp"
 
 using tissueq::system::load_run_config;
@@ -13,18 +14,11 @@ using tissueq::system::parse_run_config;
 using tissueq::system::RunConfigError;
 namespace kin = tissueq::kinematics;
 
+using tissueq::system::testing::error_of;
+
 namespace {
 
-const std::string kDir = std::string(TISSUEQ_SOURCE_DIR) + "/configs/";
-
-std::string error_of(const std::string& text) {
-  try {
-    (void)parse_run_config(text, "/cfg/bad.yaml");
-  } catch (const RunConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+const std::string& kDir = tissueq::system::testing::kConfigsDir;
 
 const char* kRcm = R"(scene: s.yaml
 arm:
