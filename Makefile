@@ -44,19 +44,11 @@ demo: build
 	@bash scripts/demo.sh $(BUILD)
 
 # The lock-free primitives under ThreadSanitizer first (tsan), then every ctest
-# label of the main build: unit, integration, hil (qemu VM), fuzz. A failing
-# test is run once more (--repeat until-pass:2): the HIL cases time faults in a
-# TCG-emulated VM, where a host stall can trip another fault first (seen once
-# in hil_run_faults: a 50 ms stall ended the TPDO-loss case on the wrong node).
-# hil_run_faults now rides such stalls itself (50 missed TPDOs tolerated, and a
-# case whose can log proves a stall runs once more: docs/hal_can.md); the
-# repeat stays for hil_can_arm, whose cases still count a stall against 5
-# missed TPDOs (hil_config). A test that fails twice still fails the run.
-# `make asan` (ASan+UBSan over the unit and integration labels) is not in
-# `make test` yet: its whole-tree clang build has not been run to the end here
-# (issue 15 item 7, docs/robustness.md "Sanitizers and fuzzers").
+# label of the main build: unit, integration, hil (qemu VM), fuzz. No test is
+# run twice: the HIL cases are sized for the VM's measured stalls and bound
+# their stops in SYNCs (docs/hal_can_faults.md "No reruns").
 test: build tsan
-	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS) --repeat until-pass:2
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 tsan: deps
 	cmake --preset tsan >/dev/null

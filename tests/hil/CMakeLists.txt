@@ -49,7 +49,9 @@ if(TARGET tissueq)
   find_package(nlohmann_json REQUIRED)
   add_executable(test_hil_run test_hil_run.cpp)
   set_target_properties(test_hil_run PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  target_link_libraries(test_hil_run PRIVATE GTest::gtest nlohmann_json::nlohmann_json)
+  # hil_support.hpp for the VM tolerances (kVmMaxMissedTpdo).
+  target_link_libraries(test_hil_run PRIVATE GTest::gtest nlohmann_json::nlohmann_json
+    tissueq::firmware_if_socketcan)
   target_compile_definitions(test_hil_run PRIVATE
     TISSUEQ_DRIVE_EMU="$<TARGET_FILE:tissueq-drive-emu>" TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
     TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,6 +3,7 @@
 // loop (read, then write, at the configured period on CLOCK_MONOTONIC).
 #include <ctime>
 
+#include "hil_support.hpp"
 #include "tissueq/hal_can/can_arm.hpp"
 
 namespace tissueq::hil {
@@ -13,16 +14,17 @@ inline hal_can::CanArmConfig hil_config() {
   // time (2 ms cycles saw 6 TPDOs missed in a row); a robot PC runs 1 ms.
   c.period_us = 10000;
   c.heartbeat_ms = 20;
-  c.heartbeat_timeout_us = 500000;
-  c.max_missed_tpdo = 5;
+  // Sized for the VM's stalls (hil_support.hpp): 1 s and 100 missed TPDOs.
+  c.heartbeat_timeout_us = static_cast<std::uint32_t>(kVmHeartbeatTimeoutMs) * 1000u;
+  c.max_missed_tpdo = static_cast<std::uint8_t>(kVmMaxMissedTpdo);
   c.boot_timeout_us = 20000000;
   c.enable_timeout_us = 5000000;
   c.sdo_timeout_us = 500000;
   c.fault_reset_cycles = 100;
   c.shutdown_timeout_us = 5000000;
-  // The drives stop on their own after 500 ms without the master (VM stalls).
+  // The drives stop on their own after 1 s without the master (VM stalls).
   c.master_heartbeat_ms = 20;
-  c.master_heartbeat_timeout_ms = 500;
+  c.master_heartbeat_timeout_ms = static_cast<std::uint16_t>(kVmHeartbeatTimeoutMs);
   return c;
 }
 

@@ -17,6 +17,18 @@ namespace fi = tissueq::firmware_if;
 
 inline const char* kIface = "vcan0";
 
+// The tolerances every run-time HIL case uses in the VM (docs/hal_can_faults.md
+// "No reruns"): sized from the largest stalls measured there on this 2-core
+// host (qemu TCG, load up to 8), so that no stall of the guest can be taken for
+// a fault. Measured: every drive silent for 36 SYNCs (350 ms; the emulator,
+// which serves all drives, did not run) and no controller cycle for 665 ms (the
+// controller's vCPU did not run). 100 missed TPDOs (1 s at 10 ms) is 2.8x the
+// first; a 1 s heartbeat timeout -- the drives' heartbeats and the drives'
+// consumer of the master's -- is 1.5x the second. A stall beyond these fails
+// the case and the test prints its evidence from the can log; no case reruns.
+constexpr int kVmMaxMissedTpdo = 100;
+constexpr int kVmHeartbeatTimeoutMs = 1000;
+
 // A child process; SIGTERM + wait on destruction. stdout goes to `out_file`,
 // stderr to `err_file`, when given.
 class Proc {

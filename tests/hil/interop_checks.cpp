@@ -82,7 +82,8 @@ void expect_ramp_and_sigterm(const RunSpec& spec, const Outcome& o) {
   print_figures(spec, o, fg, "sigterm_stop");
   // The handler sets a flag, main polls it every 20 ms, the next cycle stops.
   EXPECT_LE(fg.stop_ms, 20.0 + 2 * kPeriodMs + slack_ms());
-  EXPECT_LE(fg.feedback.worst_in_row, 50) << "the config tolerates 50";
+  EXPECT_LE(fg.feedback.worst_in_row, kVmMaxMissedTpdo)
+      << "the config tolerates " << kVmMaxMissedTpdo;
 }
 
 void expect_fault_stop(const RunSpec& spec, const Outcome& o, const char* reason, int node,

@@ -62,12 +62,6 @@ std::uint64_t all_drives_enabled(const std::vector<LogFrame>& bus) {
   return last;
 }
 
-int syncs_between(const std::vector<LogFrame>& bus, std::uint64_t from_us, std::uint64_t to_us) {
-  int n = 0;
-  for (const LogFrame& f : bus) n += is_sync(f) && f.t_us > from_us && f.t_us < to_us ? 1 : 0;
-  return n;
-}
-
 Feedback missed_feedback(const std::vector<LogFrame>& bus, std::uint64_t until_us) {
   Feedback r;
   bool running = false, open = false;

@@ -25,8 +25,7 @@ std::uint64_t first_stop(const std::vector<LogFrame>& bus);
 // When the last of drives 1..4 first said operation enabled in its feedback
 // PDO; 0 if not all did.
 std::uint64_t all_drives_enabled(const std::vector<LogFrame>& bus);
-// SYNCs strictly between two times.
-int syncs_between(const std::vector<LogFrame>& bus, std::uint64_t from_us, std::uint64_t to_us);
+using tissueq::hil::syncs_between;  // run_fault_log.hpp
 
 // The cycles from the first enable-operation command to `until_us`: every
 // SYNC but the last, and for each the drives whose feedback did not come

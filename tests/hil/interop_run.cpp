@@ -50,8 +50,12 @@ std::string config_copy(const std::string& dir,
   return p;
 }
 
+std::pair<std::string, std::string> vm_max_missed_tpdo() {
+  return {"max_missed_tpdo: 5", "max_missed_tpdo: " + std::to_string(kVmMaxMissedTpdo)};
+}
+
 std::string stall_tolerant_config(const std::string& dir) {
-  return config_copy(dir, {{"max_missed_tpdo: 5", "max_missed_tpdo: 50"}});
+  return config_copy(dir, {vm_max_missed_tpdo()});
 }
 
 std::string frames_dir() {
@@ -75,7 +79,7 @@ std::string image_camera_config(const std::string& dir) {
   // the shutdown's 0x1016:1 write (strict-remap, after an EMCY stop), within
   // the ~400 ms guest stalls measured there (docs/hal_can.md).
   return config_copy(
-      dir, {{"max_missed_tpdo: 5", "max_missed_tpdo: 50"},
+      dir, {vm_max_missed_tpdo(),
             {"sdo_timeout_us: 500000", "sdo_timeout_us: 2000000"},
             {"backend: sim   # the plant watching the drives, rendered at 30 frames/s", camera},
             {"fps: 30", "fps: 2"}});

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hil_support.hpp"
 #include "interop_log.hpp"
 
 namespace tissueq::hil::interop {
@@ -48,8 +49,10 @@ void remove_run_dir(const std::string& name);
 // (from, to) applied (each must match), written to DIR/robot-vcan.yaml.
 std::string config_copy(const std::string& dir,
                         const std::vector<std::pair<std::string, std::string>>& edits);
-// The run-time cases' copy: 50 missed TPDOs tolerated (500 ms, the heartbeat
-// timeout) as test_hil_run_faults; everything else as shipped.
+// The edit of configs/robot-vcan.yaml to the VM's TPDO tolerance
+// (kVmMaxMissedTpdo = 100, hil_support.hpp).
+std::pair<std::string, std::string> vm_max_missed_tpdo();
+// The run-time cases' copy: that tolerance, everything else as shipped.
 std::string stall_tolerant_config(const std::string& dir);
 // The folder hil-run-interop.sh rendered the C1 rest frame into (0000.png and
 // render.json, `tissueq render`'s line), beside the policy's folder.

@@ -67,6 +67,15 @@ inline std::int32_t target(const LogFrame& f) {
 inline bool is_sync(const LogFrame& f) {
   return !f.error && f.id == 0x080 && f.data.empty();
 }
+// SYNCs strictly between two times: the controller's cycles (one SYNC each),
+// i.e. the simulated time between two events, which a stall of the whole guest
+// does not stretch.
+inline int syncs_between(const std::vector<LogFrame>& bus, std::uint64_t from_us,
+                         std::uint64_t to_us) {
+  int n = 0;
+  for (const LogFrame& f : bus) n += is_sync(f) && f.t_us > from_us && f.t_us < to_us ? 1 : 0;
+  return n;
+}
 // A frame one of the drives 1..4 sent: EMCY (0x08n), TPDO1 (0x18n), SDO
 // response (0x58n), heartbeat / boot-up (0x70n). The log has no tx/rx marker;
 // the CANopen function code says who sent it.

@@ -75,13 +75,15 @@ TEST(HilCanArm, StartupMoveAndCleanShutdown) {
 TEST(HilCanArm, HeartbeatStopEndsInFailSafe) {
   Started s({"--fault", "heartbeat-stop:3"});
   ASSERT_TRUE(s.enabled) << s.arm.last_error();
-  // Node 3's last heartbeat was its boot-up; the loss is due 500 ms after it at
-  // the latest, i.e. within 50 cycles of 10 ms from here, and read() says so in
-  // the cycle it is due (often the very first: start-up took longer than that).
+  // Node 3's last heartbeat was its boot-up; the loss is due the heartbeat
+  // timeout (1 s in the VM sizing) after it at the latest, i.e. within 100
+  // cycles of 10 ms from here, and read() says so in the cycle it is due (often
+  // the very first: start-up took longer than that). Cycles, not ms: a stall of
+  // the guest adds no cycle.
   const int n = servo(s.arm, 400, s.st, s.cmd, [&](int i, hal::ArmCommand& c) {
     if (i == 0) c.position_m = s.st.position_m;  // hold where the axes are
   });
-  EXPECT_LE(n, 51);
+  EXPECT_LE(n, tissueq::hil::kVmHeartbeatTimeoutMs / 10 + 1);
   EXPECT_EQ(s.arm.master().fault().reason, rt::Reason::kHeartbeatLost);
   EXPECT_EQ(s.arm.master().fault().node, 3);
   EXPECT_TRUE(s.arm.write(s.cmd).is_fail_safe());  // stays stopped
@@ -114,9 +116,10 @@ TEST(HilCanArm, DrivesGoingSilentEndInMissingFeedback) {
       stopped_at = i;
     }
   });
-  // max_missed_tpdo = 5: the 6th cycle without TPDO is fail-safe (+1 for a TPDO
-  // of the last SYNC that may still have arrived).
-  EXPECT_LE(n - stopped_at, 7);
+  // max_missed_tpdo = kVmMaxMissedTpdo: the next cycle without TPDO is
+  // fail-safe (+1 for a TPDO of the last SYNC that may still have arrived).
+  EXPECT_EQ(stopped_at, 50) << "stopped before the drives went silent";
+  EXPECT_LE(n - stopped_at, tissueq::hil::kVmMaxMissedTpdo + 2);
   // Stopping the emulator waits for it to exit, which under the VM can outlast
   // the heartbeat timeout: then the heartbeat loss is what the next read sees.
   const rt::Reason r = s.arm.master().fault().reason;

@@ -1,8 +1,8 @@
 // The injections `tissueq run` must survive, at the CanArm level with the
 // frame log (the --can-log mechanism) as the witness: a drive in fault at
 // start, TPDOs lost at run time, a bus-off error frame. Each ends in a safe
-// stop within its bound (times from the log: kernel receive stamps of the
-// fault's evidence, send stamps of the first quick stop), with the reason
+// stop within its bound, in SYNCs between the fault's evidence (its kernel
+// receive stamp in the log) and the first quick stop, with the reason
 // recorded, and no RPDO1 setpoint steps further than the command ramp allows.
 #include <gtest/gtest.h>
 
@@ -29,12 +29,9 @@ using tissueq::hil::Proc;
 
 namespace {
 
-constexpr double kPeriodMs = 10.0;  // hil_config()
-constexpr double kStepM = 40e-6;    // the test's ramp: 40 um per cycle (4 mm/s)
-
-double slack_ms() {
-  return std::getenv("TISSUEQ_IN_VM") != nullptr ? 500.0 : 50.0;
-}
+constexpr double kStepM = 40e-6;  // the test's ramp: 40 um per cycle (4 mm/s)
+// A stop is due in the cycle that sees the evidence or the next.
+constexpr int kStopSyncs = 2;
 
 std::vector<LoggedFrame> drain(FrameLog& ring) {
   std::vector<LoggedFrame> v;
@@ -81,6 +78,28 @@ std::uint64_t first_quick_stop(const std::vector<LoggedFrame>& log) {
   return 0;
 }
 
+// SYNCs the arm sent strictly between two times: its cycles (a stall of the
+// guest adds none), the bound of every stop below.
+int syncs_between(const std::vector<LoggedFrame>& log, std::uint64_t from_us, std::uint64_t to_us) {
+  int n = 0;
+  for (const LoggedFrame& r : log)
+    n += r.tx && r.frame.id == 0x080 && r.frame.len == 0 && r.realtime_us > from_us &&
+                 r.realtime_us < to_us
+             ? 1
+             : 0;
+  return n;
+}
+
+// Prints the stop's real time (the VM's stalls add to it) and its SYNCs, and
+// checks the SYNCs: at most `max_syncs` cycles from the evidence.
+void expect_stop_within(const char* what, const std::vector<LoggedFrame>& log,
+                        std::uint64_t from_us, std::uint64_t stop_us, int max_syncs) {
+  const int syncs = syncs_between(log, from_us, stop_us);
+  std::printf("%s: %d SYNCs, %.1f ms (bound %d SYNCs); largest step %.0f counts\n", what, syncs,
+              static_cast<double>(stop_us - from_us) / 1000.0, max_syncs, check_steps(log));
+  EXPECT_LE(syncs, max_syncs) << what;
+}
+
 struct Rig {
   std::unique_ptr<FrameLog> ring = std::make_unique<FrameLog>();
   Proc emu;
@@ -88,10 +107,9 @@ struct Rig {
   hal::ArmState st;
   hal::ArmCommand cmd;
   rt::Status enabled;
-  explicit Rig(const std::vector<std::string>& faults, int max_missed_tpdo = 5)
+  explicit Rig(const std::vector<std::string>& faults)
       : emu(tissueq::hil::emulator("1-4", faults)) {
-    tissueq::hal_can::CanArmConfig c = tissueq::hil::hil_config();
-    c.max_missed_tpdo = static_cast<std::uint8_t>(max_missed_tpdo);
+    const tissueq::hal_can::CanArmConfig c = tissueq::hil::hil_config();
     EXPECT_TRUE(arm.configure(tissueq::hil::kIface, c)) << arm.last_error();
     arm.set_frame_log(ring.get());
     enabled = arm.enable();
@@ -124,10 +142,11 @@ TEST(HilCanArmFaults, DriveInFaultAtStartIsRefusedNamingItAndItsEmcy) {
 }
 
 TEST(HilCanArmFaults, TpdosLostAtRunTimeStopAfterTheToleratedCycles) {
-  // 20 misses tolerated (200 ms): a VM stall makes every node miss a few in a
-  // row, and then the first axis (node 1) would be the one reported.
-  constexpr int kMissed = 20;
-  Rig r({"--fault", "drop-tpdo:4:1:60"}, kMissed);
+  // hil_config() tolerates kVmMaxMissedTpdo (100) misses: a VM stall makes
+  // every node miss some in a row, and then the first axis (node 1) would be the
+  // one reported (seen at 5 and at 20).
+  constexpr int kMissed = tissueq::hil::kVmMaxMissedTpdo;
+  Rig r({"--fault", "drop-tpdo:4:1:60"});
   ASSERT_TRUE(r.enabled) << r.arm.last_error();
   const int n = r.ramp(400);
   EXPECT_LT(n, 400);
@@ -141,13 +160,9 @@ TEST(HilCanArmFaults, TpdosLostAtRunTimeStopAfterTheToleratedCycles) {
   ASSERT_GT(stop, last_tpdo);
   // The (kMissed + 1)-th cycle without it is the stop (+1: the SYNC's TPDO
   // arrives in the next cycle).
-  const double ms = static_cast<double>(stop - last_tpdo) / 1000.0;
-  const double bound = (kMissed + 2) * kPeriodMs + slack_ms();
-  std::printf(
-      "last TPDO1 of node 4 -> quick stop: %.1f ms (bound %.1f ms); largest step %.0f counts\n", ms,
-      bound, check_steps(log));
-  EXPECT_LE(ms, bound);
-  EXPECT_GE(ms, kMissed * kPeriodMs);  // not before the tolerated misses
+  expect_stop_within("last TPDO1 of node 4 -> quick stop", log, last_tpdo, stop,
+                     kMissed + kStopSyncs);
+  EXPECT_GE(syncs_between(log, last_tpdo, stop), kMissed) << "before the tolerated misses";
 }
 
 TEST(HilCanArmFaults, BusOffErrorFrameStopsInTheNextCycle) {
@@ -172,12 +187,7 @@ TEST(HilCanArmFaults, BusOffErrorFrameStopsInTheNextCycle) {
   ASSERT_NE(err, 0u) << "the error frame is not in the frame log";
   const std::uint64_t stop = first_quick_stop(log);
   ASSERT_GT(stop, err);
-  const double ms = static_cast<double>(stop - err) / 1000.0;
-  const double bound = 2 * kPeriodMs + slack_ms();
-  std::printf(
-      "bus-off error frame -> quick stop: %.1f ms (bound %.1f ms); largest step %.0f counts\n", ms,
-      bound, check_steps(log));
-  EXPECT_LE(ms, bound);
+  expect_stop_within("bus-off error frame -> quick stop", log, err, stop, kStopSyncs);
 }
 
 TEST(HilCanArmFaults, EmcyStopsInTheNextCycleWithTheRampIntact) {
@@ -194,10 +204,5 @@ TEST(HilCanArmFaults, EmcyStopsInTheNextCycleWithTheRampIntact) {
   const std::uint64_t stop = first_quick_stop(log);
   ASSERT_NE(emcy, 0u);
   ASSERT_GT(stop, emcy);
-  const double ms = static_cast<double>(stop - emcy) / 1000.0;
-  const double bound = 2 * kPeriodMs + slack_ms();
-  std::printf(
-      "EMCY 0x5530 of node 2 -> quick stop: %.1f ms (bound %.1f ms); largest step %.0f counts\n",
-      ms, bound, check_steps(log));
-  EXPECT_LE(ms, bound);
+  expect_stop_within("EMCY 0x5530 of node 2 -> quick stop", log, emcy, stop, kStopSyncs);
 }

@@ -64,15 +64,15 @@ TEST(InteropMixed, EmcyOnTheFixedMappingDrive) {
   done(s, o);
 }
 
-// As test_hil_run's closed loop (its tolerances for a loaded host: 50 missed
-// TPDOs, 2 s heartbeat timeout), with four minimal drives (0x1018 sub 0-1
+// As test_hil_run's closed loop (its tolerances for a loaded host:
+// kVmMaxMissedTpdo missed TPDOs, 2 s heartbeat timeout), with four minimal drives (0x1018 sub 0-1
 // only, no 0x1016, no 0x60C2: SYNC period only, allow_sync_only as shipped).
 TEST(InteropMinimal, C1ReachesSuccessOverVcanAndShutsDownCleanly) {
   iop::RunSpec s;
   s.name = "minimal-c1";
   s.profile = "minimal";
   s.config = iop::config_copy(iop::run_dir(s.name),
-                              {{"max_missed_tpdo: 5", "max_missed_tpdo: 50"},
+                              {iop::vm_max_missed_tpdo(),
                                {"heartbeat_timeout_us: 500000", "heartbeat_timeout_us: 2000000"}});
   s.timeout_s = 1200;
   const iop::Outcome o = iop::run(s, iop::g_policy);

@@ -1,7 +1,7 @@
 // The interop matrix through the real binaries (issue 14 item 6): for every
 // drive personality of tissueq-drive-emu, four drives of it on vcan0 under
-// `tissueq run --config configs/robot-vcan.yaml` (a copy tolerating 50 missed
-// TPDOs, as test_hil_run_faults), three runs each:
+// `tissueq run --config configs/robot-vcan.yaml` (a copy tolerating
+// kVmMaxMissedTpdo = 100 missed TPDOs, hil_support.hpp), three runs each:
 //   RampAndSigterm  start-up, enable, a CSP ramp the positions follow, SIGTERM
 //   HeartbeatLoss   node 3's heartbeat stops after 100 SYNCs in operation enabled
 //   EmcyMidRun      node 2 sends EMCY 0x5530 and faults after 100 SYNCs

@@ -24,9 +24,10 @@ using tissueq::hil::Rx;
 
 namespace {
 
-// 500 ms: the VM's own stalls (up to ~400 ms at load 9 on 2 cores) must not
-// trip the consumer while the controller runs; a robot PC uses 50 ms.
-constexpr int kConsumerMs = 500;
+// The VM sizing (hil_support.hpp, 1 s): the VM's own stalls (no controller
+// cycle for up to 665 ms measured) must not trip the consumer while the
+// controller runs; a robot PC uses 50 ms.
+constexpr int kConsumerMs = tissueq::hil::kVmHeartbeatTimeoutMs;
 // How late the emulator may see its consumer deadline. It wakes for it (poll
 // timeout = the deadline), so natively that is scheduling latency (50 ms is
 // generous); under qemu TCG on a loaded host the whole guest stalls (up to
@@ -48,7 +49,7 @@ struct Files {
   std::string operator()(const char* name) const { return (dir / name).string(); }
 };
 
-std::vector<std::string> hold(const char* hb, const char* timeout) {
+std::vector<std::string> hold(const char* hb, const std::string& timeout) {
   return {TISSUEQ_HIL_HOLD, tissueq::hil::kIface, hb, timeout};
 }
 
@@ -58,7 +59,7 @@ TEST(HilMasterHeartbeat, KilledControllerStopsEveryDriveWithinTheConsumerTime) {
   Files f;
   Master m;
   Proc emu(tissueq::hil::emulator("1-4"), "", f("emu.err"));
-  Proc ctl(hold("20", "500"), f("ctl.out"), f("ctl.err"));
+  Proc ctl(hold("20", std::to_string(kConsumerMs)), f("ctl.out"), f("ctl.err"));
   ASSERT_TRUE(tissueq::hil::wait_for_text(f("ctl.out"), "enabled", 60000))
       << tissueq::hil::read_text(f("ctl.err"));
   m.drain(500);  // half a second of steady running: the consumers are armed and fed
@@ -109,7 +110,7 @@ TEST(HilMasterHeartbeat, CleanShutdownLeavesNoHeartbeatEvent) {
   Files f;
   Master m;
   Proc emu(tissueq::hil::emulator("1-4"), "", f("emu.err"));
-  Proc ctl(hold("20", "500"), f("ctl.out"), f("ctl.err"));
+  Proc ctl(hold("20", std::to_string(kConsumerMs)), f("ctl.out"), f("ctl.err"));
   ASSERT_TRUE(tissueq::hil::wait_for_text(f("ctl.out"), "enabled", 60000))
       << tissueq::hil::read_text(f("ctl.err"));
   m.drain(300);

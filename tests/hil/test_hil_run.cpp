@@ -22,6 +22,8 @@
 #include <thread>
 #include <vector>
 
+#include "hil_support.hpp"
+
 extern char** environ;
 
 namespace {
@@ -79,7 +81,8 @@ class HilRun : public ::testing::Test {
     }
   }
   // configs/robot-vcan.yaml with the fault tolerances widened for a loaded CI
-  // host (50 missed TPDOs, 2 s heartbeat timeout instead of 5 and 500 ms): the
+  // host (kVmMaxMissedTpdo = 100 missed TPDOs, hil_support.hpp; 2 s heartbeat
+  // timeout; instead of 5 and 500 ms): the
   // whole VM stalls for 100s of ms when the host is busy (a 260 ms wake-up
   // was measured at load 10), which this test of the closed loop must ride
   // through; the fault bounds at the shipped values are can8's
@@ -93,7 +96,8 @@ class HilRun : public ::testing::Test {
     };
     replace("scene: ../scenes/c1.yaml",
             std::string("scene: ") + TISSUEQ_SOURCE_DIR + "/scenes/c1.yaml");
-    replace("max_missed_tpdo: 5", "max_missed_tpdo: 50");
+    replace("max_missed_tpdo: 5",
+            "max_missed_tpdo: " + std::to_string(tissueq::hil::kVmMaxMissedTpdo));
     replace("heartbeat_timeout_us: 500000", "heartbeat_timeout_us: 2000000");
     const std::string path = dir_ + "/robot-vcan-ci.yaml";
     std::ofstream(path) << y;

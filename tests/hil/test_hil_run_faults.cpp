@@ -5,10 +5,12 @@
 // canerrsim). Each must end in a safe stop within its bound, with the reason on
 // stderr / summary.json and a non-zero exit; candump records the bus, and no
 // RPDO1 setpoint of an enabled axis may step further than the shaper allows.
-// The run-time cases use a copy of the config that tolerates 50 missed TPDOs
-// (500 ms, the config's heartbeat timeout) instead of 5, so that a VM stall
-// before the injection does not stop the run on another drive first; a stop
-// that the can log proves stall-caused runs the case once more (docs/hal_can_faults.md).
+// The run-time cases use a copy of the config sized for the VM's stalls
+// (kVmMaxMissedTpdo = 100 missed TPDOs, a 1 s heartbeat timeout: hil_support.hpp),
+// so that a stall of the guest is never taken for a fault, and bound each stop
+// in SYNCs (the controller's cycles, which a stall of the guest does not add
+// to) from the fault's evidence in the can log. No case runs twice: a stall
+// beyond the sizing fails it, with its evidence printed (docs/hal_can_faults.md).
 //   test_hil_run_faults POLICY.json [gtest flags]      (hil-run-faults.sh)
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -43,30 +45,21 @@ std::string g_policy;
 // robot-vcan.yaml: 10 ms period, 500 ms heartbeat timeout (20 ms producer),
 // 5 TPDO misses tolerated, 1 count = 1 um. Checked against the file in Bounds().
 constexpr double kPeriodMs = 10.0;
-constexpr double kHeartbeatTimeoutMs = 500.0;
+constexpr int kShippedHeartbeatTimeoutUs = 500000;
 constexpr double kHeartbeatPeriodMs = 20.0;
 // The master's heartbeat (CanArmConfig default; the run config has no field):
 // the drives' consumer time is heartbeat_timeout_us.
 constexpr double kMasterHeartbeatMs = 10.0;
 constexpr int kShippedMissedTpdo = 5;
-// The run-time cases' copy (stall_tolerant_config): 50 misses, i.e. 500 ms at
-// 10 ms, the same time the config already gives a silent heartbeat. At 5 (50
-// ms) one stall of the emulator's vCPU before the injection stopped the
-// TPDO-loss case on node 1 (every drive missed 6 in a row) instead of node 4;
-// the EMCY, bus-off and heartbeat cases wait for their fault with the same
-// exposure. The closed loop (test_hil_run) uses 50 for the same reason.
-constexpr int kMaxMissedTpdo = 50;
-// The VM (qemu TCG on a shared host) stalls the whole guest by up to ~400 ms.
-double slack_ms() {
-  return std::getenv("TISSUEQ_IN_VM") != nullptr ? 500.0 : 50.0;
-}
-
-// A controller gap (no cycle) this long is a stall the bounds do not cover:
-// the drives' consumers fire at 500 ms (the master's heartbeat every 10 ms),
-// and a fault seen in a gap longer than the slack is late by more than it.
-double controller_stall_ms() {
-  return std::min(slack_ms(), kHeartbeatTimeoutMs - 2 * kMasterHeartbeatMs);
-}
+// The run-time cases' copy (vm_sized_config). At the shipped 5 misses one
+// stall of the emulator's vCPU before the injection stopped the TPDO-loss case
+// on node 1 (every drive missed 6 in a row) instead of node 4; at 50 and 500 ms
+// a stall still could (hal_can_faults.md), and the case was rerun.
+constexpr int kMaxMissedTpdo = tissueq::hil::kVmMaxMissedTpdo;
+constexpr double kHeartbeatTimeoutMs = tissueq::hil::kVmHeartbeatTimeoutMs;
+// A stop is due in the cycle that sees the evidence or the next: at most this
+// many SYNCs between the evidence (or the deadline) and the first quick stop.
+constexpr int kStopSyncs = 2;
 
 using Frame = tissueq::hil::LogFrame;
 using tissueq::hil::controlword;
@@ -127,17 +120,16 @@ struct Outcome {
   double wall_s = 0;
 };
 
-// The VM stall a run's can log proves, as one line ("" if none): while the
-// arm ran, up to the first quick stop, either every drive was silent for the
-// tolerated misses or nearly the heartbeat timeout (the emulator, which serves
-// all four, did not run: the stop is then missing_feedback / heartbeat_lost of
-// whichever drive comes first), or the controller ran no cycle for nearly the
-// drives' heartbeat consumer time (they then fault with EMCY 0x8130) or for
-// longer than the bounds' VM slack (a fault seen in that gap is late by it).
-// Neither can be the injected fault: a
-// heartbeat or TPDO loss silences one drive, never all, and no injection
-// stops the controller's cycle. Such a run tests nothing and runs once more.
-std::string stall_seen(const Outcome& o) {
+// A VM stall beyond the sizing that the run's can log proves, as one line (""
+// if none): while the arm ran, up to the first quick stop, either every drive
+// was silent for the tolerated misses or nearly the heartbeat timeout (the
+// emulator, which serves all four, did not run: the stop is then
+// missing_feedback / heartbeat_lost of whichever drive comes first), or the
+// controller ran no cycle for nearly the drives' heartbeat consumer time (they
+// then fault with EMCY 0x8130). Neither can be the injected fault: a heartbeat
+// or TPDO loss silences one drive, never all, and no injection stops the
+// controller's cycle. Printed with a failing case's outcome; the case fails.
+std::string stall_beyond_sizing(const Outcome& o) {
   const std::uint64_t stop = first_quick_stop(o.bus);
   if (stop == 0) return "";
   const Silence s = tissueq::hil::longest_silence(o.bus, stop);
@@ -150,11 +142,10 @@ std::string stall_seen(const Outcome& o) {
                   s.ms, s.syncs, kMaxMissedTpdo, kHeartbeatTimeoutMs);
     return line;
   }
-  if (gap >= controller_stall_ms()) {
+  if (gap >= kHeartbeatTimeoutMs - 2 * kMasterHeartbeatMs) {
     std::snprintf(line, sizeof line,
-                  "no controller cycle for %.1f ms (the drives' heartbeat consumer: %.0f ms, "
-                  "slack %.0f ms)",
-                  gap, kHeartbeatTimeoutMs, slack_ms());
+                  "no controller cycle for %.1f ms (the drives' heartbeat consumer: %.0f ms)", gap,
+                  kHeartbeatTimeoutMs);
     return line;
   }
   return "";
@@ -171,18 +162,14 @@ class HilRunFaults : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override {
-    if (!HasFailure()) {
-      fs::remove_all(dir_);
-      fs::remove_all(stalled_dir());
-    }
+    if (!HasFailure()) fs::remove_all(dir_);
   }
   std::string path(const char* name) const { return (dir_ / name).string(); }
-  fs::path stalled_dir() const { return dir_.string() + "-stalled"; }
 
-  // configs/robot-vcan.yaml with max_missed_tpdo 50 instead of 5 (and the
-  // scene by absolute path): everything else, the 500 ms heartbeat timeout
-  // included, as shipped.
-  std::string stall_tolerant_config() const {
+  // configs/robot-vcan.yaml sized for the VM (kMaxMissedTpdo missed TPDOs and
+  // a kHeartbeatTimeoutMs heartbeat timeout instead of 5 and 500 ms; the scene
+  // by absolute path); everything else as shipped.
+  std::string vm_sized_config() const {
     std::string y =
         tissueq::hil::read_text(std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml");
     auto replace = [&y](const std::string& from, const std::string& to) {
@@ -194,7 +181,10 @@ class HilRunFaults : public ::testing::Test {
             std::string("scene: ") + TISSUEQ_SOURCE_DIR + "/scenes/c1.yaml");
     replace("max_missed_tpdo: " + std::to_string(kShippedMissedTpdo),
             "max_missed_tpdo: " + std::to_string(kMaxMissedTpdo));
-    const std::string p = path("robot-vcan-stall-tolerant.yaml");
+    replace(
+        "heartbeat_timeout_us: " + std::to_string(kShippedHeartbeatTimeoutUs),
+        "heartbeat_timeout_us: " + std::to_string(static_cast<int>(kHeartbeatTimeoutMs * 1000)));
+    const std::string p = path("robot-vcan-vm-sized.yaml");
     std::ofstream(p) << y;
     return p;
   }
@@ -202,22 +192,15 @@ class HilRunFaults : public ::testing::Test {
     return std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml";
   }
 
-  // run() on the stall-tolerant config; once more if the log proves a VM
-  // stall (stall_seen; the first run's files kept in <dir>-stalled). The second
-  // outcome is the one checked, whatever it is: two stalls in a row fail.
+  // run() on the VM-sized config, once. A stall beyond the sizing is named
+  // (the case then fails on its checks; its files stay in the test's folder).
   template <class F>
   Outcome run_time_case(const std::vector<std::string>& faults, F&& during) {
-    Outcome o = run(stall_tolerant_config(), faults, during);
-    const std::string stall = stall_seen(o);
-    if (stall.empty()) return o;
-    std::printf(
-        "VM stall proven by the can log: %s; stop %s; the case runs once more\n", stall.c_str(),
-        o.summary.is_object() && o.summary.contains("fault") ? o.summary.at("fault").dump().c_str()
-                                                             : "-");
-    fs::remove_all(stalled_dir());
-    fs::rename(dir_, stalled_dir());
-    fs::create_directories(dir_);
-    return run(stall_tolerant_config(), faults, during);
+    Outcome o = run(vm_sized_config(), faults, during);
+    const std::string stall = stall_beyond_sizing(o);
+    if (!stall.empty())
+      std::printf("VM stall beyond the sizing in the can log: %s\n", stall.c_str());
+    return o;
   }
 
   // Runs the emulator with `faults`, candump and `tissueq run`; `during` is
@@ -337,8 +320,14 @@ class HilRunFaults : public ::testing::Test {
   fs::path dir_;
 };
 
-void report_ms(const char* what, double ms, double bound) {
-  std::printf("%s: %.1f ms (bound %.1f ms)\n", what, ms, bound);
+// The stop's figures: real time (printed: the VM's stalls add to it) and
+// SYNCs (the bound: at most `max_syncs` cycles from the evidence).
+void expect_stop_within(const char* what, const std::vector<Frame>& bus, std::uint64_t from_us,
+                        std::uint64_t stop_us, int max_syncs) {
+  const int syncs = tissueq::hil::syncs_between(bus, from_us, stop_us);
+  std::printf("%s: %d SYNCs, %.1f ms (bound %d SYNCs)\n", what, syncs,
+              static_cast<double>(stop_us - from_us) / 1000.0, max_syncs);
+  EXPECT_LE(syncs, max_syncs) << what;
 }
 
 }  // namespace
@@ -347,7 +336,8 @@ TEST(HilRunFaultsConfig, BoundsMatchRobotVcan) {
   const std::string y =
       tissueq::hil::read_text(std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml");
   EXPECT_NE(y.find("period_us: 10000"), std::string::npos);
-  EXPECT_NE(y.find("heartbeat_timeout_us: 500000"), std::string::npos);
+  EXPECT_NE(y.find("heartbeat_timeout_us: " + std::to_string(kShippedHeartbeatTimeoutUs)),
+            std::string::npos);
   EXPECT_NE(y.find("max_missed_tpdo: " + std::to_string(kShippedMissedTpdo)), std::string::npos);
   EXPECT_NE(y.find("heartbeat_ms: 20"), std::string::npos);
   EXPECT_NE(y.find("counts_per_m: 1000000"), std::string::npos);
@@ -414,14 +404,15 @@ TEST_F(HilRunFaults, HeartbeatLossStopsWithinTheTimeoutPlusOnePeriod) {
   const std::uint64_t enabled = tissueq::hil::all_enabled(o.bus);
   ASSERT_NE(enabled, 0u) << "no TPDO1 says operation enabled for every drive";
   const double ms = static_cast<double>(stop - last_hb) / 1000.0;
-  const double from =
-      std::max(kHeartbeatTimeoutMs, static_cast<double>(enabled - last_hb) / 1000.0);
-  const double bound = from + kPeriodMs + slack_ms();
-  report_ms("heartbeat loss: last heartbeat of node 3 -> quick stop", ms, bound);
-  std::printf("arm enabled %.1f ms after it; not before %.1f ms (the timeout)\n",
-              static_cast<double>(enabled - last_hb) / 1000.0, kHeartbeatTimeoutMs);
+  const std::uint64_t due =
+      std::max(last_hb + static_cast<std::uint64_t>(kHeartbeatTimeoutMs * 1000), enabled);
+  std::printf(
+      "heartbeat loss: last heartbeat of node 3 -> quick stop %.1f ms, not before %.1f ms "
+      "(the timeout); arm enabled %.1f ms after it\n",
+      ms, kHeartbeatTimeoutMs, static_cast<double>(enabled - last_hb) / 1000.0);
   EXPECT_GE(ms, kHeartbeatTimeoutMs);
-  EXPECT_LE(ms, bound);
+  ASSERT_GE(stop, due);
+  expect_stop_within("heartbeat due -> quick stop", o.bus, due, stop, kStopSyncs);
 }
 
 TEST_F(HilRunFaults, EmcyStopsInTheNextCycle) {
@@ -435,9 +426,7 @@ TEST_F(HilRunFaults, EmcyStopsInTheNextCycle) {
   const std::uint64_t stop = first_quick_stop(o.bus);
   ASSERT_NE(emcy, 0u);
   ASSERT_GT(stop, emcy);
-  const double ms = static_cast<double>(stop - emcy) / 1000.0;
-  report_ms("EMCY 0x5530 of node 2 -> quick stop", ms, 2 * kPeriodMs + slack_ms());
-  EXPECT_LE(ms, 2 * kPeriodMs + slack_ms());
+  expect_stop_within("EMCY 0x5530 of node 2 -> quick stop", o.bus, emcy, stop, kStopSyncs);
 }
 
 TEST_F(HilRunFaults, DriveInFaultAtStartIsRefusedNamingIt) {
@@ -451,10 +440,11 @@ TEST_F(HilRunFaults, DriveInFaultAtStartIsRefusedNamingIt) {
 }
 
 TEST_F(HilRunFaults, TpdosLostAtRunTimeStopAfterTheToleratedCycles) {
-  // Node 4's TPDOs stop after 100 SYNCs in operation enabled (1 s); the stop
-  // comes 51 cycles later. (300 with 50 tolerated: on an idle host C1 once
-  // succeeded after 327 cycles, before the 51st miss.)
-  const Outcome o = run_time_case({"--fault", "drop-tpdo:4:1:100"}, [](tissueq::hil::Master&) {});
+  // Node 4's TPDOs stop after 50 SYNCs in operation enabled (0.5 s); the stop
+  // comes kMaxMissedTpdo + 1 cycles later, about cycle 151. (With 300 and 50
+  // tolerated, C1 on an idle host once succeeded after 327 cycles, before the
+  // 51st miss: the run must still be moving when the fault comes.)
+  const Outcome o = run_time_case({"--fault", "drop-tpdo:4:1:50"}, [](tissueq::hil::Master&) {});
   // Exit 4: without TPDOs node 4 cannot confirm the shutdown either.
   expect_run_time_stop(o, "missing_feedback", 4, 4);
   std::uint64_t last_tpdo = 0;
@@ -465,13 +455,10 @@ TEST_F(HilRunFaults, TpdosLostAtRunTimeStopAfterTheToleratedCycles) {
   // The (kMaxMissedTpdo + 1)-th cycle without it is the stop (+1: the SYNC's
   // TPDO arrives in the next cycle); the executor never runs cycles back to
   // back, so the tolerated misses take at least kMaxMissedTpdo periods.
-  const double bound = (kMaxMissedTpdo + 2) * kPeriodMs + slack_ms();
-  const double ms = static_cast<double>(stop - last_tpdo) / 1000.0;
-  report_ms("last TPDO1 of node 4 -> quick stop", ms, bound);
-  std::printf("not before %.1f ms (%d tolerated misses)\n", kMaxMissedTpdo * kPeriodMs,
-              kMaxMissedTpdo);
-  EXPECT_LE(ms, bound);
-  EXPECT_GE(ms, kMaxMissedTpdo * kPeriodMs);
+  expect_stop_within("last TPDO1 of node 4 -> quick stop", o.bus, last_tpdo, stop,
+                     kMaxMissedTpdo + kStopSyncs);
+  EXPECT_GE(tissueq::hil::syncs_between(o.bus, last_tpdo, stop), kMaxMissedTpdo)
+      << "stopped before the tolerated misses";
 }
 
 TEST_F(HilRunFaults, MalformedFramesAreRefusedNamingTheDrive) {
@@ -498,12 +485,10 @@ TEST_F(HilRunFaults, BusOffErrorFrameStopsInTheNextCycle) {
   ASSERT_NE(injected, 0u);
   const std::uint64_t stop = first_quick_stop(o.bus);
   ASSERT_GT(stop, err);
-  const double ms = static_cast<double>(stop - err) / 1000.0;
-  report_ms("bus-off error frame -> quick stop", ms, 2 * kPeriodMs + slack_ms());
-  EXPECT_LE(ms, 2 * kPeriodMs + slack_ms());
+  expect_stop_within("bus-off error frame -> quick stop", o.bus, err, stop, kStopSyncs);
 }
 
-// The rerun rule on hand-made logs: SYNCs (and the master's heartbeat) every
+// The stall diagnosis on hand-made logs: SYNCs (and the master's heartbeat) every
 // `step_ms` from 100 s, the controller skipping `gap_ms` after SYNC 5, then
 // the quick stop; the drives answer none of them, and send heartbeats every
 // 20 ms only if `alive`. A drive silence of the tolerated misses (or nearly
@@ -535,20 +520,23 @@ TEST(HilRunFaultsLog, OnlyASilenceOrGapOfTheToleranceIsAStall) {
     o.bus = tissueq::hil::parse_log_text(log);
     return o;
   };
-  EXPECT_EQ(stall_seen(outcome(kMaxMissedTpdo - 10, 10, 0, false)), "");  // 404 ms, 40 SYNCs
-  EXPECT_NE(stall_seen(outcome(kMaxMissedTpdo, 10, 0, false)).find("every drive silent"),
+  EXPECT_EQ(stall_beyond_sizing(outcome(kMaxMissedTpdo - 10, 10, 0, false)),
+            "");  // 904 ms, 90 SYNCs
+  EXPECT_NE(stall_beyond_sizing(outcome(kMaxMissedTpdo, 10, 0, false)).find("every drive silent"),
             std::string::npos);  // 50 SYNCs
-  EXPECT_NE(stall_seen(outcome(kMaxMissedTpdo, 5, 0, false)).find("every drive silent"),
+  EXPECT_NE(stall_beyond_sizing(outcome(kMaxMissedTpdo, 5, 0, false)).find("every drive silent"),
             std::string::npos);  // 50 SYNCs in 250 ms
-  EXPECT_NE(stall_seen(outcome(10, 20, 400, false)).find("every drive silent"),
-            std::string::npos);  // 10 SYNCs, 604 ms: the heartbeat timeout
-  EXPECT_EQ(stall_seen(outcome(kMaxMissedTpdo, 10, 0, true)), "");  // the drives' heartbeats
-  // Between SYNCs 5 and 6: the threshold (480 ms in the VM, 50 natively), and 20 ms less.
-  const auto thr = static_cast<long>(controller_stall_ms());
-  EXPECT_NE(stall_seen(outcome(10, 10, thr - 10, true)).find("no controller cycle"),
+  EXPECT_NE(stall_beyond_sizing(outcome(10, 20, 800, false)).find("every drive silent"),
+            std::string::npos);  // 10 SYNCs, 1004 ms: the heartbeat timeout
+  EXPECT_EQ(stall_beyond_sizing(outcome(kMaxMissedTpdo, 10, 0, true)),
+            "");  // the drives' heartbeats
+  // Between SYNCs 5 and 6: the threshold (the drives' consumer time less two
+  // master heartbeats, 980 ms), and 20 ms less.
+  const auto thr = static_cast<long>(kHeartbeatTimeoutMs - 2 * kMasterHeartbeatMs);
+  EXPECT_NE(stall_beyond_sizing(outcome(10, 10, thr - 10, true)).find("no controller cycle"),
             std::string::npos);
-  EXPECT_EQ(stall_seen(outcome(10, 10, thr - 30, true)), "");
-  EXPECT_EQ(stall_seen(outcome(kMaxMissedTpdo + 5, 10, 0, false, false)), "");  // no stop
+  EXPECT_EQ(stall_beyond_sizing(outcome(10, 10, thr - 30, true)), "");
+  EXPECT_EQ(stall_beyond_sizing(outcome(kMaxMissedTpdo + 5, 10, 0, false, false)), "");  // no stop
 }
 
 int main(int argc, char** argv) {
