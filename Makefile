@@ -16,6 +16,16 @@ DEB_PACKAGES := \
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
+# ccache, when it is installed, caches every compile (the main, tsan and asan
+# trees): a clean clone then rebuilds from the cache. CMake reads these at a
+# tree's first configure; paths are made relative to the checkout so that two
+# clones share hits.
+ifneq ($(shell command -v ccache 2>/dev/null),)
+export CMAKE_CXX_COMPILER_LAUNCHER ?= ccache
+export CMAKE_C_COMPILER_LAUNCHER ?= ccache
+export CCACHE_BASEDIR ?= $(CURDIR)
+endif
+
 .PHONY: all deps build demo test tsan asan install format clean
 
 all: build
@@ -43,11 +53,13 @@ build: deps $(BUILD)/build.ninja
 demo: build
 	@bash scripts/demo.sh $(BUILD)
 
-# The lock-free primitives under ThreadSanitizer first (tsan), then every ctest
-# label of the main build: unit, integration, hil (qemu VM), fuzz. No test is
-# run twice: the HIL cases are sized for the VM's measured stalls and bound
-# their stops in SYNCs (docs/hal_can_faults.md "No reruns").
-test: build tsan
+# The lock-free primitives under ThreadSanitizer first (tsan), the unit and
+# integration labels under ASan+UBSan (asan, which also builds the fuzz
+# targets), then every ctest label of the main build: unit, integration, hil
+# (qemu VM), fuzz. No test is run twice: the HIL cases are sized for the VM's
+# measured stalls and bound their stops in SYNCs (docs/hal_can_faults.md "No
+# reruns").
+test: build tsan asan
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 tsan: deps
@@ -56,9 +68,10 @@ tsan: deps
 	ctest --preset tsan -R test_rt_primitives
 
 # make test runs asan after tsan: ASan + UBSan (clang, preset asan,
-# build-asan/), the whole tree, then its unit and integration labels; the
-# same tree holds the libFuzzer targets the fuzz label runs
-# (docs/robustness.md "Sanitizers and fuzzers").
+# build-asan/), the whole tree, then its unit and integration labels, with
+# LeakSanitizer's one suppression, Mesa's own leak (tests/sanitizers/lsan.supp,
+# checked both ways by two tests); the same tree holds the libFuzzer targets
+# the fuzz label runs (docs/robustness.md "Sanitizers and fuzzers").
 # Left out: the three checks that build an outside project against the
 # installed libraries (instrumented here, the outside project is not: they
 # test packaging, which the main build's run covers).
