@@ -11,6 +11,8 @@ tissueq_library(hal_can CORE
     src/can_master_pdo.cpp
     src/can_master_text.cpp
     src/can_master_eds.cpp
+    src/can_master_jaw.cpp
+    src/jaw.cpp
     src/eds_plan.cpp
     src/can_arm.cpp
   DEPS tissueq::hal tissueq::kinematics tissueq::firmware_if tissueq::firmware_if_socketcan)

@@ -67,7 +67,7 @@ class HilRun : public ::testing::Test {
     // (chrt), so that the plant and the renderer sharing the VM's two slow
     // vCPUs cannot starve their heartbeats and TPDOs (a 500 ms heartbeat
     // loss was seen without it on a loaded host).
-    std::vector<std::string> emu = {TISSUEQ_DRIVE_EMU, "--iface", "vcan0", "--nodes", "1-4"};
+    std::vector<std::string> emu = {TISSUEQ_DRIVE_EMU, "--iface", "vcan0", "--nodes", nodes()};
     if (access("/usr/bin/chrt", X_OK) == 0) emu.insert(emu.begin(), {"/usr/bin/chrt", "-f", "70"});
     emu_ = spawn(emu, dir_ + "/emu.log");
     ASSERT_GT(emu_, 0);
@@ -78,14 +78,18 @@ class HilRun : public ::testing::Test {
       wait_exit(emu_);
     }
   }
-  // configs/robot-vcan.yaml with the fault tolerances widened for a loaded CI
+  // The drives and the config of the run: four gantry axes (HilRun) or six
+  // RCM joints (HilRunRcm).
+  virtual std::string nodes() const { return "1-4"; }
+  virtual std::string config_name() const { return "robot-vcan.yaml"; }
+  // configs/robot-vcan.yaml (or config_name()) with the fault tolerances widened for a loaded CI
   // host (50 missed TPDOs, 2 s heartbeat timeout instead of 5 and 500 ms): the
   // whole VM stalls for 100s of ms when the host is busy (a 260 ms wake-up
   // was measured at load 10), which this test of the closed loop must ride
   // through; the fault bounds at the shipped values are can8's
   // test_hil_run_faults. Same backends, period, axes, camera and policy.
   std::string tolerant_config() const {
-    std::string y = slurp(std::string(TISSUEQ_SOURCE_DIR) + "/configs/robot-vcan.yaml");
+    std::string y = slurp(std::string(TISSUEQ_SOURCE_DIR) + "/configs/" + config_name());
     auto replace = [&y](const std::string& from, const std::string& to) {
       const auto at = y.find(from);
       EXPECT_NE(at, std::string::npos) << from;
@@ -95,7 +99,7 @@ class HilRun : public ::testing::Test {
             std::string("scene: ") + TISSUEQ_SOURCE_DIR + "/scenes/c1.yaml");
     replace("max_missed_tpdo: 5", "max_missed_tpdo: 50");
     replace("heartbeat_timeout_us: 500000", "heartbeat_timeout_us: 2000000");
-    const std::string path = dir_ + "/robot-vcan-ci.yaml";
+    const std::string path = dir_ + "/ci-" + config_name();
     std::ofstream(path) << y;
     return path;
   }
@@ -103,47 +107,72 @@ class HilRun : public ::testing::Test {
     return {TISSUEQ_BIN, "run",    "--config", tolerant_config(),
             "--policy",  g_policy, "--out",    dir_ + "/" + out};
   }
+  // One closed-loop run to success and a clean shutdown (with --can-log);
+  // returns summary.json.
+  nlohmann::json run_to_success() {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto argv = run_argv("r");
+    argv.insert(argv.end(), {"--can-log", dir_ + "/can.log"});
+    const pid_t run = spawn(argv, dir_ + "/run.log");
+    EXPECT_GT(run, 0);
+    if (run <= 0) return nullptr;
+    const int rc = wait_exit(run);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    log_ = slurp(dir_ + "/run.log");
+    std::printf("%s\n", log_.c_str());
+    EXPECT_EQ(rc, 0) << log_;
+    const auto j = nlohmann::json::parse(slurp(dir_ + "/r/summary.json"));
+    std::printf("HIL run: %s, %d actions, final error %.1f px, run %.1f s, wall %.1f s\n",
+                j["success"].get<bool>() ? "success" : "no success", j["actions"].get<int>(),
+                j["final_error_px"].get<double>(), j["run_s"].get<double>(), wall);
+    std::printf("summary: %s\n", j.dump().c_str());
+    EXPECT_EQ(j["arm"], "can");
+    EXPECT_TRUE(j["success"].get<bool>());
+    EXPECT_TRUE(j["stopped_by_f17"].get<bool>());
+    EXPECT_FALSE(j["partial"].get<bool>());
+    EXPECT_TRUE(j["fault"].is_null()) << j["fault"].dump();
+    EXPECT_TRUE(j["shutdown"]["acknowledged"].get<bool>()) << j["shutdown"].dump();
+    EXPECT_EQ(j["exit_code"], 0);
+    EXPECT_EQ(j["can"]["malformed"], 0);
+    EXPECT_GT(j["realtime"]["cycles"].get<int>(), 0);
+    // --can-log: every frame in can-utils' format, none dropped; the first
+    // lines are the start-up (NMT, SDO), and one SYNC (080) per cycle at least.
+    const std::string can = slurp(dir_ + "/can.log");
+    EXPECT_EQ(j["can_log"]["dropped"], 0);
+    EXPECT_GT(j["can_log"]["frames"].get<int>(), 0);
+    std::size_t lines = 0, syncs = 0;
+    for (std::size_t p = 0; (p = can.find('\n', p)) != std::string::npos; ++p) ++lines;
+    for (std::size_t p = 0; (p = can.find(" vcan0 080#", p)) != std::string::npos; ++p) ++syncs;
+    EXPECT_EQ(lines, j["can_log"]["frames"].get<std::size_t>());
+    EXPECT_GE(syncs, j["realtime"]["cycles"].get<std::size_t>());
+    return j;
+  }
   std::string dir_;
+  std::string log_;  // the last run_to_success()'s stdout and stderr
   pid_t emu_ = -1;
 };
 
 }  // namespace
 
+// configs/robot-rcm-vcan.yaml: the same C1 policy over six emulated drives
+// (two RCM instruments: yaw, pitch, insertion each), the kinematics between.
+class HilRunRcm : public HilRun {
+ protected:
+  std::string nodes() const override { return "1-6"; }
+  std::string config_name() const override { return "robot-rcm-vcan.yaml"; }
+};
+
 TEST_F(HilRun, C1ReachesSuccessOverCanAndShutsDownCleanly) {
-  const auto t0 = std::chrono::steady_clock::now();
-  auto argv = run_argv("r");
-  argv.insert(argv.end(), {"--can-log", dir_ + "/can.log"});
-  const pid_t run = spawn(argv, dir_ + "/run.log");
-  ASSERT_GT(run, 0);
-  const int rc = wait_exit(run);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string log = slurp(dir_ + "/run.log");
-  std::printf("%s\n", log.c_str());
-  EXPECT_EQ(rc, 0) << log;
-  const auto j = nlohmann::json::parse(slurp(dir_ + "/r/summary.json"));
-  std::printf("HIL run: %s, %d actions, final error %.1f px, run %.1f s, wall %.1f s\n",
-              j["success"].get<bool>() ? "success" : "no success", j["actions"].get<int>(),
-              j["final_error_px"].get<double>(), j["run_s"].get<double>(), wall);
-  std::printf("summary: %s\n", j.dump().c_str());
-  EXPECT_EQ(j["arm"], "can");
-  EXPECT_TRUE(j["success"].get<bool>());
-  EXPECT_TRUE(j["stopped_by_f17"].get<bool>());
-  EXPECT_FALSE(j["partial"].get<bool>());
-  EXPECT_TRUE(j["fault"].is_null()) << j["fault"].dump();
-  EXPECT_TRUE(j["shutdown"]["acknowledged"].get<bool>()) << j["shutdown"].dump();
-  EXPECT_EQ(j["exit_code"], 0);
-  EXPECT_EQ(j["can"]["malformed"], 0);
-  EXPECT_GT(j["realtime"]["cycles"].get<int>(), 0);
-  // --can-log: every frame in can-utils' format, none dropped; the first
-  // lines are the start-up (NMT, SDO), and one SYNC (080) per cycle at least.
-  const std::string can = slurp(dir_ + "/can.log");
-  EXPECT_EQ(j["can_log"]["dropped"], 0);
-  EXPECT_GT(j["can_log"]["frames"].get<int>(), 0);
-  std::size_t lines = 0, syncs = 0;
-  for (std::size_t p = 0; (p = can.find('\n', p)) != std::string::npos; ++p) ++lines;
-  for (std::size_t p = 0; (p = can.find(" vcan0 080#", p)) != std::string::npos; ++p) ++syncs;
-  EXPECT_EQ(lines, j["can_log"]["frames"].get<std::size_t>());
-  EXPECT_GE(syncs, j["realtime"]["cycles"].get<std::size_t>());
+  (void)run_to_success();
+}
+
+TEST_F(HilRunRcm, C1ReachesSuccessOverSixRcmDrivesAndShutsDownCleanly) {
+  (void)run_to_success();
+  // Six drives started (one "run: arm node N: ..." line each).
+  std::size_t drives = 0;
+  for (std::size_t p = 0; (p = log_.find("run: arm node ", p)) != std::string::npos; ++p) ++drives;
+  EXPECT_EQ(drives, 6u) << log_;
 }
 
 TEST_F(HilRun, SigintStopsCleanly) {

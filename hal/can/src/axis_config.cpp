@@ -15,6 +15,24 @@ double raw_counts(const AxisConfig& a, double metres) noexcept {
   return static_cast<double>(a.offset_counts) +
          static_cast<double>(a.sign) * std::round(metres * a.counts_per_m);
 }
+
+bool positive(double v) noexcept {
+  return std::isfinite(v) && v > 0.0;
+}
+
+// The jaw settings against every jaw axis' travel (none: nothing to check).
+bool jaw_fits(const CanArmConfig& c, const kinematics::ArmKinematics& kin) noexcept {
+  const JawConfig& j = c.jaw;
+  for (int g = 0; g < rt::kGraspers; ++g) {
+    const int a = kin.jaw_axis(g);
+    if (a < 0) continue;
+    const AxisConfig& ax = c.axes[static_cast<std::size_t>(a)];
+    for (double v : {j.closed, j.open})
+      if (!std::isfinite(v) || v < ax.min_m || v > ax.max_m) return false;
+    if (!positive(j.speed) || !positive(j.tolerance) || j.close_timeout_us == 0) return false;
+  }
+  return true;
+}
 }  // namespace
 
 std::uint16_t consumer_time_ms(const CanArmConfig& c) noexcept {
@@ -54,6 +72,7 @@ rt::Status validate(const CanArmConfig& c) noexcept {
       if (r > kI32Max || r < kI32Min) return bad;
     }
   }
+  if (!jaw_fits(c, kin)) return bad;
   if (c.period_us == 0 || c.heartbeat_ms == 0 || c.following_error_window == 0) return bad;
   if (c.heartbeat_timeout_us <= static_cast<std::uint32_t>(c.heartbeat_ms) * 1000u) return bad;
   const double hz = 1.0e6 / static_cast<double>(c.period_us);

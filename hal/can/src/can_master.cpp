@@ -45,6 +45,8 @@ const char* to_string(CanMaster::Phase p) noexcept {
       return "mapping";
     case CanMaster::Phase::kEnable:
       return "enable";
+    case CanMaster::Phase::kJawClose:
+      return "jaw_close";
     case CanMaster::Phase::kRunning:
       return "running";
     case CanMaster::Phase::kFailSafe:
@@ -78,6 +80,7 @@ rt::Status CanMaster::configure(const CanArmConfig& cfg) noexcept {
     pdo_reader_[a] = fi::PdoReader(cfg_.sdo_timeout_us);
     rx_layout_[a] = fi::default_rpdo1(ax.node);  // until the start-up reads the mapping back
   }
+  configure_jaws();
   configured_ = true;
   return rt::Status::ok();
 }
@@ -198,6 +201,9 @@ CanMaster::Phase CanMaster::step(std::uint64_t now_us, fi::Outbox& out) noexcept
     case Phase::kEnable:
       step_enable(now_us, out);
       break;
+    case Phase::kJawClose:
+      step_jaw_close(now_us, out);
+      break;
     case Phase::kFailSafe:
       queue_all(fi::controlword::kQuickStop, out);
       break;
@@ -290,7 +296,9 @@ void CanMaster::step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept {
     for (auto& s : sup_) s.clear();  // a start-up EMCY that a reset cleared is history
     fault_ = FaultRecord{};
     bus_fault_ = false;
-    phase_ = Phase::kRunning;  // the first write_cycle sends the setpoints and SYNC
+    // kRunning (the first write_cycle sends the setpoints and SYNC), or the
+    // jaws close first (kJawClose).
+    begin_jaw_close(now_us);
     return;
   }
   if (now_us > deadline_us_) {

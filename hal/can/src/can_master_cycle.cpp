@@ -32,8 +32,13 @@ void CanMaster::sync(fi::Outbox& out) noexcept {
 
 void CanMaster::queue_all(std::uint16_t controlword, fi::Outbox& out) noexcept {
   for (std::size_t a = 0; a < n_axes(); ++a) {
+    // A closed jaw keeps enable operation at its closed target: its grip holds.
+    const bool keep = jaw_kept(a);
+    const std::int32_t target =
+        keep ? jaw_[static_cast<std::size_t>(jaw_grasper(a))].target() : hold_[a];
     fi::CanFrame f;
-    if (fi::encode_csp_rpdo(rx_layout_[a], controlword, hold_[a], f) == fi::Result::kOk)
+    if (fi::encode_csp_rpdo(rx_layout_[a], keep ? fi::controlword::kEnableOperation : controlword,
+                            target, f) == fi::Result::kOk)
       out.push(f);
   }
   sync(out);
@@ -131,7 +136,7 @@ rt::Status CanMaster::write_cycle(const hal::ArmCommand& cmd, fi::Outbox& out) n
   std::array<std::int32_t, hal::kMaxAxes> counts{};
   for (std::size_t a = 0; a < n_axes(); ++a) {
     if (kin_.role(static_cast<int>(a)) == kinematics::AxisRole::kJaw) {
-      counts[a] = hold_[a];  // the jaw keeps what it holds (its own commands: not yet)
+      counts[a] = jaw_target(a, hold_[a]);  // its ramp: closed (held) while running
       continue;
     }
     const rt::Status s = to_counts(cfg_.axes[a], q.q[a], counts[a]);
@@ -154,23 +159,39 @@ rt::Status CanMaster::quick_stop(fi::Outbox& out) noexcept {
 }
 
 void CanMaster::begin_shutdown(std::uint64_t now_us) noexcept {
+  jaw_opening_ = begin_jaw_open(now_us);  // a clean run with jaw.open_at_end
   phase_ = Phase::kShutdown;
   shutdown_stage_ = 0;
   preop_sent_ = false;
   phase_start_us_ = now_us;
   deadline_us_ = now_us + cfg_.shutdown_timeout_us;
+  if (jaw_opening_) deadline_us_ += cfg_.jaw.close_timeout_us;
 }
 
 // Stage 0: quick stop until no drive is Operation enabled; stage 1: disable
 // voltage until every drive is Switch on disabled (or Fault: no power either);
 // stage 2 (master heartbeat on): 0x1016:1 = 0 on every drive, so that the
 // master going silent after a clean shutdown is no heartbeat event; stage 3:
-// NMT pre-operational until every heartbeat says so.
+// NMT pre-operational until every heartbeat says so. A jaw the run did not
+// open (jaw_kept) is left out of stages 0 and 1: it stays Operation enabled at
+// its closed target, its heartbeat consumer is cleared in stage 2 like the
+// others' (so that it keeps holding after the master is gone) and it stays
+// enabled in pre-operational (the emulator does; a real drive needs 0x6007
+// abort connection option 0, no action). With jaw.open_at_end after a clean
+// run the jaws open first (step_jaw_open), then every axis goes through the stages.
 void CanMaster::step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept {
+  if (jaw_opening_) {  // the jaws open first; then the stages below, every axis
+    if (step_jaw_open(now_us, out)) {
+      jaw_opening_ = false;
+      phase_start_us_ = now_us;
+    }
+    return;
+  }
   int pending = -1;
   if (shutdown_stage_ < 2) {
     for (std::size_t a = 0; a < n_axes(); ++a) {
       (void)sup_[a].end_cycle(now_us);
+      if (jaw_kept(a)) continue;  // a closed jaw stays enabled (its grip holds)
       const fi::DriveState s = sup_[a].state();
       const bool fresh = sup_[a].missed_in_a_row() == 0;
       const bool acked = shutdown_stage_ == 0

@@ -2,6 +2,7 @@ tissueq_test(test_hal_can
   SOURCES test_axis_config.cpp test_can_master.cpp test_can_master_faults.cpp
           test_can_master_heartbeat.cpp test_can_master_interop.cpp
           test_can_master_refusals.cpp test_can_master_eds.cpp test_can_master_rcm.cpp
+          test_can_master_jaw.cpp
   DEPS tissueq::hal_can tissueq::firmware_if tissueq::firmware_if_eds tissueq_alloc_guard)
 target_compile_definitions(test_hal_can PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tissueq_test(test_hal_can_log

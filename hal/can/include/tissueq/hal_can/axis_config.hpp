@@ -11,6 +11,7 @@
 
 #include "tissueq/firmware_if/drive_facts.hpp"
 #include "tissueq/hal/types.hpp"
+#include "tissueq/hal_can/jaw.hpp"
 #include "tissueq/kinematics/arm_kinematics.hpp"
 #include "tissueq/rt/status.hpp"
 
@@ -62,6 +63,9 @@ struct CanArmConfig {
                                              AxisConfig{7}, AxisConfig{8}};
   int axis_count = hal::kAxes;
   kinematics::ArmKinematicsConfig kinematics{};  // cartesian (the default) or rcm
+  // The jaw axes' commands (rcm with jaw: true; jaw.hpp): close before the
+  // first episode, hold through safe stops, open only at a clean end.
+  JawConfig jaw{};
   // Servo period: SYNC interval and 0x60C2. 2 ms (500 Hz): four CSP axes at
   // 1 kHz would need 97.5 % of a 1 Mbit/s bus (firmware_if::bus_load), refused.
   // Six (rcm) need 2.07 ms, eight 2.74 ms at 1 Mbit/s (firmware_if::min_period_us).
@@ -120,7 +124,9 @@ std::uint32_t min_period_us(const CanArmConfig& c) noexcept;
 // (the master heartbeat's frames included), or, with master_heartbeat_ms != 0:
 // master_node outside 1..127 or equal to a drive's node, or a consumer time
 // not above master_heartbeat_ms + one period (the heartbeat leaves with a
-// cycle, so up to one period late).
+// cycle, so up to one period late). With jaw axes also: jaw.closed or
+// jaw.open outside a jaw axis' travel, jaw.speed or jaw.tolerance not finite
+// and > 0, jaw.close_timeout_us 0.
 rt::Status validate(const CanArmConfig& c) noexcept;
 
 // Metres -> counts. ok; error(kInvalidArgument) for a non-finite value;

@@ -11,7 +11,8 @@
 // Call pattern:
 //   configure(cfg)                     once; error(kInvalidArgument) on a bad cfg
 //   begin_startup(now); then every period: feed frames, step(now, out) until
-//     phase() is kRunning (ok) or kFailed (failure_text() says why)
+//     phase() is kRunning (ok) or kFailed (failure_text() says why); with jaw
+//     axes kRunning comes after the jaws closed (kJawClose, jaw.hpp)
 //   each cycle: feed frames; read_cycle(now, state, out); write_cycle(cmd, out)
 //   begin_shutdown(now); then every period: feed frames, step(now, out) until
 //     kOff (every drive acknowledged) or kFailed
@@ -26,6 +27,7 @@
 #include "tissueq/firmware_if/pdo_reader.hpp"
 #include "tissueq/hal/types.hpp"
 #include "tissueq/hal_can/axis_config.hpp"
+#include "tissueq/hal_can/jaw.hpp"
 #include "tissueq/kinematics/arm_kinematics.hpp"
 #include "tissueq/rt/status.hpp"
 
@@ -87,6 +89,7 @@ class CanMaster {
     kConfigure,  // SDO plan (CSP, PDO mapping, heartbeat, period, window, limits, read-back)
     kMapping,    // PDO set read back, the cycle's PDOs chosen, their type / enable set
     kEnable,     // NMT start sent; CiA 402 enable with target = actual
+    kJawClose,   // jaw axes only: the jaws ramp to arm.jaw.closed (the rest hold)
     kRunning,    // every axis Operation enabled; cycle calls allowed
     kFailSafe,   // a fault was seen: quick stop commanded, holding
     kShutdown,   // quick stop -> disable voltage -> NMT pre-operational
@@ -130,7 +133,7 @@ class CanMaster {
   rt::Status read_cycle(std::uint64_t now_us, hal::ArmState& out, fi::Outbox& tx) noexcept;
   // Frames of this cycle into `out`: the grasper positions through the
   // kinematics' inverse to joints (cartesian: x, y themselves), RPDO1 to every
-  // drive (a jaw axis keeps its target), then SYNC. ok: queued.
+  // drive (a jaw axis: its ramp's target, jaw()), then SYNC. ok: queued.
   // error(kNotEnabled): not running, nothing queued. error(kInvalidArgument /
   // kOutOfRange): a setpoint is not finite / outside its axis travel, nothing
   // queued. error(kJointLimit): the kinematics refused the pose (near the port,
@@ -139,9 +142,20 @@ class CanMaster {
   rt::Status write_cycle(const hal::ArmCommand& cmd, fi::Outbox& out) noexcept;
   // Quick stop to every axis (RPDO1 controlword 0x02, target = last actual) then
   // SYNC, and enters kFailSafe (reason kNone if no fault was seen). Always ok.
+  // A closed (or closing) jaw is not stopped: it gets enable operation at its
+  // jaw target, here, in every fail-safe step and in the shutdown, so that it
+  // keeps its grip; begin_shutdown() opens it only after a clean run with
+  // jaw.open_at_end (then it is shut down like the others).
   rt::Status quick_stop(fi::Outbox& out) noexcept;
 
   Phase phase() const noexcept { return phase_; }
+  // The jaw of grasper g (phase kAbsent without one): its ramp's phase,
+  // target, goal, the close reached and the SYNCs it took. Real-time safe.
+  const JawRamp& jaw(int grasper) const noexcept { return jaw_[static_cast<std::size_t>(grasper)]; }
+  // Its last position actual in the jaw axis' unit (0 without a jaw).
+  double jaw_position(int grasper) const noexcept;
+  // begin_shutdown() commanded the jaws open (a clean run, jaw.open_at_end).
+  bool jaw_open_commanded() const noexcept { return jaw_open_commanded_; }
   // The refusal of the last write_cycle that returned error(kJointLimit).
   const kinematics::Refused& last_refusal() const noexcept { return refusal_; }
   const FaultRecord& fault() const noexcept { return fault_; }
@@ -219,6 +233,17 @@ class CanMaster {
   void fail_object(const char* phase, std::size_t a, std::uint16_t index, std::uint8_t sub,
                    const char* what, const char* change) noexcept;
   void step_enable(std::uint64_t now_us, fi::Outbox& out) noexcept;
+  // The jaws (can_master_jaw.cpp).
+  int jaw_grasper(std::size_t axis) const noexcept;  // -1: not a jaw axis
+  bool jaw_kept(std::size_t axis) const noexcept;    // closing/closed: never stopped
+  void configure_jaws() noexcept;
+  void begin_jaw_close(std::uint64_t now_us) noexcept;
+  std::int32_t jaw_target(std::size_t axis, std::int32_t actual) noexcept;  // ramp step
+  bool queue_jaw_cycle(fi::Outbox& out) noexcept;                           // true: no jaw moving
+  int first_moving_jaw() const noexcept;
+  void step_jaw_close(std::uint64_t now_us, fi::Outbox& out) noexcept;
+  bool begin_jaw_open(std::uint64_t now_us) noexcept;
+  bool step_jaw_open(std::uint64_t now_us, fi::Outbox& out) noexcept;  // true: open
   void step_shutdown(std::uint64_t now_us, fi::Outbox& out) noexcept;
   bool step_consumer_off(std::uint64_t now_us, fi::Outbox& out) noexcept;  // true: all done
   void produce_heartbeat(std::uint64_t now_us, fi::Outbox& out) noexcept;
@@ -261,6 +286,12 @@ class CanMaster {
   std::array<std::uint16_t, hal::kMaxAxes> last_cw_{};  // enable phase
   std::array<std::uint16_t, hal::kMaxAxes> last_emcy_{};
   std::array<std::int32_t, hal::kMaxAxes> hold_{};  // target while stopping
+  std::array<JawRamp, rt::kGraspers> jaw_{};
+  std::array<std::int32_t, rt::kGraspers> jaw_step_{};  // counts per SYNC (>= 1)
+  std::array<std::int32_t, rt::kGraspers> jaw_tol_{};   // reached within, counts
+  bool jaw_opening_ = false;                            // shutdown: the open runs first
+  bool jaw_open_commanded_ = false;
+  std::uint64_t jaw_deadline_us_ = 0;  // the close / the open must be done by then
   // SDO answers of this step, per axis (one per transfer at a time).
   std::array<fi::CanFrame, hal::kMaxAxes> sdo_rx_{};
   std::array<bool, hal::kMaxAxes> sdo_rx_valid_{};
