@@ -85,6 +85,33 @@ nlohmann::json checkpoint_json(const RunReport& r) {
   return j;
 }
 
+// The jaw axes (rcm with jaw: true): what each did and where it was left.
+nlohmann::json jaws_json(const hal_can::CanMaster& m, bool fail_safe) {
+  nlohmann::json list = nlohmann::json::array();
+  const hal_can::JawConfig& cfg = m.config().jaw;
+  for (int g = 0; g < rt::kGraspers; ++g) {
+    const int a = m.kinematics().jaw_axis(g);
+    if (a < 0) continue;
+    const hal_can::JawRamp& j = m.jaw(g);
+    const bool opened = m.jaw_open_commanded();
+    const char* why = opened             ? nullptr
+                      : fail_safe        ? "fault stop: the jaw holds the tissue"
+                      : !cfg.open_at_end ? "arm.jaw.open_at_end is false"
+                                         : "the close was not reached";
+    list.push_back({{"grasper", g + 1},
+                    {"node", m.config().axes[static_cast<std::size_t>(a)].node},
+                    {"state", hal_can::to_string(j.phase())},
+                    {"position", m.jaw_position(g)},
+                    {"closed", cfg.closed},
+                    {"close_reached", j.closed_reached()},
+                    {"close_syncs", j.close_cycles()},
+                    {"open_at_end", cfg.open_at_end},
+                    {"opened", opened && j.phase() == hal_can::JawPhase::kOpen},
+                    {"left_closed_because", why ? nlohmann::json(why) : nlohmann::json(nullptr)}});
+  }
+  return list;
+}
+
 // The plant's, the CAN bus's and the frame log's figures, when there are some.
 void add_backend_json(const RunReport& r, nlohmann::json& j) {
   if (r.has_plant) {
@@ -101,6 +128,8 @@ void add_backend_json(const RunReport& r, nlohmann::json& j) {
                 {"malformed", c.malformed},
                 {"error_frames", c.error_frames},
                 {"back_pressure", c.back_pressure}};
+    if (r.can->kinematics().jaw_axis(0) >= 0 || r.can->kinematics().jaw_axis(1) >= 0)
+      j["jaws"] = jaws_json(*r.can, r.fail_safe());
   }
   if (!r.can_log_path.empty()) {
     j["can_log"] = {{"path", r.can_log_path},

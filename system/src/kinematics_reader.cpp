@@ -1,6 +1,7 @@
 #include "kinematics_reader.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace tissueq::system::detail {
 
@@ -81,6 +82,61 @@ void read_kinematics(const YamlReader& r, const YAML::Node& n, const std::string
                  "max_rate_deg_s", "max_insertion_m_s", "jaw"});
     read_instrument(r, list[g], f, true, out.graspers[g]);
   }
+}
+
+void read_jaw(const YamlReader& r, const YAML::Node& arm, hal_can::CanArmConfig& c) {
+  kinematics::ArmKinematics kin;
+  (void)kin.configure(c.kinematics);
+  const YAML::Node n = arm["jaw"];
+  const bool jaws = kin.jaw_axis(0) >= 0 || kin.jaw_axis(1) >= 0;
+  if (!jaws) {
+    if (n.IsDefined())
+      r.fail(n, "arm.jaw", "only with a jaw axis (arm.kinematics.instruments[].jaw: true)");
+    return;
+  }
+  if (!n.IsDefined())
+    r.fail(arm, "arm.jaw",
+           "required with a jaw axis: {closed, open, speed, tolerance, close_timeout_s, "
+           "open_at_end}");
+  if (!n.IsMap()) r.fail(n, "arm.jaw", "expected a map {closed, open, speed, ...}");
+  r.only_keys(n, "arm.jaw",
+              {"closed", "open", "speed", "tolerance", "close_timeout_s", "open_at_end"});
+  hal_can::JawConfig& j = c.jaw;
+  auto position = [&](const char* key, double& dst) {
+    const std::string f = std::string("arm.jaw.") + key;
+    const YAML::Node v = r.child(n, key, f, true);
+    dst = r.number(v, f);
+    for (int g = 0; g < rt::kGraspers; ++g) {
+      const int a = kin.jaw_axis(g);
+      if (a < 0) continue;
+      const hal_can::AxisConfig& ax = c.axes[static_cast<std::size_t>(a)];
+      if (dst < ax.min_m || dst > ax.max_m) {
+        char travel[96];
+        std::snprintf(travel, sizeof travel, "[%g, %g]", ax.min_m, ax.max_m);
+        r.fail(v, f,
+               v.Scalar() + " outside arm.axes[" + std::to_string(a) + "]'s travel " + travel +
+                   " (its min_m, max_m)");
+      }
+    }
+  };
+  position("closed", j.closed);
+  position("open", j.open);
+  auto positive = [&](const char* key, double hi, double& dst) {
+    r.with(n, key, std::string("arm.jaw.") + key, [&](const YAML::Node& v, const std::string& f) {
+      dst = r.number(v, f);
+      if (!(dst > 0.0) || dst > hi)
+        r.fail(
+            v, f,
+            "expected > 0 and <= " + std::to_string(static_cast<long>(hi)) + ", got " + v.Scalar());
+    });
+  };
+  positive("speed", 1e6, j.speed);
+  positive("tolerance", 1e6, j.tolerance);
+  double timeout_s = static_cast<double>(j.close_timeout_us) * 1e-6;
+  positive("close_timeout_s", 600, timeout_s);
+  j.close_timeout_us = static_cast<std::uint32_t>(timeout_s * 1e6);
+  r.with(n, "open_at_end", "arm.jaw.open_at_end",
+         [&](const YAML::Node& v, const std::string& f) { j.open_at_end = r.boolean(v, f); });
 }
 
 }  // namespace tissueq::system::detail

@@ -18,6 +18,7 @@
 //         jaw: false                 # one more axis after insertion
 #include <string>
 
+#include "tissueq/hal_can/axis_config.hpp"
 #include "tissueq/kinematics/arm_kinematics.hpp"
 #include "yaml_reader.hpp"
 
@@ -35,5 +36,17 @@ void read_instrument(const YamlReader& r, const YAML::Node& n, const std::string
 // arm.kinematics (mapping `n`, path `field`) into `out`; throws ConfigError.
 void read_kinematics(const YamlReader& r, const YAML::Node& n, const std::string& field,
                      kinematics::ArmKinematicsConfig& out);
+
+// arm.jaw (of mapping `arm`) into c.jaw, after c's kinematics and axes are
+// read: required with a jaw axis, refused without one.
+//   jaw:
+//     closed: 0.05          # the grip position, the jaw axis' unit (its travel)
+//     open: 0.6             # where open_at_end moves it
+//     speed: 0.5            # ramp speed, unit per second (> 0)
+//     tolerance: 0.002      # reached within this (> 0)
+//     close_timeout_s: 5    # the close (and the open) must finish within (0, 600]
+//     open_at_end: false    # open at a clean end of the run (never after a fault)
+// Throws ConfigError naming the field (closed/open outside arm.axes[i]'s travel).
+void read_jaw(const YamlReader& r, const YAML::Node& arm, hal_can::CanArmConfig& c);
 
 }  // namespace tissueq::system::detail

@@ -136,16 +136,31 @@ void Parser::parse_eds(const YAML::Node& v, const std::string& g, hal_can::AxisC
 
 void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
   only_keys(n, "arm",
-            {"backend", "iface", "bitrate", "period_us", "heartbeat_ms", "heartbeat_timeout_us",
-             "max_missed_tpdo", "following_error_window", "sdo_timeout_us", "boot_timeout_us",
-             "enable_timeout_us", "shutdown_timeout_us", "master_node", "master_heartbeat_ms",
-             "master_heartbeat_timeout_ms", "allow_sync_only", "require_drive_supervision",
-             "kinematics", "axes"});
+            {"backend",
+             "iface",
+             "bitrate",
+             "period_us",
+             "heartbeat_ms",
+             "heartbeat_timeout_us",
+             "max_missed_tpdo",
+             "following_error_window",
+             "sdo_timeout_us",
+             "boot_timeout_us",
+             "enable_timeout_us",
+             "shutdown_timeout_us",
+             "master_node",
+             "master_heartbeat_ms",
+             "master_heartbeat_timeout_ms",
+             "allow_sync_only",
+             "require_drive_supervision",
+             "kinematics",
+             "axes",
+             "jaw"});
   const YAML::Node b = child(n, "backend", "arm.backend", true);
   const std::string kind = text(b, "arm.backend");
   if (kind == "sim") {
     a.backend = ArmBackend::kSim;
-    for (const char* k : {"iface", "axes", "bitrate", "period_us", "kinematics"})
+    for (const char* k : {"iface", "axes", "bitrate", "period_us", "kinematics", "jaw"})
       if (n[k].IsDefined()) fail(n[k], std::string("arm.") + k, "only for backend can");
     return;
   }
@@ -191,6 +206,7 @@ void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
              : n,
          "arm.heartbeat_timeout_us", "must exceed heartbeat_ms (one heartbeat period)");
   parse_axes(n, c);
+  detail::read_jaw(*this, n, c);
   check_period(n, c);
   if (!hal_can::validate(c).is_ok()) fail(n, "arm", "rejected by the CAN arm's checks");
 }

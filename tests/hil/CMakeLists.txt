@@ -64,7 +64,7 @@ if(TARGET tissueq)
   # drives, two RCM instruments, the kinematics between (docs/hal_can.md).
   add_test(NAME hil_run_rcm_closed_loop
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil-run-closed-loop.sh $<TARGET_FILE:tissueq>
-            $<TARGET_FILE:test_hil_run> ${PROJECT_SOURCE_DIR} --gtest_filter=HilRunRcm.*)
+            $<TARGET_FILE:test_hil_run> ${PROJECT_SOURCE_DIR} --gtest_filter=HilRunRcm*)
   set_tests_properties(hil_run_rcm_closed_loop PROPERTIES LABELS hil RESOURCE_LOCK qemu_vm TIMEOUT 1800
     SKIP_RETURN_CODE 77 ENVIRONMENT TISSUEQ_VM_TIMEOUT=1500)
 endif()

@@ -82,6 +82,8 @@ class HilRun : public ::testing::Test {
   // RCM joints (HilRunRcm).
   virtual std::string nodes() const { return "1-4"; }
   virtual std::string config_name() const { return "robot-vcan.yaml"; }
+  // A subclass' own change to the config text.
+  virtual std::string patch(const std::string& y) const { return y; }
   // configs/robot-vcan.yaml (or config_name()) with the fault tolerances widened for a loaded CI
   // host (50 missed TPDOs, 2 s heartbeat timeout instead of 5 and 500 ms): the
   // whole VM stalls for 100s of ms when the host is busy (a 260 ms wake-up
@@ -99,6 +101,7 @@ class HilRun : public ::testing::Test {
             std::string("scene: ") + TISSUEQ_SOURCE_DIR + "/scenes/c1.yaml");
     replace("max_missed_tpdo: 5", "max_missed_tpdo: 50");
     replace("heartbeat_timeout_us: 500000", "heartbeat_timeout_us: 2000000");
+    y = patch(y);
     const std::string path = dir_ + "/ci-" + config_name();
     std::ofstream(path) << y;
     return path;
@@ -163,6 +166,40 @@ class HilRunRcm : public HilRun {
   std::string config_name() const override { return "robot-rcm-vcan.yaml"; }
 };
 
+// The same with a jaw axis on each instrument: eight drives, grasper 1's jaw
+// on node 4, grasper 2's on node 8 (0 counts = 0.6 rad open, as the emulator
+// boots); they close before the first episode and open_at_end opens them
+// after the clean end.
+class HilRunRcmJaws : public HilRunRcm {
+ protected:
+  std::string nodes() const override { return "1-8"; }
+  std::string patch(const std::string& text) const override {
+    std::string y = text;
+    for (int g = 0; g < 2; ++g) {
+      const auto at = y.find("near_port_m: 0.01 }");
+      EXPECT_NE(at, std::string::npos);
+      if (at != std::string::npos) y.replace(at, 19, "near_port_m: 0.01, jaw: true }");
+    }
+    const auto from = y.find("  axes:\n");
+    const auto to = y.find("\n\n", from);
+    EXPECT_NE(from, std::string::npos);
+    EXPECT_NE(to, std::string::npos);
+    if (from == std::string::npos || to == std::string::npos) return y;
+    y.replace(from, to - from, R"(  axes:
+    - { node: 1, counts_per_rad: 100000, offset_counts: -46365, min_rad: -1.0, max_rad: 1.0 }
+    - { node: 2, counts_per_rad: 100000, offset_counts: 0, min_rad: -1.0, max_rad: 1.0 }
+    - { node: 3, counts_per_m: 1000000, offset_counts: -67082, min_m: 0.02, max_m: 0.20 }
+    - { node: 4, counts_per_m: 100000, offset_counts: -60000, min_m: 0.0, max_m: 1.0 }
+    - { node: 5, counts_per_rad: 100000, offset_counts: 46365, min_rad: -1.0, max_rad: 1.0 }
+    - { node: 6, counts_per_rad: 100000, offset_counts: 0, min_rad: -1.0, max_rad: 1.0 }
+    - { node: 7, counts_per_m: 1000000, offset_counts: -67082, min_m: 0.02, max_m: 0.20 }
+    - { node: 8, counts_per_m: 100000, offset_counts: -60000, min_m: 0.0, max_m: 1.0 }
+  jaw: { closed: 0.05, open: 0.6, speed: 0.5, tolerance: 0.002, close_timeout_s: 30,
+         open_at_end: true })");
+    return y;
+  }
+};
+
 TEST_F(HilRun, C1ReachesSuccessOverCanAndShutsDownCleanly) {
   (void)run_to_success();
 }
@@ -173,6 +210,23 @@ TEST_F(HilRunRcm, C1ReachesSuccessOverSixRcmDrivesAndShutsDownCleanly) {
   std::size_t drives = 0;
   for (std::size_t p = 0; (p = log_.find("run: arm node ", p)) != std::string::npos; ++p) ++drives;
   EXPECT_EQ(drives, 6u) << log_;
+}
+
+TEST_F(HilRunRcmJaws, C1ReachesSuccessOverEightDrivesWithTheJawsClosedThenOpened) {
+  const nlohmann::json j = run_to_success();
+  ASSERT_TRUE(j["jaws"].is_array()) << j.dump();
+  ASSERT_EQ(j["jaws"].size(), 2u);
+  for (const auto& jaw : j["jaws"]) {
+    std::printf("jaw of grasper %d: closed in %d SYNCs, left %s at %.4f\n",
+                jaw["grasper"].get<int>(), jaw["close_syncs"].get<int>(),
+                jaw["state"].get<std::string>().c_str(), jaw["position"].get<double>());
+    EXPECT_TRUE(jaw["close_reached"].get<bool>()) << jaw.dump();
+    EXPECT_TRUE(jaw["opened"].get<bool>()) << jaw.dump();
+    EXPECT_EQ(jaw["state"], "open") << jaw.dump();
+    EXPECT_NEAR(jaw["position"].get<double>(), 0.6, 0.002) << jaw.dump();
+    // 0.55 rad at 0.5 rad/s: 110 SYNCs of ramp at 10 ms, then the drive's lag.
+    EXPECT_GE(jaw["close_syncs"].get<int>(), 110) << jaw.dump();
+  }
 }
 
 TEST_F(HilRun, SigintStopsCleanly) {

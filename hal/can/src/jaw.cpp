@@ -45,7 +45,10 @@ std::int32_t JawRamp::step(std::int32_t actual, std::int32_t max_step,
   const std::int64_t off = static_cast<std::int64_t>(actual) - goal_;
   if (target_ == goal_ && std::llabs(off) <= tolerance) {
     reached_ = cycles_;
-    if (phase_ == JawPhase::kClosing) closed_reached_ = true;
+    if (phase_ == JawPhase::kClosing) {
+      closed_reached_ = true;
+      close_cycles_ = cycles_;
+    }
     phase_ = phase_ == JawPhase::kClosing ? JawPhase::kClosed : JawPhase::kOpen;
   }
   return target_;

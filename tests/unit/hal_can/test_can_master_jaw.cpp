@@ -104,12 +104,15 @@ TEST(JawRamp, StepsAtMostMaxStepAndIsReachedWithinTheTolerance) {
   EXPECT_EQ(j.step(104, 300, 5), 100);
   EXPECT_EQ(j.phase(), JawPhase::kClosed);
   EXPECT_EQ(j.reached_cycles(), 5u);
+  EXPECT_EQ(j.close_cycles(), 5u);
   EXPECT_TRUE(j.closed_reached());
   EXPECT_EQ(j.step(0, 300, 5), 100);  // closed: holds, whatever the drive says
   j.move_to(400, false);
   EXPECT_EQ(j.step(100, 1000, 5), 400);
   EXPECT_EQ(j.step(400, 1000, 5), 400);
   EXPECT_EQ(j.phase(), JawPhase::kOpen);
+  EXPECT_EQ(j.reached_cycles(), 2u);
+  EXPECT_EQ(j.close_cycles(), 5u);
   EXPECT_TRUE(j.closed_reached());
   EXPECT_STREQ(tissueq::hal_can::to_string(JawPhase::kOpen), "open");
 }

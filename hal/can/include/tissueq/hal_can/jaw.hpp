@@ -50,8 +50,9 @@ class JawRamp {
   std::int32_t goal() const noexcept { return goal_; }
   // SYNC cycles from move_to() until reached (0 until then).
   std::uint32_t reached_cycles() const noexcept { return reached_; }
-  // The close was reached (stays true after the open starts).
+  // The close was reached (stays true after the open starts), in how many SYNCs.
   bool closed_reached() const noexcept { return closed_reached_; }
+  std::uint32_t close_cycles() const noexcept { return close_cycles_; }
   bool moving() const noexcept {
     return phase_ == JawPhase::kClosing || phase_ == JawPhase::kOpening;
   }
@@ -62,6 +63,7 @@ class JawRamp {
   std::int32_t goal_ = 0;
   std::uint32_t cycles_ = 0;
   std::uint32_t reached_ = 0;
+  std::uint32_t close_cycles_ = 0;
   bool closed_reached_ = false;
 };
 
