@@ -81,3 +81,12 @@ tissueq_test(test_run_resume LABEL integration TIMEOUT 600 SOURCES test_run_resu
 target_compile_definitions(test_run_resume PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
   TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_run_resume tissueq)
+
+# Joint-limit refusals through `tissueq run` (issue 16): a safe stop with one
+# stderr line naming grasper and limit (exit 3), an unreachable workspace refused
+# before the run (exit 1).
+tissueq_test(test_run_refusal LABEL integration TIMEOUT 600 SOURCES test_run_refusal.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_run_refusal PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_run_refusal tissueq)
