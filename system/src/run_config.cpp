@@ -135,27 +135,15 @@ void Parser::parse_eds(const YAML::Node& v, const std::string& g, hal_can::AxisC
 }
 
 void Parser::parse_arm(const YAML::Node& n, ArmSection& a) {
+  // The section's keys, packed (20 of them: clang-format would put one a line).
+  // clang-format off
   only_keys(n, "arm",
-            {"backend",
-             "iface",
-             "bitrate",
-             "period_us",
-             "heartbeat_ms",
-             "heartbeat_timeout_us",
-             "max_missed_tpdo",
-             "following_error_window",
-             "sdo_timeout_us",
-             "boot_timeout_us",
-             "enable_timeout_us",
-             "shutdown_timeout_us",
-             "master_node",
-             "master_heartbeat_ms",
-             "master_heartbeat_timeout_ms",
-             "allow_sync_only",
-             "require_drive_supervision",
-             "kinematics",
-             "axes",
-             "jaw"});
+            {"backend", "iface", "bitrate", "period_us", "heartbeat_ms", "heartbeat_timeout_us",
+             "max_missed_tpdo", "following_error_window", "sdo_timeout_us", "boot_timeout_us",
+             "enable_timeout_us", "shutdown_timeout_us", "master_node", "master_heartbeat_ms",
+             "master_heartbeat_timeout_ms", "allow_sync_only", "require_drive_supervision",
+             "kinematics", "axes", "jaw"});
+  // clang-format on
   const YAML::Node b = child(n, "backend", "arm.backend", true);
   const std::string kind = text(b, "arm.backend");
   if (kind == "sim") {

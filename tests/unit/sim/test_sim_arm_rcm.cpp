@@ -115,6 +115,44 @@ TEST(SimArmRcm, TheJointSpaceCycleAllocatesNothing) {
   EXPECT_TRUE(st.has_joints);
 }
 
+// Jaw axes (an arm whose kinematics have jaw: true, as the CAN arm's may):
+// counted and enabled with the others, their joint reported 0 (the plant's
+// grasp is the TGP spring, always held: no jaw opening, no grip force), and
+// the tips move exactly as without them.
+TEST(SimArmRcm, JawAxesAreCountedAndTheTipsMoveAsWithoutThem) {
+  const sim::Scene s = scene("c1-rcm.yaml");
+  kinematics::ArmKinematicsConfig k = sim::scene_kinematics(s);
+  k.graspers[0].jaw = k.graspers[1].jaw = true;
+  SimPlant plant(s), plant6(s);
+  rt::SimClock clock;
+  DirectPlantPort port(plant, clock), port6(plant6, clock);
+  SimArm arm(port, 100'000'000, k);
+  SimArm arm6(port6, 100'000'000, sim::scene_kinematics(s));
+  ASSERT_TRUE(arm.configured());
+  EXPECT_EQ(arm.kinematics().axes(), 8);
+  EXPECT_EQ(arm.kinematics().jaw_axis(1), 7);
+  ASSERT_TRUE(arm.enable());
+  ASSERT_TRUE(arm6.enable());
+  hal::ArmCommand c;
+  c.position_m = {hal::Vec2{0.041, 0.052}, hal::Vec2{0.057, 0.044}};
+  ASSERT_TRUE(arm.write(c));
+  ASSERT_TRUE(arm6.write(c));
+  EXPECT_EQ(plant.tissue().grasper_positions(), plant6.tissue().grasper_positions());
+  hal::ArmState st, st6;
+  test::AllocGuard g;
+  ASSERT_TRUE(arm.read(st));
+  EXPECT_EQ(g.count(), 0u);
+  ASSERT_TRUE(arm6.read(st6));
+  EXPECT_EQ(st.axis_count, 8);
+  ASSERT_TRUE(st.has_joints);
+  for (int a : {3, 7}) {
+    EXPECT_EQ(st.joints[static_cast<std::size_t>(a)], 0.0) << a;
+    EXPECT_TRUE(st.axes[static_cast<std::size_t>(a)].enabled) << a;
+  }
+  EXPECT_EQ(st.joints[4], st6.joints[3]);  // grasper 2's yaw, after grasper 1's jaw
+  EXPECT_EQ(st.position_m, st6.position_m);
+}
+
 TEST(SimArmRcm, SceneLoaderTakesPortsAndRefusesWhatCannotWork) {
   for (const char* n : {"c1-rcm.yaml", "c2-rcm.yaml", "c3-rcm.yaml", "c4-rcm.yaml"})
     EXPECT_EQ(sim::scene_kinematics(scene(n)).mode, kinematics::Mode::kRcm) << n;

@@ -23,7 +23,11 @@
 // are what the arm holds, then forward to the grasper positions the plant
 // gets. Cartesian (the default) is the identity, bit for bit; rcm (a scene
 // with ports) refuses a pose the instruments cannot take, and reports the
-// joints of the measured positions.
+// joints of the measured positions. Jaw axes (kinematics with jaw: true, as
+// a CAN arm's may have) are counted in axis_count and enabled with the others;
+// their joint is reported 0: the plant's grasp is the TGP spring, always
+// held (no jaw opening, no grip force), so the jaw commands of the CAN arm
+// (close, hold, open at the end: hal_can/jaw.hpp) have nothing to move here.
 //
 // Not thread-safe: one thread (the cycle's) owns the arm.
 #include <cstdint>
