@@ -105,6 +105,21 @@ arm:
     - { node: 4, counts_per_rad: 260763, sign: -1, offset_counts: 0,       min_rad: -1.1, max_rad: 1.1 }   # CHANGE
     - { node: 5, counts_per_rad: 260763, sign: -1, offset_counts: 0,       min_rad: -0.8, max_rad: 0.8 }   # CHANGE
     - { node: 6, counts_per_m: 8192000,  sign: 1,  offset_counts: -245760, min_m: 0.03,   max_m: 0.24 }    # CHANGE
+  # With jaws (jaw: true above, period_us >= 2733): a jaw entry after each
+  # insertion, in the jaw's own unit with the linear keys, e.g. radians of
+  # jaw opening,
+  #   - { node: 4, counts_per_m: 260763, offset_counts: 0, min_m: 0.0, max_m: 1.2 }
+  # (the nodes after it shift by one) and the jaw commands (docs/hal_can.md
+  # "Jaw axes"): closed before the first episode on a ramp of `speed`,
+  # held through safe stops and the shutdown, opened only at a clean end
+  # with open_at_end: true (never after a fault stop).
+  # jaw:
+  #   closed: 0.05          # the grip: set it to the tissue, not beyond
+  #   open: 0.8
+  #   speed: 0.5            # per second
+  #   tolerance: 0.002      # closed/open reached within this
+  #   close_timeout_s: 5
+  #   open_at_end: false
 
 camera:
   backend: v4l2            # v4l2: a device; video: a file; images: a PNG folder; sim: the plant
