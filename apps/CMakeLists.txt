@@ -36,6 +36,13 @@ target_link_libraries(tissueq_can_scan_output PUBLIC tissueq::hal_can tissueq::f
   nlohmann_json::nlohmann_json)
 tissueq_warnings(tissueq_can_scan_output)
 
+# summary.json `jaws` (apps/tissueq/jaw_report), a library for its unit test
+# (tests/unit/apps/test_jaw_report.cpp).
+add_library(tissueq_jaw_report STATIC tissueq/jaw_report.cpp)
+target_include_directories(tissueq_jaw_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
+target_link_libraries(tissueq_jaw_report PUBLIC tissueq::hal_can nlohmann_json::nlohmann_json)
+tissueq_warnings(tissueq_jaw_report)
+
 add_executable(tissueq
   tissueq/main.cpp
   tissueq/cmd_bench.cpp
@@ -60,7 +67,7 @@ add_executable(tissueq
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
   tissueq::system tissueq::learning tissueq::appkit CLI11::CLI11 tissueq_cli_options Eigen3::Eigen
   tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can
-  tissueq::hal_can_log tissueq::firmware_if_socketcan tissueq_can_scan_output
+  tissueq::hal_can_log tissueq::firmware_if_socketcan tissueq_can_scan_output tissueq_jaw_report
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 # git_revision in summaries: regenerated at every build (not only at configure).
 set(TISSUEQ_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/tissueq_git_revision.hpp)

@@ -3,3 +3,6 @@ tissueq_test(test_apps_kit SOURCES test_atomic_file.cpp test_plot.cpp DEPS tissu
 # `tissueq can scan`'s output (apps/tissueq/can_scan_output).
 tissueq_test(test_can_scan_output SOURCES test_can_scan_output.cpp
   DEPS tissueq_can_scan_output tissueq_alloc_guard)
+
+# summary.json `jaws` (apps/tissueq/jaw_report) over in-process drives.
+tissueq_test(test_jaw_report SOURCES test_jaw_report.cpp DEPS tissueq_jaw_report tissueq::firmware_if)
