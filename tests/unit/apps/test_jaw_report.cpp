@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "../hal_can/rig.hpp"
+#include "../hal_can/jaw_rig.hpp"
 #include "jaw_report.hpp"
 
 namespace fi = tissueq::firmware_if;
@@ -19,23 +19,8 @@ namespace {
 
 // Jaws on axes 3 and 7 (nodes 4, 8), 0.6 rad open at boot, closed 0.05.
 Rig rig(bool open_at_end) {
-  const auto ins = static_cast<std::int32_t>(std::lround(0.06 / std::cos(0.5) * 1e6));
-  Rig r({50000, 0, ins, 60000, -50000, 0, ins, 60000}, {});
-  r.cfg.kinematics.mode = kin::Mode::kRcm;
-  const kin::Vec3 ports[2] = {{-0.01, 0.05, 0.062}, {0.106, 0.05, 0.062}};
-  for (std::size_t g = 0; g < 2; ++g) {
-    r.cfg.kinematics.graspers[g].instrument.port_m = ports[g];
-    r.cfg.kinematics.graspers[g].plane_z_m = 0.002;
-    r.cfg.kinematics.graspers[g].jaw = true;
-    for (std::size_t j = 0; j < 4; ++j) {
-      auto& a = r.cfg.axes[4 * g + j];
-      a.counts_per_m = j == 2 ? 1e6 : 1e5;
-      a.min_m = j == 2 ? 0.02 : (j == 3 ? 0.0 : -1.0);
-      a.max_m = j == 2 ? 0.2 : 1.0;
-    }
-  }
-  r.cfg.jaw = {0.05, 0.5, 1.0, 0.001, 2000000, open_at_end};
-  r.cfg.period_us = 3000;
+  Rig r = tissueq::hal_can::test::jaw_rig();
+  r.cfg.jaw.open_at_end = open_at_end;
   return r;
 }
 

@@ -11,7 +11,7 @@
 #include <cstring>
 
 #include "alloc_guard.hpp"
-#include "rig.hpp"
+#include "jaw_rig.hpp"
 
 namespace fi = tissueq::firmware_if;
 namespace hal = tissueq::hal;
@@ -21,46 +21,15 @@ using tissueq::hal_can::CanArmConfig;
 using tissueq::hal_can::CanMaster;
 using tissueq::hal_can::JawPhase;
 using tissueq::hal_can::JawRamp;
+using tissueq::hal_can::test::jaw_rig;
+using tissueq::hal_can::test::kInsertion0;
+using tissueq::hal_can::test::kClosed;
+using tissueq::hal_can::test::kOpen;
+using tissueq::hal_can::test::make_rcm_jaws;
 using tissueq::hal_can::test::Rig;
 using Phase = CanMaster::Phase;
 
 namespace {
-
-constexpr double kCountsPerRad = 1.0e5;
-constexpr double kCountsPerM = 1.0e6;
-const kin::Vec3 kPorts[2] = {{-0.01, 0.05, 0.062}, {0.106, 0.05, 0.062}};
-const std::int32_t kInsertion0 = static_cast<std::int32_t>(std::lround(0.06 / std::cos(0.5) * 1e6));
-constexpr std::int32_t kJawBoot = 60000;  // the emulated jaws boot 0.6 rad open
-constexpr double kClosed = 0.05;          // rad
-constexpr double kOpen = 0.5;
-
-void make_rcm_jaws(CanArmConfig& c) {
-  c.kinematics.mode = kin::Mode::kRcm;
-  for (int g = 0; g < 2; ++g) {
-    auto& k = c.kinematics.graspers[static_cast<std::size_t>(g)];
-    k.instrument.port_m = kPorts[g];
-    k.plane_z_m = 0.002;
-    k.jaw = true;
-    for (int j = 0; j < 4; ++j) {
-      auto& a = c.axes[static_cast<std::size_t>(4 * g + j)];
-      a.counts_per_m = j == 2 ? kCountsPerM : kCountsPerRad;
-      a.min_m = j == 2 ? 0.02 : (j == 3 ? 0.0 : -1.0);
-      a.max_m = j == 2 ? 0.2 : 1.0;
-    }
-  }
-  c.jaw.closed = kClosed;
-  c.jaw.open = kOpen;
-  c.jaw.speed = 1.0;  // rad/s: 300 counts per 3 ms SYNC
-  c.jaw.tolerance = 0.001;
-  c.jaw.close_timeout_us = 2000000;
-  c.period_us = 3000;  // eight CSP axes need >= 2733 us at 1 Mbit/s
-}
-
-Rig jaw_rig() {
-  Rig r({50000, 0, kInsertion0, kJawBoot, -50000, 0, kInsertion0, kJawBoot}, {});
-  make_rcm_jaws(r.cfg);
-  return r;
-}
 
 std::int32_t rad_counts(double v) {
   return static_cast<std::int32_t>(std::lround(v * 1e5));
