@@ -1,5 +1,6 @@
 #pragma once
-// hal::Arm over four CiA 402 CSP drives on a SocketCAN interface: the thin
+// hal::Arm over CiA 402 CSP drives (4 gantry axes, 6 RCM joints, 8 with jaws)
+// on a SocketCAN interface: the thin
 // socket shell around CanMaster (which makes every decision).
 //
 // The socket is CAN_RAW, non-blocking, with kernel filters for our COB-ids only
@@ -31,14 +32,18 @@ class CanArm final : public hal::Arm {
   // Start-up. Not real-time safe; blocks up to boot + SDO + enable timeouts.
   // Waits for each drive's boot-up or heartbeat, reads 0x1000/0x1018, configures
   // by SDO and reads back, NMT start, CiA 402 enable with target = actual (a
-  // drive in fault gets one fault reset). ok: every axis Operation enabled.
+  // drive in fault gets one fault reset), then with jaw axes the jaws' close
+  // (CanMaster kJawClose, jaw.hpp). ok: every axis Operation enabled (and
+  // every jaw closed).
   // error(kNotConfigured): configure() missing/failed. error(kTimeout |
   // kProtocol | kDeviceFault): start-up failed; last_error() names the drive,
   // its state and its last EMCY. error(kIoError): the socket failed.
   rt::Status enable() noexcept override;
-  // Shutdown. Not real-time safe; blocks up to shutdown_timeout_us. Quick stop,
-  // disable voltage, NMT pre-operational. ok: every drive acknowledged each
-  // step. error(kTimeout): one did not (last_error() names it).
+  // Shutdown. Not real-time safe; blocks up to shutdown_timeout_us (plus
+  // jaw.close_timeout_us when the jaws open first: a clean run with
+  // jaw.open_at_end). Quick stop, disable voltage, NMT pre-operational; a
+  // closed jaw not opened stays Operation enabled, holding (can_master.hpp). ok: every drive
+  // acknowledged each step. error(kTimeout): one did not (last_error() names it).
   // error(kNotConfigured): no socket.
   rt::Status disable() noexcept override;
   // Real-time safe. Quick stop (controlword 0x02) to every axis, then SYNC; the
