@@ -11,9 +11,11 @@
 namespace tissueq::hal_can {
 
 namespace {
+// Rounded, within int32 (a huge speed is one whole-travel step per SYNC).
 std::int32_t counts_of(double units, double counts_per_unit) noexcept {
   const double c = std::round(units * counts_per_unit);
-  return static_cast<std::int32_t>(c);
+  if (!(c < 2147483647.0)) return 2147483647;
+  return c > -2147483647.0 ? static_cast<std::int32_t>(c) : -2147483647;
 }
 }  // namespace
 
