@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "jaw_report.hpp"
 #include "run_output.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/firmware_if/bus_load.hpp"
@@ -101,6 +102,8 @@ void add_backend_json(const RunReport& r, nlohmann::json& j) {
                 {"malformed", c.malformed},
                 {"error_frames", c.error_frames},
                 {"back_pressure", c.back_pressure}};
+    if (r.can->kinematics().jaw_axis(0) >= 0 || r.can->kinematics().jaw_axis(1) >= 0)
+      j["jaws"] = jaws_json(*r.can, r.fail_safe());
   }
   if (!r.can_log_path.empty()) {
     j["can_log"] = {{"path", r.can_log_path},
