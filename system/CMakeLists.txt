@@ -29,6 +29,8 @@ tissueq_library(system
     src/sweep_record.cpp
     src/sweep_run.cpp
     src/sweep_tables.cpp
+    src/scene_draw.cpp
+    src/scene_generator.cpp
     src/system_checkpoint.cpp
   DEPS tissueq::control tissueq::vision tissueq::hal_sim tissueq::hal_can tissueq::hal_can_log tissueq::hal_video
        tissueq::firmware_if

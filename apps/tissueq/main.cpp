@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   register_bench_can(*bench, reg);
   register_baseline(app, reg);
   register_sweep(app, reg);
+  register_scenes(app, reg);
   register_run(app, reg);
   CLI::App* can = register_can(app, reg);
   register_can_scan(*can, reg);

@@ -81,3 +81,9 @@ tissueq_test(test_run_resume LABEL integration TIMEOUT 600 SOURCES test_run_resu
 target_compile_definitions(test_run_resume PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
   TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_run_resume tissueq)
+
+# `tissueq scenes generate`: usage errors exit 2, one seed the same bytes.
+tissueq_test(test_scenes_cli LABEL integration SOURCES test_scenes_cli.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_scenes_cli PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>")
+add_dependencies(test_scenes_cli tissueq)

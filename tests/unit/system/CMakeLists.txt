@@ -18,3 +18,6 @@ tissueq_test(test_strict_inputs SOURCES test_strict_inputs.cpp DEPS tissueq::sys
 target_compile_definitions(test_strict_inputs PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 tissueq_test(test_checkpoint SOURCES test_checkpoint.cpp DEPS tissueq::system tissueq_alloc_guard)
+# `tissueq scenes generate`'s library: determinism, 50 scenes per family load
+# and meet the constraints (rendered: ~30 s).
+tissueq_test(test_scene_generator TIMEOUT 300 SOURCES test_scene_generator.cpp DEPS tissueq::system)
