@@ -54,6 +54,7 @@ add_executable(tissueq
   tissueq/bench_can.cpp
   tissueq/cmd_baseline.cpp
   tissueq/cmd_sweep.cpp
+  tissueq/cmd_sweep_slurm.cpp
   tissueq/cmd_scenes.cpp
   tissueq/cmd_run.cpp
   tissueq/run_report.cpp

@@ -29,6 +29,8 @@ tissueq_library(system
     src/sweep_record.cpp
     src/sweep_run.cpp
     src/sweep_tables.cpp
+    src/sweep_slurm.cpp
+    src/sweep_collect.cpp
     src/scene_draw.cpp
     src/scene_generator.cpp
     src/system_checkpoint.cpp

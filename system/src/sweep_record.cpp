@@ -80,6 +80,52 @@ std::optional<RunRecord> read_record(const std::filesystem::path& file) {
   }
 }
 
+std::string started_json(const SweepRun& run, const RunStart& start) {
+  json j = {{"format", kFormat},
+            {"scene_file", run.scene_file},
+            {"scene", run.scene},
+            {"scene_hash", run.scene_hash},
+            {"method", method_name(run.method)},
+            {"seed", run.seed},
+            {"outcome", "started"},
+            {"started_by", start.started_by},
+            {"slurm_job", start.slurm_job},
+            {"started_at_unix", start.started_at_unix}};
+  return j.dump(2) + "\n";
+}
+
+std::optional<RunStart> read_started(const std::filesystem::path& file) {
+  const auto j = read_json(file);
+  if (!j || !j->is_object()) return std::nullopt;
+  try {
+    if (j->value("format", "") != kFormat || j->value("outcome", "") != "started")
+      return std::nullopt;
+    return RunStart{j->at("started_by").get<std::string>(), j->at("slurm_job").get<std::string>(),
+                    j->at("started_at_unix").get<std::int64_t>()};
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::optional<SweepError> write_text_atomic(const std::filesystem::path& file,
+                                            const std::string& text) {
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) return SweepError{tmp.string() + ": cannot write"};
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) return SweepError{file.string() + ": " + ec.message()};
+  return std::nullopt;
+}
+
+std::optional<SweepError> write_run_json(const SweepRun& run, const std::string& text) {
+  return write_text_atomic(run.dir / "run.json", text);
+}
+
 bool record_matches(const SweepRun& run, const RunRecord& rec, const std::string& revision) {
   return rec.outcome == RunOutcome::measured && rec.scene_hash == run.scene_hash &&
          rec.git_revision == revision;

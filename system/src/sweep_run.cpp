@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <map>
 
@@ -76,17 +77,7 @@ std::string last_line(const fs::path& log) {
 }
 
 std::optional<SweepError> write_record(const SweepRun& run, const RunRecord& rec) {
-  const fs::path file = run.dir / "run.json", tmp = run.dir / "run.json.tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << record_json(run, rec);
-    out.flush();
-    if (!out) return SweepError{tmp.string() + ": cannot write"};
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) return SweepError{file.string() + ": " + ec.message()};
-  return std::nullopt;
+  return write_run_json(run, record_json(run, rec));
 }
 
 struct Running {
@@ -127,6 +118,11 @@ class Runner {
     std::error_code ec;
     fs::create_directories(r.dir, ec);
     if (ec) return SweepError{r.dir.string() + ": " + ec.message()};
+    if (step == 0) {
+      RunStart st = o_.start;
+      st.started_at_unix = static_cast<std::int64_t>(::time(nullptr));
+      if (auto e = write_run_json(r, started_json(r, st))) return e;
+    }
     auto pid = spawn(o_, r.steps[step], r.dir / "log.txt");
     if (auto* e = std::get_if<SweepError>(&pid)) return *e;
     running_[std::get<pid_t>(pid)] = {i, step};

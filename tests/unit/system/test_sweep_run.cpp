@@ -149,7 +149,10 @@ TEST_F(SweepRunTest, AStopIsForwardedAndItsRunsAreMissing) {
   EXPECT_EQ(recs[0].outcome, RunOutcome::measured);
   EXPECT_EQ(recs[2].outcome, RunOutcome::missing);  // stopped
   EXPECT_EQ(recs[3].outcome, RunOutcome::missing);  // never started
-  EXPECT_FALSE(fs::exists(runs[2].dir / "run.json"));
+  // Its run.json still says "started" (issue 18): no record, so it is redone.
+  EXPECT_FALSE(read_record(runs[2].dir / "run.json").has_value());
+  ASSERT_TRUE(read_started(runs[2].dir / "run.json").has_value());
+  EXPECT_FALSE(fs::exists(runs[3].dir / "run.json"));
   const auto hung = pids(hang + ".pid");
   ASSERT_EQ(hung.size(), 1u);
   EXPECT_EQ(::kill(hung[0], 0), -1);  // gone (reaped by run_sweep)

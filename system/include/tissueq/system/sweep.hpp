@@ -75,7 +75,8 @@ enum class RunOutcome { measured, failed, missing };
 const char* outcome_name(RunOutcome o) noexcept;
 
 // What one run left: written as run.json when it finished (measured or
-// failed), never for a missing run.
+// failed), over the "started" run.json written when it began (RunStart); a
+// missing run has no run.json or a "started" one.
 struct RunRecord {
   RunOutcome outcome = RunOutcome::missing;
   bool resumed = false;  // reused from a previous sweep's record
@@ -96,6 +97,23 @@ std::optional<RunRecord> read_record(const std::filesystem::path& file);
 // Whether a previous record may stand for this run under this revision.
 bool record_matches(const SweepRun& run, const RunRecord& rec, const std::string& revision);
 
+// While a run is under way its run.json says "started" (where and when):
+// read_record() does not take it (the run is redone), and `sweep collect`
+// reports a started run whose Slurm job has ended as failed (killed by the
+// time limit, a cancel or the node), never as lost.
+struct RunStart {
+  std::string started_by;  // "slurm job 12_3 on node1 pid 4242" / "local pid 4242 on host"
+  std::string slurm_job;   // "<array job>_<task>" or "<job>" under Slurm, else ""
+  std::int64_t started_at_unix = 0;
+};
+std::string started_json(const SweepRun& run, const RunStart& start);
+std::optional<RunStart> read_started(const std::filesystem::path& file);
+// Writes `text` into `file` atomically (<file>.tmp, then rename); as
+// run.json of `run`.
+std::optional<SweepError> write_text_atomic(const std::filesystem::path& file,
+                                            const std::string& text);
+std::optional<SweepError> write_run_json(const SweepRun& run, const std::string& text);
+
 // The record of a run whose children all exited 0: measured from its
 // summaries, or failed when a summary is missing, partial or malformed.
 RunRecord measure_run(const SweepRun& run);
@@ -105,6 +123,7 @@ struct SweepRunOptions {
   std::string argv0 = "tissueq";
   int jobs = 2;
   std::string revision;  // the binary's git revision, into every record
+  RunStart start;        // where the runs run (started_at set per run)
   // Polled: 0 to go on, else the signal to forward to every child's group.
   std::function<int()> stop_requested = [] { return 0; };
   double stop_grace_s = 10.0;  // then SIGKILL to the groups still running
