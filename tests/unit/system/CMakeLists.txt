@@ -21,3 +21,6 @@ tissueq_test(test_checkpoint SOURCES test_checkpoint.cpp DEPS tissueq::system ti
 # `tissueq scenes generate`'s library: determinism, 50 scenes per family load
 # and meet the constraints (rendered: ~30 s).
 tissueq_test(test_scene_generator TIMEOUT 300 SOURCES test_scene_generator.cpp DEPS tissueq::system)
+# `tissueq sweep --slurm`'s library with fake sbatch/squeue scripts (the real
+# Slurm: tests/slurm/).
+tissueq_test(test_sweep_slurm SOURCES test_sweep_slurm.cpp DEPS tissueq::system)
