@@ -97,6 +97,31 @@ TEST_F(SweepCli, RefusesBadSeedsAndScenesThatShareAStem) {
   EXPECT_FALSE(fs::exists(dir_ / "out"));  // refused before anything ran
 }
 
+TEST_F(SweepCli, SlurmOptionsCollectAndTaskAreStrict) {
+  const std::string a = write("c1.yaml", scene_text(1, 5));
+  const std::string out = (dir_ / "out").string();
+  for (const auto& [args, option] :
+       std::initializer_list<std::pair<std::vector<std::string>, std::string>>{
+           {{"sweep", "--out", out, "--slurm"}, "--scenes: "},
+           {{"sweep", "--scenes", a, "--slurm"}, "--out: "},
+           {{"sweep", "--scenes", a, "--out", out, "--slurm", "--array-max", "-1"},
+            "--array-max: "},
+           {{"sweep", "--scenes", a, "--out", out, "--slurm", "--time-limit", "0"},
+            "--time-limit: "},
+           {{"sweep", "--scenes", a, "--out", out, "--slurm", "--runs-per-task", "0"},
+            "--runs-per-task: "},
+           {{"sweep", "task", out}, "--chunk"},
+           {{"sweep", "collect"}, "dir"}}) {
+    const auto [rc, err] = tissueq(args);
+    EXPECT_EQ(rc, 2) << args.back() << ": " << err;
+    EXPECT_NE(err.find(option), std::string::npos) << err;
+  }
+  EXPECT_FALSE(fs::exists(out));
+  const auto [rc, err] = tissueq({"sweep", "collect", out});
+  EXPECT_EQ(rc, 1) << err;
+  EXPECT_NE(err.find("not a --slurm sweep folder"), std::string::npos) << err;
+}
+
 TEST_F(SweepCli, AFailedChildIsAnErrorAndStaleResultsAreNeverShown) {
   // A comma in the scene's folder: runs.csv must keep the path one field.
   const std::string scene = write("a,b/tiny.yaml", scene_text(1, 10));
