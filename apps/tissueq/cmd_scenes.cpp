@@ -29,6 +29,7 @@ struct ScenesOptions {
   std::string out;
   std::string family = "paper-like";
   int max_tries = 200;
+  double max_stretch_mm = system::defaults::kMaxStretchM * 1e3;  // the goals' cap
 };
 
 constexpr double kBinPx = 10.0;
@@ -84,6 +85,7 @@ int run_generate(const ScenesOptions& o) {
   g.seed = o.seed;
   g.count = o.count;
   g.max_tries = o.max_tries;
+  g.max_stretch_m = o.max_stretch_mm * 1e-3;
   const auto t0 = std::chrono::steady_clock::now();
   auto r = sys::generate_scenes(g);
   if (auto* e = std::get_if<sys::SceneGenError>(&r)) throw std::runtime_error(e->message);
@@ -126,6 +128,10 @@ void register_scenes(CLI::App& root, Registry& reg) {
   gen->add_option("--max-tries", o->max_tries, "draws per scene before giving up")
       ->capture_default_str()
       ->check(integer_in(1, 100000));
+  gen->add_option("--max-stretch-mm", o->max_stretch_mm,
+                  "cap on each goal offset (the safety stretch cap of train/test)")
+      ->capture_default_str()
+      ->check(number_in(1.0, 50.0, false, false));
   reg.add(gen, [o] { return run_generate(*o); });
 }
 

@@ -57,7 +57,9 @@ TEST(ScenesCli, BadOptionsExit2WithOneLineAndWriteNothing) {
            {"--count x --seed 1 --out " + out, "--count"},
            {"--count 3 --seed -1 --out " + out, "--seed"},
            {"--count 3 --seed 1 --out " + out + " --family Wide", "--family"},
-           {"--count 3 --seed 1 --out " + out + " --max-tries 0", "--max-tries"}}) {
+           {"--count 3 --seed 1 --out " + out + " --max-tries 0", "--max-tries"},
+           {"--count 3 --seed 1 --out " + out + " --max-stretch-mm nan", "--max-stretch-mm"},
+           {"--count 3 --seed 1 --out " + out + " --max-stretch-mm 0.5", "--max-stretch-mm"}}) {
     const Outcome o = tissueq("scenes generate " + args);
     EXPECT_EQ(o.code, 2) << args << ": " << o.err;
     EXPECT_EQ(o.err.rfind("tissueq: " + option + ": ", 0), 0u) << args << ": " << o.err;

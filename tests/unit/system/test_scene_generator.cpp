@@ -130,6 +130,21 @@ TEST(SceneGenerator, FiftyWideScenesLoadAndMeetTheConstraints) {
   check_family(sys::SceneFamily::wide, 30.0);
 }
 
+TEST(SceneGenerator, AGivenStretchCapBoundsEveryGoalOffset) {
+  sys::SceneGenOptions o;
+  o.family = sys::SceneFamily::wide;
+  o.count = 5;
+  o.max_stretch_m = 0.006;
+  auto r = sys::generate_scenes(o);
+  ASSERT_TRUE(std::holds_alternative<sys::SceneSet>(r)) << std::get<sys::SceneGenError>(r).message;
+  for (const auto& g : std::get<sys::SceneSet>(r).scenes) {
+    const sim::Scene s = sys::parse_scene(g.yaml, g.name);
+    for (const auto& off : s.desired.from_grasper_offsets_m)
+      EXPECT_LE(std::hypot(off[0], off[1]), 0.006) << g.name;
+    EXPECT_NE(g.yaml.find("(cap 6.0 mm)"), std::string::npos);
+  }
+}
+
 TEST(SceneGenerator, RefusesBadCountsAndFamilies) {
   sys::SceneGenOptions o;
   o.count = 0;

@@ -17,6 +17,8 @@
 #include <variant>
 #include <vector>
 
+#include "tissueq/system/defaults.hpp"
+
 namespace tissueq::system {
 
 enum class SceneFamily { paper_like, wide };
@@ -54,8 +56,10 @@ struct SceneGenOptions {
   SceneFamily family = SceneFamily::paper_like;
   std::uint64_t seed = 1;
   int count = 1;
-  int max_tries = 200;           // per scene
-  double max_stretch_m = 0.016;  // the goal offsets' cap (defaults::kMaxStretchM)
+  int max_tries = 200;  // per scene
+  double max_stretch_m =
+      defaults::kMaxStretchM;  // the goal offsets' cap: the
+                               // wide family draws up to it, paper-like up to min(15.2 mm, it)
 };
 
 // Why draws were rejected, summed over the scenes.
