@@ -40,6 +40,7 @@ add_executable(tissueq
   tissueq/main.cpp
   tissueq/cmd_bench.cpp
   tissueq/bench_loop.cpp
+  tissueq/bench_loop_report.cpp
   tissueq/cyclictest.cpp
   tissueq/cmd_render.cpp
   tissueq/bench_sim.cpp

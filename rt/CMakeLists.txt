@@ -10,4 +10,5 @@ tissueq_library(rt CORE
     src/clock.cpp
     src/latency_histogram.cpp
     src/observation.cpp
-    src/bounded_read.cpp)
+    src/bounded_read.cpp
+    src/cycle_trace.cpp)

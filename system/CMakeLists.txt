@@ -30,6 +30,9 @@ tissueq_library(system
     src/sweep_run.cpp
     src/sweep_tables.cpp
     src/system_checkpoint.cpp
+    src/background.cpp
+    src/thread_sampler.cpp
+    src/latency_figures.cpp
   DEPS tissueq::control tissueq::vision tissueq::hal_sim tissueq::hal_can tissueq::hal_can_log tissueq::hal_video
        tissueq::firmware_if
        tissueq::sim tissueq::learning tissueq::learning_io

@@ -1,42 +1,36 @@
 // `tissueq bench loop`: the realtime executor's timing beside cyclictest's,
 // measured in alternating rounds of one invocation so that both see the same
-// machine state. Figures: wake-up latency p50/p99/p99.9/max, compute time,
-// overruns, and the ratio ours/cyclictest of each latency figure.
+// machine state, optionally under the background of a `tissueq run` (the
+// plant, renderer + tracker and log writer: system/background.hpp) running
+// through every round of both. Figures: wake-up latency p50/p99/p99.9/max,
+// merged and median of the rounds, compute time, overruns, the ratio
+// ours/cyclictest of each latency figure and the background's throughput.
+// --trace N: the N slowest of our cycles with what else ran (--trace-out).
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
+#include <sstream>
 
+#include "bench_loop.hpp"
 #include "commands.hpp"
-#include "cyclictest.hpp"
 #include "option_checks.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/progress.hpp"
-#include "tissueq/control/realtime_executor.hpp"
+#include "tissueq/system/run_config.hpp"
 
 namespace tissueq::cli {
 
 namespace {
 
-struct LoopOptions {
-  double hz = 1000;
-  double seconds = 10;
-  int priority = 80;
-  int cpu = -1;
-  int rounds = 5;
-  int load = 1;
-  bool no_mlock = false;
-  bool require_rt = false;
-  std::string json;
-};
-
 // A fixed, representative load: the learner's decision (Q for 25 actions over
-// 17 features, an argmax, one TD step) `reps` times per cycle.
+// 17 features, an argmax, one TD step) `reps` times per cycle, then the
+// cycle's exchanges with the background (none without one).
 class LoadTask final : public rt::CycleTask {
  public:
-  explicit LoadTask(int reps) : reps_(reps) {
+  LoadTask(int reps, system::Background& bg) : reps_(reps), bg_(bg) {
     for (int a = 0; a < 25; ++a)
       for (int i = 0; i < 17; ++i) f_(a, i) = std::sin(0.1 * (a * 17 + i));
     w_.setConstant(0.01);
@@ -50,109 +44,85 @@ class LoadTask final : public rt::CycleTask {
       w_ += (1e-6 * td) * f_.row(best).transpose();
     }
     sink_ = w_.sum();
+    bg_.cycle_io(ctx.now_ns);
     return rt::CycleOutcome::kContinue;
   }
-  double sink() const { return sink_; }
 
  private:
   int reps_;
+  system::Background& bg_;
   Eigen::Matrix<double, 25, 17> f_;
   Eigen::Matrix<double, 17, 1> w_;
   volatile double sink_ = 0;
 };
 
-nlohmann::json latency_json(double p50, double p99, double p999, double max) {
-  return {{"p50", p50}, {"p99", p99}, {"p99_9", p999}, {"max", max}};
+std::string loadavg() {
+  std::ifstream in("/proc/loadavg");
+  std::string line;
+  std::getline(in, line);
+  return line;
 }
 
-double us(std::int64_t ns) {
-  return static_cast<double>(ns) / 1000.0;
+void run_ours(const LoopOptions& o, const control::RealtimeConfig& cfg, system::Background& bg,
+              LoopTotals& t) {
+  LoadTask task(o.load, bg);
+  control::RealtimeExecutor ex(cfg);
+  auto res = std::make_unique<control::RealtimeResult>();
+  const rt::Status st = ex.run(task, *res);
+  const bool first = t.ours_rounds.empty();
+  t.grants = res->grants;
+  if (!st.is_ok()) {
+    char buf[512];
+    throw std::runtime_error(std::string("realtime executor: ") + rt::to_string(st.reason) + ": " +
+                             control::describe_grants(cfg, t.grants, buf, sizeof(buf)));
+  }
+  if (first && !t.grants.all_requested_granted(cfg)) {
+    char buf[512];
+    std::fprintf(stderr, "tissueq: warning: %s\n",
+                 control::describe_grants(cfg, t.grants, buf, sizeof(buf)));
+  }
+  t.wake.merge(res->stats.wakeup);
+  t.compute.merge(res->stats.compute);
+  t.cycles += res->stats.cycles;
+  t.overruns += res->stats.overruns;
+  t.skipped += res->stats.skipped_periods;
+  t.ours_rounds.push_back(system::figures_of(res->stats.wakeup));
+  t.overruns_rounds.push_back(res->stats.overruns);
 }
-
-// Both loops' figures over every round.
-struct LoopTotals {
-  rt::LatencyHistogram wake;
-  rt::LatencyHistogram compute;
-  std::uint64_t cycles = 0;
-  std::uint64_t overruns = 0;
-  std::uint64_t skipped = 0;
-  control::RealtimeGrants grants;
-  CyclictestResult ctr;
-};
 
 // Alternating rounds: our executor, then cyclictest, `o.rounds` times, so both
-// see the same machine.
+// see the same machine (and the same background, running throughout).
 std::unique_ptr<LoopTotals> run_rounds(const LoopOptions& o, const control::RealtimeConfig& cfg,
-                                       const CyclictestOptions& ct) {
+                                       const CyclictestOptions& ct, system::Background& bg) {
   auto t = std::make_unique<LoopTotals>();
   apps::ProgressBar bar("bench loop", static_cast<std::uint64_t>(2 * o.rounds));
+  t->load_before = loadavg();
   for (int r = 0; r < o.rounds; ++r) {
-    LoadTask task(o.load);
-    control::RealtimeExecutor ex(cfg);
-    auto res = std::make_unique<control::RealtimeResult>();
-    const rt::Status st = ex.run(task, *res);
-    t->grants = res->grants;
-    if (!st.is_ok()) {
-      char buf[512];
-      throw std::runtime_error(std::string("realtime executor: ") + rt::to_string(st.reason) +
-                               ": " + control::describe_grants(cfg, t->grants, buf, sizeof(buf)));
-    }
-    if (r == 0 && !t->grants.all_requested_granted(cfg)) {
-      char buf[512];
-      std::fprintf(stderr, "tissueq: warning: %s\n",
-                   control::describe_grants(cfg, t->grants, buf, sizeof(buf)));
-    }
-    t->wake.merge(res->stats.wakeup);
-    t->compute.merge(res->stats.compute);
-    t->cycles += res->stats.cycles;
-    t->overruns += res->stats.overruns;
-    t->skipped += res->stats.skipped_periods;
+    run_ours(o, cfg, bg, *t);
     bar.update(static_cast<std::uint64_t>(2 * r + 1), "ours");
-    t->ctr.merge(run_cyclictest(ct));
+    const CyclictestResult one = run_cyclictest(ct);
+    t->ct_rounds.push_back(figures_of(one));
+    t->ctr.merge(one);
     bar.update(static_cast<std::uint64_t>(2 * r + 2), "cyclictest");
   }
+  t->load_after = loadavg();
   bar.finish();
   return t;
 }
 
-nlohmann::json loop_json(const LoopOptions& o, const control::RealtimeConfig& cfg,
-                         const LoopTotals& t) {
-  const double o50 = us(t.wake.quantile(0.5)), o99 = us(t.wake.quantile(0.99)),
-               o999 = us(t.wake.quantile(0.999)), omax = us(t.wake.max());
-  const CyclictestResult& ctr = t.ctr;
-  const double c50 = ctr.quantile_us(0.5), c99 = ctr.quantile_us(0.99),
-               c999 = ctr.quantile_us(0.999), cmax = ctr.max_us;
-  auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
-  char grant_line[512];
-  return {
-      {"bench", "loop"},
-      {"hz", o.hz},
-      {"seconds_each", o.seconds},
-      {"rounds", o.rounds},
-      {"priority", o.priority},
-      {"cpu", o.cpu},
-      {"load_reps", o.load},
-      {"grants", control::describe_grants(cfg, t.grants, grant_line, sizeof(grant_line))},
-      {"cpu_dma_latency_held", t.grants.dma_latency_held},
-      {"ours",
-       {{"cycles", t.cycles},
-        {"wakeup_latency_us", latency_json(o50, o99, o999, omax)},
-        {"compute_us", latency_json(us(t.compute.quantile(0.5)), us(t.compute.quantile(0.99)),
-                                    us(t.compute.quantile(0.999)), us(t.compute.max()))},
-        {"overruns", t.overruns},
-        {"skipped_periods", t.skipped}}},
-      {"cyclictest",
-       {{"samples", ctr.total},
-        {"latency_us", latency_json(c50, c99, c999, cmax)},
-        {"histogram_overflows", ctr.overflows},
-        {"command", ctr.command}}},
-      {"ratio_ours_over_cyclictest",
-       latency_json(ratio(o50, c50), ratio(o99, c99), ratio(o999, c999), ratio(omax, cmax))},
-  };
+std::unique_ptr<system::Background> make_background(const LoopOptions& o) {
+  system::BackgroundOptions bo;
+  bo.kind = *system::background_from_string(o.background);  // checked by the option
+  bo.cpus = o.background_cpus;
+  if (bo.kind == system::BackgroundKind::kNone)
+    return std::make_unique<system::Background>(system::RunConfig{}, bo);
+  return std::make_unique<system::Background>(system::load_run_config(o.config), bo);
 }
 
 int run_loop(const LoopOptions& o) {
-  // --hz, --seconds, --rounds, --priority, --load: checked by their options.
+  // --hz, --seconds, --rounds, --priority, --load, --background: checked by their options.
+  if (!o.trace_out.empty() && o.trace == 0) throw UsageError("--trace-out: needs --trace N");
+  if (o.trace > 0 && o.trace_out.empty()) throw UsageError("--trace: needs --trace-out FILE");
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / o.hz));
   const double round_s = o.seconds / o.rounds;
   control::RealtimeConfig cfg;
@@ -162,6 +132,8 @@ int run_loop(const LoopOptions& o) {
   cfg.lock_memory = !o.no_mlock;
   cfg.require_realtime = o.require_rt;
   cfg.max_cycles = static_cast<std::uint64_t>(std::llround(round_s * o.hz));
+  auto trace = std::make_unique<rt::CycleTrace>(o.trace);
+  if (o.trace > 0) cfg.trace = trace.get();
 
   CyclictestOptions ct;
   ct.interval_us = static_cast<int>(period_ns / 1000);
@@ -170,10 +142,19 @@ int run_loop(const LoopOptions& o) {
   ct.mlock = !o.no_mlock;
   ct.seconds = round_s;
 
-  const std::unique_ptr<LoopTotals> totals = run_rounds(o, cfg, ct);
+  const std::unique_ptr<system::Background> bg = make_background(o);
+  system::ThreadSampler sampler;
+  bg->start();
+  if (o.trace > 0) sampler.start();
+  const std::unique_ptr<LoopTotals> totals = run_rounds(o, cfg, ct, *bg);
+  sampler.stop();
+  bg->stop();
+  totals->throughput = bg->throughput();
   const std::string text = loop_json(o, cfg, *totals).dump(2) + "\n";
   std::cout << text;
   if (!o.json.empty()) apps::write_file_atomic(o.json, text);
+  if (o.trace > 0)
+    apps::write_file_atomic(o.trace_out, trace_json(*trace, sampler, period_ns).dump(2) + "\n");
   return 0;
 }
 
@@ -203,6 +184,20 @@ void register_bench_loop(CLI::App& bench, Registry& reg) {
   sub->add_flag("--require-rt", o->require_rt,
                 "fail if SCHED_FIFO, pinning or mlockall is refused");
   sub->add_option("--json", o->json, "also write the figures to this file");
+  sub->add_option("--background", o->background,
+                  "run this much of `tissueq run` meanwhile: none, sim (plant), vision "
+                  "(render + track), all (both + log writer)")
+      ->check(CLI::IsMember({"none", "sim", "vision", "all"}))
+      ->capture_default_str();
+  sub->add_option("--config", o->config, "the run configuration (arm sim, camera sim)")
+      ->capture_default_str();
+  sub->add_option("--background-cpus", o->background_cpus,
+                  "CPUs the background's threads run on (default: any)")
+      ->check(integer_in(0, 1023))
+      ->delimiter(',');
+  sub->add_option("--trace", o->trace, "keep the N slowest of our cycles (0: no trace)")
+      ->check(integer_in(0, rt::CycleTrace::kMaxKept));
+  sub->add_option("--trace-out", o->trace_out, "write the slowest cycles' trace here (JSON)");
   reg.add(sub, [o] { return run_loop(*o); });
 }
 

@@ -114,14 +114,22 @@ void RealtimeExecutor::loop() noexcept {
   const std::int64_t period = cfg_.period_ns;
   // Start on a period boundary two periods ahead: room for the first sleep.
   std::int64_t next = (rt::MonotonicClock::read_ns() / period + 2) * period;
+  rt::ThreadUsage usage;
+  if (cfg_.trace != nullptr) (void)rt::read_thread_usage(usage);
   while (!stop_.load(std::memory_order_relaxed) &&
          (cfg_.max_cycles == 0 || st.cycles < cfg_.max_cycles)) {
     (void)rt::MonotonicClock::wait_until(next);  // a failed sleep: the cycle runs late, measured
     const std::int64_t woke = rt::MonotonicClock::read_ns();
     st.wakeup.record(woke - next);
     const rt::CycleContext ctx{next, period, st.cycles};
-    const rt::CycleOutcome outcome = task_->cycle(ctx);
-    const std::int64_t done = rt::MonotonicClock::read_ns();
+    std::int64_t done = 0;
+    rt::CycleOutcome outcome;
+    if (cfg_.trace == nullptr) {
+      outcome = task_->cycle(ctx);
+      done = rt::MonotonicClock::read_ns();
+    } else {
+      outcome = traced_cycle(ctx, woke, usage, done);
+    }
     st.compute.record(done - woke);
     ++st.cycles;
     if (outcome != rt::CycleOutcome::kContinue) {
@@ -138,6 +146,29 @@ void RealtimeExecutor::loop() noexcept {
       next += behind * period;
     }
   }
+}
+
+rt::CycleOutcome RealtimeExecutor::traced_cycle(const rt::CycleContext& ctx, std::int64_t woke,
+                                                rt::ThreadUsage& last,
+                                                std::int64_t& done) noexcept {
+  rt::CycleTraceRecord rec;
+  rec.index = ctx.index;
+  rec.start_ns = ctx.now_ns;
+  rec.woke_ns = woke;
+  rt::ThreadUsage at_wake;
+  (void)rt::read_thread_usage(at_wake);
+  const std::int64_t read = rt::MonotonicClock::read_ns();
+  rec.usage_ns = read - woke;
+  const rt::CycleOutcome outcome = task_->cycle(ctx);
+  done = rt::MonotonicClock::read_ns();
+  rec.task_ns = done;
+  rt::ThreadUsage at_end;
+  (void)rt::read_thread_usage(at_end);
+  rec.sleep = at_wake - last;
+  rec.work = at_end - at_wake;
+  last = at_end;
+  cfg_.trace->offer(rec);
+  return outcome;
 }
 
 const char* describe_grants(const RealtimeConfig& cfg, const RealtimeGrants& g, char* buf,

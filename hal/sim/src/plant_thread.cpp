@@ -73,6 +73,7 @@ void PlantThread::step_once(std::int64_t now_ns) {
     const std::int64_t dt = std::min(lag, max_catch_up_ns_);
     if (plant_.advance(dt).is_fail_safe()) stats_.failed = true;
     plant_clock_ns_ += dt;
+    stats_.simulated_ns += dt;
   }
   ++stats_.steps;
   failed_.store(plant_.failed(), std::memory_order_release);

@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "tissueq/rt/cycle.hpp"
+#include "tissueq/rt/cycle_trace.hpp"
 #include "tissueq/rt/latency_histogram.hpp"
 #include "tissueq/rt/status.hpp"
 
@@ -24,6 +25,10 @@ struct RealtimeConfig {
   // Hold /dev/cpu_dma_latency at this many microseconds while running (keeps
   // the CPUs out of deep idle states, as cyclictest does); -1 leaves it alone.
   int cpu_dma_latency_us = 0;
+  // Not owned; when set, every cycle is offered to it (the N slowest are kept,
+  // rt/cycle_trace.hpp): two getrusage calls per cycle, no allocation. Read it
+  // after run() returned.
+  rt::CycleTrace* trace = nullptr;
 };
 
 // What the OS granted. errno values are 0 when granted or not asked for.
@@ -75,6 +80,9 @@ class RealtimeExecutor {
  private:
   static void* thread_main(void* self) noexcept;
   void loop() noexcept;
+  // One cycle after the wake-up at `woke`; the trace's counters when tracing.
+  rt::CycleOutcome traced_cycle(const rt::CycleContext& ctx, std::int64_t woke,
+                                rt::ThreadUsage& last, std::int64_t& done) noexcept;
 
   RealtimeConfig cfg_;
   rt::CycleTask* task_ = nullptr;

@@ -51,12 +51,13 @@ enum class GrasperSource : std::uint8_t {
 };
 
 struct PlantStats {
-  std::uint64_t steps = 0;      // plant thread iterations
-  std::uint64_t resets = 0;     // episode resets done
-  std::uint64_t rejected = 0;   // setpoints that reached the plant after it failed (dropped)
-  std::int64_t max_lag_ns = 0;  // most the plant's clock fell behind the wall clock
-  std::int64_t skipped_ns = 0;  // wall time skipped while the tissue was at rest
-  bool failed = false;          // the plant's state became non-finite (sticky)
+  std::uint64_t steps = 0;        // plant thread iterations
+  std::uint64_t resets = 0;       // episode resets done
+  std::uint64_t rejected = 0;     // setpoints that reached the plant after it failed (dropped)
+  std::int64_t max_lag_ns = 0;    // most the plant's clock fell behind the wall clock
+  std::int64_t skipped_ns = 0;    // wall time skipped while the tissue was at rest
+  std::int64_t simulated_ns = 0;  // plant time advanced by stepping (skips not counted)
+  bool failed = false;            // the plant's state became non-finite (sticky)
 };
 
 class PlantThread {
