@@ -143,7 +143,7 @@ int run_loop(const LoopOptions& o) {
   ct.seconds = round_s;
 
   const std::unique_ptr<system::Background> bg = make_background(o);
-  system::ThreadSampler sampler;
+  system::ThreadSampler sampler(2'000'000);  // every 2 ms: one sample costs 0.1-0.4 ms
   bg->start();
   if (o.trace > 0) sampler.start();
   const std::unique_ptr<LoopTotals> totals = run_rounds(o, cfg, ct, *bg);

@@ -102,6 +102,13 @@ TEST(StrictCli, RunSecondsAndBenchRateAreCheckedFirst) {
   const Outcome hz = tissueq("bench loop --hz nan --seconds 1 --rounds 1");
   expect_usage_error("tissueq", hz, "--hz", "--hz nan");
   EXPECT_EQ(hz.err.find("SCHED_FIFO"), std::string::npos) << hz.err;
+  // The background and the trace's options, before anything is built or run.
+  const Outcome bg = tissueq("bench loop --background bogus --seconds 1 --rounds 1");
+  expect_usage_error("tissueq", bg, "--background", "--background bogus");
+  const Outcome trace = tissueq("bench loop --trace 5 --seconds 1 --rounds 1");
+  expect_usage_error("tissueq", trace, "--trace", "--trace without --trace-out");
+  const Outcome many = tissueq("bench loop --trace 100000 --trace-out x.json --seconds 1");
+  expect_usage_error("tissueq", many, "--trace", "--trace 100000");
 }
 
 TEST(StrictCli, EndlessInputFilesFailAtOnce) {

@@ -18,3 +18,9 @@ tissueq_test(test_strict_inputs SOURCES test_strict_inputs.cpp DEPS tissueq::sys
 target_compile_definitions(test_strict_inputs PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 tissueq_test(test_checkpoint SOURCES test_checkpoint.cpp DEPS tissueq::system tissueq_alloc_guard)
+# `tissueq bench loop --background/--trace`'s library: the background of a sim
+# run, the thread sampler, the rounds' latency figures; cycle_io and the traced
+# executor under the allocation guard.
+tissueq_test(test_background SOURCES test_background.cpp
+  DEPS tissueq::system tissueq_alloc_guard Threads::Threads)
+target_compile_definitions(test_background PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
