@@ -132,6 +132,8 @@ int run_loop(const LoopOptions& o) {
   cfg.lock_memory = !o.no_mlock;
   cfg.require_realtime = o.require_rt;
   cfg.max_cycles = static_cast<std::uint64_t>(std::llround(round_s * o.hz));
+  if (o.phase_us >= 0) cfg.phase_ns = static_cast<std::int64_t>(std::llround(o.phase_us * 1000));
+  if (cfg.phase_ns >= period_ns) throw UsageError("--phase-us: must be below the period");
   auto trace = std::make_unique<rt::CycleTrace>(o.trace);
   if (o.trace > 0) cfg.trace = trace.get();
 
@@ -197,6 +199,11 @@ void register_bench_loop(CLI::App& bench, Registry& reg) {
       ->delimiter(',');
   sub->add_option("--trace", o->trace, "keep the N slowest of our cycles (0: no trace)")
       ->check(integer_in(0, rt::CycleTrace::kMaxKept));
+  sub->add_option("--phase-us", o->phase_us,
+                  "our period starts this far after the clock's multiples of the period "
+                  "(-1: half a period)")
+      ->check(number_in(-1, 1e6, false))
+      ->capture_default_str();
   sub->add_option("--trace-out", o->trace_out, "write the slowest cycles' trace here (JSON)");
   reg.add(sub, [o] { return run_loop(*o); });
 }

@@ -62,6 +62,7 @@ nlohmann::json loop_json(const LoopOptions& o, const control::RealtimeConfig& cf
       {"priority", o.priority},
       {"cpu", o.cpu},
       {"load_reps", o.load},
+      {"phase_us", static_cast<double>(cfg.phase()) / 1000.0},
       {"background", o.background},
       {"background_cpus", o.background_cpus},
       {"loadavg_before", t.load_before},

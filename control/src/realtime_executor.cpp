@@ -27,7 +27,8 @@ __attribute__((noinline)) void prefault_stack() noexcept {
 }  // namespace
 
 rt::Status RealtimeExecutor::run(rt::CycleTask& task, RealtimeResult& out) noexcept {
-  if (cfg_.period_ns <= 0 || cfg_.priority < 0 || cfg_.priority > 99) {
+  if (cfg_.period_ns <= 0 || cfg_.priority < 0 || cfg_.priority > 99 || cfg_.phase_ns < -1 ||
+      cfg_.phase_ns >= cfg_.period_ns) {
     return rt::Status::error(rt::Reason::kInvalidArgument);
   }
   out = RealtimeResult{};
@@ -112,8 +113,10 @@ void RealtimeExecutor::loop() noexcept {
 
   RealtimeStats& st = out.stats;
   const std::int64_t period = cfg_.period_ns;
-  // Start on a period boundary two periods ahead: room for the first sleep.
-  std::int64_t next = (rt::MonotonicClock::read_ns() / period + 2) * period;
+  // Start on a period boundary (plus the phase) two periods ahead: room for
+  // the first sleep.
+  const std::int64_t phase = cfg_.phase();
+  std::int64_t next = ((rt::MonotonicClock::read_ns() - phase) / period + 2) * period + phase;
   rt::ThreadUsage usage;
   if (cfg_.trace != nullptr) (void)rt::read_thread_usage(usage);
   while (!stop_.load(std::memory_order_relaxed) &&

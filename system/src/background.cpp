@@ -1,8 +1,6 @@
 // Background (background.hpp): the plant, vision and log threads of a sim run.
 #include "tissueq/system/background.hpp"
 
-#include <pthread.h>
-#include <sched.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -12,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "thread_affinity.hpp"
 #include "tissueq/hal_can/can_log_writer.hpp"
 #include "tissueq/hal_sim/plant_camera.hpp"
 #include "tissueq/hal_sim/plant_thread.hpp"
@@ -46,33 +45,6 @@ const char* to_string(BackgroundKind k) noexcept {
 }
 
 namespace {
-
-// The calling thread on `cpus` while it lives (threads it creates inherit
-// the mask), its old mask back afterwards. Empty `cpus`: nothing changes.
-class ScopedAffinity {
- public:
-  explicit ScopedAffinity(const std::vector<int>& cpus) {
-    if (cpus.empty()) return;
-    if (pthread_getaffinity_np(pthread_self(), sizeof old_, &old_) != 0)
-      throw std::runtime_error("background: cannot read the thread's CPU affinity");
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    for (int c : cpus) CPU_SET(c, &set);
-    if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0)
-      throw std::runtime_error("background: CPUs " + std::to_string(cpus.front()) +
-                               "...: affinity refused");
-    active_ = true;
-  }
-  ~ScopedAffinity() {
-    if (active_) (void)pthread_setaffinity_np(pthread_self(), sizeof old_, &old_);
-  }
-  ScopedAffinity(const ScopedAffinity&) = delete;
-  ScopedAffinity& operator=(const ScopedAffinity&) = delete;
-
- private:
-  cpu_set_t old_{};
-  bool active_ = false;
-};
 
 std::string temp_log_path() {
   return (std::filesystem::temp_directory_path() /
@@ -145,7 +117,7 @@ Background::Background(const RunConfig& config, const BackgroundOptions& options
     throw std::runtime_error(config.source + ": background: needs arm sim and camera sim");
   if (options.frames_per_cycle < 0 || options.frames_per_cycle > 64)
     throw std::runtime_error("background: frames_per_cycle: 0..64");
-  const ScopedAffinity on(options.cpus);  // OSMesa's context and its threads too
+  const detail::ScopedAffinity on(options.cpus);  // OSMesa's context and its threads too
   p_->build();
 }
 
@@ -160,7 +132,7 @@ BackgroundKind Background::kind() const noexcept {
 void Background::start() {
   Parts& p = *p_;
   if (p.running || p.options.kind == BackgroundKind::kNone) return;
-  const ScopedAffinity on(p.options.cpus);
+  const detail::ScopedAffinity on(p.options.cpus);
   p.plant_at_start = p.plant->stats();
   if (p.steps_plant()) p.plant->start();
   if (p.tracks() && !p.vision->start().is_ok())

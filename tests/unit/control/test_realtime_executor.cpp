@@ -28,11 +28,12 @@ struct Task final : rt::CycleTask {
   std::int64_t last_now = -1;
   bool strictly_increasing = true;
   bool period_aligned = true;
+  std::int64_t phase_ns = 0;  // the phase the executor was configured with
   char name[32] = {};
   CycleOutcome cycle(const CycleContext& ctx) noexcept override {
     if (ctx.index == 0) pthread_getname_np(pthread_self(), name, sizeof(name));
     strictly_increasing &= ctx.now_ns > last_now;
-    period_aligned &= (ctx.now_ns % ctx.period_ns) == 0;
+    period_aligned &= ((ctx.now_ns - phase_ns) % ctx.period_ns) == 0;
     last_now = ctx.now_ns;
     if (static_cast<std::int64_t>(ctx.index) == busy_ns_at) {
       const std::int64_t until = mono() + busy_ns;
@@ -59,6 +60,7 @@ TEST(RealtimeExecutor, RunsTheRequestedCyclesInANamedThread) {
   cfg.max_cycles = 50;
   RealtimeExecutor ex(cfg);
   Task task;
+  task.phase_ns = 500'000;  // the default: half a period, off the kernel's tick
   RealtimeResult r;
   const auto t0 = mono();
   ASSERT_TRUE(ex.run(task, r).is_ok());
@@ -88,8 +90,10 @@ TEST(RealtimeExecutor, FinishedEndsTheLoop) {
 TEST(RealtimeExecutor, AnOverrunSkipsPeriodsInsteadOfBursting) {
   auto cfg = quiet_config();
   cfg.max_cycles = 20;
+  cfg.phase_ns = 123'456;
   RealtimeExecutor ex(cfg);
   Task task;
+  task.phase_ns = 123'456;
   task.busy_ns_at = 3;
   task.busy_ns = 3'500'000;  // 3.5 periods
   RealtimeResult r;
@@ -155,5 +159,24 @@ TEST(RealtimeExecutor, ReportsWhatWasGrantedAndHonoursRequireRealtime) {
   } else {
     EXPECT_EQ(st2.reason, rt::Reason::kPermission);
     EXPECT_EQ(r2.stats.cycles, 0u);
+  }
+}
+
+TEST(RealtimeExecutor, PhaseZeroIsOnTheClocksMultiplesAndOutOfRangeIsRefused) {
+  auto cfg = quiet_config();
+  cfg.max_cycles = 10;
+  cfg.phase_ns = 0;
+  RealtimeExecutor ex(cfg);
+  Task task;
+  RealtimeResult r;
+  ASSERT_TRUE(ex.run(task, r).is_ok());
+  EXPECT_TRUE(task.period_aligned);
+  EXPECT_EQ(cfg.phase(), 0);
+  cfg.phase_ns = -1;
+  EXPECT_EQ(cfg.phase(), 500'000);
+  for (std::int64_t bad : {std::int64_t{-2}, std::int64_t{1'000'000}}) {
+    cfg.phase_ns = bad;
+    RealtimeExecutor refused(cfg);
+    EXPECT_EQ(refused.run(task, r), rt::Status::error(rt::Reason::kInvalidArgument)) << bad;
   }
 }

@@ -25,6 +25,15 @@ struct RealtimeConfig {
   // Hold /dev/cpu_dma_latency at this many microseconds while running (keeps
   // the CPUs out of deep idle states, as cyclictest does); -1 leaves it alone.
   int cpu_dma_latency_us = 0;
+  // Period starts are phase + k * period_ns on CLOCK_MONOTONIC, phase =
+  // phase_ns (0 <= phase_ns < period_ns) or, for -1, half a period. The kernel's
+  // scheduler tick fires on multiples of 1/CONFIG_HZ on the same clock (on
+  // every CPU at once): phase 0 wakes the loop together with the tick on every
+  // (1/CONFIG_HZ)/period-th cycle; half a period keeps it off the tick for
+  // periods that are a multiple or a divisor of the tick's (docs/timing.md).
+  std::int64_t phase_ns = -1;
+  // The phase in use: phase_ns, or period_ns / 2 for -1.
+  std::int64_t phase() const noexcept { return phase_ns < 0 ? period_ns / 2 : phase_ns; }
   // Not owned; when set, every cycle is offered to it (the N slowest are kept,
   // rt/cycle_trace.hpp): two getrusage calls per cycle, no allocation. Read it
   // after run() returned.
@@ -69,7 +78,8 @@ class RealtimeExecutor {
   // `out`. Not real-time: creates a thread and may lock memory.
   // ok: ran and ended (see out.outcome); error(kPermission): require_realtime and a
   // right was refused (nothing ran); error(kIoError): the thread could not start;
-  // error(kInvalidArgument): period_ns <= 0 or priority outside 0..99.
+  // error(kInvalidArgument): period_ns <= 0, priority outside 0..99 or phase_ns
+  // outside -1..period_ns - 1.
   rt::Status run(rt::CycleTask& task, RealtimeResult& out) noexcept;
 
   // Asks the loop to stop after the current cycle. Async-signal-safe.
