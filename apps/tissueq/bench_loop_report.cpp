@@ -99,6 +99,7 @@ nlohmann::json trace_json(const rt::CycleTrace& trace, const system::ThreadSampl
   for (const system::SlowCycle& s : sampler.attribute(trace, period_ns)) {
     const rt::CycleTraceRecord& c = s.cycle;
     cycles.push_back({{"index", c.index},
+                      {"start_ns", c.start_ns},
                       {"lateness_us", us(c.lateness_ns())},
                       {"wakeup_us", us(c.wakeup_ns())},
                       {"usage_read_us", us(c.usage_ns)},
