@@ -8,7 +8,6 @@
 #include <thread>
 
 #include "system_parts.hpp"
-#include "thread_affinity.hpp"
 
 namespace tissueq::system {
 
@@ -127,12 +126,8 @@ const RunResult& System::run(SystemObserver* observer) {
     }
     observer->drives(lines);
   }
-  {
-    // Off realtime.cpu, as everything built in the constructor (thread_affinity.hpp).
-    const detail::ScopedAffinity others(detail::cpus_other_than(p.config.realtime.cpu));
-    if (p.plant) p.plant->start();
-    (void)p.vision->start();
-  }
+  if (p.plant) p.plant->start();
+  (void)p.vision->start();
   if (observer != nullptr) observer->started(r.startup_s, p.period_ns);
 
   rt::Status ran = rt::Status::ok();

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "system_parts.hpp"
-#include "thread_affinity.hpp"
 #include "tissueq/hal/video/image_sequence_camera.hpp"
 #include "tissueq/hal/video/paced_camera.hpp"
 #include "tissueq/hal/video/video_capture_camera.hpp"
@@ -216,9 +215,6 @@ System::System(const RunConfig& config, const SystemOptions& options)
   p_->options = options;
   p_->scene = load_scene(config.scene);
   p_->derive();
-  // realtime.cpu set: every other thread of the run (the plant, llvmpipe's
-  // workers, the vision loop, OpenCV's pool, the log writer) keeps off it.
-  const detail::ScopedAffinity others(detail::cpus_other_than(config.realtime.cpu));
   p_->open_learner();
   p_->open_checkpoint();
   p_->open_camera();

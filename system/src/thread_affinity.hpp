@@ -1,9 +1,10 @@
 #pragma once
-// Where a run's non-real-time threads may run (private to tissueq::system):
-// the threads a thread creates inherit its CPU mask, so building and starting
-// the plant, the renderer (llvmpipe's workers are made with the OSMesa
-// context), the vision loop (and OpenCV's pool, made in it) and the log
-// writer under a ScopedAffinity keeps all of them on `cpus`. Not real-time.
+// Where the background's threads may run (private to tissueq::system, used
+// by Background for BackgroundOptions::cpus): the threads a thread creates
+// inherit its CPU mask, so building and starting the plant, the renderer
+// (llvmpipe's workers are made with the OSMesa context), the vision loop (and
+// OpenCV's pool, made in it) and the log writer under a ScopedAffinity keeps
+// all of them on `cpus`. Not real-time.
 #include <pthread.h>
 #include <sched.h>
 
@@ -12,19 +13,6 @@
 #include <vector>
 
 namespace tissueq::system::detail {
-
-// The CPUs this thread may run on except `cpu` (empty when that leaves none,
-// or cpu < 0: then nothing is restricted).
-inline std::vector<int> cpus_other_than(int cpu) {
-  std::vector<int> out;
-  if (cpu < 0) return out;
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (pthread_getaffinity_np(pthread_self(), sizeof set, &set) != 0) return out;
-  for (int k = 0; k < CPU_SETSIZE; ++k)
-    if (k != cpu && CPU_ISSET(k, &set)) out.push_back(k);
-  return out;
-}
 
 // The calling thread on `cpus` while it lives, its old mask back afterwards.
 // Empty `cpus`: nothing changes. Throws std::runtime_error if refused.
