@@ -53,6 +53,7 @@ add_executable(tissueq
   tissueq/cmd_train.cpp
   tissueq/cmd_test.cpp
   tissueq/bench_can.cpp
+  tissueq/bench_can_loaded.cpp
   tissueq/cmd_baseline.cpp
   tissueq/cmd_sweep.cpp
   tissueq/cmd_run.cpp

@@ -24,7 +24,10 @@
 #include <string>
 #include <vector>
 
+#include "bench_can_loaded.hpp"
 #include "commands.hpp"
+#include "in_process_bus.hpp"
+#include "option_checks.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/firmware_if/drive.hpp"
 #include "tissueq/firmware_if/socketcan.hpp"
@@ -46,6 +49,10 @@ struct CanBenchOptions {
   int max_missed = 5;
   bool in_process = false;
   std::string json;
+  std::string background;  // set: the loaded in-process bench (bench_can_loaded.cpp)
+  std::string config = "configs/sim-c1.yaml";
+  int rounds = 5;
+  int priority = 80;
 };
 
 std::uint64_t thread_cpu_ns() {
@@ -91,62 +98,12 @@ nlohmann::json quantiles(std::vector<double> v) {
   return {{"n", v.size()}, {"p50", q(0.5)}, {"p99", q(0.99)}, {"max", v.back()}};
 }
 
-// Four in-process drives; frames a drive sends go to the master's queue and the
-// other drives (heartbeats), as the loopback bus of the unit tests.
-struct InProcessBus {
-  std::array<fi::Drive, 4> drives{fi::Drive{{1}}, fi::Drive{{2}}, fi::Drive{{3}}, fi::Drive{{4}}};
-  std::vector<fi::CanFrame> rx;
-  std::uint64_t now_us = 0;
-  void deliver(const fi::Outbox& o, const fi::Drive* from) {
-    for (std::size_t i = 0; i < o.size(); ++i) {
-      rx.push_back(o[i]);
-      for (fi::Drive& d : drives) {
-        if (&d == from) continue;
-        fi::Outbox ignore;
-        d.on_frame(o[i], now_us, ignore);
-      }
-    }
-  }
-  void send(const fi::Outbox& o) {
-    for (std::size_t i = 0; i < o.size(); ++i)
-      for (fi::Drive& d : drives) {
-        fi::Outbox out;
-        d.on_frame(o[i], now_us, out);
-        deliver(out, &d);
-      }
-  }
-  void tick(std::uint64_t us) {
-    now_us += us;
-    for (fi::Drive& d : drives) {
-      fi::Outbox out;
-      d.on_tick(now_us, out);
-      deliver(out, &d);
-    }
-  }
-};
-
 int run_in_process(const CanBenchOptions& o) {
   InProcessBus bus;
-  bus.rx.reserve(4096);
   hal_can::CanArmConfig cfg;
   cfg.period_us = static_cast<std::uint32_t>(o.period_us);
   hal_can::CanMaster m;
-  if (!m.configure(cfg)) throw UsageError("--period-us: not representable in 0x60C2");
-  for (fi::Drive& d : bus.drives) {
-    fi::Outbox out;
-    d.power_on(0, out);
-    bus.deliver(out, &d);
-  }
-  m.begin_startup(0);
-  for (int i = 0; i < 100000 && m.phase() != hal_can::CanMaster::Phase::kRunning; ++i) {
-    for (const fi::CanFrame& f : bus.rx) m.on_frame(f, bus.now_us);
-    bus.rx.clear();
-    fi::Outbox out;
-    if (m.step(bus.now_us, out) == hal_can::CanMaster::Phase::kFailed)
-      throw std::runtime_error(std::string("bench can: start-up: ") + m.failure_text());
-    bus.send(out);
-    bus.tick(cfg.period_us);
-  }
+  start_in_process(bus, m, cfg);
   hal::ArmState st;
   hal::ArmCommand cmd;
   std::vector<double> cpu_us;
@@ -263,6 +220,12 @@ int run_can(const CanBenchOptions& o) {
   if (o.cycles < 10) throw UsageError("--cycles: must be >= 10");
   if (o.period_us < 250) throw UsageError("--period-us: must be >= 250");
   if (o.max_missed < 0 || o.max_missed > 100) throw UsageError("--max-missed: 0..100");
+  if (!o.background.empty()) {
+    if (!o.in_process)
+      throw UsageError("--background: with --in-process only (the socket mode is not run loaded)");
+    return run_can_loaded(
+        {o.cycles, o.period_us, o.priority, o.rounds, o.background, o.config, o.json});
+  }
   if (o.in_process) return run_in_process(o);
   const std::string emu = o.emulator.empty() ? sibling("tissueq-drive-emu") : o.emulator;
   SyncSniffer sniff;
@@ -322,6 +285,17 @@ void register_bench_can(CLI::App& bench, Registry& reg) {
   sub->add_flag("--in-process", o->in_process,
                 "no socket: the pure master against in-process drives (master CPU time only)");
   sub->add_option("--json", o->json, "also write the figures to this file");
+  sub->add_option("--background", o->background,
+                  "with --in-process: the cycle on the realtime executor under this much of "
+                  "`tissueq run` (none, sim, vision, all), alternating with cyclictest")
+      ->check(CLI::IsMember({"none", "sim", "vision", "all"}));
+  sub->add_option("--config", o->config, "--background's run configuration")->capture_default_str();
+  sub->add_option("--rounds", o->rounds, "--background: rounds of each side")
+      ->check(integer_in(1, 100))
+      ->capture_default_str();
+  sub->add_option("--priority", o->priority, "--background: SCHED_FIFO priority")
+      ->check(integer_in(0, 99))
+      ->capture_default_str();
   reg.add(sub, [o] { return run_can(*o); });
 }
 

@@ -9,7 +9,6 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -55,13 +54,6 @@ class LoadTask final : public rt::CycleTask {
   Eigen::Matrix<double, 17, 1> w_;
   volatile double sink_ = 0;
 };
-
-std::string loadavg() {
-  std::ifstream in("/proc/loadavg");
-  std::string line;
-  std::getline(in, line);
-  return line;
-}
 
 void run_ours(const LoopOptions& o, const control::RealtimeConfig& cfg, system::Background& bg,
               LoopTotals& t) {

@@ -50,6 +50,8 @@ struct LoopTotals {
 };
 
 system::LatencyFigures figures_of(const CyclictestResult& r);
+// /proc/loadavg's line (the load around a measurement, for its report).
+std::string loadavg();
 nlohmann::json loop_json(const LoopOptions& o, const control::RealtimeConfig& cfg,
                          const LoopTotals& t);
 // The slowest cycles with what was runnable while each was due.

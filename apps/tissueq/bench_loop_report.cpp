@@ -1,6 +1,7 @@
 // `tissueq bench loop`'s JSON: the figures of both loops, their ratios, the
 // background's throughput, and the slowest-cycle trace.
 #include <algorithm>
+#include <fstream>
 
 #include "bench_loop.hpp"
 
@@ -42,6 +43,13 @@ double us(std::int64_t ns) {
 }
 
 }  // namespace
+
+std::string loadavg() {
+  std::ifstream in("/proc/loadavg");
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
 
 system::LatencyFigures figures_of(const CyclictestResult& r) {
   return {r.quantile_us(0.5), r.quantile_us(0.99), r.quantile_us(0.999), r.max_us};

@@ -109,6 +109,11 @@ TEST(StrictCli, RunSecondsAndBenchRateAreCheckedFirst) {
   expect_usage_error("tissueq", trace, "--trace", "--trace without --trace-out");
   const Outcome many = tissueq("bench loop --trace 100000 --trace-out x.json --seconds 1");
   expect_usage_error("tissueq", many, "--trace", "--trace 100000");
+  const Outcome can = tissueq("bench can --in-process --background bogus");
+  expect_usage_error("tissueq", can, "--background", "bench can --background bogus");
+  const Outcome socket = tissueq("bench can --background all --cycles 10");
+  expect_usage_error("tissueq", socket, "--background",
+                     "bench can --background without --in-process");
 }
 
 TEST(StrictCli, EndlessInputFilesFailAtOnce) {
