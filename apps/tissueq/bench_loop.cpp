@@ -193,7 +193,7 @@ void register_bench_loop(CLI::App& bench, Registry& reg) {
       ->check(integer_in(0, rt::CycleTrace::kMaxKept));
   sub->add_option("--phase-us", o->phase_us,
                   "our period starts this far after the clock's multiples of the period "
-                  "(-1: half a period)")
+                  "(-1: the default, half a period but at most 500 us)")
       ->check(number_in(-1, 1e6, false))
       ->capture_default_str();
   sub->add_option("--trace-out", o->trace_out, "write the slowest cycles' trace here (JSON)");

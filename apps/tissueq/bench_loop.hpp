@@ -30,7 +30,7 @@ struct LoopOptions {
   std::string config = "configs/sim-c1.yaml";
   std::vector<int> background_cpus;
   int trace = 0;
-  double phase_us = -1;  // -1: the executor's default, half a period
+  double phase_us = -1;  // -1: the executor's default (RealtimeConfig::phase())
   std::string trace_out;
 };
 

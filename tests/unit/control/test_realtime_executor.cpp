@@ -60,7 +60,7 @@ TEST(RealtimeExecutor, RunsTheRequestedCyclesInANamedThread) {
   cfg.max_cycles = 50;
   RealtimeExecutor ex(cfg);
   Task task;
-  task.phase_ns = 500'000;  // the default: half a period, off the kernel's tick
+  task.phase_ns = 500'000;  // the default at 1 ms: half a period, off the kernel's tick
   RealtimeResult r;
   const auto t0 = mono();
   ASSERT_TRUE(ex.run(task, r).is_ok());
@@ -173,7 +173,12 @@ TEST(RealtimeExecutor, PhaseZeroIsOnTheClocksMultiplesAndOutOfRangeIsRefused) {
   EXPECT_TRUE(task.period_aligned);
   EXPECT_EQ(cfg.phase(), 0);
   cfg.phase_ns = -1;
-  EXPECT_EQ(cfg.phase(), 500'000);
+  EXPECT_EQ(cfg.phase(), 500'000);  // 1 ms: half a period
+  cfg.period_ns = 500'000;
+  EXPECT_EQ(cfg.phase(), 250'000);
+  cfg.period_ns = 2'000'000;
+  EXPECT_EQ(cfg.phase(), 500'000);  // not 1 ms: that is on every tick at HZ 1000
+  cfg.period_ns = 1'000'000;
   for (std::int64_t bad : {std::int64_t{-2}, std::int64_t{1'000'000}}) {
     cfg.phase_ns = bad;
     RealtimeExecutor refused(cfg);

@@ -26,14 +26,18 @@ struct RealtimeConfig {
   // the CPUs out of deep idle states, as cyclictest does); -1 leaves it alone.
   int cpu_dma_latency_us = 0;
   // Period starts are phase + k * period_ns on CLOCK_MONOTONIC, phase =
-  // phase_ns (0 <= phase_ns < period_ns) or, for -1, half a period. The kernel's
-  // scheduler tick fires on multiples of 1/CONFIG_HZ on the same clock (on
-  // every CPU at once): phase 0 wakes the loop together with the tick on every
-  // (1/CONFIG_HZ)/period-th cycle; half a period keeps it off the tick for
-  // periods that are a multiple or a divisor of the tick's (docs/timing.md).
+  // phase_ns (0 <= phase_ns < period_ns) or, for -1, half a period but at most
+  // 500 us. The kernel's scheduler tick fires on the multiples of 1/CONFIG_HZ
+  // of the same clock (on every CPU at once): with phase 0 a 1 ms loop wakes
+  // together with the tick on every 4th cycle at HZ 250 and on every cycle at
+  // HZ 1000. The default keeps whole-millisecond periods, and their divisors,
+  // off the ticks of HZ 100, 250 and 1000 (docs/timing.md).
   std::int64_t phase_ns = -1;
-  // The phase in use: phase_ns, or period_ns / 2 for -1.
-  std::int64_t phase() const noexcept { return phase_ns < 0 ? period_ns / 2 : phase_ns; }
+  // The phase in use: phase_ns, or min(period_ns / 2, 500 us) for -1.
+  std::int64_t phase() const noexcept {
+    if (phase_ns >= 0) return phase_ns;
+    return period_ns / 2 < 500'000 ? period_ns / 2 : 500'000;
+  }
   // Not owned; when set, every cycle is offered to it (the N slowest are kept,
   // rt/cycle_trace.hpp): two getrusage calls per cycle, no allocation. Read it
   // after run() returned.
