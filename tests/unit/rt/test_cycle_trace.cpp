@@ -66,6 +66,7 @@ TEST(ThreadUsage, ReadsThisThreadsFaults) {
   ASSERT_TRUE(tissueq::rt::read_thread_usage(a));
   std::vector<char> touched(8 << 20);
   for (std::size_t i = 0; i < touched.size(); i += 4096) touched[i] = 1;
+  asm volatile("" : : "g"(touched.data()) : "memory");  // the pages must really be touched
   ASSERT_TRUE(tissueq::rt::read_thread_usage(b));
   const tissueq::rt::ThreadUsage d = b - a;
   EXPECT_GT(d.minor_faults, 0);  // new pages were touched
