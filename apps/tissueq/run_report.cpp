@@ -25,6 +25,7 @@ nlohmann::json realtime_json(const RunReport& r) {
   char grants[256];
   control::describe_grants(*r.rt_config, res.grants, grants, sizeof grants);
   return {{"period_us", r.rt_config->period_ns / 1000},
+          {"phase_us", static_cast<double>(r.rt_config->phase()) / 1000.0},
           {"cycles", res.stats.cycles},
           {"overruns", res.stats.overruns},
           {"skipped_periods", res.stats.skipped_periods},

@@ -75,6 +75,7 @@ TEST_F(RunSim, GreedyC1ReachesSuccessInRealTime) {
   // The realtime executor ran the loop and measured it.
   EXPECT_GT(j["realtime"]["cycles"].get<int>(), 100);
   EXPECT_EQ(j["realtime"]["period_us"], 1000);
+  EXPECT_EQ(j["realtime"]["phase_us"], 500.0);  // the executor's default: off the kernel's tick
   EXPECT_GT(j["realtime"]["wakeup_us"]["n"].get<int>(), 0);
   EXPECT_GE(j["realtime"]["wakeup_us"]["p99"].get<double>(),
             j["realtime"]["wakeup_us"]["p50"].get<double>());
