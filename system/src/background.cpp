@@ -122,7 +122,12 @@ Background::Background(const RunConfig& config, const BackgroundOptions& options
 }
 
 Background::~Background() {
-  stop();
+  try {
+    stop();
+  } catch (const std::exception&) {
+    // The log file could not be written: nothing to report from a destructor
+    // (stop() called by the owner throws it instead).
+  }
 }
 
 BackgroundKind Background::kind() const noexcept {

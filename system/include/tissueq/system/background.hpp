@@ -68,12 +68,13 @@ class Background {
   // Throws std::runtime_error (one line) when the config is not arm sim and
   // camera sim, or the OSMesa context cannot be made.
   Background(const RunConfig& config, const BackgroundOptions& options);
-  ~Background();  // stops
+  ~Background();  // stops (a log write error is then dropped: call stop() to see it)
   Background(const Background&) = delete;
   Background& operator=(const Background&) = delete;
 
   void start();  // starts the threads of the kind; no-op for kNone or when running
-  void stop();   // joins them; the log file is written (and removed if temporary)
+  void stop();   // joins them; the log file is written (and removed if temporary);
+                 // throws std::runtime_error (naming the file) if it could not be
   BackgroundThroughput throughput() const;
   BackgroundKind kind() const noexcept;
 
