@@ -47,6 +47,7 @@ add_executable(tissueq
   tissueq/main.cpp
   tissueq/cmd_bench.cpp
   tissueq/bench_loop.cpp
+  tissueq/bench_loop_report.cpp
   tissueq/cyclictest.cpp
   tissueq/cmd_render.cpp
   tissueq/bench_sim.cpp
@@ -59,6 +60,7 @@ add_executable(tissueq
   tissueq/cmd_train.cpp
   tissueq/cmd_test.cpp
   tissueq/bench_can.cpp
+  tissueq/bench_can_loaded.cpp
   tissueq/cmd_baseline.cpp
   tissueq/cmd_sweep.cpp
   tissueq/cmd_sweep_slurm.cpp

@@ -34,6 +34,9 @@ tissueq_library(system
     src/scene_draw.cpp
     src/scene_generator.cpp
     src/system_checkpoint.cpp
+    src/background.cpp
+    src/thread_sampler.cpp
+    src/latency_figures.cpp
   DEPS tissueq::control tissueq::vision tissueq::hal_sim tissueq::hal_can tissueq::hal_can_log tissueq::hal_video
        tissueq::firmware_if
        tissueq::sim tissueq::learning tissueq::learning_io

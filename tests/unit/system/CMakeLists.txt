@@ -24,3 +24,10 @@ tissueq_test(test_scene_generator TIMEOUT 300 SOURCES test_scene_generator.cpp D
 # `tissueq sweep --slurm`'s library with fake sbatch/squeue scripts (the real
 # Slurm: tests/slurm/).
 tissueq_test(test_sweep_slurm SOURCES test_sweep_slurm.cpp DEPS tissueq::system)
+
+# `tissueq bench loop --background/--trace`'s library: the background of a sim
+# run, the thread sampler, the rounds' latency figures; cycle_io and the traced
+# executor under the allocation guard.
+tissueq_test(test_background SOURCES test_background.cpp
+  DEPS tissueq::system tissueq_alloc_guard Threads::Threads)
+target_compile_definitions(test_background PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

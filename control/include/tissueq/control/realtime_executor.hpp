@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "tissueq/rt/cycle.hpp"
+#include "tissueq/rt/cycle_trace.hpp"
 #include "tissueq/rt/latency_histogram.hpp"
 #include "tissueq/rt/status.hpp"
 
@@ -24,6 +25,23 @@ struct RealtimeConfig {
   // Hold /dev/cpu_dma_latency at this many microseconds while running (keeps
   // the CPUs out of deep idle states, as cyclictest does); -1 leaves it alone.
   int cpu_dma_latency_us = 0;
+  // Period starts are phase + k * period_ns on CLOCK_MONOTONIC, phase =
+  // phase_ns (0 <= phase_ns < period_ns) or, for -1, half a period but at most
+  // 500 us. The kernel's scheduler tick fires on the multiples of 1/CONFIG_HZ
+  // of the same clock (on every CPU at once): with phase 0 a 1 ms loop wakes
+  // together with the tick on every 4th cycle at HZ 250 and on every cycle at
+  // HZ 1000. The default keeps whole-millisecond periods, and their divisors,
+  // off the ticks of HZ 100, 250 and 1000 (docs/timing.md).
+  std::int64_t phase_ns = -1;
+  // The phase in use: phase_ns, or min(period_ns / 2, 500 us) for -1.
+  std::int64_t phase() const noexcept {
+    if (phase_ns >= 0) return phase_ns;
+    return period_ns / 2 < 500'000 ? period_ns / 2 : 500'000;
+  }
+  // Not owned; when set, every cycle is offered to it (the N slowest are kept,
+  // rt/cycle_trace.hpp): two getrusage calls per cycle, no allocation. Read it
+  // after run() returned.
+  rt::CycleTrace* trace = nullptr;
 };
 
 // What the OS granted. errno values are 0 when granted or not asked for.
@@ -64,7 +82,8 @@ class RealtimeExecutor {
   // `out`. Not real-time: creates a thread and may lock memory.
   // ok: ran and ended (see out.outcome); error(kPermission): require_realtime and a
   // right was refused (nothing ran); error(kIoError): the thread could not start;
-  // error(kInvalidArgument): period_ns <= 0 or priority outside 0..99.
+  // error(kInvalidArgument): period_ns <= 0, priority outside 0..99 or phase_ns
+  // outside -1..period_ns - 1.
   rt::Status run(rt::CycleTask& task, RealtimeResult& out) noexcept;
 
   // Asks the loop to stop after the current cycle. Async-signal-safe.
@@ -75,6 +94,9 @@ class RealtimeExecutor {
  private:
   static void* thread_main(void* self) noexcept;
   void loop() noexcept;
+  // One cycle after the wake-up at `woke`; the trace's counters when tracing.
+  rt::CycleOutcome traced_cycle(const rt::CycleContext& ctx, std::int64_t woke,
+                                rt::ThreadUsage& last, std::int64_t& done) noexcept;
 
   RealtimeConfig cfg_;
   rt::CycleTask* task_ = nullptr;
