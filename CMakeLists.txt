@@ -10,7 +10,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 
-set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_SOURCE_DIR}/build/bin CACHE PATH "where binaries land")
+# Each build tree keeps its own binaries (a second tree, e.g. a clang check,
+# must not link over build/bin).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin CACHE PATH "where binaries land")
 option(TISSUEQ_WERROR "Treat warnings as errors" OFF)
 option(TISSUEQ_BUILD_TESTS "Build the test suite" ON)
 option(TISSUEQ_FUZZ "Build libFuzzer targets (clang only)" OFF)
