@@ -205,6 +205,12 @@ void Checker::run() const {
       s_.training.actions_per_episode > sim::kMaxActionsPerEpisode)
     fail("training.actions_per_episode",
          "must be in [1, " + std::to_string(sim::kMaxActionsPerEpisode) + "]");
+  const long long total = static_cast<long long>(s_.training.episodes) *
+                          static_cast<long long>(s_.training.actions_per_episode);
+  if (total > sim::kMaxTrainingActions)
+    fail("training.actions_per_episode",
+         "episodes x actions_per_episode = " + std::to_string(total) + " exceeds " +
+             std::to_string(sim::kMaxTrainingActions) + " (train keeps a record of every action)");
   if (!(s_.training.gamma >= 0 && s_.training.gamma < 1))
     fail("training.gamma", "must be in [0, 1)");
   positive(s_.training.success_reward, 1e6, "training.success_reward", "");

@@ -102,6 +102,14 @@ TEST(StrictScene, TheStabilityErrorNamesTheFieldThatBreaksIt) {
 TEST(StrictScene, BudgetsAndSeedsHaveExactBounds) {
   const std::string eps = scene_error(c1_with("episodes: 10", "episodes: 1000000"));
   EXPECT_NE(eps.find("training.episodes: must be in [1, 100000]"), std::string::npos) << eps;
+  // Each within its own bound, the product beyond what train can keep (it
+  // ended in std::bad_alloc): refused, naming the product.
+  const std::string total = scene_error(c1_with("episodes: 10, actions_per_episode: 200",
+                                                "episodes: 100000, actions_per_episode: 1000000"));
+  EXPECT_NE(total.find("training.actions_per_episode: episodes x actions_per_episode = "
+                       "100000000000 exceeds 10000000"),
+            std::string::npos)
+      << total;
   auto seed = [](const std::string& v) {
     return error_of([&] {
       parse_run_config(

@@ -96,6 +96,9 @@ struct ActionSpec {
 // ask for (a bound, not a tuned value: 10 x 200 is the paper's).
 inline constexpr int kMaxEpisodes = 100000;
 inline constexpr int kMaxActionsPerEpisode = 1000000;
+// episodes x actions_per_episode: train keeps one decision record per action
+// (train.csv, the checkpoint), about 100 bytes each, so 10 million is ~1 GB.
+inline constexpr long long kMaxTrainingActions = 10000000;
 
 struct TrainingSpec {
   int episodes = 10;
