@@ -19,9 +19,13 @@
 
 #include "tissueq/learning/q_learner.hpp"
 
+#include "../support/cli_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
+
+using tissueq::test::slurp;
 
 const std::string kScene = std::string(TISSUEQ_SCENES_DIR) + "/c1.yaml";
 
@@ -38,13 +42,6 @@ Outcome tissueq(const std::string& args, const fs::path& dir) {
   std::stringstream ss;
   ss << in.rdbuf();
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ss.str()};
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 nlohmann::json json_of(const fs::path& p) {

@@ -17,23 +17,16 @@
 #include <sstream>
 #include <string>
 
+#include "../support/cli_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
+using tissueq::test::sh;
+using tissueq::test::slurp;
+
 const std::string kSrc = TISSUEQ_SOURCE_DIR;
-
-int sh(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
   std::size_t n = 0;

@@ -17,23 +17,16 @@
 #include <string>
 #include <thread>
 
+#include "../support/cli_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
+using tissueq::test::sh;
+using tissueq::test::slurp;
+
 const std::string kSrc = TISSUEQ_SOURCE_DIR;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int sh(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
 int rows_of(const fs::path& csv) {
   int n = -1;  // the header

@@ -19,16 +19,13 @@
 #include <string>
 #include <thread>
 
+#include "../support/cli_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using tissueq::test::slurp;
 
 // c1 with a training budget of `episodes` x `actions`.
 std::string scene_text(int episodes, int actions) {
