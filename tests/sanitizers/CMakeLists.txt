@@ -17,4 +17,5 @@ set_tests_properties(osmesa_leak_still_needs_suppression PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "LeakSanitizer: detected memory leaks.*libOSMesa")
 add_test(NAME osmesa_leak_suppressed COMMAND osmesa_leak)
 set_tests_properties(osmesa_leak_suppressed PROPERTIES LABELS unit
-  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1;LSAN_OPTIONS=suppressions=${supp}")
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1;LSAN_OPTIONS=suppressions=${supp}:print_suppressions=0"
+  FAIL_REGULAR_EXPRESSION "Suppressions used|LeakSanitizer")

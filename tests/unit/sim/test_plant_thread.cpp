@@ -178,12 +178,19 @@ TEST(PlantThread, TheRtSideAllocatesNothing) {
     }
     EXPECT_EQ(g.count(), 0u);
   }
+  // The last command reaches the plant thread: polled for up to 2 s, since the
+  // plant may step slower than the 500 us between commands (under ASan it was
+  // 14 commands behind when 500 us were all it got).
+  const double last = 0.036 + 1e-6 * 199;
+  bool reached = false;
+  for (int k = 0; k < 4000 && !reached; ++k) {
+    reached = arm.read(st).is_ok() && std::fabs(st.position_m[0].x - last) <= 1e-12;
+    if (!reached) std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
   plant.stop();
   EXPECT_GT(fresh, 0u);
   EXPECT_GT(plant.stats().steps, 0u);
-  // The last command reached the plant thread.
-  EXPECT_TRUE(arm.read(st).is_ok());
-  EXPECT_NEAR(st.position_m[0].x, 0.036 + 1e-6 * 199, 1e-12);
+  EXPECT_TRUE(reached) << st.position_m[0].x;
 }
 
 TEST(PlantThread, ThePlantClockLagsWhileMovingAndJumpsAtRest) {
