@@ -8,6 +8,7 @@
 #include "tissueq/system/run_config.hpp"
 
 using tissueq::system::parse_run_config;
+using tissueq::system::testing::edit;
 using tissueq::system::testing::error_of;
 
 namespace {
@@ -35,12 +36,6 @@ arm:
          open_at_end: true }
 camera: { backend: sim }
 )";
-
-std::string edit(std::string t, const std::string& from, const std::string& to) {
-  const auto at = t.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return at == std::string::npos ? t : t.replace(at, from.size(), to);
-}
 
 }  // namespace
 

@@ -14,6 +14,7 @@ using tissueq::system::parse_run_config;
 using tissueq::system::RunConfigError;
 namespace kin = tissueq::kinematics;
 
+using tissueq::system::testing::edit;
 using tissueq::system::testing::error_of;
 
 namespace {
@@ -39,12 +40,6 @@ arm:
     - { node: 6, counts_per_m: 1000000, min_m: 0.02, max_m: 0.2 }
 camera: { backend: sim }
 )";
-
-std::string edit(std::string t, const std::string& from, const std::string& to) {
-  const auto at = t.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return at == std::string::npos ? t : t.replace(at, from.size(), to);
-}
 
 }  // namespace
 
