@@ -43,12 +43,17 @@ target_include_directories(tissueq_jaw_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(tissueq_jaw_report PUBLIC tissueq::hal_can nlohmann_json::nlohmann_json)
 tissueq_warnings(tissueq_jaw_report)
 
+# rt-tests' cyclictest run and its histogram read (the benches' measuring
+# stick), a library for its unit test (tests/unit/apps/test_cyclictest.cpp).
+add_library(tissueq_cyclictest STATIC tissueq/cyclictest.cpp)
+target_include_directories(tissueq_cyclictest PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tissueq)
+tissueq_warnings(tissueq_cyclictest)
+
 add_executable(tissueq
   tissueq/main.cpp
   tissueq/cmd_bench.cpp
   tissueq/bench_loop.cpp
   tissueq/bench_loop_report.cpp
-  tissueq/cyclictest.cpp
   tissueq/cmd_render.cpp
   tissueq/bench_sim.cpp
   tissueq/cmd_track.cpp
@@ -71,7 +76,7 @@ add_executable(tissueq
 target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::hal_video
   tissueq::system tissueq::learning tissueq::appkit CLI11::CLI11 tissueq_cli_options Eigen3::Eigen
   tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can
-  tissueq::hal_can_log tissueq::firmware_if_socketcan tissueq_can_scan_output tissueq_jaw_report
+  tissueq::hal_can_log tissueq::firmware_if_socketcan tissueq_can_scan_output tissueq_jaw_report tissueq_cyclictest
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 # git_revision in summaries: regenerated at every build (not only at configure).
 set(TISSUEQ_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/tissueq_git_revision.hpp)

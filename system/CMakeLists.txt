@@ -34,6 +34,7 @@ tissueq_library(system
     src/scene_draw.cpp
     src/scene_generator.cpp
     src/system_checkpoint.cpp
+    src/sim_vision.cpp
     src/background.cpp
     src/thread_sampler.cpp
     src/latency_figures.cpp

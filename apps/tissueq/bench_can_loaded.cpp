@@ -140,6 +140,7 @@ int run_can_loaded(const CanLoadedOptions& o) {
       {"failed_cycles", failed},
       {"cyclictest_latency_us_median_of_rounds", figures_json(cm)},
       {"cyclictest_latency_us", figures_json(figures_of(ctr))},
+      {"cyclictest_late_by_a_period", ctr.at_least_us(o.period_us)},
       {"ratio_wakeup_over_cyclictest_median_of_rounds", figures_json(system::ratio(om, cm))},
       {"background_throughput",
        {{"frames_per_s", t.frames_per_s},

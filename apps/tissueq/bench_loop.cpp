@@ -94,6 +94,7 @@ std::unique_ptr<LoopTotals> run_rounds(const LoopOptions& o, const control::Real
     bar.update(static_cast<std::uint64_t>(2 * r + 1), "ours");
     const CyclictestResult one = run_cyclictest(ct);
     t->ct_rounds.push_back(figures_of(one));
+    t->ct_late_rounds.push_back(one.at_least_us(ct.interval_us));
     t->ctr.merge(one);
     bar.update(static_cast<std::uint64_t>(2 * r + 2), "cyclictest");
   }

@@ -45,6 +45,9 @@ struct LoopTotals {
   CyclictestResult ctr;
   std::vector<system::LatencyFigures> ours_rounds, ct_rounds;
   std::vector<std::uint64_t> overruns_rounds;
+  // cyclictest's wake-ups at least one period late, each round: what our
+  // overruns are for it (docs/timing.md "Overruns").
+  std::vector<std::uint64_t> ct_late_rounds;
   system::BackgroundThroughput throughput;
   std::string load_before, load_after;  // /proc/loadavg
 };

@@ -93,6 +93,8 @@ nlohmann::json loop_json(const LoopOptions& o, const control::RealtimeConfig& cf
         {"latency_us_median_of_rounds", latency_json(ct_med)},
         {"latency_us_rounds", rounds_json(t.ct_rounds)},
         {"histogram_overflows", t.ctr.overflows},
+        {"late_by_a_period", t.ctr.at_least_us(static_cast<int>(cfg.period_ns / 1000))},
+        {"late_by_a_period_rounds", t.ct_late_rounds},
         {"command", t.ctr.command}}},
       {"ratio_ours_over_cyclictest", latency_json(system::ratio(ours, ct))},
       {"ratio_ours_over_cyclictest_median_of_rounds",

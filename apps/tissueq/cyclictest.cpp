@@ -44,6 +44,13 @@ double CyclictestResult::quantile_us(double q) const {
   return max_us;
 }
 
+std::uint64_t CyclictestResult::at_least_us(int us) const {
+  std::uint64_t n = overflows;
+  for (std::size_t i = us > 0 ? static_cast<std::size_t>(us) : 0; i < bins.size(); ++i)
+    n += bins[i];
+  return n;
+}
+
 CyclictestResult run_cyclictest(const CyclictestOptions& opt) {
   const std::string exe = find_cyclictest();
   const auto hist = std::filesystem::temp_directory_path() /

@@ -27,6 +27,10 @@ struct CyclictestResult {
   void merge(const CyclictestResult& o);
   // The q-quantile in microseconds (bin midpoint; overflows count as max_us).
   double quantile_us(double q) const;
+  // Samples with a latency of at least `us` microseconds (overflows included):
+  // at `us` = the interval, the wake-ups that came a whole period late, which
+  // for our executor are overruns.
+  std::uint64_t at_least_us(int us) const;
 };
 
 // Throws std::runtime_error with a clear line if cyclictest is missing or fails.

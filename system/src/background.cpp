@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sim_vision.hpp"
 #include "thread_affinity.hpp"
 #include "tissueq/hal_can/can_log_writer.hpp"
 #include "tissueq/hal_sim/plant_camera.hpp"
@@ -89,17 +90,11 @@ void Background::Parts::build() {
   port = std::make_unique<hal_sim::ThreadedPlantPort>(*plant);
   home = plant->home();
   if (tracks()) {
-    camera = std::make_unique<hal_sim::PlantCamera>(*plant, config.camera.fps);
-    if (!camera->ok())
-      throw std::runtime_error(scene.source +
-                               ": camera sim: cannot create the OSMesa off-screen context");
-    const SceneGeometry geo = scene_geometry(scene);
-    tracker = std::make_unique<vision::TtpTracker>(tracker_config(
-        geo.initial_ttp_px, config.tracker.min_area_fraction, config.tracker.min_fill_fraction));
-    if (!tracker->configure(camera->width(), camera->height()).is_ok())
-      throw std::runtime_error(config.source + ": tracker: " + tracker->last_error());
+    camera = detail::open_plant_camera(*plant, config.camera.fps, scene.source);
+    tracker = detail::open_tracker(config, scene_geometry(scene).initial_ttp_px, camera->width(),
+                                   camera->height());
+    detail::render_first_frame(*camera);
     vision = std::make_unique<vision::VisionLoop>(*camera, *tracker, observations);
-    (void)vision->step();  // the first render compiles Mesa's shaders: not in the rounds
   }
   if (options.kind == BackgroundKind::kAll) {
     if (options.log_path.empty()) options.log_path = temp_log_path();

@@ -6,11 +6,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sim_vision.hpp"
 #include "system_parts.hpp"
 #include "tissueq/hal/video/image_sequence_camera.hpp"
 #include "tissueq/hal/video/paced_camera.hpp"
 #include "tissueq/hal/video/video_capture_camera.hpp"
-#include "tissueq/hal_sim/plant_camera.hpp"
 #include "tissueq/system/scene_loader.hpp"
 
 namespace tissueq::system {
@@ -116,11 +116,7 @@ void System::Parts::open_camera() {
     plant = std::make_unique<hal_sim::PlantThread>(
         scene, real_arm ? hal_sim::GrasperSource::kArmState : hal_sim::GrasperSource::kCommands);
   if (sim_camera) {
-    auto cam = std::make_unique<hal_sim::PlantCamera>(*plant, c.fps);
-    if (!cam->ok())
-      throw std::runtime_error(scene.source +
-                               ": camera sim: cannot create the OSMesa off-screen context");
-    camera = std::move(cam);
+    camera = detail::open_plant_camera(*plant, c.fps, scene.source);
   } else if (c.backend == CameraBackend::kImages) {
     auto cam = std::make_unique<hal::video::ImageSequenceCamera>();
     if (!cam->open(c.source, c.fps).is_ok())
@@ -141,21 +137,8 @@ void System::Parts::open_camera() {
   check_initial_px(config, camera->width(), camera->height());
   if (!train)
     check_policy_image(policy, policy_path, camera->width(), camera->height(), "the camera");
-  tracker = std::make_unique<vision::TtpTracker>(tracker_config(
-      cc.initial_ttp_px, config.tracker.min_area_fraction, config.tracker.min_fill_fraction));
-  if (!tracker->configure(camera->width(), camera->height()).is_ok())
-    throw std::runtime_error(config.source + ": tracker: " + tracker->last_error());
-  if (sim_camera) {
-    // One frame now: the first render compiles Mesa's shaders (seconds under
-    // qemu), which must not count against the observation timeout.
-    std::vector<std::uint8_t> px(static_cast<std::size_t>(camera->width()) *
-                                 static_cast<std::size_t>(camera->height()) * 3U);
-    hal::FrameBuffer fb;
-    fb.data = px.data();
-    fb.capacity = px.size();
-    hal::FrameInfo fi;
-    (void)camera->grab(fb, fi);
-  }
+  tracker = detail::open_tracker(config, cc.initial_ttp_px, camera->width(), camera->height());
+  if (sim_camera) detail::render_first_frame(*camera);
   vision = std::make_unique<vision::VisionLoop>(*camera, *tracker, observations);
 }
 

@@ -6,3 +6,6 @@ tissueq_test(test_can_scan_output SOURCES test_can_scan_output.cpp
 
 # summary.json `jaws` (apps/tissueq/jaw_report) over in-process drives.
 tissueq_test(test_jaw_report SOURCES test_jaw_report.cpp DEPS tissueq_jaw_report tissueq::firmware_if)
+
+# cyclictest's histogram figures (apps/tissueq/cyclictest).
+tissueq_test(test_cyclictest SOURCES test_cyclictest.cpp DEPS tissueq_cyclictest)
