@@ -83,12 +83,14 @@ TEST_F(RunSim, GreedyC1ReachesSuccessInRealTime) {
 }
 
 TEST_F(RunSim, SigintStopsATrainingRunCleanly) {
-  // Mode train, one episode of 400 actions (80 s of moves): still running
-  // when the signal comes; an interrupted training writes no policy.json.
+  // Mode train, 100 episodes of 3 actions (60 s of moves): the signal comes
+  // once the first episode's checkpoint is in --out, i.e. after 3 decisions
+  // and long before the last, however slow the machine (no wall-clock
+  // guess); an interrupted training writes no policy.json.
   const fs::path cfg = dir_ / "train.yaml";
   std::ofstream(cfg) << "scene: " << kSrc << "/scenes/c1.yaml\narm: { backend: sim }\n"
                      << "camera: { backend: sim }\n"
-                     << "policy: { mode: train, seed: 1, episodes: 1, actions: 400 }\n"
+                     << "policy: { mode: train, seed: 1, episodes: 100, actions: 3 }\n"
                      << "realtime: { period_us: 1000 }\n";
   const fs::path log = dir_ / "i.out";
   const pid_t pid = ::fork();
@@ -99,13 +101,12 @@ TEST_F(RunSim, SigintStopsATrainingRunCleanly) {
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  bool running = false;
-  for (int i = 0; i < 600 && !running; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    running = slurp(log).find("running at") != std::string::npos;
+  bool checkpointed = false;
+  for (int i = 0; i < 1200 && !checkpointed; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    checkpointed = fs::exists(dir_ / "i" / "checkpoint.bin");
   }
-  EXPECT_TRUE(running) << slurp(log);
-  std::this_thread::sleep_for(std::chrono::seconds(1));
+  EXPECT_TRUE(checkpointed) << slurp(log);
   ::kill(pid, SIGINT);
   int st = 0;
   ::waitpid(pid, &st, 0);
@@ -117,8 +118,8 @@ TEST_F(RunSim, SigintStopsATrainingRunCleanly) {
   EXPECT_TRUE(j["partial"].get<bool>());
   EXPECT_FALSE(j["success"].get<bool>());
   EXPECT_TRUE(j["shutdown"]["acknowledged"].get<bool>());
-  EXPECT_GT(j["decisions"].get<int>(), 0);
-  EXPECT_LT(j["decisions"].get<int>(), 400);
+  EXPECT_GE(j["decisions"].get<int>(), 3);
+  EXPECT_LT(j["decisions"].get<int>(), 300);
   EXPECT_FALSE(fs::exists(dir_ / "i" / "policy.json"));
 }
 
