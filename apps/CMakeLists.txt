@@ -66,6 +66,8 @@ add_executable(tissueq
   tissueq/cmd_test.cpp
   tissueq/bench_can.cpp
   tissueq/bench_can_loaded.cpp
+  tissueq/bench_can_rig.cpp
+  tissueq/bench_can_socket_loaded.cpp
   tissueq/cmd_baseline.cpp
   tissueq/cmd_sweep.cpp
   tissueq/cmd_sweep_slurm.cpp

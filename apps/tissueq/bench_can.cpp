@@ -7,14 +7,12 @@
 // With --in-process: no socket; the pure CanMaster against four in-process
 // firmware_if::Drive, timing only the master's on_frame + read_cycle +
 // write_cycle (the controller-side decision work, without system calls).
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
+// With --background KIND: the cycle on the realtime executor under a run's
+// background, alternating with cyclictest (bench_can_loaded.hpp), in either mode.
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <climits>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
@@ -25,6 +23,7 @@
 #include <vector>
 
 #include "bench_can_loaded.hpp"
+#include "bench_can_rig.hpp"
 #include "commands.hpp"
 #include "in_process_bus.hpp"
 #include "option_checks.hpp"
@@ -33,8 +32,6 @@
 #include "tissueq/firmware_if/socketcan.hpp"
 #include "tissueq/hal_can/can_arm.hpp"
 #include "tissueq/hal_can/can_master.hpp"
-
-extern char** environ;
 
 namespace tissueq::cli {
 namespace {
@@ -49,7 +46,7 @@ struct CanBenchOptions {
   int max_missed = 5;
   bool in_process = false;
   std::string json;
-  std::string background;  // set: the loaded in-process bench (bench_can_loaded.cpp)
+  std::string background;  // set: the loaded bench (bench_can_loaded.hpp)
   std::string config = "configs/sim-c1.yaml";
   int rounds = 5;
   int priority = 80;
@@ -61,33 +58,6 @@ std::uint64_t thread_cpu_ns() {
   return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull +
          static_cast<std::uint64_t>(ts.tv_nsec);
 }
-
-std::string sibling(const char* name) {
-  char buf[PATH_MAX] = {};
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  std::string self = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string();
-  const auto slash = self.rfind('/');
-  return (slash == std::string::npos ? std::string(".") : self.substr(0, slash)) + "/" + name;
-}
-
-// The emulator as a child; SIGTERM + wait on scope exit.
-struct Child {
-  pid_t pid = -1;
-  explicit Child(const std::vector<std::string>& argv) {
-    std::vector<char*> a;
-    for (const std::string& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
-    if (posix_spawn(&pid, a[0], nullptr, nullptr, a.data(), environ) != 0)
-      throw std::runtime_error("bench can: cannot start " + argv[0]);
-  }
-  ~Child() {
-    if (pid > 0) {
-      ::kill(pid, SIGTERM);
-      int st = 0;
-      ::waitpid(pid, &st, 0);
-    }
-  }
-};
 
 nlohmann::json quantiles(std::vector<double> v) {
   if (v.empty()) return nullptr;
@@ -167,16 +137,6 @@ struct SyncSniffer {
   }
 };
 
-hal_can::CanArmConfig bench_arm_config(const CanBenchOptions& o) {
-  hal_can::CanArmConfig cfg;
-  cfg.period_us = static_cast<std::uint32_t>(o.period_us);
-  cfg.heartbeat_timeout_us = 500000;
-  cfg.max_missed_tpdo = static_cast<std::uint8_t>(o.max_missed);
-  cfg.boot_timeout_us = 20000000;
-  cfg.sdo_timeout_us = 500000;
-  return cfg;
-}
-
 struct CycleFigures {
   std::vector<double> cpu_us;
   int missing = 0;
@@ -221,18 +181,16 @@ int run_can(const CanBenchOptions& o) {
   if (o.period_us < 250) throw UsageError("--period-us: must be >= 250");
   if (o.max_missed < 0 || o.max_missed > 100) throw UsageError("--max-missed: 0..100");
   if (!o.background.empty()) {
-    if (!o.in_process)
-      throw UsageError("--background: with --in-process only (the socket mode is not run loaded)");
-    return run_can_loaded(
-        {o.cycles, o.period_us, o.priority, o.rounds, o.background, o.config, o.json});
+    const CanLoadedOptions lo{o.cycles, o.period_us, o.priority, o.rounds,   o.background,
+                              o.config, o.json,      o.iface,    o.emulator, o.max_missed};
+    return o.in_process ? run_can_loaded(lo) : run_can_socket_loaded(lo);
   }
   if (o.in_process) return run_in_process(o);
-  const std::string emu = o.emulator.empty() ? sibling("tissueq-drive-emu") : o.emulator;
   SyncSniffer sniff;
   if (!sniff.sock.open(o.iface.c_str()))
     throw std::runtime_error("bench can: --iface " + o.iface + ": " + sniff.sock.error());
-  Child child({emu, "--iface", o.iface, "--nodes", "1-4"});
-  const hal_can::CanArmConfig cfg = bench_arm_config(o);
+  Child child(emulator_argv(o.emulator, o.iface));
+  const hal_can::CanArmConfig cfg = bench_arm_config(o.period_us, o.max_missed);
   hal_can::CanArm arm;
   if (!arm.configure(o.iface.c_str(), cfg))
     throw std::runtime_error(std::string("bench can: ") + arm.last_error());
@@ -262,6 +220,8 @@ int run_can(const CanBenchOptions& o) {
       {"unknown_frames", c.unknown_frames},
       {"malformed_frames", c.malformed},
       {"back_pressure", c.back_pressure},
+      {"rx_queue_dropped", c.rx_queue_dropped},
+      {"rx_buffer_bytes", arm.receive_buffer_bytes()},
       {"shutdown_acknowledged", off.is_ok()},
   };
   const std::string text = j.dump(2) + "\n";
@@ -286,8 +246,8 @@ void register_bench_can(CLI::App& bench, Registry& reg) {
                 "no socket: the pure master against in-process drives (master CPU time only)");
   sub->add_option("--json", o->json, "also write the figures to this file");
   sub->add_option("--background", o->background,
-                  "with --in-process: the cycle on the realtime executor under this much of "
-                  "`tissueq run` (none, sim, vision, all), alternating with cyclictest")
+                  "the cycle on the realtime executor under this much of `tissueq run` (none, "
+                  "sim, vision, all), alternating with cyclictest (socket or --in-process)")
       ->check(CLI::IsMember({"none", "sim", "vision", "all"}));
   sub->add_option("--config", o->config, "--background's run configuration")->capture_default_str();
   sub->add_option("--rounds", o->rounds, "--background: rounds of each side")

@@ -102,7 +102,8 @@ void add_backend_json(const RunReport& r, nlohmann::json& j) {
     j["can"] = {{"unknown_frames", c.unknown_frames},
                 {"malformed", c.malformed},
                 {"error_frames", c.error_frames},
-                {"back_pressure", c.back_pressure}};
+                {"back_pressure", c.back_pressure},
+                {"rx_queue_dropped", c.rx_queue_dropped}};
     if (r.can->kinematics().jaw_axis(0) >= 0 || r.can->kinematics().jaw_axis(1) >= 0)
       j["jaws"] = jaws_json(*r.can, r.fail_safe());
   }
@@ -125,6 +126,11 @@ void report_errors(const RunReport& r, const std::string& fault_text) {
   if (r.fail_safe()) std::fprintf(stderr, "tissueq: run: fail-safe stop: %s\n", fault_text.c_str());
   if (!r.can_log_error.empty())
     std::fprintf(stderr, "tissueq: run: --can-log: %s\n", r.can_log_error.c_str());
+  if (r.can != nullptr && r.can->counters().rx_queue_dropped != 0)
+    std::fprintf(stderr,
+                 "tissueq: run: warning: the kernel dropped %u received CAN frames on a full "
+                 "receive queue (can.rx_queue_dropped; docs/hal_can_faults.md, \"Receive queue\")\n",
+                 static_cast<unsigned>(r.can->counters().rx_queue_dropped));
   if (!r.shutdown_ok)
     std::fprintf(stderr, "tissueq: run: shutdown not acknowledged: %s\n", r.shutdown_error.c_str());
 }

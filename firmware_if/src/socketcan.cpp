@@ -56,6 +56,11 @@ bool SocketCan::open(const char* iface) noexcept {
     close();
     return false;
   }
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) < 0) {
+    set_error("setsockopt(SO_RXQ_OVFL)");
+    close();
+    return false;
+  }
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifr.ifr_ifindex;
@@ -70,6 +75,21 @@ bool SocketCan::open(const char* iface) noexcept {
 void SocketCan::close() noexcept {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
+  drops_.reset();
+}
+
+bool SocketCan::set_receive_buffer(int bytes) noexcept {
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes) < 0) {
+    set_error("setsockopt(SO_RCVBUF)");
+    return false;
+  }
+  return true;
+}
+
+int SocketCan::receive_buffer() const noexcept {
+  int v = 0;
+  socklen_t n = sizeof v;
+  return ::getsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &v, &n) < 0 ? -1 : v;
 }
 
 bool SocketCan::send(const CanFrame& f) noexcept {
@@ -102,7 +122,7 @@ int SocketCan::receive(CanFrame& f, std::uint64_t& stamp_us, int timeout_us) noe
   }
   can_frame k{};
   iovec iov{&k, sizeof k};
-  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval))];
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timeval)) + CMSG_SPACE(sizeof(std::uint32_t))];
   msghdr msg{};
   msg.msg_iov = &iov;
   msg.msg_iovlen = 1;
@@ -126,14 +146,19 @@ int SocketCan::receive(CanFrame& f, std::uint64_t& stamp_us, int timeout_us) noe
   f.len = k.len;  // the kernel guarantees <= 8 for classic frames
   std::memcpy(f.data, k.data, 8);
   stamp_us = realtime_us();
+  std::uint32_t dropped = 0;  // no SO_RXQ_OVFL cmsg: the count is 0
   for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMP) {
+    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_type == SCM_TIMESTAMP) {
       timeval tv{};
       std::memcpy(&tv, CMSG_DATA(c), sizeof tv);
       stamp_us = static_cast<std::uint64_t>(tv.tv_sec) * 1000000ull +
                  static_cast<std::uint64_t>(tv.tv_usec);
+    } else if (c->cmsg_type == SO_RXQ_OVFL) {
+      std::memcpy(&dropped, CMSG_DATA(c), sizeof dropped);
     }
   }
+  (void)drops_.advance(dropped);
   return 1;
 }
 

@@ -4,7 +4,8 @@
 # One VM at a time (RESOURCE_LOCK qemu_vm): two TCG guests on a 2-core host
 # stall each other's vCPUs, and the fault cases time supervision in them.
 add_executable(test_hil_canopen
-  hil_support.cpp test_hil_codec.cpp test_hil_emulator.cpp test_hil_faults.cpp)
+  hil_support.cpp test_hil_codec.cpp test_hil_emulator.cpp test_hil_faults.cpp
+  test_hil_rx_queue.cpp)
 set_target_properties(test_hil_canopen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 target_link_libraries(test_hil_canopen PRIVATE tissueq::firmware_if_socketcan GTest::gtest
                                                GTest::gtest_main)

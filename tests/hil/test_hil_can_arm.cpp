@@ -4,7 +4,10 @@
 // (run-in-vm.sh); the configuration is generous on timing because the VM is slow.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <string>
 
 #include "can_arm_rig.hpp"
@@ -70,6 +73,16 @@ TEST(HilCanArm, StartupMoveAndCleanShutdown) {
     EXPECT_TRUE(s.st.axes[static_cast<std::size_t>(a)].enabled) << a;
   const rt::Status off = s.arm.disable();
   EXPECT_TRUE(off) << s.arm.last_error();
+  // The receive queue as sized (rx_queue.hpp): the kernel doubles the request
+  // and clamps it to net.core.rmem_max first.
+  int rmem_max = 0;
+  std::ifstream("/proc/sys/net/core/rmem_max") >> rmem_max;
+  ASSERT_GT(rmem_max, 0);
+  const int request = fi::rx_buffer_request_bytes(4, hil_config().max_missed_tpdo);
+  EXPECT_EQ(s.arm.receive_buffer_bytes(), 2 * std::min(request, rmem_max));
+  std::printf("CanArm receive queue: %d B granted (request %d B, rmem_max %d B), %u dropped\n",
+              s.arm.receive_buffer_bytes(), request, rmem_max,
+              static_cast<unsigned>(s.arm.master().counters().rx_queue_dropped));
 }
 
 TEST(HilCanArm, HeartbeatStopEndsInFailSafe) {

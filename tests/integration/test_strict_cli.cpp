@@ -111,9 +111,12 @@ TEST(StrictCli, RunSecondsAndBenchRateAreCheckedFirst) {
   expect_usage_error("tissueq", many, "--trace", "--trace 100000");
   const Outcome can = tissueq("bench can --in-process --background bogus");
   expect_usage_error("tissueq", can, "--background", "bench can --background bogus");
-  const Outcome socket = tissueq("bench can --background all --cycles 10");
-  expect_usage_error("tissueq", socket, "--background",
-                     "bench can --background without --in-process");
+  // The socket mode runs loaded too; a missing interface fails at once, before
+  // the background is built.
+  const Outcome socket = tissueq("bench can --background all --cycles 10 --iface tqnone0");
+  EXPECT_EQ(socket.code, 1) << socket.err;
+  EXPECT_NE(socket.err.find("--iface tqnone0: "), std::string::npos) << socket.err;
+  EXPECT_LT(socket.seconds, 10.0);
 }
 
 TEST(StrictCli, EndlessInputFilesFailAtOnce) {

@@ -46,10 +46,12 @@ rt::Status CanArm::configure(const char* iface, const CanArmConfig& cfg) noexcep
   if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
                    static_cast<socklen_t>(n * sizeof(can_filter))) < 0 ||
       ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err, sizeof err) < 0 || flags < 0 ||
-      ::fcntl(fd, F_SETFL, flags | O_NONBLOCK) < 0) {
+      ::fcntl(fd, F_SETFL, flags | O_NONBLOCK) < 0 ||
+      !bus_.set_receive_buffer(fi::rx_buffer_request_bytes(cfg.axis_count, cfg.max_missed_tpdo))) {
     bus_.close();
     return rt::Status::error(rt::Reason::kIoError);
   }
+  rx_buffer_bytes_ = bus_.receive_buffer();
   io_failed_ = false;
   configured_ = true;
   return rt::Status::ok();
@@ -57,6 +59,13 @@ rt::Status CanArm::configure(const char* iface, const CanArmConfig& cfg) noexcep
 
 void CanArm::log_rx(const fi::CanFrame& f, std::uint64_t stamp_us) noexcept {
   if (log_ != nullptr) (void)log_->push(LoggedFrame{stamp_us, f, false});
+}
+
+// One received frame: logged, its queue-drop count taken, given to the master.
+void CanArm::take(const fi::CanFrame& f, std::uint64_t stamp_us) noexcept {
+  log_rx(f, stamp_us);
+  master_.counters().rx_queue_dropped = static_cast<std::uint32_t>(bus_.rx_dropped());
+  master_.on_frame(f, now_us());
 }
 
 void CanArm::drain() noexcept {
@@ -68,8 +77,7 @@ void CanArm::drain() noexcept {
       if (r < 0) io_failed_ = true;
       return;
     }
-    log_rx(f, stamp);
-    master_.on_frame(f, now_us());
+    take(f, stamp);
   }
 }
 
@@ -104,10 +112,7 @@ rt::Status CanArm::run_until(bool shutdown) noexcept {
       std::uint64_t stamp = 0;
       const int r = bus_.receive(f, stamp, static_cast<int>(next - t));
       if (r < 0) return rt::Status::error(rt::Reason::kIoError);
-      if (r > 0) {
-        log_rx(f, stamp);
-        master_.on_frame(f, now_us());
-      }
+      if (r > 0) take(f, stamp);
     }
     next += period;
     fi::Outbox out;

@@ -1,6 +1,6 @@
 tissueq_test(test_firmware_if_codec
   SOURCES test_codec.cpp test_sdo.cpp test_cia402.cpp test_bus_load.cpp test_axis_supervisor.cpp
-          test_pdo_layout.cpp
+          test_pdo_layout.cpp test_rx_queue.cpp
   DEPS tissueq::firmware_if)
 tissueq_test(test_firmware_if_drive
   SOURCES test_drive.cpp test_drive_consumer.cpp test_drive_injections.cpp test_master.cpp

@@ -5,7 +5,10 @@
 //
 // The socket is CAN_RAW, non-blocking, with kernel filters for our COB-ids only
 // (heartbeat, EMCY, TPDO1, SDO responses of our nodes), error frames on (bus-off,
-// controller, protocol, ACK) and SO_TIMESTAMP. The cycle calls make only
+// controller, protocol, ACK), SO_TIMESTAMP, SO_RXQ_OVFL (frames the kernel drops
+// on a full receive queue are counted: counters().rx_queue_dropped) and a
+// receive queue sized for the bus' worst case (SO_RCVBUF,
+// firmware_if::rx_buffer_request_bytes). The cycle calls make only
 // non-blocking send/recv calls on fixed buffers; ENOBUFS/EAGAIN on send is
 // back-pressure: counted, the rest of that cycle's frames dropped, retried by the
 // next cycle (never a busy loop).
@@ -72,6 +75,9 @@ class CanArm final : public hal::Arm {
   void set_frame_log(FrameLog* log) noexcept { log_ = log; }
 
   const CanMaster& master() const noexcept { return master_; }
+  // The receive queue's size the kernel granted (getsockopt SO_RCVBUF, bytes);
+  // -1 before configure(). Real-time safe (no system call).
+  int receive_buffer_bytes() const noexcept { return rx_buffer_bytes_; }
   // The last start-up/shutdown failure or socket error; "" if none.
   const char* last_error() const noexcept;
   // CLOCK_MONOTONIC in microseconds: the time base given to the master.
@@ -83,12 +89,14 @@ class CanArm final : public hal::Arm {
   rt::Status flush(fi::Outbox& out) noexcept;
   void drain() noexcept;
   void log_rx(const fi::CanFrame& f, std::uint64_t stamp_us) noexcept;
+  void take(const fi::CanFrame& f, std::uint64_t stamp_us) noexcept;
   rt::Status run_until(bool shutdown) noexcept;
 
   fi::SocketCan bus_;
   CanMaster master_;
   bool configured_ = false;
   bool io_failed_ = false;
+  int rx_buffer_bytes_ = -1;
   FrameLog* log_ = nullptr;
 };
 

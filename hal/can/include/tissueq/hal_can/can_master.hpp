@@ -77,6 +77,8 @@ struct BusCounters {
   std::uint32_t malformed = 0;          // our ids with wrong lengths or bad contents
   std::uint32_t error_frames = 0;       // controller error frames
   std::uint32_t back_pressure = 0;      // sends refused (ENOBUFS), counted by the shell
+  std::uint32_t rx_queue_dropped = 0;   // frames the kernel dropped on the shell's full
+                                        // receive queue (SO_RXQ_OVFL), counted by the shell
   std::uint32_t master_heartbeats = 0;  // own heartbeats queued (0x700 + master_node)
 };
 
