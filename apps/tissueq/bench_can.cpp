@@ -44,6 +44,7 @@ struct CanBenchOptions {
   int cycles = 2000;
   int period_us = 2000;
   int max_missed = 5;
+  int heartbeat_timeout_ms = 500;
   bool in_process = false;
   std::string json;
   std::string background;  // set: the loaded bench (bench_can_loaded.hpp)
@@ -181,8 +182,9 @@ int run_can(const CanBenchOptions& o) {
   if (o.period_us < 250) throw UsageError("--period-us: must be >= 250");
   if (o.max_missed < 0 || o.max_missed > 100) throw UsageError("--max-missed: 0..100");
   if (!o.background.empty()) {
-    const CanLoadedOptions lo{o.cycles, o.period_us, o.priority, o.rounds,   o.background,
-                              o.config, o.json,      o.iface,    o.emulator, o.max_missed};
+    const CanLoadedOptions lo{
+        o.cycles, o.period_us, o.priority, o.rounds,     o.background,          o.config,
+        o.json,   o.iface,     o.emulator, o.max_missed, o.heartbeat_timeout_ms};
     return o.in_process ? run_can_loaded(lo) : run_can_socket_loaded(lo);
   }
   if (o.in_process) return run_in_process(o);
@@ -190,7 +192,8 @@ int run_can(const CanBenchOptions& o) {
   if (!sniff.sock.open(o.iface.c_str()))
     throw std::runtime_error("bench can: --iface " + o.iface + ": " + sniff.sock.error());
   Child child(emulator_argv(o.emulator, o.iface));
-  const hal_can::CanArmConfig cfg = bench_arm_config(o.period_us, o.max_missed);
+  const hal_can::CanArmConfig cfg =
+      bench_arm_config(o.period_us, o.max_missed, o.heartbeat_timeout_ms);
   hal_can::CanArm arm;
   if (!arm.configure(o.iface.c_str(), cfg))
     throw std::runtime_error(std::string("bench can: ") + arm.last_error());
@@ -241,6 +244,10 @@ void register_bench_can(CLI::App& bench, Registry& reg) {
   sub->add_option("--cycles", o->cycles, "servo cycles measured")->capture_default_str();
   sub->add_option("--period-us", o->period_us, "servo period")->capture_default_str();
   sub->add_option("--max-missed", o->max_missed, "TPDO misses tolerated in a row")
+      ->capture_default_str();
+  sub->add_option("--heartbeat-timeout-ms", o->heartbeat_timeout_ms,
+                  "heartbeat timeout both ways (the drives' and their consumer of ours)")
+      ->check(integer_in(50, 60000))
       ->capture_default_str();
   sub->add_flag("--in-process", o->in_process,
                 "no socket: the pure master against in-process drives (master CPU time only)");

@@ -29,6 +29,7 @@ struct CanLoadedOptions {
   std::string iface = "vcan0";
   std::string emulator;
   int max_missed = 5;
+  int heartbeat_timeout_ms = 500;
 };
 
 // One round's CAN cycle: what every loaded mode measures.

@@ -41,10 +41,10 @@ std::vector<std::string> emulator_argv(const std::string& emulator, const std::s
           "1-4"};
 }
 
-hal_can::CanArmConfig bench_arm_config(int period_us, int max_missed) {
+hal_can::CanArmConfig bench_arm_config(int period_us, int max_missed, int heartbeat_timeout_ms) {
   hal_can::CanArmConfig cfg;
   cfg.period_us = static_cast<std::uint32_t>(period_us);
-  cfg.heartbeat_timeout_us = 500000;
+  cfg.heartbeat_timeout_us = static_cast<std::uint32_t>(heartbeat_timeout_ms) * 1000u;
   cfg.max_missed_tpdo = static_cast<std::uint8_t>(max_missed);
   cfg.boot_timeout_us = 20000000;
   cfg.sdo_timeout_us = 500000;

@@ -28,7 +28,8 @@ struct Child {
 std::vector<std::string> emulator_argv(const std::string& emulator, const std::string& iface);
 
 // Four axes at `period_us`, `max_missed` TPDO misses tolerated in a row, the
-// start-up timeouts of a slow VM.
-hal_can::CanArmConfig bench_arm_config(int period_us, int max_missed);
+// heartbeat timeout (both ways: the drives' heartbeats and their consumer of
+// ours) `heartbeat_timeout_ms`, the start-up timeouts of a slow VM.
+hal_can::CanArmConfig bench_arm_config(int period_us, int max_missed, int heartbeat_timeout_ms);
 
 }  // namespace tissueq::cli

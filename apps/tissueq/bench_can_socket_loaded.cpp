@@ -13,6 +13,7 @@
 // after write() returned) would measure our thread instead.
 #include <linux/can.h>
 #include <linux/can/raw.h>
+#include <sys/mman.h>
 #include <sys/socket.h>
 
 #include <cstdlib>
@@ -50,7 +51,8 @@ class SocketCanTask final : public LoadedCanTask {
         cycles_(static_cast<std::uint64_t>(o.cycles)),
         sniffer_(sniffer),
         bg_(bg) {
-    if (!arm.configure(o.iface.c_str(), bench_arm_config(o.period_us, o.max_missed)))
+    if (!arm.configure(o.iface.c_str(),
+                       bench_arm_config(o.period_us, o.max_missed, o.heartbeat_timeout_ms)))
       throw std::runtime_error(std::string("bench can: ") + arm.last_error());
     const rt::Status en = arm.enable();
     if (!en)
@@ -138,6 +140,12 @@ int run_can_socket_loaded(const CanLoadedOptions& o) {
   open_sync_sniffer(sniffer, o.iface);  // before the background: no vcan fails at once
   Child emulator(emulator_argv(o.emulator, o.iface));
   const auto bg = make_background(o);
+  // The executor locks memory before its first cycle; the first time, that
+  // faults the whole process in (the background's OSMesa too), which in the VM
+  // took longer than the drives' heartbeat timeout between the start-up and
+  // the first cycle: lock it before the first start-up (a refusal shows in the
+  // executor's grants).
+  (void)::mlockall(MCL_CURRENT | MCL_FUTURE);
   SocketTotals s;
   int round = 0;
   nlohmann::json j = run_loaded_rounds(

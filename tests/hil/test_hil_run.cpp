@@ -142,6 +142,8 @@ class HilRun : public ::testing::Test {
     EXPECT_TRUE(j["shutdown"]["acknowledged"].get<bool>()) << j["shutdown"].dump();
     EXPECT_EQ(j["exit_code"], 0);
     EXPECT_EQ(j["can"]["malformed"], 0);
+    // Kernel receive-queue drops (SO_RXQ_OVFL): reported, whatever the VM did.
+    EXPECT_TRUE(j["can"]["rx_queue_dropped"].is_number_unsigned()) << j["can"].dump();
     EXPECT_GT(j["realtime"]["cycles"].get<int>(), 0);
     // --can-log: every frame in can-utils' format, none dropped; the first
     // lines are the start-up (NMT, SDO), and one SYNC (080) per cycle at least.

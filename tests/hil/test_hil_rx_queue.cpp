@@ -36,7 +36,9 @@ TEST(HilRxQueue, SmallBufferDropsAreCounted) {
   const std::array<can_filter, 2> only{can_filter{kBurstId, CAN_SFF_MASK},
                                        can_filter{kMarkerId, CAN_SFF_MASK}};
   ASSERT_EQ(::setsockopt(rx.fd(), SOL_CAN_RAW, CAN_RAW_FILTER, only.data(), sizeof only), 0);
-  ASSERT_TRUE(rx.set_receive_buffer(0)) << rx.error();  // the kernel raises it to its minimum
+  // 8 KiB (granted doubled: 16 KiB), room for a dozen frames or more: enough to
+  // bound what the kernel charges a frame, far fewer than the burst.
+  ASSERT_TRUE(rx.set_receive_buffer(8192)) << rx.error();
   const int granted = rx.receive_buffer();
   constexpr int kBurst = 200;
   for (int i = 0; i < kBurst; ++i) ASSERT_TRUE(tx.send(frame(kBurstId, i))) << tx.error();
@@ -44,6 +46,7 @@ TEST(HilRxQueue, SmallBufferDropsAreCounted) {
   std::uint64_t t = 0;
   int burst_received = 0;
   while (rx.receive(f, t, 0) == 1) ++burst_received;  // what the queue held, in order
+  const int held = burst_received;  // vcan queues each frame before write() returns
   // The held frames were queued before any drop: none reports one yet.
   EXPECT_EQ(rx.rx_dropped(), 0u);
   // Markers until one arrives: it carries the cumulative drop count. A marker
@@ -63,13 +66,16 @@ TEST(HilRxQueue, SmallBufferDropsAreCounted) {
   ASSERT_GE(markers_received, 1);
   const auto dropped = rx.rx_dropped();
   std::printf(
-      "rx queue: SO_RCVBUF granted %d B, held %d of %d frames, dropped %llu (%d B a frame)\n",
-      granted, burst_received, kBurst, static_cast<unsigned long long>(dropped),
-      burst_received > 0 ? granted / burst_received : 0);
+      "rx queue: SO_RCVBUF granted %d B, held %d of %d frames, dropped %llu (a frame costs "
+      "%d..%d B)\n",
+      granted, held, kBurst, static_cast<unsigned long long>(dropped),
+      held > 0 ? granted / held : 0, held > 1 ? granted / (held - 1) : 0);
   EXPECT_GT(dropped, 0u);
   EXPECT_EQ(static_cast<std::uint64_t>(burst_received + markers_received) + dropped,
             static_cast<std::uint64_t>(kBurst + markers_sent));
-  // kRxFrameCostBytes bounds what the kernel charges a frame: the queue held
-  // at least granted / kRxFrameCostBytes frames.
-  EXPECT_GE(static_cast<long>(burst_received) * fi::kRxFrameCostBytes, granted);
+  // kRxFrameCostBytes bounds what the kernel charges a frame (truesize t): the
+  // kernel queues while the queue holds less than `granted`, so
+  // (held - 1) t < granted <= held t, and t < granted / (held - 1).
+  ASSERT_GT(held, 1);
+  EXPECT_LE(granted, (held - 1) * static_cast<int>(fi::kRxFrameCostBytes));
 }
