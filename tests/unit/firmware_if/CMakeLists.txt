@@ -1,7 +1,7 @@
 tissueq_test(test_firmware_if_codec
   SOURCES test_codec.cpp test_sdo.cpp test_cia402.cpp test_bus_load.cpp test_axis_supervisor.cpp
           test_pdo_layout.cpp test_rx_queue.cpp
-  DEPS tissueq::firmware_if)
+  DEPS tissueq::firmware_if tissueq_alloc_guard)
 tissueq_test(test_firmware_if_drive
   SOURCES test_drive.cpp test_drive_consumer.cpp test_drive_injections.cpp test_master.cpp
           test_drive_personality.cpp

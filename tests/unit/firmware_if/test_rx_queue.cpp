@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "alloc_guard.hpp"
 #include "tissueq/firmware_if/rx_queue.hpp"
 
 namespace fi = tissueq::firmware_if;
@@ -22,6 +23,16 @@ TEST(RxDropCounter, WrapsAsTheKernelCounter) {
   c.reset();
   EXPECT_EQ(c.total(), 0u);
   EXPECT_EQ(c.advance(2u), 2u);
+}
+
+TEST(RxDropCounter, AllocatesNothing) {
+  fi::RxDropCounter c;
+  tissueq::test::AllocGuard g;
+  std::uint64_t sum = 0;
+  for (std::uint32_t i = 0; i < 1000; ++i) sum += c.advance(i * 3u);
+  EXPECT_EQ(g.count(), 0u);
+  EXPECT_EQ(sum, 999u * 3u);
+  EXPECT_EQ(c.total(), 999u * 3u);
 }
 
 TEST(RxQueueSize, WorstCaseOfTheBus) {
