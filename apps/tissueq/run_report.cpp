@@ -127,10 +127,11 @@ void report_errors(const RunReport& r, const std::string& fault_text) {
   if (!r.can_log_error.empty())
     std::fprintf(stderr, "tissueq: run: --can-log: %s\n", r.can_log_error.c_str());
   if (r.can != nullptr && r.can->counters().rx_queue_dropped != 0)
-    std::fprintf(stderr,
-                 "tissueq: run: warning: the kernel dropped %u received CAN frames on a full "
-                 "receive queue (can.rx_queue_dropped; docs/hal_can_faults.md, \"Receive queue\")\n",
-                 static_cast<unsigned>(r.can->counters().rx_queue_dropped));
+    std::fprintf(
+        stderr,
+        "tissueq: run: warning: the kernel dropped %u received CAN frames on a full "
+        "receive queue (can.rx_queue_dropped; docs/hal_can_faults.md, \"Receive queue\")\n",
+        static_cast<unsigned>(r.can->counters().rx_queue_dropped));
   if (!r.shutdown_ok)
     std::fprintf(stderr, "tissueq: run: shutdown not acknowledged: %s\n", r.shutdown_error.c_str());
 }
