@@ -117,6 +117,8 @@ TEST(StrictCli, RunSecondsAndBenchRateAreCheckedFirst) {
   EXPECT_EQ(socket.code, 1) << socket.err;
   EXPECT_NE(socket.err.find("--iface tqnone0: "), std::string::npos) << socket.err;
   EXPECT_LT(socket.seconds, 10.0);
+  const Outcome hb = tissueq("bench can --background none --heartbeat-timeout-ms 10");
+  expect_usage_error("tissueq", hb, "--heartbeat-timeout-ms", "--heartbeat-timeout-ms 10");
 }
 
 TEST(StrictCli, EndlessInputFilesFailAtOnce) {
