@@ -103,7 +103,8 @@ void add_backend_json(const RunReport& r, nlohmann::json& j) {
                 {"malformed", c.malformed},
                 {"error_frames", c.error_frames},
                 {"back_pressure", c.back_pressure},
-                {"rx_queue_dropped", c.rx_queue_dropped}};
+                {"rx_queue_dropped", c.rx_queue_dropped},
+                {"worst_missed_tpdo_in_row", c.worst_missed_tpdo}};
     if (r.can->kinematics().jaw_axis(0) >= 0 || r.can->kinematics().jaw_axis(1) >= 0)
       j["jaws"] = jaws_json(*r.can, r.fail_safe());
   }

@@ -27,6 +27,27 @@ std::set<int> quick_stopped(const Outcome& o) {
   return s;
 }
 
+// What a missed-TPDO row beyond the VM's tolerance was: the master's own
+// count of it (summary.json can.worst_missed_tpdo_in_row: it stops a run past
+// the tolerance), whether the log or the receive queue lost frames, and the
+// log around the row's start and end.
+std::string missed_row_evidence(const Outcome& o, const Figures& fg) {
+  const Feedback& f = fg.feedback;
+  std::string e = "drive " + std::to_string(f.worst_node) + " without feedback from " +
+                  std::to_string(f.worst_from_us) + " to " + std::to_string(f.worst_to_us) +
+                  " us in the can log";
+  if (o.summary.is_object()) {
+    if (o.summary.contains("can")) e += "; summary can: " + o.summary["can"].dump();
+    if (o.summary.contains("can_log")) e += "; can_log: " + o.summary["can_log"].dump();
+  }
+  e += "\nthe row's start:\n" +
+       frames_between(o.bus, f.worst_from_us > 30000 ? f.worst_from_us - 30000 : 0,
+                      f.worst_from_us + 50000, 40);
+  e += "the row's end:\n" + frames_between(o.bus, f.worst_to_us > 50000 ? f.worst_to_us - 50000 : 0,
+                                           f.worst_to_us + 30000, 40);
+  return e;
+}
+
 }  // namespace
 
 std::uint64_t last_frame(const Outcome& o, std::uint32_t id, std::uint64_t until_us) {
@@ -82,8 +103,14 @@ void expect_ramp_and_sigterm(const RunSpec& spec, const Outcome& o) {
   print_figures(spec, o, fg, "sigterm_stop");
   // The handler sets a flag, main polls it every 20 ms, the next cycle stops.
   EXPECT_LE(fg.stop_ms, 20.0 + 2 * kPeriodMs + slack_ms());
+  // The master's own count of the same (it would have stopped past it).
+  if (o.summary.is_object() && o.summary.contains("can")) {
+    ASSERT_TRUE(o.summary["can"].contains("worst_missed_tpdo_in_row")) << o.summary["can"].dump();
+    EXPECT_LE(o.summary["can"]["worst_missed_tpdo_in_row"].get<int>(), kVmMaxMissedTpdo)
+        << o.summary["can"].dump();
+  }
   EXPECT_LE(fg.feedback.worst_in_row, kVmMaxMissedTpdo)
-      << "the config tolerates " << kVmMaxMissedTpdo;
+      << "the config tolerates " << kVmMaxMissedTpdo << "; " << missed_row_evidence(o, fg);
 }
 
 void expect_fault_stop(const RunSpec& spec, const Outcome& o, const char* reason, int node,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cstdlib>
 
 namespace tissueq::hil::interop {
@@ -67,12 +68,20 @@ Feedback missed_feedback(const std::vector<LogFrame>& bus, std::uint64_t until_u
   bool running = false, open = false;
   std::array<bool, 5> seen{};
   std::array<int, 5> row{};
-  auto close_cycle = [&] {
+  std::array<std::uint64_t, 5> row_from{};
+  std::uint64_t cycle_sync = 0;
+  auto close_cycle = [&](std::uint64_t next_sync) {
     ++r.cycles;
     for (int n = 1; n <= 4; ++n) {
+      if (!seen[n] && row[n] == 0) row_from[n] = cycle_sync;
       row[n] = seen[n] ? 0 : row[n] + 1;
       r.missed += seen[n] ? 0 : 1;
-      r.worst_in_row = std::max(r.worst_in_row, row[n]);
+      if (row[n] > r.worst_in_row) {
+        r.worst_in_row = row[n];
+        r.worst_node = n;
+        r.worst_from_us = row_from[n];
+        r.worst_to_us = next_sync;
+      }
     }
   };
   for (const LogFrame& f : bus) {
@@ -80,8 +89,9 @@ Feedback missed_feedback(const std::vector<LogFrame>& bus, std::uint64_t until_u
     running = running || enable_operation(f);
     if (!running) continue;
     if (is_sync(f)) {
-      if (open) close_cycle();
+      if (open) close_cycle(f.t_us);
       open = true;
+      cycle_sync = f.t_us;
       seen = {};
     } else if (open && is_feedback(f)) {
       seen[node_of(f)] = true;
@@ -141,6 +151,34 @@ bool RampWatch::feed(const LogFrame& f) {
     ++since_change_;
   }
   return done();
+}
+
+std::string frames_between(const std::vector<LogFrame>& bus, std::uint64_t from_us,
+                           std::uint64_t to_us, int max_lines) {
+  std::string text;
+  int lines = 0, left_out = 0;
+  std::uint64_t last = from_us;
+  for (const LogFrame& f : bus) {
+    if (f.t_us < from_us || f.t_us > to_us) continue;
+    if (lines >= max_lines) {
+      ++left_out;
+      continue;
+    }
+    char line[96];
+    int n = std::snprintf(line, sizeof line, "  %llu +%lld %03X%s [",
+                          static_cast<unsigned long long>(f.t_us),
+                          static_cast<long long>(f.t_us) - static_cast<long long>(last), f.id,
+                          f.error ? " error" : "");
+    for (std::uint8_t b : f.data)
+      if (n < 88)
+        n += std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), "%02X", b);
+    text += line;
+    text += "]\n";
+    last = f.t_us;
+    ++lines;
+  }
+  if (left_out > 0) text += "  ... " + std::to_string(left_out) + " more frames\n";
+  return text;
 }
 
 }  // namespace tissueq::hil::interop

@@ -5,6 +5,7 @@
 // missed, cycles from a fault's evidence to the quick stop, whether the
 // positions followed the targets.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "run_fault_log.hpp"
@@ -32,10 +33,18 @@ using tissueq::hil::syncs_between;  // run_fault_log.hpp
 // before the next SYNC.
 struct Feedback {
   int cycles = 0;
-  int missed = 0;        // feedback PDOs missing, all drives
-  int worst_in_row = 0;  // the most consecutive misses of one drive
+  int missed = 0;                   // feedback PDOs missing, all drives
+  int worst_in_row = 0;             // the most consecutive misses of one drive
+  int worst_node = 0;               // that drive
+  std::uint64_t worst_from_us = 0;  // the SYNC opening the row's first missed cycle
+  std::uint64_t worst_to_us = 0;    // the SYNC closing its last
 };
 Feedback missed_feedback(const std::vector<LogFrame>& bus, std::uint64_t until_us);
+// The can log's frames from `from_us` to `to_us`, one "t_us +dt id [data]"
+// line each, at most `max_lines` (then how many were left out): the evidence
+// printed when a check on the log fails.
+std::string frames_between(const std::vector<LogFrame>& bus, std::uint64_t from_us,
+                           std::uint64_t to_us, int max_lines);
 
 // The ramp check: the largest move of a target from its first enable-operation
 // value, and every "hold" (a drive's target unchanged for `hold_syncs` SYNCs

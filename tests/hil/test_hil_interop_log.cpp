@@ -50,6 +50,38 @@ TEST(HilInteropLog, PdosByWhatTheyCarry) {
   EXPECT_EQ(fb.cycles, 9);
   EXPECT_EQ(fb.missed, 1);
   EXPECT_EQ(fb.worst_in_row, 1);
+  // The row: node 1 in cycle 4, between its SYNC (41 ms) and the next (51 ms).
+  EXPECT_EQ(fb.worst_node, 1);
+  EXPECT_EQ(fb.worst_from_us, 100041000u);
+  EXPECT_EQ(fb.worst_to_us, 100051000u);
+  // The evidence around it: cycle 4's SYNC, then no 181 before the next SYNC.
+  const std::string e = iop::frames_between(bus, fb.worst_from_us, fb.worst_to_us, 100);
+  EXPECT_EQ(e.rfind("  100041000 +0 080 []\n", 0), 0u) << e;
+  EXPECT_EQ(e.find(" 181 "), std::string::npos) << e;
+  EXPECT_NE(e.find("100051000 +"), std::string::npos) << e;
+  const std::string cut = iop::frames_between(bus, fb.worst_from_us, fb.worst_to_us, 2);
+  EXPECT_NE(cut.find("... 6 more frames"), std::string::npos) << cut;
+}
+
+TEST(HilInteropLog, TheLongestRowIsTheOneReported) {
+  std::string l;
+  for (int c = 0; c < 12; ++c) {
+    const int t = 10 * c;
+    for (const char* cmd :
+         {"201#0F0000000000", "202#0F0000000000", "203#0F0000000000", "204#0F0000000000"})
+      l += at(t, cmd);
+    l += at(t + 1, "080#");
+    if (c != 2) l += at(t + 2, "181#270600000000");
+    if (c < 5 || c > 7) l += at(t + 2, "182#270600000000");  // node 2: cycles 5, 6, 7
+    l += at(t + 3, "183#270600000000");
+    l += at(t + 3, "184#270600000000");
+  }
+  const iop::Feedback fb = iop::missed_feedback(tissueq::hil::parse_log_text(l), 0);
+  EXPECT_EQ(fb.missed, 4);
+  EXPECT_EQ(fb.worst_in_row, 3);
+  EXPECT_EQ(fb.worst_node, 2);
+  EXPECT_EQ(fb.worst_from_us, 100051000u);
+  EXPECT_EQ(fb.worst_to_us, 100081000u);
 }
 
 TEST(HilInteropLog, RampThenHoldAndFollow) {

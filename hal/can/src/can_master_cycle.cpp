@@ -75,6 +75,8 @@ rt::Status CanMaster::evaluate(std::uint64_t now_us, hal::ArmState& out, fi::Out
     fi::AxisSupervisor& s = sup_[a];
     const fi::AxisHealth h = s.end_cycle(now_us);
     const bool fresh = s.missed_in_a_row() == 0;
+    if (s.missed_in_a_row() > counters_.worst_missed_tpdo)
+      counters_.worst_missed_tpdo = s.missed_in_a_row();
     const std::uint16_t sw = s.feedback().statusword;
     const fi::DriveState ds = s.state();
     hal::AxisState& ax = out.axes[a];

@@ -119,13 +119,17 @@ TEST(CanMasterFaults, MissingTpdoAfterTheToleratedCycles) {
   // The TPDO of the SYNC already sent arrives; then max_missed_tpdo = 2: two
   // cycles are error(kMissingFeedback), the third fails safe.
   EXPECT_TRUE(t.r.cycle(t.hold, t.st));
+  EXPECT_EQ(t.r.m.counters().worst_missed_tpdo, 0u);
   for (int i = 0; i < 2; ++i) {
     rt::Status w;
     EXPECT_EQ(t.r.cycle(t.hold, t.st, &w), rt::Status::error(rt::Reason::kMissingFeedback)) << i;
     EXPECT_FALSE(t.st.axes[3].feedback_fresh);
     EXPECT_TRUE(t.st.axes[0].feedback_fresh);
+    EXPECT_EQ(t.r.m.counters().worst_missed_tpdo, static_cast<std::uint32_t>(i + 1));
   }
   EXPECT_EQ(t.until_fail_safe(3), 1);
+  // The stopping cycle is the one past the limit: 3 = max_missed_tpdo + 1.
+  EXPECT_EQ(t.r.m.counters().worst_missed_tpdo, 3u);
   EXPECT_EQ(t.r.m.fault().reason, rt::Reason::kMissingFeedback);
   EXPECT_EQ(t.r.m.fault().node, 4);
 }

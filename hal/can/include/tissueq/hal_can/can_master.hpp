@@ -80,6 +80,10 @@ struct BusCounters {
   std::uint32_t rx_queue_dropped = 0;   // frames the kernel dropped on the shell's full
                                         // receive queue (SO_RXQ_OVFL), counted by the shell
   std::uint32_t master_heartbeats = 0;  // own heartbeats queued (0x700 + master_node)
+  // The most consecutive cycles any axis went without its TPDO1 (running or
+  // stopping): what the missed-TPDO limit was measured against; above
+  // max_missed_tpdo only in the cycle that stopped the run.
+  std::uint32_t worst_missed_tpdo = 0;
 };
 
 class CanMaster {
