@@ -13,7 +13,7 @@ DEB_PACKAGES := \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libeigen3-dev libopencv-dev libosmesa6-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libinih-dev \
   can-utils rt-tests iproute2 qemu-system-x86 busybox-static cpio kmod \
-  slurmctld slurmd slurm-client munge
+  slurmctld slurmd slurm-client munge libboost-math-dev
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

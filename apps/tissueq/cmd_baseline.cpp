@@ -53,7 +53,8 @@ int run_baseline(const BaselineOptions& o) {
   const auto rule = make_rule(o.kind, o.seed, lc.features.success_reward);
   auto records = std::make_unique<control::Controller::Records>();
   control::Controller ctl(session.arm(), session.mailbox(), *rule, session, *records);
-  if (!ctl.configure(session.controller_config(false), session.safety_limits()).is_ok())
+  const control::ControllerConfig cc = session.controller_config(false);
+  if (!ctl.configure(cc, session.safety_limits()).is_ok())
     throw std::runtime_error(o.scene + ": actions: the baseline refused the scene's settings");
   control::LockstepExecutor ex(session.clock(), &session, session.plant().step_ns());
   std::vector<control::DecisionRecord> rows;
@@ -86,6 +87,9 @@ int run_baseline(const BaselineOptions& o) {
       {"actions_to_success",
        s.actions_to_success >= 0 ? nlohmann::json(s.actions_to_success) : nlohmann::json(nullptr)},
       {"occluded", s.occluded},
+      {"true_final_error_px", session.true_error_px()},
+      {"stretch_clamps", ctl.safety().counters().stretch_clamps},
+      {"action_budget", cc.test_actions},
       {"partial", partial},
       {"git_revision", git_revision()},
   };

@@ -89,19 +89,6 @@ TestRun run_episode(system::SimSession& session, control::Controller& ctl,
   return run;
 }
 
-// Ground truth the learner never sees: the IDP distance of the TTP markers'
-// true projections at the end (the tracked final_error_px is what the
-// controller judged by; a partly hidden marker biases it).
-double true_final_error_px(const system::SimSession& session) {
-  double true_err2 = 0.0;
-  for (int t = 0; t < rt::kTtps; ++t) {
-    const sim::Pixel p = session.camera().renderer().ttp_pixel(session.plant().tissue(), t);
-    const sim::Pixel d = session.idps()[static_cast<std::size_t>(t)];
-    true_err2 += (p.u - d.u) * (p.u - d.u) + (p.v - d.v) * (p.v - d.v);
-  }
-  return std::sqrt(true_err2);
-}
-
 int run_test(const TestOptions& o) {
   const sim::Scene scene = system::load_scene(o.scene);
   const learning::Policy policy = learning::load_policy(o.policy);
@@ -151,7 +138,9 @@ int run_test(const TestOptions& o) {
       {"scene", scene.name},
       {"scene_file", o.scene},
       {"policy", o.policy},
-      {"true_final_error_px", true_final_error_px(session)},
+      {"true_final_error_px", session.true_error_px()},
+      {"stretch_clamps", ctl.safety().counters().stretch_clamps},
+      {"action_budget", cc.test_actions},
       {"git_revision", git_revision()},
   };
   j.update(episode_summary_json(sum, rows, success_error_px, partial));

@@ -1,5 +1,6 @@
 #include "tissueq/system/sim_session.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace tissueq::system {
@@ -97,6 +98,16 @@ control::ControllerConfig SimSession::controller_config(bool train) const {
 
 control::SafetyLimits SimSession::safety_limits() const {
   return system::safety_limits(scene_, geo_, controller_config(true).shaper, tuning_);
+}
+
+double SimSession::true_error_px() const {
+  double err2 = 0.0;
+  for (int t = 0; t < rt::kTtps; ++t) {
+    const sim::Pixel p = camera_.renderer().ttp_pixel(plant_.tissue(), t);
+    const sim::Pixel d = geo_.idps[static_cast<std::size_t>(t)];
+    err2 += (p.u - d.u) * (p.u - d.u) + (p.v - d.v) * (p.v - d.v);
+  }
+  return std::sqrt(err2);
 }
 
 }  // namespace tissueq::system

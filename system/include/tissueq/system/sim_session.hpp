@@ -57,6 +57,10 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   const hal_sim::SimCamera& camera() const noexcept { return camera_; }
   const std::array<sim::Pixel, rt::kTtps>& idps() const noexcept { return geo_.idps; }
   const SceneGeometry& geometry() const noexcept { return geo_; }
+  // Ground truth the learner never sees: the IDP distance of the TTP markers'
+  // true projections now (the tracked error is what the controller judged
+  // by; a partly hidden marker biases it). Not real-time (renderer query).
+  double true_error_px() const;
   std::uint64_t frames() const noexcept { return frames_; }
   std::uint64_t tracker_errors() const noexcept { return tracker_errors_; }
   // Frames rendered as regions (the rest were whole).
