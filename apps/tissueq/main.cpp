@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "option_checks.hpp"
+#include "run_output.hpp"
 
 namespace tissueq::cli {
 
@@ -28,7 +29,9 @@ int main(int argc, char** argv) {
   using namespace tissueq::cli;
   CLI::App app{"tissueq: model-free learning of deformable tissue manipulation"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "tissueq 0.1.0");
+  // "tissueq 0.1.0 git <rev>": the revision is what a sweep's records keep
+  // (bench generalise --program reads it to resume another binary's runs).
+  app.set_version_flag("--version", "tissueq 0.1.0 git " + git_revision());
   Registry reg;
   CLI::App* bench = register_bench(app, reg);
   register_bench_loop(*bench, reg);
