@@ -64,6 +64,7 @@ add_executable(tissueq
   tissueq/cmd_baseline.cpp
   tissueq/cmd_sweep.cpp
   tissueq/cmd_sweep_slurm.cpp
+  tissueq/bench_generalise.cpp
   tissueq/cmd_scenes.cpp
   tissueq/cmd_run.cpp
   tissueq/run_report.cpp

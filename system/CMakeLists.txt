@@ -31,6 +31,9 @@ tissueq_library(system
     src/sweep_tables.cpp
     src/sweep_slurm.cpp
     src/sweep_collect.cpp
+    src/generalise_stats.cpp
+    src/generalise_runs.cpp
+    src/generalise_tables.cpp
     src/scene_draw.cpp
     src/scene_generator.cpp
     src/system_checkpoint.cpp

@@ -46,6 +46,8 @@ void register_bench_can(CLI::App& bench, Registry& reg);
 // `tissueq baseline` (cmd_baseline.cpp) and `tissueq sweep` (cmd_sweep.cpp).
 void register_baseline(CLI::App& root, Registry& reg);
 void register_sweep(CLI::App& root, Registry& reg);
+// `tissueq bench generalise`: methods over a scene set (bench_generalise.cpp).
+void register_bench_generalise(CLI::App& bench, Registry& reg);
 // `tissueq scenes generate`: generated scene sets (cmd_scenes.cpp).
 void register_scenes(CLI::App& root, Registry& reg);
 // `tissueq run --config F`: the controller in real time (cmd_run.cpp).

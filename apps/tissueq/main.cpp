@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   register_bench_vision(*bench, reg);
   register_track(app, reg);
   register_bench_learner(*bench, reg);
+  register_bench_generalise(*bench, reg);
   register_train(app, reg);
   register_test(app, reg);
   register_bench_can(*bench, reg);

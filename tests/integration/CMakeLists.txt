@@ -51,6 +51,12 @@ tissueq_test(test_sweep_cli LABEL integration TIMEOUT 600 SOURCES test_sweep_cli
 target_compile_definitions(test_sweep_cli PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
   TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 add_dependencies(test_sweep_cli tissueq)
+# `tissueq bench generalise` on three generated scenes with short budgets:
+# the files and their counts, resume, failures to run counted apart (issue 18).
+tissueq_test(test_bench_generalise LABEL integration TIMEOUT 600 SOURCES test_bench_generalise.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_bench_generalise PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>")
+add_dependencies(test_bench_generalise tissueq)
 # Issue 15 items 4-5 on the command line: strict option values, usage errors
 # exit 2 with the program's name (both programs), /dev/zero inputs, videos.
 find_package(OpenCV REQUIRED COMPONENTS core videoio)

@@ -31,3 +31,7 @@ tissueq_test(test_sweep_slurm SOURCES test_sweep_slurm.cpp DEPS tissueq::system)
 tissueq_test(test_background SOURCES test_background.cpp
   DEPS tissueq::system tissueq_alloc_guard Threads::Threads)
 target_compile_definitions(test_background PRIVATE TISSUEQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# `tissueq bench generalise`'s library: Clopper-Pearson, obliquity, bins,
+# causes of the runs that did not succeed (issue 18, item 2).
+tissueq_test(test_generalise SOURCES test_generalise.cpp DEPS tissueq::system)
+target_compile_definitions(test_generalise PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
