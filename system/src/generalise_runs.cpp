@@ -37,6 +37,26 @@ void read_summary_extras(const std::filesystem::path& file, GeneraliseRun& g) {
   }
 }
 
+// The tracker's most frequent reason for an invalid TTP in test.csv (its
+// last two columns, ttp1_why and ttp2_why), with its count: "merged x402";
+// "" without the file (the baselines write none) or an invalid TTP.
+std::string top_invalid_reason(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  if (!in || !std::getline(in, line)) return "";
+  std::map<std::string, int> n;
+  while (std::getline(in, line)) {
+    const std::size_t b = line.rfind(',');
+    const std::size_t a = b == std::string::npos || b == 0 ? b : line.rfind(',', b - 1);
+    if (a == std::string::npos) continue;
+    for (const std::string& why : {line.substr(a + 1, b - a - 1), line.substr(b + 1)})
+      if (why != "valid") ++n[why];
+  }
+  const auto top = std::max_element(
+      n.begin(), n.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
+  return top == n.end() ? "" : top->first + " x" + std::to_string(top->second);
+}
+
 std::string px(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.1f px", v);
@@ -70,6 +90,7 @@ void explain(GeneraliseRun& g) {
   w += ", " + std::to_string(g.actions) + " actions";
   if (g.action_budget) w += " of " + std::to_string(*g.action_budget);
   w += ", " + std::to_string(g.occluded) + " occluded decisions";
+  if (!g.invalid_why.empty()) w += " (tracker: " + g.invalid_why + ")";
   if (g.stretch_clamps) w += ", " + std::to_string(clamps) + " stretch clamps";
   g.what_went_wrong = w;
 }
@@ -147,6 +168,8 @@ SweepResult<std::vector<GeneraliseRun>> collect_generalise(const std::vector<Swe
       g.actions_to_success = rec.actions_to_success;
       g.occluded = rec.occluded;
       read_summary_extras(r.dir / "test" / "summary.json", g);
+      if (!g.success && g.occluded > 0)
+        g.invalid_why = top_invalid_reason(r.dir / "test" / "test.csv");
     }
     explain(g);
     out.push_back(std::move(g));

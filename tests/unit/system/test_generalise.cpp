@@ -171,6 +171,9 @@ TEST(Collect, CausesAndSummaries) {
   add(RunMethod::broyden, RunOutcome::measured, false, 0, 4, 50);
   add(RunMethod::random, RunOutcome::measured, false, 0, 0, 200);
   add(RunMethod::random, RunOutcome::missing, false, 0, 0, 0);
+  write(
+      runs[1].dir / "test" / "test.csv",
+      "episode,action,ttp1_why,ttp2_why\n0,0,merged,merged\n0,1,valid,missing\n0,2,merged,valid\n");
   const auto got = collect_generalise(runs, recs);
   ASSERT_TRUE(std::holds_alternative<std::vector<GeneraliseRun>>(got));
   const auto& g = std::get<0>(got);
@@ -178,6 +181,8 @@ TEST(Collect, CausesAndSummaries) {
   EXPECT_EQ(g[0].cause, "");
   EXPECT_EQ(g[1].cause, "occluded");
   EXPECT_NE(g[1].what_went_wrong.find("final error 30.0 px (true 7.5 px)"), std::string::npos);
+  EXPECT_EQ(g[1].invalid_why, "merged x3");
+  EXPECT_NE(g[1].what_went_wrong.find("(tracker: merged x3)"), std::string::npos);
   EXPECT_EQ(g[2].cause, "failed to run");
   EXPECT_EQ(g[2].what_went_wrong, "train: exit 1: boom");
   EXPECT_EQ(g[3].cause, "stretch cap");

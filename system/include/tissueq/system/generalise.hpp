@@ -77,6 +77,10 @@ struct GeneraliseRun {
   std::optional<int> action_budget, actions_to_success;
   int occluded = 0;
   std::optional<std::uint64_t> stretch_clamps;
+  // An occluded run that did not succeed: the tracker's most frequent reason
+  // for an invalid TTP in test/test.csv ("merged x402"; the Q-learner's test
+  // writes one, the baselines do not).
+  std::string invalid_why;
   // "" for a success; else the cause first ("failed to run", "not run",
   // "occluded", "stretch cap", "budget", "stopped early"), then details.
   std::string cause, what_went_wrong;
