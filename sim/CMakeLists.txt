@@ -11,6 +11,7 @@ tissueq_library(sim CORE
     src/default_scene.cpp
     src/pinhole.cpp
     src/renderer.cpp
+    src/region_cull.cpp
     src/desired.cpp
   DEPS tissueq::hal tissueq::kinematics
   PRIVATE_DEPS PkgConfig::OSMESA)

@@ -184,6 +184,18 @@ nlohmann::json train_summary(const TrainContext& c, const TrainRun& run, double 
   };
 }
 
+// Where the wall time went, in ms per action: render (the tracker's frames),
+// track, plant (its steps) and the rest (controller, learner, records,
+// checkpoints), for docs/simulation.md ("Training speed").
+nlohmann::json phase_ms_per_action(const system::PhaseTimes& t, double wall_s,
+                                   std::size_t actions) {
+  const double per = actions > 0 ? 1e3 / static_cast<double>(actions) : 0.0;
+  return {{"render", t.grab_s * per},
+          {"track", t.track_s * per},
+          {"plant", t.plant_s * per},
+          {"other", (wall_s - t.grab_s - t.track_s - t.plant_s) * per}};
+}
+
 // The outputs, policy first (a failed plot never costs it), the summary last;
 // each failure is one line on stderr. Returns whether every output was written.
 bool write_train_outputs(apps::OutputDir& od, const TrainContext& c, const TrainRun& run,
@@ -218,6 +230,7 @@ bool write_train_outputs(apps::OutputDir& od, const TrainContext& c, const Train
                         : nlohmann::json(nullptr);
   if (!run.checkpoint_error.empty()) j["checkpoint_error"] = run.checkpoint_error;
   j["resumed_from"] = c.o.resume.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.o.resume);
+  j["phase_ms_per_action"] = phase_ms_per_action(c.session.phase_times(), wall_s, run.rows.size());
   j["outputs_failed"] = od.failures();  // written before the summary
   od.attempt_text("summary.json", j.dump(2) + "\n");
   od.commit();

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "region_cull.hpp"
 #include "tissueq/sim/camera.hpp"
 
 namespace tissueq::sim {
@@ -22,6 +23,7 @@ constexpr int kCylinderSegments = 24;
 constexpr double kMarkerLift_m = 3e-5;  // above the surface, against z-fighting
 constexpr double kJawBottom_m = 3e-4;   // jaw head's lowest point above the surface
 constexpr double kShaftLength_m = 0.12;
+constexpr double kNear_m = 0.01, kFar_m = 2.0;  // the GL depth range
 
 // Unit top-surface normal at node (i, j) from central differences of the
 // deformed mesh (one-sided at the border).
@@ -116,6 +118,9 @@ Renderer::Renderer(const Scene& scene)
   for (int i = 0; i < nx; i += 2)
     for (int j = 0; j + 1 < ny; ++j)
       grid_lines_.insert(grid_lines_.end(), {idx(i, j), idx(i, j + 1)});
+  screen_.resize(static_cast<std::size_t>(nx * ny));
+  pass_triangles_.reserve(triangles_.size());
+  pass_lines_.reserve(grid_lines_.size());
 }
 
 Renderer::~Renderer() {
@@ -167,17 +172,21 @@ rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
   const bool scissor = opt.region_count > 0;
   if (!scissor) regions[static_cast<std::size_t>(n++)] = {0, 0, w, h};
   if (n == 0) return rt::Status::ok();  // every region empty: nothing to draw
+  if (scissor)
+    detail::project_points(camera_, kNear_m, vertex_.data(), tissue.nx() * tissue.ny(),
+                           screen_.data());
   // The scissor limits the clear and every fragment to the region; the
   // rasteriser computes each pixel from the primitive's plane equations alone,
   // so a pixel inside comes out as in the whole frame. GL's window y is up.
   // One pass per region, not one over their bounding box: measured 2x
   // cheaper on c1 (docs/simulation.md), as the box of two windows far apart
-  // is mostly tissue no one looks at. Geometry is sent twice; it is small.
+  // is mostly tissue no one looks at. Each pass sends only the tissue's
+  // triangles and grid lines that can reach its region (region_cull.hpp).
   if (scissor) glEnable(GL_SCISSOR_TEST);
   for (int k = 0; k < n; ++k) {
     const PixelRect& r = regions[static_cast<std::size_t>(k)];
     if (scissor) glScissor(r.x, h - (r.y + r.height), r.width, r.height);
-    draw_scene(tissue, opt);
+    draw_scene(tissue, opt, scissor ? &r : nullptr);
   }
   glDisable(GL_SCISSOR_TEST);
   // glFinish: OSMesa snapshots its whole colour buffer into rgba_ (a 1.2 MB
@@ -204,12 +213,13 @@ rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
 // One pass over the scene: clear (inside the scissor when it is on), then
 // draw. Everything it sets is set again on the next pass (draw_idps changes
 // the matrices).
-void Renderer::draw_scene(const Tissue& tissue, const RenderOptions& opt) noexcept {
+void Renderer::draw_scene(const Tissue& tissue, const RenderOptions& opt,
+                          const PixelRect* region) noexcept {
   glClearColor(0.12F, 0.10F, 0.10F, 1.0F);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glMatrixMode(GL_PROJECTION);
-  const auto proj = camera_.gl_projection(0.01, 2.0);
+  const auto proj = camera_.gl_projection(kNear_m, kFar_m);
   glLoadMatrixd(proj.data());
   glMatrixMode(GL_MODELVIEW);
   const auto view = camera_.gl_view();
@@ -228,7 +238,7 @@ void Renderer::draw_scene(const Tissue& tissue, const RenderOptions& opt) noexce
   glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
   glShadeModel(GL_SMOOTH);
 
-  draw_tissue(opt);
+  draw_tissue(opt, region);
   draw_markers(tissue);
   draw_graspers(tissue);
   if (opt.draw_idps) draw_idps(opt);
@@ -252,7 +262,15 @@ void Renderer::load_tissue(const Tissue& t) noexcept {
     }
 }
 
-void Renderer::draw_tissue(const RenderOptions& opt) noexcept {
+void Renderer::draw_tissue(const RenderOptions& opt, const PixelRect* region) noexcept {
+  const std::vector<std::uint32_t>* tris = &triangles_;
+  const std::vector<std::uint32_t>* lines = &grid_lines_;
+  if (region != nullptr) {
+    detail::cull_to_region(triangles_, 3, screen_, *region, pass_triangles_);
+    tris = &pass_triangles_;
+    if (opt.draw_grid) detail::cull_to_region(grid_lines_, 2, screen_, *region, pass_lines_);
+    lines = &pass_lines_;
+  }
   glEnable(GL_LIGHTING);
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
@@ -261,16 +279,15 @@ void Renderer::draw_tissue(const RenderOptions& opt) noexcept {
   glColor3f(0.86F, 0.52F, 0.50F);
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(1.0F, 1.0F);  // grid lines and markers win depth ties
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(triangles_.size()), GL_UNSIGNED_INT,
-                 triangles_.data());
+  if (!tris->empty())
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(tris->size()), GL_UNSIGNED_INT, tris->data());
   glDisable(GL_POLYGON_OFFSET_FILL);
-  if (opt.draw_grid) {
+  if (opt.draw_grid && !lines->empty()) {
     // Lines test depth (hidden behind folds) but do not write it: the markers
     // drawn next always cover them.
     glColor3f(0.66F, 0.38F, 0.38F);
     glDepthMask(GL_FALSE);
-    glDrawElements(GL_LINES, static_cast<GLsizei>(grid_lines_.size()), GL_UNSIGNED_INT,
-                   grid_lines_.data());
+    glDrawElements(GL_LINES, static_cast<GLsizei>(lines->size()), GL_UNSIGNED_INT, lines->data());
     glDepthMask(GL_TRUE);
   }
   glDisableClientState(GL_NORMAL_ARRAY);

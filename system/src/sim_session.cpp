@@ -1,5 +1,6 @@
 #include "tissueq/system/sim_session.hpp"
 
+#include <chrono>
 #include <stdexcept>
 
 namespace tissueq::system {
@@ -11,6 +12,15 @@ namespace {
 // kernel / 2 outside the rect), plus one pixel of margin (the renderer clips
 // them to the image). 0 (render the whole frame) while the tracker searches
 // the whole frame anyway (no tracks yet, after a reset, or kFullFrame mode).
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point& t) noexcept {
+  const Clock::time_point now = Clock::now();
+  const double s = std::chrono::duration<double>(now - t).count();
+  t = now;
+  return s;
+}
+
 int render_regions(const vision::TtpTracker& tracker, int width, int height,
                    std::array<sim::PixelRect, sim::kMaxRenderRegions>& out) noexcept {
   std::array<vision::SearchRect, 2> rects{};
@@ -71,6 +81,7 @@ void SimSession::request_observation(std::int64_t) noexcept {
 }
 
 rt::Status SimSession::advance(std::int64_t dt_ns) noexcept {
+  Clock::time_point t = Clock::now();
   if (pending_) {
     pending_ = false;
     hal::FrameInfo info;
@@ -79,16 +90,22 @@ rt::Status SimSession::advance(std::int64_t dt_ns) noexcept {
     const int n = sink_ || tuning_.full_frames
                       ? 0
                       : render_regions(*tracker_, frame_.width, frame_.height, regions);
-    if (camera_.grab_regions(frame_, info, regions, n).is_ok()) {
+    const bool grabbed = camera_.grab_regions(frame_, info, regions, n).is_ok();
+    times_.grab_s += seconds_since(t);
+    if (grabbed) {
       ++frames_;
       if (n > 0) ++region_frames_;
       if (!tracker_->track(frame_, info, obs).is_ok()) ++tracker_errors_;
       mailbox_.publish(obs);
+      times_.track_s += seconds_since(t);
       if (sink_) sink_(frame_, obs);
+      t = Clock::now();
     }
     // A failed grab publishes nothing: the controller's watchdog sees it.
   }
-  return plant_.advance(dt_ns);
+  const rt::Status st = plant_.advance(dt_ns);
+  times_.plant_s += seconds_since(t);
+  return st;
 }
 
 control::ControllerConfig SimSession::controller_config(bool train) const {

@@ -17,6 +17,10 @@
 
 namespace tissueq::sim {
 
+namespace detail {
+struct ScreenPoint;  // sim/src/region_cull.hpp
+}
+
 using rt::Pixel;  // one pixel type at every boundary (rt/task.hpp)
 
 class PinholeCamera {
@@ -136,8 +140,10 @@ class Renderer {
  private:
   struct Gl;
   void load_tissue(const Tissue& tissue) noexcept;
-  void draw_scene(const Tissue& tissue, const RenderOptions& opt) noexcept;
-  void draw_tissue(const RenderOptions& opt) noexcept;  // the arrays load_tissue() filled
+  // region: the pass's region (scissor on), nullptr for the whole frame.
+  void draw_scene(const Tissue& tissue, const RenderOptions& opt, const PixelRect* region) noexcept;
+  // The arrays load_tissue() filled; in a region pass only what can reach it.
+  void draw_tissue(const RenderOptions& opt, const PixelRect* region) noexcept;
   void draw_markers(const Tissue& tissue) noexcept;
   void draw_graspers(const Tissue& tissue) noexcept;
   void draw_idps(const RenderOptions& opt) noexcept;
@@ -147,6 +153,9 @@ class Renderer {
   std::unique_ptr<Gl> gl_;
   std::vector<float> vertex_, normal_;
   std::vector<std::uint32_t> triangles_, grid_lines_;
+  // A region pass's share of them, and the vertices' pixels it is chosen by.
+  std::vector<std::uint32_t> pass_triangles_, pass_lines_;
+  std::vector<detail::ScreenPoint> screen_;
   std::vector<std::uint8_t> rgba_;  // OSMesa's colour buffer
 };
 

@@ -32,6 +32,16 @@
 
 namespace tissueq::system {
 
+// Wall time (steady_clock) spent in each part of SimSession::advance() since
+// construction: rendering the wanted frame (grab), tracking it, stepping the
+// plant. For `tissueq train`'s summary.json and docs/simulation.md ("Training
+// speed"); it shapes nothing.
+struct PhaseTimes {
+  double grab_s = 0.0;
+  double track_s = 0.0;
+  double plant_s = 0.0;
+};
+
 // A frame the tracker saw, for people: called after each tracked frame.
 using FrameSink = std::function<void(const hal::FrameBuffer& frame, const rt::Observation& obs)>;
 
@@ -62,6 +72,7 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   // Frames rendered as regions (the rest were whole).
   std::uint64_t region_frames() const noexcept { return region_frames_; }
   std::array<hal::Vec2, rt::kGraspers> home() const noexcept { return geo_.rest; }
+  const PhaseTimes& phase_times() const noexcept { return times_; }
   // The three counters above together (a checkpoint's), and back (a resume).
   SessionCounters counters() const noexcept { return {frames_, region_frames_, tracker_errors_}; }
   void restore_counters(const SessionCounters& c) noexcept {
@@ -93,6 +104,7 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   std::uint64_t frames_ = 0;
   std::uint64_t tracker_errors_ = 0;
   std::uint64_t region_frames_ = 0;
+  PhaseTimes times_;
 };
 
 }  // namespace tissueq::system

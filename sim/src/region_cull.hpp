@@ -1,0 +1,46 @@
+#pragma once
+// Which of the tissue's triangles and grid lines can put a pixel into one
+// region of a frame (Renderer's region passes, sim/src/renderer.cpp).
+//
+// A region pass draws with the scissor on, so a primitive none of whose
+// fragments falls inside the region changes no byte of the frame there (no
+// blending, no stencil, the depth test only compares fragments at the same
+// pixel). Leaving such primitives out of the pass saves llvmpipe's vertex,
+// clip and set-up work for them and keeps every pixel inside the region
+// byte-identical (docs/simulation.md, "Training speed"). The test is
+// conservative: a primitive is kept unless the screen box of its vertices,
+// grown by kCullMarginPx, misses the region, and it is always kept when a
+// vertex lies near or behind the camera (GL clips it; the pinhole projection
+// of such a point says nothing about where its pieces land).
+#include <cstdint>
+#include <vector>
+
+#include "tissueq/sim/camera.hpp"
+
+namespace tissueq::sim::detail {
+
+// Pixels of slack around the region: far more than the difference between
+// PinholeCamera::project (double) and GL's float transform (~1e-4 px), plus
+// half a line width and the pixel-centre rule.
+inline constexpr float kCullMarginPx = 2.0F;
+
+// A vertex's pixel position and whether it can be trusted for culling.
+struct ScreenPoint {
+  float u = 0.0F;
+  float v = 0.0F;
+  bool unsure = true;  // near or behind the camera: keep its primitives
+};
+
+// Projects n vertices (x, y, z triples) with `camera`; `near_m` is the GL
+// near plane. out must hold n points. Real-time safe: yes.
+void project_points(const PinholeCamera& camera, double near_m, const float* xyz, int n,
+                    ScreenPoint* out) noexcept;
+
+// Appends to `out` (cleared first) every primitive of `indices` (groups of
+// `per` = 2 or 3 indices into `points`) that may reach region r (clipped to
+// the image already). No allocation once out has reserved indices.size().
+void cull_to_region(const std::vector<std::uint32_t>& indices, int per,
+                    const std::vector<ScreenPoint>& points, const PixelRect& r,
+                    std::vector<std::uint32_t>& out) noexcept;
+
+}  // namespace tissueq::sim::detail
