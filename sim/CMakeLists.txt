@@ -12,6 +12,7 @@ tissueq_library(sim CORE
     src/pinhole.cpp
     src/renderer.cpp
     src/region_cull.cpp
+    src/cylinder_mesh.cpp
     src/desired.cpp
   DEPS tissueq::hal tissueq::kinematics
   PRIVATE_DEPS PkgConfig::OSMESA)

@@ -13,6 +13,7 @@
 // vertex lies near or behind the camera (GL clips it; the pinhole projection
 // of such a point says nothing about where its pieces land).
 #include <cstdint>
+#include <initializer_list>
 #include <vector>
 
 #include "tissueq/sim/camera.hpp"
@@ -31,10 +32,24 @@ struct ScreenPoint {
   bool unsure = true;  // near or behind the camera: keep its primitives
 };
 
+// One point's pixel with `camera`; near_m is the GL near plane.
+ScreenPoint project_point(const PinholeCamera& camera, double near_m, const Vec3& p) noexcept;
+
 // Projects n vertices (x, y, z triples) with `camera`; `near_m` is the GL
 // near plane. out must hold n points. Real-time safe: yes.
 void project_points(const PinholeCamera& camera, double near_m, const float* xyz, int n,
                     ScreenPoint* out) noexcept;
+
+// The test against one region (clipped to the image), grown by kCullMarginPx.
+class RegionTest {
+ public:
+  explicit RegionTest(const PixelRect& r) noexcept;
+  // False only when every point is sure and their screen box misses the region.
+  bool may_reach(std::initializer_list<const ScreenPoint*> points) const noexcept;
+
+ private:
+  float u0_, v0_, u1_, v1_;
+};
 
 // Appends to `out` (cleared first) every primitive of `indices` (groups of
 // `per` = 2 or 3 indices into `points`) that may reach region r (clipped to

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "cylinder_mesh.hpp"
 #include "region_cull.hpp"
 #include "tissueq/sim/camera.hpp"
 
@@ -19,7 +20,6 @@ struct Renderer::Gl {
 namespace {
 
 constexpr int kFanSegments = 32;
-constexpr int kCylinderSegments = 24;
 constexpr double kMarkerLift_m = 3e-5;  // above the surface, against z-fighting
 constexpr double kJawBottom_m = 3e-4;   // jaw head's lowest point above the surface
 constexpr double kShaftLength_m = 0.12;
@@ -37,41 +37,6 @@ Vec3 surface_normal(const Tissue& t, int i, int j) {
   const double l = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
   if (l < 1e-30) return {0, 0, 1};
   return {n.x / l, n.y / l, n.z / l};
-}
-
-// A capped cylinder of radius r from a to b (immediate mode; ~100 vertices).
-void cylinder(Vec3 a, Vec3 b, double r) {
-  Vec3 ax{b.x - a.x, b.y - a.y, b.z - a.z};
-  const double len = std::sqrt(ax.x * ax.x + ax.y * ax.y + ax.z * ax.z);
-  ax = {ax.x / len, ax.y / len, ax.z / len};
-  // Two unit vectors perpendicular to the axis.
-  Vec3 p = std::fabs(ax.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
-  Vec3 e1{ax.y * p.z - ax.z * p.y, ax.z * p.x - ax.x * p.z, ax.x * p.y - ax.y * p.x};
-  const double l1 = std::sqrt(e1.x * e1.x + e1.y * e1.y + e1.z * e1.z);
-  e1 = {e1.x / l1, e1.y / l1, e1.z / l1};
-  const Vec3 e2{ax.y * e1.z - ax.z * e1.y, ax.z * e1.x - ax.x * e1.z, ax.x * e1.y - ax.y * e1.x};
-  glBegin(GL_QUAD_STRIP);
-  for (int s = 0; s <= kCylinderSegments; ++s) {
-    const double th = 2 * M_PI * s / kCylinderSegments, c = std::cos(th), sn = std::sin(th);
-    const Vec3 n{c * e1.x + sn * e2.x, c * e1.y + sn * e2.y, c * e1.z + sn * e2.z};
-    glNormal3d(n.x, n.y, n.z);
-    glVertex3d(a.x + r * n.x, a.y + r * n.y, a.z + r * n.z);
-    glVertex3d(b.x + r * n.x, b.y + r * n.y, b.z + r * n.z);
-  }
-  glEnd();
-  for (int end = 0; end < 2; ++end) {
-    const Vec3 o = end == 0 ? a : b;
-    const double sgn = end == 0 ? -1.0 : 1.0;
-    glBegin(GL_TRIANGLE_FAN);
-    glNormal3d(sgn * ax.x, sgn * ax.y, sgn * ax.z);
-    glVertex3d(o.x, o.y, o.z);
-    for (int s = 0; s <= kCylinderSegments; ++s) {
-      const double th = 2 * M_PI * s / kCylinderSegments, c = std::cos(th), sn = std::sin(th);
-      glVertex3d(o.x + r * (c * e1.x + sn * e2.x), o.y + r * (c * e1.y + sn * e2.y),
-                 o.z + r * (c * e1.z + sn * e2.z));
-    }
-    glEnd();
-  }
 }
 
 // Clips r to the w x h image; false when nothing is left. 64-bit sums: a
@@ -121,6 +86,7 @@ Renderer::Renderer(const Scene& scene)
   screen_.resize(static_cast<std::size_t>(nx * ny));
   pass_triangles_.reserve(triangles_.size());
   pass_lines_.reserve(grid_lines_.size());
+  instruments_.resize(2 * rt::kGraspers);
 }
 
 Renderer::~Renderer() {
@@ -159,6 +125,7 @@ rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
   out.width = w;
   out.height = h;
   load_tissue(tissue);
+  load_graspers(tissue);
   glViewport(0, 0, w, h);
 
   // The whole frame is one region drawn without a scissor.
@@ -172,9 +139,11 @@ rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
   const bool scissor = opt.region_count > 0;
   if (!scissor) regions[static_cast<std::size_t>(n++)] = {0, 0, w, h};
   if (n == 0) return rt::Status::ok();  // every region empty: nothing to draw
-  if (scissor)
+  if (scissor) {
     detail::project_points(camera_, kNear_m, vertex_.data(), tissue.nx() * tissue.ny(),
                            screen_.data());
+    for (detail::CylinderMesh& m : instruments_) detail::project_cylinder(camera_, kNear_m, m);
+  }
   // The scissor limits the clear and every fragment to the region; the
   // rasteriser computes each pixel from the primitive's plane equations alone,
   // so a pixel inside comes out as in the whole frame. GL's window y is up.
@@ -240,7 +209,7 @@ void Renderer::draw_scene(const Tissue& tissue, const RenderOptions& opt,
 
   draw_tissue(opt, region);
   draw_markers(tissue);
-  draw_graspers(tissue);
+  draw_graspers(region);
   if (opt.draw_idps) draw_idps(opt);
 }
 
@@ -323,16 +292,16 @@ void Renderer::draw_markers(const Tissue& t) noexcept {
   }
 }
 
-void Renderer::draw_graspers(const Tissue& t) noexcept {
-  glEnable(GL_LIGHTING);
-  glColor3f(0.62F, 0.63F, 0.66F);
+// The jaw head (down to just above the tissue) and the shaft of each grasper,
+// jaw and shaft of grasper g at 2g and 2g + 1.
+void Renderer::load_graspers(const Tissue& t) noexcept {
   const double r = scene_.workspace.grasper_radius_m;
   const double hgt = scene_.workspace.grasper_height_m;
   for (int g = 0; g < rt::kGraspers; ++g) {
     const hal::Vec2 p = t.grasper_positions()[static_cast<std::size_t>(g)];
     const double top = t.rest_position(t.tgp_node(g)).z;  // the surface's rest height
     const Vec3 a{p.x, p.y, top + kJawBottom_m}, b{p.x, p.y, top + hgt};
-    cylinder(a, b, r);  // the jaw head, down to just above the tissue
+    detail::build_cylinder(a, b, r, instruments_[static_cast<std::size_t>(2 * g)]);
     // The shaft leans toward its entry port (scene: shaft_azimuth_deg/lean_deg),
     // or passes through the port itself (scene: port_m).
     const GrasperSpec& gs = scene_.graspers[static_cast<std::size_t>(g)];
@@ -350,8 +319,19 @@ void Renderer::draw_graspers(const Tissue& t) noexcept {
       c = Vec3{b.x + run * std::cos(az), b.y + run * std::sin(az),
                b.z + kShaftLength_m * std::cos(lean)};
     }
+    detail::build_cylinder(b, c, 0.7 * r, instruments_[static_cast<std::size_t>(2 * g + 1)]);
+  }
+}
+
+// The colours as they always were: the first jaw light grey, everything after
+// it in the shafts' grey (the colour is set once before the first jaw only).
+void Renderer::draw_graspers(const PixelRect* region) noexcept {
+  glEnable(GL_LIGHTING);
+  glColor3f(0.62F, 0.63F, 0.66F);
+  for (int g = 0; g < rt::kGraspers; ++g) {
+    detail::draw_cylinder(instruments_[static_cast<std::size_t>(2 * g)], region);
     glColor3f(0.50F, 0.51F, 0.54F);
-    cylinder(b, c, 0.7 * r);
+    detail::draw_cylinder(instruments_[static_cast<std::size_t>(2 * g + 1)], region);
   }
 }
 

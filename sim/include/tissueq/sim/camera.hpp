@@ -18,8 +18,9 @@
 namespace tissueq::sim {
 
 namespace detail {
-struct ScreenPoint;  // sim/src/region_cull.hpp
-}
+struct ScreenPoint;   // sim/src/region_cull.hpp
+struct CylinderMesh;  // sim/src/cylinder_mesh.hpp
+}  // namespace detail
 
 using rt::Pixel;  // one pixel type at every boundary (rt/task.hpp)
 
@@ -145,7 +146,8 @@ class Renderer {
   // The arrays load_tissue() filled; in a region pass only what can reach it.
   void draw_tissue(const RenderOptions& opt, const PixelRect* region) noexcept;
   void draw_markers(const Tissue& tissue) noexcept;
-  void draw_graspers(const Tissue& tissue) noexcept;
+  void load_graspers(const Tissue& tissue) noexcept;  // instruments_, once per frame
+  void draw_graspers(const PixelRect* region) noexcept;
   void draw_idps(const RenderOptions& opt) noexcept;
 
   Scene scene_;
@@ -156,7 +158,8 @@ class Renderer {
   // A region pass's share of them, and the vertices' pixels it is chosen by.
   std::vector<std::uint32_t> pass_triangles_, pass_lines_;
   std::vector<detail::ScreenPoint> screen_;
-  std::vector<std::uint8_t> rgba_;  // OSMesa's colour buffer
+  std::vector<detail::CylinderMesh> instruments_;  // jaw and shaft per grasper
+  std::vector<std::uint8_t> rgba_;                 // OSMesa's colour buffer
 };
 
 }  // namespace tissueq::sim
