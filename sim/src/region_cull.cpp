@@ -39,7 +39,28 @@ bool RegionTest::may_reach(std::initializer_list<const ScreenPoint*> points) con
     vmax = std::max(vmax, p->v);
   }
   // NaN pixels compare false everywhere: kept.
-  return !(umax < u0_ || umin > u1_ || vmax < v0_ || vmin > v1_);
+  if (umax < u0_ || umin > u1_ || vmax < v0_ || vmin > v1_) return false;
+  if (points.size() != 3) return true;
+  // A triangle whose box meets the region's may still pass beside it (long
+  // thin ones: the shafts' quads): the other separating axes, its edges'
+  // normals. The region's corners, grown by the margin, against the
+  // triangle's extent on each normal.
+  const ScreenPoint* p[3];
+  std::copy(points.begin(), points.end(), p);
+  for (int e = 0; e < 3; ++e) {
+    const ScreenPoint& a = *p[e];
+    const ScreenPoint& b = *p[(e + 1) % 3];
+    const ScreenPoint& c = *p[(e + 2) % 3];
+    const float nu = b.v - a.v, nv = a.u - b.u;  // normal of edge a-b
+    const float side = nu * (c.u - a.u) + nv * (c.v - a.v);
+    if (!(side != 0.0F)) continue;  // degenerate (or NaN): no axis here
+    // Signed distance of the region's nearest corner toward the triangle.
+    const float cu = side > 0 ? (nu > 0 ? u1_ : u0_) : (nu > 0 ? u0_ : u1_);
+    const float cv = side > 0 ? (nv > 0 ? v1_ : v0_) : (nv > 0 ? v0_ : v1_);
+    const float reach = nu * (cu - a.u) + nv * (cv - a.v);
+    if (side > 0 ? reach < 0 : reach > 0) return false;  // the region lies beyond edge a-b
+  }
+  return true;
 }
 
 void cull_to_region(const std::vector<std::uint32_t>& indices, int per,

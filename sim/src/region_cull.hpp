@@ -44,7 +44,8 @@ void project_points(const PinholeCamera& camera, double near_m, const float* xyz
 class RegionTest {
  public:
   explicit RegionTest(const PixelRect& r) noexcept;
-  // False only when every point is sure and their screen box misses the region.
+  // False only when every point is sure and the region lies outside their
+  // screen box or, for three points, beyond one of the triangle's edges.
   bool may_reach(std::initializer_list<const ScreenPoint*> points) const noexcept;
 
  private:
