@@ -155,7 +155,7 @@ rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
   for (int k = 0; k < n; ++k) {
     const PixelRect& r = regions[static_cast<std::size_t>(k)];
     if (scissor) glScissor(r.x, h - (r.y + r.height), r.width, r.height);
-    draw_scene(tissue, opt, scissor ? &r : nullptr);
+    draw_scene(tissue, opt, scissor && opt.cull_regions ? &r : nullptr);
   }
   glDisable(GL_SCISSOR_TEST);
   // glFinish: OSMesa snapshots its whole colour buffer into rgba_ (a 1.2 MB

@@ -19,3 +19,8 @@ tissueq_test(test_plant_thread
   SOURCES test_plant_thread.cpp
   DEPS tissueq::hal_sim tissueq::system tissueq_alloc_guard)
 target_compile_definitions(test_plant_thread PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# Region culling: the same bytes as a region pass that sends every primitive.
+tissueq_test(test_sim_render_cull
+  SOURCES test_render_cull.cpp
+  DEPS tissueq::system)
+target_compile_definitions(test_sim_render_cull PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -85,6 +85,10 @@ struct RenderOptions {
   // fails with kInvalidArgument and writes nothing.
   std::array<PixelRect, kMaxRenderRegions> regions{};
   int region_count = 0;
+  // In a region pass, send only the primitives that can reach the region
+  // (sim/src/region_cull.hpp): the same pixels, less work. false: send them
+  // all (the reference tests/unit/sim/test_render_cull.cpp compares against).
+  bool cull_regions = true;
 };
 
 // Asks llvmpipe to rasterise on the calling thread (LP_NUM_THREADS=0) unless
