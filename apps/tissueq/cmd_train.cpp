@@ -185,15 +185,16 @@ nlohmann::json train_summary(const TrainContext& c, const TrainRun& run, double 
 }
 
 // Where the wall time went, in ms per action: render (the tracker's frames),
-// track, plant (its steps) and the rest (controller, learner, records,
-// checkpoints), for docs/simulation.md ("Training speed").
+// track, the plant's steps with the controller's cycles between two frames,
+// and the rest (draining records, checkpoints, the progress bar), for
+// docs/simulation.md ("Training speed").
 nlohmann::json phase_ms_per_action(const system::PhaseTimes& t, double wall_s,
                                    std::size_t actions) {
   const double per = actions > 0 ? 1e3 / static_cast<double>(actions) : 0.0;
   return {{"render", t.grab_s * per},
           {"track", t.track_s * per},
-          {"plant", t.plant_s * per},
-          {"other", (wall_s - t.grab_s - t.track_s - t.plant_s) * per}};
+          {"plant_and_control", t.between_s * per},
+          {"other", (wall_s - t.grab_s - t.track_s - t.between_s) * per}};
 }
 
 // The outputs, policy first (a failed plot never costs it), the summary last;

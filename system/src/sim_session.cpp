@@ -14,11 +14,8 @@ namespace {
 // the whole frame anyway (no tracks yet, after a reset, or kFullFrame mode).
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point& t) noexcept {
-  const Clock::time_point now = Clock::now();
-  const double s = std::chrono::duration<double>(now - t).count();
-  t = now;
-  return s;
+double seconds(Clock::time_point from, Clock::time_point to) noexcept {
+  return std::chrono::duration<double>(to - from).count();
 }
 
 int render_regions(const vision::TtpTracker& tracker, int width, int height,
@@ -81,9 +78,10 @@ void SimSession::request_observation(std::int64_t) noexcept {
 }
 
 rt::Status SimSession::advance(std::int64_t dt_ns) noexcept {
-  Clock::time_point t = Clock::now();
   if (pending_) {
     pending_ = false;
+    const Clock::time_point t0 = Clock::now();
+    times_.between_s += seconds(tracked_, t0);
     hal::FrameInfo info;
     rt::Observation obs;
     std::array<sim::PixelRect, sim::kMaxRenderRegions> regions{};
@@ -91,21 +89,20 @@ rt::Status SimSession::advance(std::int64_t dt_ns) noexcept {
                       ? 0
                       : render_regions(*tracker_, frame_.width, frame_.height, regions);
     const bool grabbed = camera_.grab_regions(frame_, info, regions, n).is_ok();
-    times_.grab_s += seconds_since(t);
+    const Clock::time_point t1 = Clock::now();
+    times_.grab_s += seconds(t0, t1);
     if (grabbed) {
       ++frames_;
       if (n > 0) ++region_frames_;
       if (!tracker_->track(frame_, info, obs).is_ok()) ++tracker_errors_;
       mailbox_.publish(obs);
-      times_.track_s += seconds_since(t);
       if (sink_) sink_(frame_, obs);
-      t = Clock::now();
     }
     // A failed grab publishes nothing: the controller's watchdog sees it.
+    tracked_ = Clock::now();
+    times_.track_s += seconds(t1, tracked_);
   }
-  const rt::Status st = plant_.advance(dt_ns);
-  times_.plant_s += seconds_since(t);
-  return st;
+  return plant_.advance(dt_ns);
 }
 
 control::ControllerConfig SimSession::controller_config(bool train) const {

@@ -14,6 +14,7 @@
 // frames (docs/simulation.md, "Region-of-interest rendering").
 // Not real-time itself (rendering allocates nothing per frame but OSMesa and
 // OpenCV are not bounded); the controller's cycle it serves is.
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -32,14 +33,17 @@
 
 namespace tissueq::system {
 
-// Wall time (steady_clock) spent in each part of SimSession::advance() since
-// construction: rendering the wanted frame (grab), tracking it, stepping the
-// plant. For `tissueq train`'s summary.json and docs/simulation.md ("Training
-// speed"); it shapes nothing.
+// Wall time (steady_clock) of the parts of a training action since the
+// session was built: rendering the wanted frame (grab), tracking it, and
+// everything between one tracked frame and the next wanted one (the plant's
+// steps and the controller's cycles). Three clock reads per frame, none per
+// plant step: a clock read costs ~0.7 us on this VM, 200 of them per action
+// cost 10 % of the run. For `tissueq train`'s summary.json and
+// docs/simulation.md ("Training speed"); it shapes nothing.
 struct PhaseTimes {
   double grab_s = 0.0;
   double track_s = 0.0;
-  double plant_s = 0.0;
+  double between_s = 0.0;
 };
 
 // A frame the tracker saw, for people: called after each tracked frame.
@@ -105,6 +109,7 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   std::uint64_t tracker_errors_ = 0;
   std::uint64_t region_frames_ = 0;
   PhaseTimes times_;
+  std::chrono::steady_clock::time_point tracked_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace tissueq::system
