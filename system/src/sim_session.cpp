@@ -1,5 +1,6 @@
 #include "tissueq/system/sim_session.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,6 +13,12 @@ namespace {
 // kernel / 2 outside the rect), plus one pixel of margin (the renderer clips
 // them to the image). 0 (render the whole frame) while the tracker searches
 // the whole frame anyway (no tracks yet, after a reset, or kFullFrame mode).
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point from, Clock::time_point to) noexcept {
+  return std::chrono::duration<double>(to - from).count();
+}
+
 int render_regions(const vision::TtpTracker& tracker, int width, int height,
                    std::array<sim::PixelRect, sim::kMaxRenderRegions>& out) noexcept {
   std::array<vision::SearchRect, 2> rects{};
@@ -74,13 +81,18 @@ void SimSession::request_observation(std::int64_t) noexcept {
 rt::Status SimSession::advance(std::int64_t dt_ns) noexcept {
   if (pending_) {
     pending_ = false;
+    const Clock::time_point t0 = Clock::now();
+    times_.between_s += seconds(tracked_, t0);
     hal::FrameInfo info;
     rt::Observation obs;
     std::array<sim::PixelRect, sim::kMaxRenderRegions> regions{};
     const int n = sink_ || tuning_.full_frames
                       ? 0
                       : render_regions(*tracker_, frame_.width, frame_.height, regions);
-    if (camera_.grab_regions(frame_, info, regions, n).is_ok()) {
+    const bool grabbed = camera_.grab_regions(frame_, info, regions, n).is_ok();
+    const Clock::time_point t1 = Clock::now();
+    times_.grab_s += seconds(t0, t1);
+    if (grabbed) {
       ++frames_;
       if (n > 0) ++region_frames_;
       if (!tracker_->track(frame_, info, obs).is_ok()) ++tracker_errors_;
@@ -88,6 +100,8 @@ rt::Status SimSession::advance(std::int64_t dt_ns) noexcept {
       if (sink_) sink_(frame_, obs);
     }
     // A failed grab publishes nothing: the controller's watchdog sees it.
+    tracked_ = Clock::now();
+    times_.track_s += seconds(t1, tracked_);
   }
   return plant_.advance(dt_ns);
 }

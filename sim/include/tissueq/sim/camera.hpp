@@ -17,6 +17,11 @@
 
 namespace tissueq::sim {
 
+namespace detail {
+struct ScreenPoint;   // sim/src/region_cull.hpp
+struct CylinderMesh;  // sim/src/cylinder_mesh.hpp
+}  // namespace detail
+
 using rt::Pixel;  // one pixel type at every boundary (rt/task.hpp)
 
 class PinholeCamera {
@@ -80,6 +85,10 @@ struct RenderOptions {
   // fails with kInvalidArgument and writes nothing.
   std::array<PixelRect, kMaxRenderRegions> regions{};
   int region_count = 0;
+  // In a region pass, send only the primitives that can reach the region
+  // (sim/src/region_cull.hpp): the same pixels, less work. false: send them
+  // all (the reference tests/unit/sim/test_render_cull.cpp compares against).
+  bool cull_regions = true;
 };
 
 // Asks llvmpipe to rasterise on the calling thread (LP_NUM_THREADS=0) unless
@@ -136,10 +145,13 @@ class Renderer {
  private:
   struct Gl;
   void load_tissue(const Tissue& tissue) noexcept;
-  void draw_scene(const Tissue& tissue, const RenderOptions& opt) noexcept;
-  void draw_tissue(const RenderOptions& opt) noexcept;  // the arrays load_tissue() filled
+  // region: the pass's region (scissor on), nullptr for the whole frame.
+  void draw_scene(const Tissue& tissue, const RenderOptions& opt, const PixelRect* region) noexcept;
+  // The arrays load_tissue() filled; in a region pass only what can reach it.
+  void draw_tissue(const RenderOptions& opt, const PixelRect* region) noexcept;
   void draw_markers(const Tissue& tissue) noexcept;
-  void draw_graspers(const Tissue& tissue) noexcept;
+  void load_graspers(const Tissue& tissue) noexcept;  // instruments_, once per frame
+  void draw_graspers(const PixelRect* region) noexcept;
   void draw_idps(const RenderOptions& opt) noexcept;
 
   Scene scene_;
@@ -147,7 +159,11 @@ class Renderer {
   std::unique_ptr<Gl> gl_;
   std::vector<float> vertex_, normal_;
   std::vector<std::uint32_t> triangles_, grid_lines_;
-  std::vector<std::uint8_t> rgba_;  // OSMesa's colour buffer
+  // A region pass's share of them, and the vertices' pixels it is chosen by.
+  std::vector<std::uint32_t> pass_triangles_, pass_lines_;
+  std::vector<detail::ScreenPoint> screen_;
+  std::vector<detail::CylinderMesh> instruments_;  // jaw and shaft per grasper
+  std::vector<std::uint8_t> rgba_;                 // OSMesa's colour buffer
 };
 
 }  // namespace tissueq::sim
