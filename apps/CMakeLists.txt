@@ -56,6 +56,7 @@ add_executable(tissueq
   tissueq/bench_loop_report.cpp
   tissueq/cmd_render.cpp
   tissueq/bench_sim.cpp
+  tissueq/bench_settle.cpp
   tissueq/cmd_track.cpp
   tissueq/bench_vision.cpp
   tissueq/bench_learner.cpp

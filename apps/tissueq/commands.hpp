@@ -35,6 +35,8 @@ void register_bench_loop(CLI::App& bench, Registry& reg);
 void register_render(CLI::App& root, Registry& reg);
 void register_bench_sim(CLI::App& bench, Registry& reg);
 void register_bench_vision(CLI::App& bench, Registry& reg);
+// `tissueq bench settle`: when the tissue is at rest in each action (bench_settle.cpp).
+void register_bench_settle(CLI::App& bench, Registry& reg);
 // `tissueq track ...`: the TTP tracker over video (apps/tissueq/cmd_track.cpp).
 void register_track(CLI::App& root, Registry& reg);
 void register_bench_learner(CLI::App& bench, Registry& reg);

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   CLI::App* bench = register_bench(app, reg);
   register_bench_loop(*bench, reg);
   register_bench_sim(*bench, reg);
+  register_bench_settle(*bench, reg);
   register_render(app, reg);
   register_bench_vision(*bench, reg);
   register_track(app, reg);

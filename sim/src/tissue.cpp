@@ -49,7 +49,9 @@ Tissue::Tissue(const Scene& scene)
       mass_(static_cast<Real>(scene.tissue.node_mass_kg)),
       damping_(static_cast<Real>(scene.tissue.damping)),
       gravity_(static_cast<Real>(scene.tissue.gravity_m_per_s2)),
-      stability_(check_stability(scene.tissue, scene.graspers)) {
+      stability_(check_stability(scene.tissue, scene.graspers)),
+      planar_sheet_(nz_ == 1 && scene.tissue.gravity_m_per_s2 == 0.0),
+      planar_(planar_sheet_) {
   const auto n = static_cast<std::size_t>(n_);
   for (auto* a : {&x0_, &y0_, &z0_}) a->assign(n, 0.0);
   for (auto* a : {&ux_, &uy_, &uz_, &vx_, &vy_, &vz_, &fx_, &fy_, &fz_, &tx_, &ty_, &tz_})
@@ -196,6 +198,36 @@ using Real = Tissue::Real;
   }
 }
 
+// link_forces without the z components, for a planar sheet (see substep):
+// the same x and y sums, with ez*ez left out of l^2 (it is +0 there).
+[[gnu::target_clones("avx2", "default")]] void link_forces_xy(
+    int len, int o, const Real* __restrict ux, const Real* __restrict uy, const Real* __restrict k,
+    Real dx, Real dy, Real rest, Real* __restrict tx, Real* __restrict ty, Real* __restrict fx,
+    Real* __restrict fy) noexcept {
+  for (int m = 0; m < len; ++m) {
+    const Real ex = dx + (ux[m + o] - ux[m]);
+    const Real ey = dy + (uy[m + o] - uy[m]);
+    const Real l = std::sqrt(ex * ex + ey * ey);
+    const Real s = k[m] * (l - rest) / std::max(l, Real{1e-12F});
+    tx[m] = s * ex;
+    ty[m] = s * ey;
+    fx[m] += tx[m];
+    fy[m] += ty[m];
+  }
+}
+
+[[gnu::target_clones("avx2", "default")]] void react_xy(int len, int o, const Real* __restrict tx,
+                                                        const Real* __restrict ty,
+                                                        Real* __restrict fx,
+                                                        Real* __restrict fy) noexcept {
+  Real* __restrict gx = fx + o;
+  Real* __restrict gy = fy + o;
+  for (int m = 0; m < len; ++m) {
+    gx[m] -= tx[m];
+    gy[m] -= ty[m];
+  }
+}
+
 // Symplectic Euler with GEL's damping -k_dpos*m*v: a = f/m - k_dpos*v;
 // v += h*a (0 on fixed nodes); u += h*v.
 [[gnu::target_clones("avx2", "default")]] void integrate(int n, Real h, Real inv_m, Real c,
@@ -215,14 +247,26 @@ void fill(int n, Real value, Real* __restrict f) noexcept {
 
 }  // namespace
 
+// A planar sheet (one layer, no gravity: planar_sheet_) keeps every z
+// displacement, velocity and force at 0 (no link or grasper spring has a z
+// component: ez = 0 + (0 - 0), fz = 0, so vz and uz stay 0), and ez*ez = +0
+// adds nothing to a link's l^2; so leaving z out (planar_) computes the very
+// same x and y bits, in the same order, with a third less work.
 void Tissue::substep(Real h) noexcept {
   const int n = n_;
+  const bool z = !planar_;
   fill(n, 0, fx_.data());
   fill(n, 0, fy_.data());
-  fill(n, -mass_ * gravity_, fz_.data());
+  if (z) fill(n, -mass_ * gravity_, fz_.data());
   // Links, one family at a time over contiguous index ranges: no gathers.
   for (const Family& f : families_) {
     const int len = n - f.offset;
+    if (!z) {
+      link_forces_xy(len, f.offset, ux_.data(), uy_.data(), f.k.data(), f.dx, f.dy, f.rest,
+                     tx_.data(), ty_.data(), fx_.data(), fy_.data());
+      react_xy(len, f.offset, tx_.data(), ty_.data(), fx_.data(), fy_.data());
+      continue;
+    }
     link_forces(len, f.offset, ux_.data(), uy_.data(), uz_.data(), f.k.data(), f.dx, f.dy, f.dz,
                 f.rest, tx_.data(), ty_.data(), tz_.data(), fx_.data(), fy_.data(), fz_.data());
     react(len, f.offset, tx_.data(), ty_.data(), tz_.data(), fx_.data(), fy_.data(), fz_.data());
@@ -238,13 +282,13 @@ void Tissue::substep(Real h) noexcept {
           kg * static_cast<Real>(p.x + (x0_[m] - x0_[c]) - x0_[m] - static_cast<double>(ux_[m]));
       fy_[m] +=
           kg * static_cast<Real>(p.y + (y0_[m] - y0_[c]) - y0_[m] - static_cast<double>(uy_[m]));
-      fz_[m] += kg * (-uz_[m]);
+      if (z) fz_[m] += kg * (-uz_[m]);
     }
   }
   const Real inv_m = Real{1} / mass_;
   integrate(n, h, inv_m, damping_, free_.data(), fx_.data(), vx_.data(), ux_.data());
   integrate(n, h, inv_m, damping_, free_.data(), fy_.data(), vy_.data(), uy_.data());
-  integrate(n, h, inv_m, damping_, free_.data(), fz_.data(), vz_.data(), uz_.data());
+  if (z) integrate(n, h, inv_m, damping_, free_.data(), fz_.data(), vz_.data(), uz_.data());
 }
 
 Vec3 Tissue::rest_position(int n) const noexcept {

@@ -79,6 +79,7 @@ void SimSession::request_observation(std::int64_t) noexcept {
 }
 
 rt::Status SimSession::advance(std::int64_t dt_ns) noexcept {
+  const bool framed = pending_;
   if (pending_) {
     pending_ = false;
     const Clock::time_point t0 = Clock::now();
@@ -103,7 +104,9 @@ rt::Status SimSession::advance(std::int64_t dt_ns) noexcept {
     tracked_ = Clock::now();
     times_.track_s += seconds(t1, tracked_);
   }
-  return plant_.advance(dt_ns);
+  const rt::Status st = plant_.advance(dt_ns);
+  if (observer_) observer_(framed);
+  return st;
 }
 
 control::ControllerConfig SimSession::controller_config(bool train) const {

@@ -102,3 +102,12 @@ tissueq_test(test_scenes_cli LABEL integration SOURCES test_scenes_cli.cpp
   DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_scenes_cli PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>")
 add_dependencies(test_scenes_cli tissueq)
+
+# `tissueq bench settle` (the settle early-exit study, docs/simulation.md
+# "Training speed") on C1 and C3 with a short budget: the figures it writes
+# are whole and consistent.
+tissueq_test(test_bench_settle LABEL integration SOURCES test_bench_settle.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_bench_settle PRIVATE TISSUEQ_BIN="$<TARGET_FILE:tissueq>"
+  TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+add_dependencies(test_bench_settle tissueq)

@@ -24,3 +24,9 @@ tissueq_test(test_sim_render_cull
   SOURCES test_render_cull.cpp
   DEPS tissueq::system)
 target_compile_definitions(test_sim_render_cull PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# Tissue::step()'s planar path (z left out) against the general loops, bit
+# for bit, on the C1-C4 tissues (docs/simulation.md, "Training speed").
+tissueq_test(test_tissue_planar
+  SOURCES test_tissue_planar.cpp
+  DEPS tissueq::system)
+target_compile_definitions(test_tissue_planar PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -90,6 +90,12 @@ class Tissue {
   void step_n(int n) noexcept {
     for (int i = 0; i < n; ++i) step();
   }
+  // A planar sheet (nz = 1, no gravity) keeps every z at 0, so step() leaves
+  // z out (Tissue::substep in tissue.cpp): the same x and y bits, a third less
+  // work. allow_planar_path(false) makes it run the general loops anyway (the
+  // reference test_tissue_planar compares against). Real-time safe: yes.
+  void allow_planar_path(bool on) noexcept { planar_ = on && planar_sheet_; }
+  bool planar_path() const noexcept { return planar_; }
   double time_step_s() const noexcept { return dt_; }
   std::uint64_t steps() const noexcept { return steps_; }
 
@@ -148,6 +154,8 @@ class Tissue {
   int substeps_;
   Real mass_, damping_, gravity_;
   StabilityReport stability_;
+  bool planar_sheet_;  // one layer, no gravity: every z stays 0
+  bool planar_;        // planar_sheet_ and allowed: substep() leaves z out
   std::array<int, rt::kGraspers> tgp_node_{};
   // The jaw's patch: up to 3 x 3 top-layer nodes around the TGP, each held by
   // spring/patch_count toward the grasper plus its rest offset from the TGP.

@@ -48,6 +48,10 @@ struct PhaseTimes {
 
 // A frame the tracker saw, for people: called after each tracked frame.
 using FrameSink = std::function<void(const hal::FrameBuffer& frame, const rt::Observation& obs)>;
+// Called after every plant advance, `framed` when a frame was taken at the
+// start of that advance (before the plant stepped), for measuring tools
+// (`tissueq bench settle`); shapes nothing.
+using StepObserver = std::function<void(bool framed)>;
 
 class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime {
  public:
@@ -62,6 +66,7 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
 
   // A sink sees whole frames: with one set, every frame is rendered whole.
   void set_frame_sink(FrameSink sink) { sink_ = std::move(sink); }
+  void set_step_observer(StepObserver observer) { observer_ = std::move(observer); }
 
   rt::SimClock& clock() noexcept { return clock_; }
   hal::Arm& arm() noexcept { return arm_; }
@@ -108,6 +113,7 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   std::vector<std::uint8_t> pixels_;
   hal::FrameBuffer frame_;
   FrameSink sink_;
+  StepObserver observer_;
   bool pending_ = false;
   std::uint64_t frames_ = 0;
   std::uint64_t tracker_errors_ = 0;
