@@ -167,6 +167,7 @@ void register_bench_settle(CLI::App& bench, Registry& reg) {
   sub->add_option("--scene", o->scenes, "scene files (YAML)")->required()->check(CLI::ExistingFile);
   sub->add_option("--seed", o->seed, "training seed")->check(seed_value())->capture_default_str();
   sub->add_option("--tolerance-px", o->tolerance_px, "rest: within this of the frame's pixels")
+      ->check(number_in(0.0, 100.0))
       ->capture_default_str();
   sub->add_option("--episodes", o->episodes, "override the scene's N_episode")
       ->check(integer_in(1, sim::kMaxEpisodes));
