@@ -4,6 +4,9 @@
 # OUT/runs.tsv (run, start UTC, seconds, load average at start, ctest exit,
 # failed tests), each run's ctest output in OUT/run-K.log. Stops at the first
 # failing run unless --keep-going; exit 0 only when every run passed.
+# Stopped (SIGINT/SIGTERM/SIGHUP), it kills the running ctest's whole process
+# group, qemu included (ctest alone leaves its test's VM running), records the
+# run as stopped and exits 128 + signal.
 #   tests/hil/repeat-hil.sh BUILD_DIR N OUT_DIR [--keep-going]
 set -uo pipefail
 [[ $# -ge 3 ]] || { echo "usage: repeat-hil.sh BUILD_DIR N OUT_DIR [--keep-going]" >&2; exit 2; }
@@ -13,11 +16,26 @@ build=$1 n=$2 out=$3 keep=${4:-}
 [[ -f $build/CTestTestfile.cmake ]] || { echo "repeat-hil: $build: not a configured build" >&2; exit 2; }
 mkdir -p "$out"
 [[ -f $out/runs.tsv ]] || printf 'run\tstart_utc\tseconds\tload1\tctest_rc\tfailed\n' >"$out/runs.tsv"
-passed=0
+passed=0 child=
+stop() {
+  [[ -n $child ]] && kill -TERM -- "-$child" 2>/dev/null
+  sleep 1
+  [[ -n $child ]] && kill -KILL -- "-$child" 2>/dev/null
+  printf '%d\t%s\t%d\t%s\t%s\t%s\n' "$k" "$start" $(( $(date +%s) - t0 )) "$load" stopped - >>"$out/runs.tsv"
+  echo "repeat-hil: stopped by SIG$1 in run $k; $passed passed before it" >&2
+  exit $((128 + $2))
+}
+trap 'stop INT 2' INT
+trap 'stop TERM 15' TERM
+trap 'stop HUP 1' HUP
 for ((k = 1; k <= n; k++)); do
   start=$(date -u +%FT%TZ) t0=$(date +%s) load=$(cut -d' ' -f1 /proc/loadavg)
-  ctest --test-dir "$build" -L hil --output-on-failure >"$out/run-$k.log" 2>&1
+  # Its own process group (setsid), so that a stop can take the VM down with it.
+  setsid ctest --test-dir "$build" -L hil --output-on-failure >"$out/run-$k.log" 2>&1 &
+  child=$!
+  wait "$child"
   rc=$?
+  child=
   failed=$(sed -nE '/The following tests FAILED/,$ s/^[[:space:]]*[0-9]+ - ([^ ]+) .*/\1/p' "$out/run-$k.log" | paste -sd, -)
   printf '%d\t%s\t%d\t%s\t%d\t%s\n' "$k" "$start" $(( $(date +%s) - t0 )) "$load" "$rc" "${failed:--}" \
     >>"$out/runs.tsv"
