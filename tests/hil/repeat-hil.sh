@@ -39,7 +39,7 @@ trap 'stop TERM 15' TERM
 trap 'stop HUP 1' HUP
 for ((k = 1; k <= n; k++)); do
   start=$(date -u +%FT%TZ) t0=$(date +%s) load=$(cut -d' ' -f1 /proc/loadavg)
-  setsid ctest --test-dir "$build" -L hil --output-on-failure >"$out/run-$k.log" 2>&1 &
+  ctest --test-dir "$build" -L hil --output-on-failure >"$out/run-$k.log" 2>&1 &
   child=$!
   wait "$child"
   rc=$?
