@@ -13,12 +13,14 @@ target_include_directories(tissueq_appkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/com
 target_link_libraries(tissueq_appkit PUBLIC nlohmann_json::nlohmann_json)
 tissueq_warnings(tissueq_appkit)
 
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+# PNGs are encoded through hal_video's media module (loaded on first use), so
+# neither the plots nor the programs link imgcodecs or videoio.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 add_library(tissueq_plot STATIC plot/src/plot.cpp)
 add_library(tissueq::plot ALIAS tissueq_plot)
 target_include_directories(tissueq_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plot/include)
 target_include_directories(tissueq_plot SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(tissueq_plot PUBLIC tissueq::appkit ${OpenCV_LIBS})
+target_link_libraries(tissueq_plot PUBLIC tissueq::appkit tissueq::hal_video opencv_core opencv_imgproc)
 tissueq_warnings(tissueq_plot)
 
 # Strict option values and the usage-error exit, shared by both programs
@@ -81,7 +83,7 @@ target_link_libraries(tissueq PRIVATE tissueq::control tissueq::vision tissueq::
   tissueq::system tissueq::learning tissueq::appkit CLI11::CLI11 tissueq_cli_options Eigen3::Eigen
   tissueq::learning_io tissueq::hal_sim tissueq::plot tissueq::hal_can
   tissueq::hal_can_log tissueq::firmware_if_socketcan tissueq_can_scan_output tissueq_jaw_report tissueq_cyclictest
-  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+  opencv_core opencv_imgproc)
 # git_revision in summaries: regenerated at every build (not only at configure).
 set(TISSUEQ_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/tissueq_git_revision.hpp)
 add_custom_target(tissueq_git_revision

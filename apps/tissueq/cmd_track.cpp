@@ -13,7 +13,6 @@
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <vector>
@@ -24,6 +23,7 @@
 #include "tissueq/apps/output_dir.hpp"
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/hal/video/image_sequence_camera.hpp"
+#include "tissueq/hal/video/media.hpp"
 #include "tissueq/hal/video/open_video_source.hpp"
 #include "tissueq/hal/video/video_capture_camera.hpp"
 #include "tissueq/system/scene_tracker.hpp"
@@ -113,7 +113,8 @@ void write_overlay(const fs::path& out, long frame, const hal::FrameBuffer& fb,
   draw_overlay(fb, obs, tracker, overlay);
   char name[32];
   std::snprintf(name, sizeof name, "frame_%06ld.png", frame);
-  if (!cv::imencode(".png", overlay, png))
+  // media() is loaded: the frames came through it.
+  if (!hal::video::media()->encode(".png", overlay, png))
     throw std::runtime_error(std::string("overlay: cannot encode ") + name);
   apps::write_file_atomic(out / "overlay" / name,
                           std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));

@@ -8,13 +8,13 @@
 #include <cstdio>
 #include <cstring>
 #include <opencv2/core/utils/logger.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
+#include <opencv2/videoio.hpp>  // cv::CAP_* constants only: the calls go through media()
 #include <stdexcept>
 
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/plot.hpp"
+#include "tissueq/hal/video/media.hpp"
 
 namespace tissueq::cli {
 
@@ -40,15 +40,16 @@ std::string check_video(const std::filesystem::path& path, long frames) {
   const int null = ::open("/dev/null", O_WRONLY);
   if (saved >= 0 && null >= 0) ::dup2(null, 2);
   if (null >= 0) ::close(null);
-  cv::VideoCapture cap;
   long n = -1;
   try {
-    if (cap.open(path.string(), cv::CAP_OPENCV_MJPEG))
-      n = std::lround(cap.get(cv::CAP_PROP_FRAME_COUNT));
+    // media() is loaded: the writer came from it.
+    if (auto cap = hal::video::media()->open_reader(path.string(), cv::CAP_OPENCV_MJPEG)) {
+      n = std::lround(cap->get(cv::CAP_PROP_FRAME_COUNT));
+      cap->release();
+    }
   } catch (const cv::Exception&) {
     n = -1;
   }
-  cap.release();
   std::fflush(stderr);
   if (saved >= 0) {
     ::dup2(saved, 2);
@@ -66,15 +67,15 @@ std::string check_video(const std::filesystem::path& path, long frames) {
 EpisodeFrames::EpisodeFrames(const std::filesystem::path& video, int width, int height,
                              const std::array<std::array<double, 2>, 2>& idp_px, double fps)
     : video_(video), video_tmp_(apps::temp_path_for(video)), idp_(idp_px) {
-  writer_ = std::make_unique<cv::VideoWriter>();
-  bool ok = false;
+  hal::video::Media* media = hal::video::media();
+  if (media == nullptr) throw std::runtime_error(video.string() + ": " + hal::video::media_error());
   try {
-    ok = writer_->open(video_tmp_.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), fps,
-                       cv::Size(width, height));
+    writer_ = media->open_writer(video_tmp_.string(), hal::video::fourcc('M', 'J', 'P', 'G'), fps,
+                                 cv::Size(width, height), true);
   } catch (const cv::Exception& e) {
     throw std::runtime_error(video.string() + ": cannot open the video writer: " + e.what());
   }
-  if (!ok) throw std::runtime_error(video.string() + ": cannot open the video writer (MJPG)");
+  if (!writer_) throw std::runtime_error(video.string() + ": cannot open the video writer (MJPG)");
 }
 
 EpisodeFrames::~EpisodeFrames() {

@@ -12,8 +12,11 @@
 
 namespace cv {
 class Mat;
-class VideoWriter;
 }  // namespace cv
+
+namespace tissueq::hal::video {
+class VideoWriter;
+}  // namespace tissueq::hal::video
 
 namespace tissueq::cli {
 
@@ -28,7 +31,7 @@ class EpisodeFrames {
   // Adds one frame (RGB) with its observation; `caption` is drawn on it.
   void add(const hal::FrameBuffer& frame, const rt::Observation& obs, const std::string& caption);
   // Closes the video, checks it (it reopens with as many frames as were
-  // added: cv::VideoWriter reports no write error, a full disk leaves a
+  // added: OpenCV's writer reports no write error, a full disk leaves a
   // truncated file), fsyncs it and renames it into place. Throws naming the
   // video when it is not whole (the temporary file is removed).
   void finish_video();
@@ -39,7 +42,7 @@ class EpisodeFrames {
  private:
   std::filesystem::path video_;
   std::filesystem::path video_tmp_;
-  std::unique_ptr<cv::VideoWriter> writer_;
+  std::unique_ptr<hal::video::VideoWriter> writer_;  // from hal::video::media()
   std::vector<cv::Mat> thumbs_;
   std::array<std::array<double, 2>, 2> idp_;
   bool finished_ = false;

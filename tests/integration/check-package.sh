@@ -10,4 +10,9 @@ cmake --install "$build" --prefix "$work/prefix" >/dev/null
 cmake -S "$src/tests/integration/package_consumer" -B "$work/consumer" -G Ninja \
   -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/consumer" >/dev/null
-"$work/consumer/consumer"
+# The image/video module is installed beside the libraries; an outside
+# program's media() loads it (here named by TISSUEQ_MEDIA_MODULE: the prefix
+# is not the one the build was configured for).
+module="$work/prefix/lib/tissueq/libtissueq_media.so"
+[[ -f $module ]] || { echo "check-package: $module not installed" >&2; exit 1; }
+TISSUEQ_MEDIA_MODULE="$module" "$work/consumer/consumer"

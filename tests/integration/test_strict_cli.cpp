@@ -188,4 +188,53 @@ TEST(StrictCli, BadAndTruncatedVideosAreOneLineOfOurs) {
   EXPECT_NE(ss.str().find("\"ended\": \"truncated"), std::string::npos) << ss.str();
 }
 
+// OpenCV's image-file and video libraries (and the ~215 objects they pull in)
+// are not loaded when the program starts: only the media module loads them,
+// on first use (hal/video/media.hpp).
+TEST(StrictCli, StartsWithoutOpenCvsCodecLibraries) {
+  const std::string list = (workdir() / "loaded").string();
+  const int rc = std::system(
+      ("LD_TRACE_LOADED_OBJECTS=1 " + std::string(TISSUEQ_BIN) + " >" + list + " 2>&1").c_str());
+  ASSERT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 0);
+  std::ifstream in(list);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  ASSERT_NE(ss.str().find("libopencv_core"), std::string::npos) << ss.str();  // the list is real
+  EXPECT_EQ(ss.str().find("libopencv_imgcodecs"), std::string::npos) << ss.str();
+  EXPECT_EQ(ss.str().find("libopencv_videoio"), std::string::npos) << ss.str();
+  EXPECT_LT(lines(ss.str()), 80) << ss.str();
+}
+
+// A media module that cannot be loaded is one line naming it and why, and the
+// command leaves no output behind; a plot that needs it after training costs
+// the plot only (the policy is written first).
+TEST(StrictCli, MissingMediaModuleIsOneLineNamingIt) {
+  const fs::path png = workdir() / "m.png";
+  const Outcome r =
+      run("TISSUEQ_MEDIA_MODULE=/nonexistent/libtissueq_media.so " + std::string(TISSUEQ_BIN),
+          "render --scene " + kScene + " --out " + png.string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("cannot load the image/video module (TISSUEQ_MEDIA_MODULE): "
+                       "/nonexistent/libtissueq_media.so: cannot open shared object file"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(png));
+
+  // A shared object that is not the module: refused by its missing entry point.
+  const Outcome other = run("TISSUEQ_MEDIA_MODULE=libm.so.6 " + std::string(TISSUEQ_BIN),
+                            "render --scene " + kScene + " --out " + png.string());
+  EXPECT_EQ(other.code, 1) << other.err;
+  EXPECT_NE(other.err.find("libm.so.6: no tissueq_media_v1 in it"), std::string::npos) << other.err;
+
+  const fs::path out = workdir() / "t-media";
+  const Outcome t =
+      run("TISSUEQ_MEDIA_MODULE=/nonexistent/libtissueq_media.so " + std::string(TISSUEQ_BIN),
+          "train --scene " + kScene + " --episodes 1 --actions 20 --quiet --out " + out.string());
+  EXPECT_EQ(t.code, 1) << t.err;
+  EXPECT_NE(t.err.find("reward.png"), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find("cannot load the image/video module"), std::string::npos) << t.err;
+  EXPECT_TRUE(fs::exists(out / "policy.json")) << t.err;
+}
+
 }  // namespace

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/hal/video/media.hpp"
 
 namespace tissueq::apps {
 
@@ -178,7 +178,10 @@ void write_png_atomic(const cv::Mat& img, const std::filesystem::path& path) {
   std::vector<std::uint8_t> png;
   bool ok = false;
   try {
-    ok = cv::imencode(".png", img, png);
+    hal::video::Media* media = hal::video::media();
+    if (media == nullptr)
+      throw std::runtime_error(path.string() + ": " + hal::video::media_error());
+    ok = media->encode(".png", img, png);
   } catch (const cv::Exception& e) {
     throw std::runtime_error(path.string() + ": cannot encode PNG: " + e.what());
   }

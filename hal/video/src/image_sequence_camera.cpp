@@ -4,8 +4,10 @@
 #include <cctype>
 #include <exception>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // cv::IMREAD_* only: the reads go through media()
 #include <opencv2/imgproc.hpp>
+
+#include "tissueq/hal/video/media.hpp"
 
 namespace tissueq::hal::video {
 
@@ -64,7 +66,12 @@ rt::Status ImageSequenceCamera::open(const std::string& dir, double fps) noexcep
       return rt::Status::error(rt::Reason::kIoError);
     }
     std::sort(files_.begin(), files_.end(), natural_less);
-    const cv::Mat first = cv::imread(files_.front(), cv::IMREAD_COLOR);
+    Media* m = media();
+    if (m == nullptr) {
+      error_ = dir + ": " + media_error();
+      return rt::Status::error(rt::Reason::kUnsupported);
+    }
+    const cv::Mat first = m->read_image(files_.front(), cv::IMREAD_COLOR);
     if (first.empty()) {
       error_ = files_.front() + ": cannot read the image";
       return rt::Status::error(rt::Reason::kIoError);
@@ -88,7 +95,7 @@ rt::Status ImageSequenceCamera::grab(FrameBuffer& buf, FrameInfo& info) noexcept
     }
     const std::size_t index = next_++;
     current_ = files_[index];
-    const cv::Mat img = cv::imread(current_, cv::IMREAD_COLOR);
+    const cv::Mat img = media()->read_image(current_, cv::IMREAD_COLOR);  // loaded by open()
     if (img.empty()) {
       error_ = current_ + ": cannot read the image";
       return rt::Status::error(rt::Reason::kIoError);

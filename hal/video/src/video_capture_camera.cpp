@@ -5,16 +5,17 @@
 #include <exception>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
+#include <opencv2/videoio.hpp>  // cv::CAP_* constants only: the calls go through media()
 
+#include "tissueq/hal/video/media.hpp"
 #include "tissueq/rt/clock.hpp"
 
 namespace tissueq::hal::video {
 
 struct VideoCaptureCamera::Impl {
-  cv::VideoCapture cap;
-  cv::Mat frame;         // as decoded (BGR)
-  bool pending = false;  // the frame read by open() is still to be delivered
+  std::unique_ptr<VideoReader> cap;  // from the media module; null until open() succeeds
+  cv::Mat frame;                     // as decoded (BGR)
+  bool pending = false;              // the frame read by open() is still to be delivered
   double fps = 30.0;
   rt::MonotonicClock clock;
 };
@@ -55,21 +56,27 @@ rt::Status VideoCaptureCamera::open(const std::string& source) noexcept {
     truncated_ = false;
     // Files through FFmpeg only: its frame count is the container's (the
     // truncation check below), and no other backend is tried (and logs).
-    const bool ok = impl_->cap.open(source, device_ ? cv::CAP_V4L2 : cv::CAP_FFMPEG);
-    if (!ok || !impl_->cap.isOpened()) {
+    impl_->cap.reset();
+    Media* m = media();
+    if (m == nullptr) {
+      error_ = source + ": " + media_error();
+      return rt::Status::error(rt::Reason::kUnsupported);
+    }
+    impl_->cap = m->open_reader(source, device_ ? cv::CAP_V4L2 : cv::CAP_FFMPEG);
+    if (!impl_->cap) {
       error_ = source + ": cannot open " + (device_ ? "the video device" : "the video file");
       return rt::Status::error(rt::Reason::kIoError);
     }
-    if (!impl_->cap.read(impl_->frame) || impl_->frame.empty()) {
+    if (!impl_->cap->read(impl_->frame) || impl_->frame.empty()) {
       error_ = source + ": opened but delivered no frame";
-      impl_->cap.release();
+      impl_->cap.reset();
       return rt::Status::error(rt::Reason::kIoError);
     }
     if (!device_) {
-      const double n = impl_->cap.get(cv::CAP_PROP_FRAME_COUNT);
+      const double n = impl_->cap->get(cv::CAP_PROP_FRAME_COUNT);
       declared_frames_ = n > 0 && n < 1e12 ? static_cast<std::int64_t>(n) : 0;
     }
-    const double fps = impl_->cap.get(cv::CAP_PROP_FPS);
+    const double fps = impl_->cap->get(cv::CAP_PROP_FPS);
     impl_->fps = fps > 0.0 && fps < 1000.0 ? fps : 30.0;
     impl_->pending = true;
     width_ = impl_->frame.cols;
@@ -85,9 +92,9 @@ rt::Status VideoCaptureCamera::open(const std::string& source) noexcept {
 rt::Status VideoCaptureCamera::grab(FrameBuffer& buf, FrameInfo& info) noexcept {
   try {
     const QuietOpenCv quiet;
-    if (!impl_->cap.isOpened()) return rt::Status::error(rt::Reason::kNotConfigured);
+    if (!impl_->cap) return rt::Status::error(rt::Reason::kNotConfigured);
     if (!impl_->pending) {
-      if (!impl_->cap.read(impl_->frame) || impl_->frame.empty()) {
+      if (!impl_->cap->read(impl_->frame) || impl_->frame.empty()) {
         if (device_) {
           error_ = "video device stopped delivering frames";
           return rt::Status::error(rt::Reason::kIoError);

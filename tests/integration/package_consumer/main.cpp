@@ -1,9 +1,12 @@
 // Links the installed learner, executors and bring-up layer and runs them once:
-// exit 0 only when the greedy action of a hand-made state, a lockstep run and
-// a run configuration parsed by tissueq::system come out right.
+// exit 0 only when the greedy action of a hand-made state, a lockstep run, a
+// run configuration parsed by tissueq::system and a PNG encoded through the
+// installed media module come out right.
 #include <cstdio>
+#include <vector>
 
 #include "tissueq/control/lockstep_executor.hpp"
+#include "tissueq/hal/video/media.hpp"
 #include "tissueq/learning/q_learner.hpp"
 #include "tissueq/system/run_config.hpp"
 
@@ -33,8 +36,17 @@ int main() {
   const auto r = ex.run(task, 100);
   const system::RunConfig cfg = system::parse_run_config(
       "scene: s.yaml\narm: { backend: sim }\ncamera: { backend: sim }\n", "/robot/run.yaml");
-  std::printf("greedy action %d, lockstep cycles %llu, scene %s\n", a,
-              static_cast<unsigned long long>(r.cycles), cfg.scene.c_str());
-  return (a == learning::action_index(1, 0) && r.cycles == 5 && cfg.scene == "/robot/s.yaml") ? 0
-                                                                                              : 1;
+  std::vector<std::uint8_t> png;
+  hal::video::Media* media = hal::video::media();
+  const bool encoded = media != nullptr &&
+                       media->encode(".png", cv::Mat(4, 6, CV_8UC3, cv::Scalar(1, 2, 3)), png) &&
+                       png.size() > 8 && png[1] == 'P' && png[2] == 'N' && png[3] == 'G';
+  std::printf("greedy action %d, lockstep cycles %llu, scene %s, png %zu bytes%s%s\n", a,
+              static_cast<unsigned long long>(r.cycles), cfg.scene.c_str(), png.size(),
+              media == nullptr ? ": " : "",
+              media == nullptr ? hal::video::media_error().c_str() : "");
+  return (a == learning::action_index(1, 0) && r.cycles == 5 && cfg.scene == "/robot/s.yaml" &&
+          encoded)
+             ? 0
+             : 1;
 }

@@ -6,7 +6,7 @@ tissueq_test(test_vision_allocations SOURCES test_tracker_allocations.cpp
   DEPS tissueq::vision tissueq_alloc_guard)
 tissueq_test(test_vision_loop SOURCES test_vision_loop.cpp DEPS tissueq::vision Threads::Threads)
 find_package(OpenCV REQUIRED COMPONENTS imgcodecs videoio)
-tissueq_test(test_hal_video SOURCES test_video_backends.cpp test_paced_camera.cpp
+tissueq_test(test_hal_video SOURCES test_video_backends.cpp test_paced_camera.cpp test_media.cpp
   DEPS tissueq::hal_video opencv_core opencv_imgcodecs opencv_videoio)
 tissueq_test(test_track_command SOURCES test_track_command.cpp
   DEPS tissueq::vision opencv_imgcodecs)
