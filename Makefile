@@ -11,7 +11,7 @@ CMAKE_ARGS ?=
 DEB_PACKAGES := \
   build-essential cmake ninja-build pkg-config git clang libclang-rt-14-dev clang-format \
   libgtest-dev libgmock-dev libbenchmark-dev \
-  libeigen3-dev libopencv-dev libosmesa6-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libinih-dev \
+  libeigen3-dev libopencv-dev libpng-dev libosmesa6-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libinih-dev \
   can-utils rt-tests iproute2 qemu-system-x86 busybox-static cpio kmod \
   slurmctld slurmd slurm-client munge libboost-math-dev
 

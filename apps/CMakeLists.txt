@@ -13,14 +13,17 @@ target_include_directories(tissueq_appkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/com
 target_link_libraries(tissueq_appkit PUBLIC nlohmann_json::nlohmann_json)
 tissueq_warnings(tissueq_appkit)
 
-# PNGs are encoded through hal_video's media module (loaded on first use), so
-# neither the plots nor the programs link imgcodecs or videoio.
+# PNGs are encoded with libpng (png.hpp: OpenCV's settings, OpenCV's bytes),
+# videos and image files read through hal_video's media module (loaded on
+# first use): neither the plots nor the programs link imgcodecs or videoio.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
-add_library(tissueq_plot STATIC plot/src/plot.cpp)
+find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
+add_library(tissueq_plot STATIC plot/src/plot.cpp plot/src/png.cpp)
 add_library(tissueq::plot ALIAS tissueq_plot)
 target_include_directories(tissueq_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plot/include)
 target_include_directories(tissueq_plot SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(tissueq_plot PUBLIC tissueq::appkit tissueq::hal_video opencv_core opencv_imgproc)
+target_link_libraries(tissueq_plot PUBLIC tissueq::appkit opencv_core opencv_imgproc PRIVATE PNG::PNG ZLIB::ZLIB)
 tissueq_warnings(tissueq_plot)
 
 # Strict option values and the usage-error exit, shared by both programs

@@ -21,9 +21,9 @@
 #include "option_checks.hpp"
 #include "tissueq/apps/atomic_file.hpp"
 #include "tissueq/apps/output_dir.hpp"
+#include "tissueq/apps/png.hpp"
 #include "tissueq/apps/progress.hpp"
 #include "tissueq/hal/video/image_sequence_camera.hpp"
-#include "tissueq/hal/video/media.hpp"
 #include "tissueq/hal/video/open_video_source.hpp"
 #include "tissueq/hal/video/video_capture_camera.hpp"
 #include "tissueq/system/scene_tracker.hpp"
@@ -113,9 +113,9 @@ void write_overlay(const fs::path& out, long frame, const hal::FrameBuffer& fb,
   draw_overlay(fb, obs, tracker, overlay);
   char name[32];
   std::snprintf(name, sizeof name, "frame_%06ld.png", frame);
-  // media() is loaded: the frames came through it.
-  if (!hal::video::media()->encode(".png", overlay, png))
-    throw std::runtime_error(std::string("overlay: cannot encode ") + name);
+  std::string why;
+  if (!apps::encode_png(overlay, png, &why))
+    throw std::runtime_error(std::string("overlay: cannot encode ") + name + ": " + why);
   apps::write_file_atomic(out / "overlay" / name,
                           std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }

@@ -205,36 +205,45 @@ TEST(StrictCli, StartsWithoutOpenCvsCodecLibraries) {
   EXPECT_LT(lines(ss.str()), 80) << ss.str();
 }
 
-// A media module that cannot be loaded is one line naming it and why, and the
-// command leaves no output behind; a plot that needs it after training costs
-// the plot only (the policy is written first).
+// A media module that cannot be loaded is one line naming it and why, from
+// the commands that need it (reading videos and image folders, writing the
+// test episode's video). Training and rendering never load it: their PNGs
+// are libpng's (apps/png.hpp), so they run whole without it.
 TEST(StrictCli, MissingMediaModuleIsOneLineNamingIt) {
-  const fs::path png = workdir() / "m.png";
-  const Outcome r =
-      run("TISSUEQ_MEDIA_MODULE=/nonexistent/libtissueq_media.so " + std::string(TISSUEQ_BIN),
-          "render --scene " + kScene + " --out " + png.string());
+  const std::string missing = "TISSUEQ_MEDIA_MODULE=/nonexistent/libtissueq_media.so ";
+  const fs::path frames = workdir() / "frames";
+  fs::create_directories(frames);
+  std::ofstream(frames / "frame_1.png") << "not read: the module is missing";
+  const Outcome r = run(missing + TISSUEQ_BIN, "track --input " + frames.string() + " --out " +
+                                                   (workdir() / "tr").string());
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_EQ(lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("cannot load the image/video module (TISSUEQ_MEDIA_MODULE): "
-                       "/nonexistent/libtissueq_media.so: cannot open shared object file"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find(frames.string() + ": cannot load the image/video module "
+                                   "(TISSUEQ_MEDIA_MODULE): /nonexistent/libtissueq_media.so: "
+                                   "cannot open shared object file"),
+      std::string::npos)
       << r.err;
-  EXPECT_FALSE(fs::exists(png));
 
   // A shared object that is not the module: refused by its missing entry point.
-  const Outcome other = run("TISSUEQ_MEDIA_MODULE=libm.so.6 " + std::string(TISSUEQ_BIN),
-                            "render --scene " + kScene + " --out " + png.string());
+  const Outcome other =
+      run("TISSUEQ_MEDIA_MODULE=libm.so.6 " + std::string(TISSUEQ_BIN),
+          "track --input " + frames.string() + " --out " + (workdir() / "tr2").string());
   EXPECT_EQ(other.code, 1) << other.err;
   EXPECT_NE(other.err.find("libm.so.6: no tissueq_media_v1 in it"), std::string::npos) << other.err;
 
   const fs::path out = workdir() / "t-media";
   const Outcome t =
-      run("TISSUEQ_MEDIA_MODULE=/nonexistent/libtissueq_media.so " + std::string(TISSUEQ_BIN),
+      run(missing + TISSUEQ_BIN,
           "train --scene " + kScene + " --episodes 1 --actions 20 --quiet --out " + out.string());
-  EXPECT_EQ(t.code, 1) << t.err;
-  EXPECT_NE(t.err.find("reward.png"), std::string::npos) << t.err;
-  EXPECT_NE(t.err.find("cannot load the image/video module"), std::string::npos) << t.err;
+  EXPECT_EQ(t.code, 0) << t.err;
   EXPECT_TRUE(fs::exists(out / "policy.json")) << t.err;
+  EXPECT_GT(fs::file_size(out / "reward.png"), 1000u) << t.err;
+  const fs::path png = workdir() / "m.png";
+  const Outcome rr =
+      run(missing + TISSUEQ_BIN, "render --scene " + kScene + " --out " + png.string());
+  EXPECT_EQ(rr.code, 0) << rr.err;
+  EXPECT_GT(fs::file_size(png), 1000u) << rr.err;
 }
 
 }  // namespace

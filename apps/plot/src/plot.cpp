@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "tissueq/apps/atomic_file.hpp"
-#include "tissueq/hal/video/media.hpp"
+#include "tissueq/apps/png.hpp"
 
 namespace tissueq::apps {
 
@@ -176,16 +176,9 @@ void draw_labels(cv::Mat& img, const Chart& c, const Frame& f) {
 
 void write_png_atomic(const cv::Mat& img, const std::filesystem::path& path) {
   std::vector<std::uint8_t> png;
-  bool ok = false;
-  try {
-    hal::video::Media* media = hal::video::media();
-    if (media == nullptr)
-      throw std::runtime_error(path.string() + ": " + hal::video::media_error());
-    ok = media->encode(".png", img, png);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path.string() + ": cannot encode PNG: " + e.what());
-  }
-  if (!ok || png.empty()) throw std::runtime_error(path.string() + ": cannot encode PNG");
+  std::string why;
+  if (!encode_png(img, png, &why))
+    throw std::runtime_error(path.string() + ": cannot encode PNG: " + why);
   // Written whole or not at all: write_file_atomic checks the last flush, the
   // fsync and the close (cv::imwrite reported success on a full disk).
   write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));

@@ -1,7 +1,7 @@
 # test_plot reads the PNGs back with OpenCV directly (the plots encode them
 # through the media module).
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
-tissueq_test(test_apps_kit SOURCES test_atomic_file.cpp test_plot.cpp
+tissueq_test(test_apps_kit SOURCES test_atomic_file.cpp test_plot.cpp test_png.cpp
   DEPS tissueq::plot tissueq::appkit opencv_imgcodecs)
 
 # `tissueq can scan`'s output (apps/tissueq/can_scan_output).
