@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "tissueq/apps/atomic_file.hpp"
+#include "tissueq/apps/png.hpp"
 
 namespace tissueq::apps {
 
@@ -176,13 +176,9 @@ void draw_labels(cv::Mat& img, const Chart& c, const Frame& f) {
 
 void write_png_atomic(const cv::Mat& img, const std::filesystem::path& path) {
   std::vector<std::uint8_t> png;
-  bool ok = false;
-  try {
-    ok = cv::imencode(".png", img, png);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path.string() + ": cannot encode PNG: " + e.what());
-  }
-  if (!ok || png.empty()) throw std::runtime_error(path.string() + ": cannot encode PNG");
+  std::string why;
+  if (!encode_png(img, png, &why))
+    throw std::runtime_error(path.string() + ": cannot encode PNG: " + why);
   // Written whole or not at all: write_file_atomic checks the last flush, the
   // fsync and the close (cv::imwrite reported success on a full disk).
   write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
