@@ -94,7 +94,9 @@ struct RenderOptions {
 // Asks llvmpipe to rasterise on the calling thread (LP_NUM_THREADS=0) unless
 // the user has set LP_NUM_THREADS. For region frames (two ~110 px windows) the
 // hand-off to its worker threads costs more than the split saves: training
-// runs measured 3-5 % faster (docs/simulation.md). Mesa reads the variable
+// runs measured 3-5 % faster under load, and with LP_NUM_THREADS=2 a c1
+// training took 1.20x as long even on an idle 2-core machine
+// (docs/simulation.md, "Training speed"). Mesa reads the variable
 // once, when the process's first OSMesa context is made, so call this before
 // the first Renderer; later calls change nothing. Returns true when it set the
 // variable. Not thread-safe (setenv): call from main() before threads start.
