@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <opencv2/core/utility.hpp>
 
 #include "alloc_guard.hpp"
 #include "tissueq/vision/bare_pipeline.hpp"
@@ -37,6 +38,17 @@ Counts count(F&& f) {
 }  // namespace
 
 TEST(TtpTrackerAllocations, SteadyStateAllocatesNoMoreThanTheBareOpenCvCalls) {
+  // OpenCV's calls on one thread: with its thread pool, how a whole frame's
+  // rows are split among the workers (and so how many per-chunk buffers a
+  // call allocates) depends on the scheduling, and a loaded machine made the
+  // bare calls' count differ from the tracker's by 8 of 767 (make test's ASan
+  // run, 2026-12-24). On one thread both sides allocate the same way.
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  struct Restore {
+    int n;
+    ~Restore() { cv::setNumThreads(n); }
+  } restore{threads};
   for (const SearchMode mode : {SearchMode::kGated, SearchMode::kFullFrame}) {
     TrackerConfig cfg;
     cfg.search = mode;
