@@ -4,7 +4,7 @@
 #include <zlib.h>
 
 #include <csetjmp>
-#include <cstring>
+#include <cstdio>
 #include <exception>
 
 namespace tissueq::apps {
