@@ -102,8 +102,85 @@ bool Renderer::ok() const noexcept {
   return gl_ && gl_->ctx != nullptr;
 }
 
+bool InstrumentPose::same_as(const InstrumentPose& o) const noexcept {
+  return std::memcmp(xy.data(), o.xy.data(), sizeof(xy)) == 0 &&
+         std::memcmp(surface_z.data(), o.surface_z.data(), sizeof(surface_z)) == 0;
+}
+
+InstrumentPose Renderer::instrument_pose(const Tissue& t) const noexcept {
+  InstrumentPose p;
+  p.xy = t.grasper_positions();
+  for (int g = 0; g < rt::kGraspers; ++g)
+    p.surface_z[static_cast<std::size_t>(g)] = t.rest_position(t.tgp_node(g)).z;
+  return p;
+}
+
+rt::Status Renderer::make_current() noexcept {
+  if (!ok()) return rt::Status::error(rt::Reason::kNotConfigured);
+  // Already current on this thread (always bound to rgba_ by this code):
+  // skip the call, ~18 us a frame measured in training. The current context
+  // is per thread, so a renderer moved to another thread, or another
+  // renderer's context made current here, still goes through MakeCurrent.
+  if (OSMesaGetCurrentContext() != gl_->ctx) {
+    if (!OSMesaMakeCurrent(gl_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, camera_.width(),
+                           camera_.height()))
+      return rt::Status::error(rt::Reason::kIoError);
+    OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as hal::FrameBuffer
+  }
+  return rt::Status::ok();
+}
+
+void Renderer::release_thread() noexcept {
+  if (ok() && OSMesaGetCurrentContext() == gl_->ctx) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+}
+
+int Renderer::clip_regions(const RenderOptions& opt,
+                           std::array<PixelRect, kMaxRenderRegions>& out) const noexcept {
+  int n = 0;
+  for (int k = 0; k < opt.region_count; ++k) {
+    if (clip_to_image(opt.regions[static_cast<std::size_t>(k)], camera_.width(), camera_.height(),
+                      out[static_cast<std::size_t>(n)]))
+      ++n;
+  }
+  return n;
+}
+
+rt::Status Renderer::prepare_regions(const InstrumentPose& pose,
+                                     const RenderOptions& opt) noexcept {
+  prepared_.valid = false;
+  if (opt.region_count < 1 || opt.region_count > kMaxRenderRegions)
+    return rt::Status::error(rt::Reason::kInvalidArgument);
+  if (const rt::Status st = make_current(); !st.is_ok()) return st;
+  std::array<PixelRect, kMaxRenderRegions> regions{};
+  const int n = clip_regions(opt, regions);
+  load_graspers(pose);
+  if (n > 0) {
+    glViewport(0, 0, camera_.width(), camera_.height());
+    draw_instrument_passes(regions, n, opt);
+    glFlush();  // rasterise now, not in the render() that follows
+  }
+  prepared_ = {true, pose, opt.regions, opt.region_count, opt.cull_regions, opt.draw_idps};
+  return rt::Status::ok();
+}
+
+void Renderer::draw_instrument_passes(const std::array<PixelRect, kMaxRenderRegions>& regions,
+                                      int n, const RenderOptions& opt) noexcept {
+  const int h = camera_.height();
+  for (detail::CylinderMesh& m : instruments_) detail::project_cylinder(camera_, kNear_m, m);
+  glEnable(GL_SCISSOR_TEST);
+  for (int k = 0; k < n; ++k) {
+    const PixelRect& r = regions[static_cast<std::size_t>(k)];
+    glScissor(r.x, h - (r.y + r.height), r.width, r.height);
+    begin_pass(true);
+    draw_graspers(opt.cull_regions ? &r : nullptr);
+  }
+  glDisable(GL_SCISSOR_TEST);
+}
+
 rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
                             const RenderOptions& opt) noexcept {
+  const Prepared prepared = prepared_;
+  prepared_.valid = false;
   if (!ok()) return rt::Status::error(rt::Reason::kNotConfigured);
   const int w = camera_.width(), h = camera_.height();
   if (out.data == nullptr ||
@@ -113,51 +190,52 @@ rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
     return rt::Status::error(rt::Reason::kInvalidArgument);
   if (opt.region_count < 0 || opt.region_count > kMaxRenderRegions)
     return rt::Status::error(rt::Reason::kInvalidArgument);
-  // Already current on this thread (always bound to rgba_ by this code):
-  // skip the call, ~18 us a frame measured in training. The current context
-  // is per thread, so a renderer moved to another thread, or another
-  // renderer's context made current here, still goes through MakeCurrent.
-  if (OSMesaGetCurrentContext() != gl_->ctx) {
-    if (!OSMesaMakeCurrent(gl_->ctx, rgba_.data(), GL_UNSIGNED_BYTE, w, h))
-      return rt::Status::error(rt::Reason::kIoError);
-    OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as hal::FrameBuffer
-  }
+  if (const rt::Status st = make_current(); !st.is_ok()) return st;
   out.width = w;
   out.height = h;
+  const InstrumentPose pose = instrument_pose(tissue);
+  const bool reuse =
+      prepared.valid && opt.region_count > 0 && prepared.pose.same_as(pose) &&
+      prepared.region_count == opt.region_count &&
+      std::memcmp(prepared.regions.data(), opt.regions.data(), sizeof(opt.regions)) == 0 &&
+      prepared.cull_regions == opt.cull_regions && prepared.draw_idps == opt.draw_idps;
   load_tissue(tissue);
-  load_graspers(tissue);
+  if (!reuse) load_graspers(pose);
   glViewport(0, 0, w, h);
 
   // The whole frame is one region drawn without a scissor.
   std::array<PixelRect, kMaxRenderRegions> regions{};
-  int n = 0;
-  for (int k = 0; k < opt.region_count; ++k) {
-    if (clip_to_image(opt.regions[static_cast<std::size_t>(k)], w, h,
-                      regions[static_cast<std::size_t>(n)]))
-      ++n;
-  }
+  int n = clip_regions(opt, regions);
   const bool scissor = opt.region_count > 0;
   if (!scissor) regions[static_cast<std::size_t>(n++)] = {0, 0, w, h};
   if (n == 0) return rt::Status::ok();  // every region empty: nothing to draw
   if (scissor) {
+    // A region frame: the instruments first (prepare_regions() may have
+    // drawn them already), then per region the tissue and the markers.
+    // The scissor limits the clear and every fragment to the region; the
+    // rasteriser computes each pixel from the primitive's plane equations
+    // alone, so a pixel inside comes out as in the whole frame. GL's window
+    // y is up. One pass per region, not one over their bounding box:
+    // measured 2x cheaper on c1 (docs/simulation.md), as the box of two
+    // windows far apart is mostly tissue no one looks at. Each pass sends
+    // only the tissue's triangles and grid lines that can reach its region
+    // (region_cull.hpp).
+    if (!reuse) draw_instrument_passes(regions, n, opt);
     detail::project_points(camera_, kNear_m, vertex_.data(), tissue.nx() * tissue.ny(),
                            screen_.data());
-    for (detail::CylinderMesh& m : instruments_) detail::project_cylinder(camera_, kNear_m, m);
+    glEnable(GL_SCISSOR_TEST);
+    for (int k = 0; k < n; ++k) {
+      const PixelRect& r = regions[static_cast<std::size_t>(k)];
+      glScissor(r.x, h - (r.y + r.height), r.width, r.height);
+      begin_pass(false);
+      draw_tissue(opt, opt.cull_regions ? &r : nullptr);
+      draw_markers(tissue);
+      if (opt.draw_idps) draw_idps(opt);
+    }
+    glDisable(GL_SCISSOR_TEST);
+  } else {
+    draw_scene(tissue, opt, nullptr);
   }
-  // The scissor limits the clear and every fragment to the region; the
-  // rasteriser computes each pixel from the primitive's plane equations alone,
-  // so a pixel inside comes out as in the whole frame. GL's window y is up.
-  // One pass per region, not one over their bounding box: measured 2x
-  // cheaper on c1 (docs/simulation.md), as the box of two windows far apart
-  // is mostly tissue no one looks at. Each pass sends only the tissue's
-  // triangles and grid lines that can reach its region (region_cull.hpp).
-  if (scissor) glEnable(GL_SCISSOR_TEST);
-  for (int k = 0; k < n; ++k) {
-    const PixelRect& r = regions[static_cast<std::size_t>(k)];
-    if (scissor) glScissor(r.x, h - (r.y + r.height), r.width, r.height);
-    draw_scene(tissue, opt, scissor && opt.cull_regions ? &r : nullptr);
-  }
-  glDisable(GL_SCISSOR_TEST);
   // glFinish: OSMesa snapshots its whole colour buffer into rgba_ (a 1.2 MB
   // copy, measured cheaper than glReadPixels of the regions); then only the
   // regions' rows are packed into the caller's RGB buffer.
@@ -179,13 +257,24 @@ rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
   return rt::Status::ok();
 }
 
-// One pass over the scene: clear (inside the scissor when it is on), then
-// draw. Everything it sets is set again on the next pass (draw_idps changes
-// the matrices).
+// One pass over the whole scene: clear, then draw, the tissue first.
 void Renderer::draw_scene(const Tissue& tissue, const RenderOptions& opt,
                           const PixelRect* region) noexcept {
-  glClearColor(0.12F, 0.10F, 0.10F, 1.0F);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  begin_pass(true);
+  draw_tissue(opt, region);
+  draw_markers(tissue);
+  draw_graspers(region);
+  if (opt.draw_idps) draw_idps(opt);
+}
+
+// A pass's state: clear (inside the scissor when it is on) if asked, the
+// depth test, the camera's matrices and the light. Everything it sets is set
+// again on the next pass (draw_idps changes the matrices).
+void Renderer::begin_pass(bool clear) noexcept {
+  if (clear) {
+    glClearColor(0.12F, 0.10F, 0.10F, 1.0F);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  }
   glEnable(GL_DEPTH_TEST);
   glMatrixMode(GL_PROJECTION);
   const auto proj = camera_.gl_projection(kNear_m, kFar_m);
@@ -206,11 +295,6 @@ void Renderer::draw_scene(const Tissue& tissue, const RenderOptions& opt,
   glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
   glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
   glShadeModel(GL_SMOOTH);
-
-  draw_tissue(opt, region);
-  draw_markers(tissue);
-  draw_graspers(region);
-  if (opt.draw_idps) draw_idps(opt);
 }
 
 // The deformed mesh's vertices and normals, once per frame (a frame drawn in
@@ -294,12 +378,12 @@ void Renderer::draw_markers(const Tissue& t) noexcept {
 
 // The jaw head (down to just above the tissue) and the shaft of each grasper,
 // jaw and shaft of grasper g at 2g and 2g + 1.
-void Renderer::load_graspers(const Tissue& t) noexcept {
+void Renderer::load_graspers(const InstrumentPose& pose) noexcept {
   const double r = scene_.workspace.grasper_radius_m;
   const double hgt = scene_.workspace.grasper_height_m;
   for (int g = 0; g < rt::kGraspers; ++g) {
-    const hal::Vec2 p = t.grasper_positions()[static_cast<std::size_t>(g)];
-    const double top = t.rest_position(t.tgp_node(g)).z;  // the surface's rest height
+    const hal::Vec2 p = pose.xy[static_cast<std::size_t>(g)];
+    const double top = pose.surface_z[static_cast<std::size_t>(g)];  // the surface's rest height
     const Vec3 a{p.x, p.y, top + kJawBottom_m}, b{p.x, p.y, top + hgt};
     detail::build_cylinder(a, b, r, instruments_[static_cast<std::size_t>(2 * g)]);
     // The shaft leans toward its entry port (scene: shaft_azimuth_deg/lean_deg),

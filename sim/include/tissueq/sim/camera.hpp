@@ -102,6 +102,15 @@ struct RenderOptions {
 // variable. Not thread-safe (setenv): call from main() before threads start.
 bool prefer_inline_rasteriser() noexcept;
 
+// Where the instruments stand in a frame: each grasper's position and the
+// surface's rest height under its jaw (Tissue::grasper_positions and the rest
+// z of its grasped node). Two poses are the same when every bit is.
+struct InstrumentPose {
+  std::array<hal::Vec2, rt::kGraspers> xy{};
+  std::array<double, rt::kGraspers> surface_z{};
+  bool same_as(const InstrumentPose& o) const noexcept;
+};
+
 // The off-screen renderer. OSMesa (Mesa's software GL, no display, no GPU)
 // draws into the caller's RGB buffer: the shaded tissue surface (normals from
 // the deformed mesh), the TTP markers as green discs that deform with the
@@ -134,6 +143,27 @@ class Renderer {
   // refused the buffer.
   rt::Status render(const Tissue& tissue, hal::FrameBuffer& out,
                     const RenderOptions& opt = {}) noexcept;
+  // The pose of `tissue`'s instruments. Real-time safe: yes (no GL).
+  InstrumentPose instrument_pose(const Tissue& tissue) const noexcept;
+  // Draws the instruments' part of a region frame now: each region of opt is
+  // cleared and the graspers at `pose` drawn into it, and rasterised
+  // (glFlush). The next render() with the same regions, cull_regions and
+  // draw_idps whose tissue has this very pose then draws only the tissue and
+  // the markers over it; any other next call draws everything itself. Either
+  // way the bytes are the same: a region frame always draws the instruments
+  // before the tissue, and since no instrument fragment lies at the depth of
+  // a tissue, marker or grid-line fragment at the same pixel (the jaws end
+  // kJawBottom_m above the surface; depth ties would be 1000x finer), the
+  // order picks no different winner than a whole frame's tissue-first order
+  // (tests/unit/sim/test_render_cull.cpp holds both). This lets a caller draw
+  // the instruments while the plant settles with the graspers at rest
+  // (hal_sim::SimCamera's render thread). ok: drawn. error(kInvalidArgument):
+  // region_count outside [1, kMaxRenderRegions] (nothing drawn). As render()
+  // for kNotConfigured and kIoError. Not real-time (GL).
+  rt::Status prepare_regions(const InstrumentPose& pose, const RenderOptions& opt) noexcept;
+  // Unbinds the context from the calling thread if it is current there, so
+  // that another thread may render next. Not real-time.
+  void release_thread() noexcept;
 
   // After a render() of `tissue` into `frame`: TTP t is visible when its
   // centre and four points at 0.7 of its radius project inside the image onto
@@ -152,7 +182,16 @@ class Renderer {
   // The arrays load_tissue() filled; in a region pass only what can reach it.
   void draw_tissue(const RenderOptions& opt, const PixelRect* region) noexcept;
   void draw_markers(const Tissue& tissue) noexcept;
-  void load_graspers(const Tissue& tissue) noexcept;  // instruments_, once per frame
+  void load_graspers(const InstrumentPose& pose) noexcept;  // instruments_, once per frame
+  rt::Status make_current() noexcept;
+  // Clips opt's regions to the image into out; returns how many are left.
+  int clip_regions(const RenderOptions& opt,
+                   std::array<PixelRect, kMaxRenderRegions>& out) const noexcept;
+  // The scissored instrument passes of a region frame (clear, graspers).
+  void draw_instrument_passes(const std::array<PixelRect, kMaxRenderRegions>& regions, int n,
+                              const RenderOptions& opt) noexcept;
+  // The pass state (clear when asked, depth, matrices, light) of draw_scene.
+  void begin_pass(bool clear) noexcept;
   void draw_graspers(const PixelRect* region) noexcept;
   void draw_idps(const RenderOptions& opt) noexcept;
 
@@ -166,6 +205,15 @@ class Renderer {
   std::vector<detail::ScreenPoint> screen_;
   std::vector<detail::CylinderMesh> instruments_;  // jaw and shaft per grasper
   std::vector<std::uint8_t> rgba_;                 // OSMesa's colour buffer
+  // What prepare_regions() drew, valid until the next render or prepare.
+  struct Prepared {
+    bool valid = false;
+    InstrumentPose pose{};
+    std::array<PixelRect, kMaxRenderRegions> regions{};
+    int region_count = 0;
+    bool cull_regions = true;
+    bool draw_idps = false;
+  } prepared_;
 };
 
 }  // namespace tissueq::sim
