@@ -180,6 +180,7 @@ void Controller::aim(int action, std::int64_t now) noexcept {
     targets_[k] = p;
   }
   shaper_.set_target(targets_);
+  hooks_.motion_target(targets_);
   a_prev_ = action;
   ++n_action_;
   phase_end_ns_ = now + seconds_to_ns(cfg_.move_s);

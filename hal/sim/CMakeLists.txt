@@ -10,6 +10,7 @@ tissueq_library(hal_sim CORE
     src/sim_plant.cpp
     src/sim_arm.cpp
     src/sim_camera.cpp
+    src/render_worker.cpp
     src/plant_thread.cpp
     src/plant_camera.cpp
   DEPS tissueq::hal tissueq::sim Threads::Threads)

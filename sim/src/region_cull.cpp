@@ -63,6 +63,20 @@ bool RegionTest::may_reach(std::initializer_list<const ScreenPoint*> points) con
   return true;
 }
 
+bool RegionTest::box_may_reach(const ScreenPoint* points, int n) const noexcept {
+  if (n <= 0) return false;
+  float umin = points[0].u, umax = points[0].u, vmin = points[0].v, vmax = points[0].v;
+  for (int i = 0; i < n; ++i) {
+    const ScreenPoint& p = points[i];
+    if (p.unsure) return true;
+    umin = std::min(umin, p.u);
+    umax = std::max(umax, p.u);
+    vmin = std::min(vmin, p.v);
+    vmax = std::max(vmax, p.v);
+  }
+  return !(umax < u0_ || umin > u1_ || vmax < v0_ || vmin > v1_);  // NaN: kept
+}
+
 void cull_to_region(const std::vector<std::uint32_t>& indices, int per,
                     const std::vector<ScreenPoint>& points, const PixelRect& r,
                     std::vector<std::uint32_t>& out) noexcept {

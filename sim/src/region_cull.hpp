@@ -47,6 +47,9 @@ class RegionTest {
   // False only when every point is sure and the region lies outside their
   // screen box or, for three points, beyond one of the triangle's edges.
   bool may_reach(std::initializer_list<const ScreenPoint*> points) const noexcept;
+  // False only when all n points are sure and the region lies outside their
+  // screen box (a convex primitive drawn from them: the markers' fans).
+  bool box_may_reach(const ScreenPoint* points, int n) const noexcept;
 
  private:
   float u0_, v0_, u1_, v1_;

@@ -1,5 +1,7 @@
 // OSMesa off-screen rendering of the tissue, the TTP markers and the graspers.
+#define GL_GLEXT_PROTOTYPES 1  // glFenceSync and glClientWaitSync (GL 3.2, libOSMesa has them)
 #include <GL/gl.h>
+#include <GL/glext.h>
 #include <GL/osmesa.h>
 
 #include <algorithm>
@@ -145,6 +147,21 @@ int Renderer::clip_regions(const RenderOptions& opt,
   return n;
 }
 
+// Rasterises what was drawn, now. Not glFlush: Mesa's glFlush and glFinish
+// also copy the whole colour buffer into rgba_ (OSMesa's front-buffer flush,
+// 1.2 MB at 640x480); a fence waited on with GL_SYNC_FLUSH_COMMANDS_BIT
+// flushes llvmpipe's scene alone (measured: the prepare 0.31 instead of
+// 0.34 ms of thread CPU time on c1).
+void Renderer::rasterise() noexcept {
+  GLsync fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+  if (fence == nullptr) {
+    glFinish();
+    return;
+  }
+  (void)glClientWaitSync(fence, GL_SYNC_FLUSH_COMMANDS_BIT, GL_TIMEOUT_IGNORED);
+  glDeleteSync(fence);
+}
+
 rt::Status Renderer::prepare_regions(const InstrumentPose& pose,
                                      const RenderOptions& opt) noexcept {
   prepared_.valid = false;
@@ -157,7 +174,7 @@ rt::Status Renderer::prepare_regions(const InstrumentPose& pose,
   if (n > 0) {
     glViewport(0, 0, camera_.width(), camera_.height());
     draw_instrument_passes(regions, n, opt);
-    glFlush();  // rasterise now, not in the render() that follows
+    rasterise();
   }
   prepared_ = {true, pose, opt.regions, opt.region_count, opt.cull_regions, opt.draw_idps};
   return rt::Status::ok();
@@ -229,29 +246,42 @@ rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
       glScissor(r.x, h - (r.y + r.height), r.width, r.height);
       begin_pass(false);
       draw_tissue(opt, opt.cull_regions ? &r : nullptr);
-      draw_markers(tissue);
+      draw_markers(tissue, opt.cull_regions ? &r : nullptr);
       if (opt.draw_idps) draw_idps(opt);
     }
     glDisable(GL_SCISSOR_TEST);
   } else {
     draw_scene(tissue, opt, nullptr);
   }
-  // glFinish: OSMesa snapshots its whole colour buffer into rgba_ (a 1.2 MB
-  // copy, measured cheaper than glReadPixels of the regions); then only the
-  // regions' rows are packed into the caller's RGB buffer.
-  glFinish();
+  // Each region's rows are read back (glReadPixels, RGBA: Mesa's memcpy
+  // path; it waits for the rasteriser) into rgba_ in GL's order, bottom row
+  // first, and packed into the caller's RGB buffer top row first. Not
+  // glFinish: that copies the whole colour buffer (1.2 MB at 640x480) for
+  // every frame, also when only two windows were drawn (docs/simulation.md,
+  // "Training speed").
+  glPixelStorei(GL_PACK_ROW_LENGTH, w);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  const auto uw = static_cast<std::size_t>(w);
+  for (int k = 0; k < n; ++k) {
+    const PixelRect& r = regions[static_cast<std::size_t>(k)];
+    const int gy = h - (r.y + r.height);
+    glReadPixels(
+        r.x, gy, r.width, r.height, GL_RGBA, GL_UNSIGNED_BYTE,
+        rgba_.data() + 4 * (static_cast<std::size_t>(gy) * uw + static_cast<std::size_t>(r.x)));
+  }
   for (int k = 0; k < n; ++k) {
     const PixelRect& r = regions[static_cast<std::size_t>(k)];
     for (int y = r.y; y < r.y + r.height; ++y) {
-      const std::size_t row =
-          static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(r.x);
-      const std::uint8_t* __restrict src = rgba_.data() + 4 * row;
-      std::uint8_t* __restrict dst = out.data + 3 * row;
-      for (int i = 0; i < r.width; ++i) {
-        dst[3 * i] = src[4 * i];
-        dst[3 * i + 1] = src[4 * i + 1];
-        dst[3 * i + 2] = src[4 * i + 2];
-      }
+      const auto x = static_cast<std::size_t>(r.x);
+      const std::uint8_t* __restrict src =
+          rgba_.data() + 4 * (static_cast<std::size_t>(h - 1 - y) * uw + x);
+      std::uint8_t* __restrict dst = out.data + 3 * (static_cast<std::size_t>(y) * uw + x);
+      // Four bytes per pixel, the next pixel's copy overwriting the fourth;
+      // the last pixel of a row copies its three (the byte after it belongs
+      // to the next row or lies past the buffer).
+      const int last = r.width - 1;
+      for (int i = 0; i < last; ++i) std::memcpy(dst + 3 * i, src + 4 * i, 4);
+      std::memcpy(dst + 3 * last, src + 4 * last, 3);
     }
   }
   return rt::Status::ok();
@@ -262,7 +292,7 @@ void Renderer::draw_scene(const Tissue& tissue, const RenderOptions& opt,
                           const PixelRect* region) noexcept {
   begin_pass(true);
   draw_tissue(opt, region);
-  draw_markers(tissue);
+  draw_markers(tissue, region);
   draw_graspers(region);
   if (opt.draw_idps) draw_idps(opt);
 }
@@ -347,7 +377,7 @@ void Renderer::draw_tissue(const RenderOptions& opt, const PixelRect* region) no
   glDisableClientState(GL_VERTEX_ARRAY);
 }
 
-void Renderer::draw_markers(const Tissue& t) noexcept {
+void Renderer::draw_markers(const Tissue& t, const PixelRect* region) noexcept {
   glDisable(GL_LIGHTING);
   glColor3ub(kMarkerRgb[0], kMarkerRgb[1], kMarkerRgb[2]);
   for (int k = 0; k < rt::kTtps; ++k) {
@@ -362,16 +392,26 @@ void Renderer::draw_markers(const Tissue& t) noexcept {
     const double l1 = std::sqrt(e1.x * e1.x + e1.y * e1.y + e1.z * e1.z);
     e1 = {e1.x / l1, e1.y / l1, e1.z / l1};
     const Vec3 e2{n.y * e1.z - n.z * e1.y, n.z * e1.x - n.x * e1.z, n.x * e1.y - n.y * e1.x};
-    glBegin(GL_TRIANGLE_FAN);
-    glVertex3d(c.x + kMarkerLift_m * n.x, c.y + kMarkerLift_m * n.y, c.z + kMarkerLift_m * n.z);
+    // The fan: its centre, then the rim from angle 0 around to 2 pi again.
+    std::array<Vec3, kFanSegments + 2> fan{};
+    fan[0] = {c.x + kMarkerLift_m * n.x, c.y + kMarkerLift_m * n.y, c.z + kMarkerLift_m * n.z};
     for (int s = 0; s <= kFanSegments; ++s) {
       const double th = 2 * M_PI * s / kFanSegments;
       const double a = r * std::cos(th);
       const double b = r * std::sin(th);
-      glVertex3d(c.x + a * e1.x + b * e2.x + kMarkerLift_m * n.x,
-                 c.y + a * e1.y + b * e2.y + kMarkerLift_m * n.y,
-                 c.z + a * e1.z + b * e2.z + kMarkerLift_m * n.z);
+      fan[static_cast<std::size_t>(s + 1)] = {c.x + a * e1.x + b * e2.x + kMarkerLift_m * n.x,
+                                              c.y + a * e1.y + b * e2.y + kMarkerLift_m * n.y,
+                                              c.z + a * e1.z + b * e2.z + kMarkerLift_m * n.z};
     }
+    if (region != nullptr) {  // a region pass: a disc that cannot reach it is left out
+      std::array<detail::ScreenPoint, kFanSegments + 2> px{};
+      for (std::size_t i = 0; i < fan.size(); ++i)
+        px[i] = detail::project_point(camera_, kNear_m, fan[i]);
+      if (!detail::RegionTest(*region).box_may_reach(px.data(), static_cast<int>(px.size())))
+        continue;
+    }
+    glBegin(GL_TRIANGLE_FAN);
+    for (const Vec3& v : fan) glVertex3d(v.x, v.y, v.z);
     glEnd();
   }
 }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace tissueq::system {
@@ -64,6 +65,36 @@ SimSession::SimSession(const sim::Scene& scene, const SessionTuning& tuning)
   frame_.capacity = pixels_.size();
   if (!arm_.enable().is_ok())
     throw std::runtime_error(scene_.source + ": sim arm refused to enable");
+  if (!tuning_.full_frames && !camera_.start_render_thread().is_ok())
+    throw std::runtime_error(scene_.source + ": cannot start the render thread");
+  held_xy_ = plant_.tissue().grasper_positions();
+}
+
+// The coming frame's instruments are drawn on the render thread while the
+// plant moves and settles: at the pose the controller aims for
+// (motion_target), and again at the pose the graspers hold if that is
+// another one (the supervisor limited the move). A wrong guess only costs the
+// render thread's time: the frame is the same (sim::Renderer::prepare_regions).
+void SimSession::prepare_frame_at(const std::array<hal::Vec2, rt::kGraspers>& xy) noexcept {
+  if (sink_ || tuning_.full_frames) return;
+  if (prepared_ && std::memcmp(xy.data(), prepared_xy_.data(), sizeof(xy)) == 0) return;
+  std::array<sim::PixelRect, sim::kMaxRenderRegions> regions{};
+  const int n = render_regions(*tracker_, frame_.width, frame_.height, regions);
+  if (n == 0) return;
+  camera_.prepare_regions_at(xy, regions, n);
+  prepared_ = true;
+  prepared_xy_ = xy;
+}
+
+void SimSession::motion_target(const control::GrasperTargets& target) noexcept {
+  prepare_frame_at(target);
+}
+
+void SimSession::prepare_next_frame() noexcept {
+  const std::array<hal::Vec2, rt::kGraspers> xy = plant_.tissue().grasper_positions();
+  held_steps_ = std::memcmp(xy.data(), held_xy_.data(), sizeof(xy)) == 0 ? held_steps_ + 1 : 0;
+  held_xy_ = xy;
+  if (held_steps_ >= kHeldSteps) prepare_frame_at(xy);
 }
 
 rt::Status SimSession::begin_episode(int, control::GrasperTargets& start) noexcept {
@@ -103,8 +134,11 @@ rt::Status SimSession::advance(std::int64_t dt_ns) noexcept {
     // A failed grab publishes nothing: the controller's watchdog sees it.
     tracked_ = Clock::now();
     times_.track_s += seconds(t1, tracked_);
+    prepared_ = false;
+    held_steps_ = 0;  // the next action's move starts now: wait for its hold
   }
   const rt::Status st = plant_.advance(dt_ns);
+  prepare_next_frame();
   if (observer_) observer_(framed);
   return st;
 }

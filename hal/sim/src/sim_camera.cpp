@@ -1,9 +1,42 @@
 #include "tissueq/hal_sim/sim_camera.hpp"
 
+#include <new>
+
+#include "render_worker.hpp"
+
 namespace tissueq::hal_sim {
 
 SimCamera::SimCamera(const SimPlant& plant, const rt::Clock& clock)
     : plant_(plant), clock_(clock), renderer_(plant.scene()) {}
+
+SimCamera::~SimCamera() = default;  // joins the render thread before renderer_ goes
+
+rt::Status SimCamera::start_render_thread() noexcept {
+  if (worker_) return rt::Status::ok();
+  auto worker =
+      std::unique_ptr<detail::RenderWorker>(new (std::nothrow) detail::RenderWorker(renderer_));
+  if (!worker) return rt::Status::error(rt::Reason::kIoError);
+  if (const rt::Status st = worker->start(); !st.is_ok()) return st;
+  worker_ = std::move(worker);
+  return rt::Status::ok();
+}
+
+void SimCamera::prepare_regions(const std::array<sim::PixelRect, sim::kMaxRenderRegions>& regions,
+                                int count) noexcept {
+  prepare_regions_at(plant_.tissue().grasper_positions(), regions, count);
+}
+
+void SimCamera::prepare_regions_at(
+    const std::array<hal::Vec2, rt::kGraspers>& xy,
+    const std::array<sim::PixelRect, sim::kMaxRenderRegions>& regions, int count) noexcept {
+  if (!worker_ || count < 1 || count > sim::kMaxRenderRegions) return;
+  sim::RenderOptions opt;
+  opt.regions = regions;
+  opt.region_count = count;
+  sim::InstrumentPose pose = renderer_.instrument_pose(plant_.tissue());
+  pose.xy = xy;
+  worker_->prepare(pose, opt);
+}
 
 rt::Status SimCamera::grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept {
   return grab_regions(buf, info, {}, 0);
@@ -15,7 +48,8 @@ rt::Status SimCamera::grab_regions(
   sim::RenderOptions opt;
   opt.regions = regions;
   opt.region_count = count;
-  const rt::Status st = renderer_.render(plant_.tissue(), buf, opt);
+  const rt::Status st = worker_ ? worker_->render(plant_.tissue(), buf, opt)
+                                : renderer_.render(plant_.tissue(), buf, opt);
   if (!st.is_ok()) return st;
   info.stamp_ns = clock_.now_ns();
   info.sequence = ++sequence_;

@@ -47,6 +47,13 @@ class EpisodeHooks {
   // `not_before_ns`. A lockstep harness renders and tracks one; a free-running
   // vision thread needs nothing.
   virtual void request_observation(std::int64_t not_before_ns) noexcept = 0;
+  // A move toward `target` has begun (the setpoints shaped to stop on it,
+  // after the safety limits): unless the supervisor intervenes, the graspers
+  // stand there from the move's end until the next observation. A hint only;
+  // a lockstep simulation uses it to draw the coming frame's instruments
+  // early (system::SimSession). Called from the cycle: must be real-time
+  // safe. Default: nothing.
+  virtual void motion_target(const GrasperTargets& target) noexcept { (void)target; }
 };
 
 struct ControllerConfig {

@@ -181,7 +181,8 @@ class Renderer {
   void draw_scene(const Tissue& tissue, const RenderOptions& opt, const PixelRect* region) noexcept;
   // The arrays load_tissue() filled; in a region pass only what can reach it.
   void draw_tissue(const RenderOptions& opt, const PixelRect* region) noexcept;
-  void draw_markers(const Tissue& tissue) noexcept;
+  // In a region pass (region not null) a marker that cannot reach it is left out.
+  void draw_markers(const Tissue& tissue, const PixelRect* region) noexcept;
   void load_graspers(const InstrumentPose& pose) noexcept;  // instruments_, once per frame
   rt::Status make_current() noexcept;
   // Clips opt's regions to the image into out; returns how many are left.
@@ -192,6 +193,7 @@ class Renderer {
                               const RenderOptions& opt) noexcept;
   // The pass state (clear when asked, depth, matrices, light) of draw_scene.
   void begin_pass(bool clear) noexcept;
+  void rasterise() noexcept;
   void draw_graspers(const PixelRect* region) noexcept;
   void draw_idps(const RenderOptions& opt) noexcept;
 
@@ -204,7 +206,10 @@ class Renderer {
   std::vector<std::uint32_t> pass_triangles_, pass_lines_;
   std::vector<detail::ScreenPoint> screen_;
   std::vector<detail::CylinderMesh> instruments_;  // jaw and shaft per grasper
-  std::vector<std::uint8_t> rgba_;                 // OSMesa's colour buffer
+  // OSMesa's colour buffer (its copy of the frame when glFinish is called),
+  // and where render() reads the regions back to, in GL's row order.
+  std::vector<std::uint8_t> rgba_;
+  std::vector<std::uint8_t> staging_;
   // What prepare_regions() drew, valid until the next render or prepare.
   struct Prepared {
     bool valid = false;

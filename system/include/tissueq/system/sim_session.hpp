@@ -62,6 +62,7 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
 
   rt::Status begin_episode(int episode, control::GrasperTargets& start) noexcept override;
   void request_observation(std::int64_t not_before_ns) noexcept override;
+  void motion_target(const control::GrasperTargets& target) noexcept override;
   rt::Status advance(std::int64_t dt_ns) noexcept override;
 
   // A sink sees whole frames: with one set, every frame is rendered whole.
@@ -100,6 +101,9 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   control::SafetyLimits safety_limits() const;
 
  private:
+  void prepare_next_frame() noexcept;
+  void prepare_frame_at(const std::array<hal::Vec2, rt::kGraspers>& xy) noexcept;
+
   sim::Scene scene_;
   SessionTuning tuning_;
   rt::SimClock clock_;
@@ -115,6 +119,16 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   FrameSink sink_;
   StepObserver observer_;
   bool pending_ = false;
+  // The graspers after the last step, and where the render thread was last
+  // asked to draw them for the coming frame (prepare_next_frame).
+  std::array<hal::Vec2, rt::kGraspers> held_xy_{};
+  std::array<hal::Vec2, rt::kGraspers> prepared_xy_{};
+  bool prepared_ = false;
+  // Steps the graspers have not moved in. The shaped move of an action may
+  // pause for one step near its end (seen on c1: still at step 40, a last
+  // correction at 41, still from 42), so a pose counts as held after two.
+  int held_steps_ = 0;
+  static constexpr int kHeldSteps = 2;
   std::uint64_t frames_ = 0;
   std::uint64_t tracker_errors_ = 0;
   std::uint64_t region_frames_ = 0;

@@ -5,6 +5,7 @@
 // sim_plant.hpp for which thread may call grab().
 #include <array>
 #include <cstdint>
+#include <memory>
 
 #include "tissueq/hal/camera.hpp"
 #include "tissueq/hal_sim/sim_plant.hpp"
@@ -13,11 +14,18 @@
 
 namespace tissueq::hal_sim {
 
+namespace detail {
+class RenderWorker;  // hal/sim/src/render_worker.hpp
+}  // namespace detail
+
 class SimCamera final : public hal::Camera {
  public:
   // Creates the OSMesa context (not real-time). `plant` and `clock` must
   // outlive the camera.
   SimCamera(const SimPlant& plant, const rt::Clock& clock);
+  ~SimCamera() override;
+  SimCamera(const SimCamera&) = delete;
+  SimCamera& operator=(const SimCamera&) = delete;
 
   int width() const noexcept override { return renderer_.camera().width(); }
   int height() const noexcept override { return renderer_.camera().height(); }
@@ -39,6 +47,30 @@ class SimCamera final : public hal::Camera {
                           const std::array<sim::PixelRect, sim::kMaxRenderRegions>& regions,
                           int count) noexcept;
 
+  // Renders on a thread of the camera's own ("tq-render") from now on:
+  // grab() and grab_regions() hand their frame to it and wait, and
+  // prepare_regions() lets it draw the instruments of the next region frame
+  // ahead. The frames are byte for byte those of the calling thread's
+  // rendering (sim::Renderer::prepare_regions). Worth it when the caller has
+  // plant steps to run meanwhile (system::SimSession, lockstep training):
+  // docs/simulation.md, "Training speed". ok: running (or already was).
+  // error(kIoError): no thread could be started (the camera renders on the
+  // caller's thread as before). Not real-time; call before grabbing from
+  // another thread.
+  rt::Status start_render_thread() noexcept;
+  // A hint that the graspers stay where they are now until the next
+  // grab_regions() of these regions: with the render thread running, it draws
+  // their part of that frame now (sim::Renderer::prepare_regions) while the
+  // caller goes on. count outside [1, sim::kMaxRenderRegions], or no render
+  // thread: nothing happens. The next frame is the same either way; a stale
+  // hint (the graspers moved after all) costs only the time it took.
+  // Real-time safe: does not block on the render thread's work (a short lock).
+  void prepare_regions(const std::array<sim::PixelRect, sim::kMaxRenderRegions>& regions,
+                       int count) noexcept;
+  // The same hint for graspers that will stand at `xy` (a move's target).
+  void prepare_regions_at(const std::array<hal::Vec2, rt::kGraspers>& xy,
+                          const std::array<sim::PixelRect, sim::kMaxRenderRegions>& regions,
+                          int count) noexcept;
   // The ground truth the learner never sees (for tests, logs and plots).
   const sim::Renderer& renderer() const noexcept { return renderer_; }
 
@@ -46,6 +78,7 @@ class SimCamera final : public hal::Camera {
   const SimPlant& plant_;
   const rt::Clock& clock_;
   sim::Renderer renderer_;
+  std::unique_ptr<detail::RenderWorker> worker_;  // null: render on the caller's thread
   std::uint64_t sequence_ = 0;
 };
 
