@@ -220,71 +220,83 @@ rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
   if (!reuse) load_graspers(pose);
   glViewport(0, 0, w, h);
 
-  // The whole frame is one region drawn without a scissor.
+  // Regions left empty by clipping are "ready" at once, in their turn.
   std::array<PixelRect, kMaxRenderRegions> regions{};
-  int n = clip_regions(opt, regions);
-  const bool scissor = opt.region_count > 0;
-  if (!scissor) regions[static_cast<std::size_t>(n++)] = {0, 0, w, h};
-  if (n == 0) return rt::Status::ok();  // every region empty: nothing to draw
-  if (scissor) {
-    // A region frame: the instruments first (prepare_regions() may have
-    // drawn them already), then per region the tissue and the markers.
-    // The scissor limits the clear and every fragment to the region; the
-    // rasteriser computes each pixel from the primitive's plane equations
-    // alone, so a pixel inside comes out as in the whole frame. GL's window
-    // y is up. One pass per region, not one over their bounding box:
-    // measured 2x cheaper on c1 (docs/simulation.md), as the box of two
-    // windows far apart is mostly tissue no one looks at. Each pass sends
-    // only the tissue's triangles and grid lines that can reach its region
-    // (region_cull.hpp).
+  std::array<int, kMaxRenderRegions> index{};  // regions[k] is opt.regions[index[k]]
+  int n = 0;
+  for (int k = 0; k < opt.region_count; ++k) {
+    if (clip_to_image(opt.regions[static_cast<std::size_t>(k)], w, h,
+                      regions[static_cast<std::size_t>(n)]))
+      index[static_cast<std::size_t>(n++)] = k;
+  }
+  int announced = 0;  // regions of opt reported to opt.region_ready so far
+  auto ready_up_to = [&](int k) {
+    for (; announced <= k; ++announced)
+      if (opt.region_ready != nullptr) opt.region_ready(opt.region_ready_context, announced);
+  };
+  if (opt.region_count == 0) {
+    draw_scene(tissue, opt, nullptr);
+    read_back({0, 0, w, h}, out);
+    ready_up_to(0);
+    return rt::Status::ok();
+  }
+  // A region frame: the instruments first (prepare_regions() may have drawn
+  // them already), then per region the tissue and the markers, read back as
+  // soon as they are drawn. The scissor limits the clear and every fragment
+  // to the region; the rasteriser computes each pixel from the primitive's
+  // plane equations alone, so a pixel inside comes out as in the whole
+  // frame. GL's window y is up. One pass per region, not one over their
+  // bounding box: measured 2x cheaper on c1 (docs/simulation.md), as the box
+  // of two windows far apart is mostly tissue no one looks at. Each pass
+  // sends only the tissue's triangles and grid lines that can reach its
+  // region (region_cull.hpp).
+  if (n > 0) {
     if (!reuse) draw_instrument_passes(regions, n, opt);
     detail::project_points(camera_, kNear_m, vertex_.data(), tissue.nx() * tissue.ny(),
                            screen_.data());
-    glEnable(GL_SCISSOR_TEST);
-    for (int k = 0; k < n; ++k) {
-      const PixelRect& r = regions[static_cast<std::size_t>(k)];
-      glScissor(r.x, h - (r.y + r.height), r.width, r.height);
-      begin_pass(false);
-      draw_tissue(opt, opt.cull_regions ? &r : nullptr);
-      draw_markers(tissue, opt.cull_regions ? &r : nullptr);
-      if (opt.draw_idps) draw_idps(opt);
-    }
-    glDisable(GL_SCISSOR_TEST);
-  } else {
-    draw_scene(tissue, opt, nullptr);
   }
-  // Each region's rows are read back (glReadPixels, RGBA: Mesa's memcpy
-  // path; it waits for the rasteriser) into rgba_ in GL's order, bottom row
-  // first, and packed into the caller's RGB buffer top row first. Not
-  // glFinish: that copies the whole colour buffer (1.2 MB at 640x480) for
-  // every frame, also when only two windows were drawn (docs/simulation.md,
-  // "Training speed").
+  for (int k = 0; k < n; ++k) {
+    const PixelRect& r = regions[static_cast<std::size_t>(k)];
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(r.x, h - (r.y + r.height), r.width, r.height);
+    begin_pass(false);
+    draw_tissue(opt, opt.cull_regions ? &r : nullptr);
+    draw_markers(tissue, opt.cull_regions ? &r : nullptr);
+    if (opt.draw_idps) draw_idps(opt);
+    glDisable(GL_SCISSOR_TEST);
+    read_back(r, out);
+    ready_up_to(index[static_cast<std::size_t>(k)]);
+  }
+  ready_up_to(opt.region_count - 1);
+  return rt::Status::ok();
+}
+
+// The rows of r are read back (glReadPixels, RGBA: Mesa's memcpy path; it
+// waits for the rasteriser) into rgba_ in GL's order, bottom row first, and
+// packed into the caller's RGB buffer top row first. Not glFinish: that
+// copies the whole colour buffer (1.2 MB at 640x480) for every frame, also
+// when only two windows were drawn (docs/simulation.md, "Training speed").
+void Renderer::read_back(const PixelRect& r, hal::FrameBuffer& out) noexcept {
+  const int w = camera_.width(), h = camera_.height();
+  const auto uw = static_cast<std::size_t>(w);
   glPixelStorei(GL_PACK_ROW_LENGTH, w);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  const auto uw = static_cast<std::size_t>(w);
-  for (int k = 0; k < n; ++k) {
-    const PixelRect& r = regions[static_cast<std::size_t>(k)];
-    const int gy = h - (r.y + r.height);
-    glReadPixels(
-        r.x, gy, r.width, r.height, GL_RGBA, GL_UNSIGNED_BYTE,
-        rgba_.data() + 4 * (static_cast<std::size_t>(gy) * uw + static_cast<std::size_t>(r.x)));
+  const int gy = h - (r.y + r.height);
+  glReadPixels(
+      r.x, gy, r.width, r.height, GL_RGBA, GL_UNSIGNED_BYTE,
+      rgba_.data() + 4 * (static_cast<std::size_t>(gy) * uw + static_cast<std::size_t>(r.x)));
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    const auto x = static_cast<std::size_t>(r.x);
+    const std::uint8_t* __restrict src =
+        rgba_.data() + 4 * (static_cast<std::size_t>(h - 1 - y) * uw + x);
+    std::uint8_t* __restrict dst = out.data + 3 * (static_cast<std::size_t>(y) * uw + x);
+    // Four bytes per pixel, the next pixel's copy overwriting the fourth;
+    // the last pixel of a row copies its three (the byte after it belongs
+    // to the next row or lies past the buffer).
+    const int last = r.width - 1;
+    for (int i = 0; i < last; ++i) std::memcpy(dst + 3 * i, src + 4 * i, 4);
+    std::memcpy(dst + 3 * last, src + 4 * last, 3);
   }
-  for (int k = 0; k < n; ++k) {
-    const PixelRect& r = regions[static_cast<std::size_t>(k)];
-    for (int y = r.y; y < r.y + r.height; ++y) {
-      const auto x = static_cast<std::size_t>(r.x);
-      const std::uint8_t* __restrict src =
-          rgba_.data() + 4 * (static_cast<std::size_t>(h - 1 - y) * uw + x);
-      std::uint8_t* __restrict dst = out.data + 3 * (static_cast<std::size_t>(y) * uw + x);
-      // Four bytes per pixel, the next pixel's copy overwriting the fourth;
-      // the last pixel of a row copies its three (the byte after it belongs
-      // to the next row or lies past the buffer).
-      const int last = r.width - 1;
-      for (int i = 0; i < last; ++i) std::memcpy(dst + 3 * i, src + 4 * i, 4);
-      std::memcpy(dst + 3 * last, src + 4 * last, 3);
-    }
-  }
-  return rt::Status::ok();
 }
 
 // One pass over the whole scene: clear, then draw, the tissue first.

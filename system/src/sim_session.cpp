@@ -68,6 +68,8 @@ SimSession::SimSession(const sim::Scene& scene, const SessionTuning& tuning)
   if (!tuning_.full_frames && !camera_.start_render_thread().is_ok())
     throw std::runtime_error(scene_.source + ": cannot start the render thread");
   held_xy_ = plant_.tissue().grasper_positions();
+  gate_.camera = &camera_;
+  tracker_->set_rect_gate(&gate_);
 }
 
 // The coming frame's instruments are drawn on the render thread while the
@@ -84,6 +86,13 @@ void SimSession::prepare_frame_at(const std::array<hal::Vec2, rt::kGraspers>& xy
   camera_.prepare_regions_at(xy, regions, n);
   prepared_ = true;
   prepared_xy_ = xy;
+}
+
+bool SimSession::Gate::await_rect(int k) noexcept {
+  const Clock::time_point t0 = Clock::now();
+  const bool there = camera->await_region(k);
+  waited_s += seconds(t0, Clock::now());
+  return there;
 }
 
 void SimSession::motion_target(const control::GrasperTargets& target) noexcept {
@@ -121,19 +130,25 @@ rt::Status SimSession::advance(std::int64_t dt_ns) noexcept {
     const int n = sink_ || tuning_.full_frames
                       ? 0
                       : render_regions(*tracker_, frame_.width, frame_.height, regions);
-    const bool grabbed = camera_.grab_regions(frame_, info, regions, n).is_ok();
+    // The tracker reads each window as soon as the render thread has drawn
+    // it (gate_); the time it waits for pixels counts as rendering.
+    gate_.waited_s = 0.0;
+    const bool begun = camera_.begin_grab_regions(frame_, info, regions, n).is_ok();
     const Clock::time_point t1 = Clock::now();
-    times_.grab_s += seconds(t0, t1);
+    const rt::Status tracked = begun ? tracker_->track(frame_, info, obs) : rt::Status::ok();
+    const Clock::time_point t2 = Clock::now();
+    const bool grabbed = begun && camera_.end_grab().is_ok();
     if (grabbed) {
       ++frames_;
       if (n > 0) ++region_frames_;
-      if (!tracker_->track(frame_, info, obs).is_ok()) ++tracker_errors_;
+      if (!tracked.is_ok()) ++tracker_errors_;
       mailbox_.publish(obs);
       if (sink_) sink_(frame_, obs);
     }
     // A failed grab publishes nothing: the controller's watchdog sees it.
     tracked_ = Clock::now();
-    times_.track_s += seconds(t1, tracked_);
+    times_.grab_s += seconds(t0, t1) + gate_.waited_s + seconds(t2, tracked_);
+    times_.track_s += seconds(t1, t2) - gate_.waited_s;
     prepared_ = false;
     held_steps_ = 0;  // the next action's move starts now: wait for its hold
   }

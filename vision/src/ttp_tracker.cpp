@@ -25,6 +25,7 @@ struct TtpTracker::Impl {
   int nblobs = 0;
   std::array<SearchRect, 2> rects{};
   int nrects = 0;
+  RectGate* gate = nullptr;
   char error[256] = "";
 
   explicit Impl(const TrackerConfig& c) : cfg(c), config_error(validate(c)), assigner(c.assign) {
@@ -136,7 +137,8 @@ struct TtpTracker::Impl {
     return static_cast<double>(hits) / static_cast<double>(c.size());
   }
 
-  void process(const cv::Mat& frame, int code, rt::Observation& out) {
+  // false: the gate refused a rect (nothing assigned).
+  bool process(const cv::Mat& frame, int code, rt::Observation& out) {
     plan_search();
     nblobs = 0;
     const cv::Scalar lo(cfg.hsv.low[0], cfg.hsv.low[1], cfg.hsv.low[2]);
@@ -144,6 +146,7 @@ struct TtpTracker::Impl {
     const cv::Scalar olo(cfg.occluder.low[0], cfg.occluder.low[1], cfg.occluder.low[2]);
     const cv::Scalar ohi(cfg.occluder.high[0], cfg.occluder.high[1], cfg.occluder.high[2]);
     for (int k = 0; k < nrects; ++k) {
+      if (gate != nullptr && !gate->await_rect(k)) return false;
       const SearchRect& s = rects[static_cast<unsigned>(k)];
       const cv::Rect r(s.x, s.y, s.width, s.height);
       cv::Mat blur_roi = blurred(r);
@@ -162,6 +165,7 @@ struct TtpTracker::Impl {
       collect(r);
     }
     assigner.update(blobs.data(), nblobs, width, height, out);
+    return true;
   }
 
   rt::Status refuse(rt::Reason why, rt::Observation& out) {
@@ -186,7 +190,11 @@ struct TtpTracker::Impl {
                       height);
         return refuse(rt::Reason::kInvalidArgument, out);
       }
-      process(frame, code, out);
+      if (!process(frame, code, out)) {
+        std::snprintf(error, sizeof error, "frame %llu: its pixels did not come",
+                      static_cast<unsigned long long>(info.sequence));
+        return refuse(rt::Reason::kIoError, out);
+      }
     } catch (const cv::Exception& e) {
       std::snprintf(error, sizeof error, "frame %llu: OpenCV: %s",
                     static_cast<unsigned long long>(info.sequence), e.what());
@@ -203,6 +211,10 @@ struct TtpTracker::Impl {
 
 TtpTracker::TtpTracker(const TrackerConfig& cfg) : impl_(std::make_unique<Impl>(cfg)) {}
 TtpTracker::~TtpTracker() = default;
+
+void TtpTracker::set_rect_gate(RectGate* gate) noexcept {
+  impl_->gate = gate;
+}
 
 rt::Status TtpTracker::configure(int width, int height) noexcept {
   // Every refusal says why in last_error() (it once left it empty: "tracker: ").

@@ -66,20 +66,48 @@ void RenderWorker::prepare(const sim::InstrumentPose& pose,
   post();
 }
 
-rt::Status RenderWorker::render(const sim::Tissue& tissue, hal::FrameBuffer& out,
+void RenderWorker::region_ready(void* self, int k) noexcept {
+  auto* w = static_cast<RenderWorker*>(self);
+  w->ready_.store(static_cast<std::uint32_t>(k) + 1, std::memory_order_release);
+  w->ready_.notify_one();
+}
+
+void RenderWorker::begin_render(const sim::Tissue& tissue, hal::FrameBuffer& out,
                                 const sim::RenderOptions& opt) noexcept {
-  const std::uint32_t before = rendered_.load(std::memory_order_acquire);
+  rendered_before_ = rendered_.load(std::memory_order_acquire);
+  ready_.store(0, std::memory_order_relaxed);  // the worker is not rendering now
   {
     std::lock_guard<std::mutex> lock(mu_);
     tissue_ = &tissue;
     out_ = &out;
     render_opt_ = opt;
+    render_opt_.region_ready = &RenderWorker::region_ready;
+    render_opt_.region_ready_context = this;
     has_render_ = true;
   }
   post();
-  (void)await_change(rendered_, before);
+}
+
+bool RenderWorker::await_region(int k) noexcept {
+  const auto want = static_cast<std::uint32_t>(k < 0 ? 0 : k) + 1;
+  std::uint32_t now = ready_.load(std::memory_order_acquire);
+  while (now < want) now = await_change(ready_, now);
+  if (now != kAllReady) return true;
+  std::lock_guard<std::mutex> lock(mu_);  // over: ready only if it went well
+  return result_.is_ok();
+}
+
+rt::Status RenderWorker::end_render() noexcept {
+  std::uint32_t now = rendered_.load(std::memory_order_acquire);
+  while (now == rendered_before_) now = await_change(rendered_, now);
   std::lock_guard<std::mutex> lock(mu_);
   return result_;
+}
+
+rt::Status RenderWorker::render(const sim::Tissue& tissue, hal::FrameBuffer& out,
+                                const sim::RenderOptions& opt) noexcept {
+  begin_render(tissue, out, opt);
+  return end_render();
 }
 
 void RenderWorker::run() noexcept {
@@ -105,6 +133,8 @@ void RenderWorker::run() noexcept {
       lock.lock();
       result_ = st;
       lock.unlock();
+      ready_.store(kAllReady, std::memory_order_release);
+      ready_.notify_one();
       rendered_.fetch_add(1, std::memory_order_release);
       rendered_.notify_one();
       continue;

@@ -38,8 +38,19 @@ class RenderWorker {
   // Queues Renderer::prepare_regions(pose, opt) and returns at once; its
   // status is not reported (a failed prepare only means render() draws it all).
   void prepare(const sim::InstrumentPose& pose, const sim::RenderOptions& opt) noexcept;
-  // Renderer::render(tissue, out, opt) on the thread; returns its status once
-  // done. tissue and out must not change until then (the caller waits here).
+  // Renderer::render(tissue, out, opt) on the thread, begun: returns at once.
+  // tissue and out must not change, and no other job be posted, until
+  // end_render(). opt.region_ready is the worker's own (the caller's is not
+  // called).
+  void begin_render(const sim::Tissue& tissue, hal::FrameBuffer& out,
+                    const sim::RenderOptions& opt) noexcept;
+  // After begin_render(): returns once region k's pixels are in out (k >=
+  // the region count, or a whole frame: once the render is over). true: they
+  // are; false: the render failed before it drew them.
+  bool await_region(int k) noexcept;
+  // After begin_render(): the render's status, once it is over.
+  rt::Status end_render() noexcept;
+  // begin_render() and end_render() together.
   rt::Status render(const sim::Tissue& tissue, hal::FrameBuffer& out,
                     const sim::RenderOptions& opt) noexcept;
 
@@ -47,6 +58,7 @@ class RenderWorker {
 
  private:
   static void* entry(void* self) noexcept;
+  static void region_ready(void* self, int k) noexcept;
   void run() noexcept;
   void post() noexcept;
 
@@ -57,7 +69,12 @@ class RenderWorker {
   // other side waits for a change.
   std::atomic<std::uint32_t> posted_{0};
   std::atomic<std::uint32_t> rendered_{0};
-  std::mutex mu_;  // guards the job fields below
+  // Regions of the current render whose pixels are in out; kAllReady once
+  // the render is over. Reset by begin_render.
+  std::atomic<std::uint32_t> ready_{0};
+  static constexpr std::uint32_t kAllReady = 1U << 30;
+  std::uint32_t rendered_before_ = 0;  // rendered_ when the current render was posted
+  std::mutex mu_;                      // guards the job fields below
   bool stop_ = false;
   bool has_prepare_ = false;
   sim::InstrumentPose pose_{};

@@ -45,15 +45,48 @@ rt::Status SimCamera::grab(hal::FrameBuffer& buf, hal::FrameInfo& info) noexcept
 rt::Status SimCamera::grab_regions(
     hal::FrameBuffer& buf, hal::FrameInfo& info,
     const std::array<sim::PixelRect, sim::kMaxRenderRegions>& regions, int count) noexcept {
+  hal::FrameInfo next;
+  const rt::Status st = begin_grab_regions(buf, next, regions, count);
+  if (!st.is_ok()) return st;
+  const rt::Status done = end_grab();
+  if (done.is_ok()) info = next;  // as documented: info only for a frame
+  return done;
+}
+
+rt::Status SimCamera::begin_grab_regions(
+    hal::FrameBuffer& buf, hal::FrameInfo& info,
+    const std::array<sim::PixelRect, sim::kMaxRenderRegions>& regions, int count) noexcept {
+  if (grabbing_) (void)end_grab();  // a caller that forgot: finish that one first
+  if (count < 0 || count > sim::kMaxRenderRegions)
+    return rt::Status::error(rt::Reason::kInvalidArgument);
   sim::RenderOptions opt;
   opt.regions = regions;
   opt.region_count = count;
-  const rt::Status st = worker_ ? worker_->render(plant_.tissue(), buf, opt)
-                                : renderer_.render(plant_.tissue(), buf, opt);
-  if (!st.is_ok()) return st;
   info.stamp_ns = clock_.now_ns();
-  info.sequence = ++sequence_;
+  info.sequence = sequence_ + 1;  // counted by end_grab() if the frame is whole
+  grab_count_ = count;
+  grabbing_ = true;
+  if (worker_) {
+    worker_->begin_render(plant_.tissue(), buf, opt);
+    grab_status_ = rt::Status::ok();
+  } else {
+    grab_status_ = renderer_.render(plant_.tissue(), buf, opt);
+  }
   return rt::Status::ok();
+}
+
+bool SimCamera::await_region(int k) noexcept {
+  if (!grabbing_) return false;
+  if (!worker_) return grab_status_.is_ok();
+  return worker_->await_region(grab_count_ == 0 ? 0 : k);
+}
+
+rt::Status SimCamera::end_grab() noexcept {
+  if (!grabbing_) return rt::Status::error(rt::Reason::kInvalidArgument);
+  grabbing_ = false;
+  const rt::Status st = worker_ ? worker_->end_render() : grab_status_;
+  if (st.is_ok()) ++sequence_;
+  return st;
 }
 
 }  // namespace tissueq::hal_sim

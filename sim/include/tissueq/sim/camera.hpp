@@ -89,6 +89,15 @@ struct RenderOptions {
   // (sim/src/region_cull.hpp): the same pixels, less work. false: send them
   // all (the reference tests/unit/sim/test_render_cull.cpp compares against).
   bool cull_regions = true;
+  // Called on the rendering thread once the pixels of opt.regions[k] are in
+  // the caller's buffer, for k = 0, 1, ... region_count - 1 in order (a
+  // region left empty by clipping at once, in its turn); for a whole frame
+  // once, with k = 0, when it is all there. Regions are drawn and read back
+  // one at a time, so a reader (the tracker, hal_sim::SimCamera's render
+  // thread) can start on region 0 while region 1 is drawn. Must not block or
+  // call the renderer. Null: nobody is told.
+  void (*region_ready)(void* context, int k) noexcept = nullptr;
+  void* region_ready_context = nullptr;
 };
 
 // Asks llvmpipe to rasterise on the calling thread (LP_NUM_THREADS=0) unless
@@ -194,6 +203,8 @@ class Renderer {
   // The pass state (clear when asked, depth, matrices, light) of draw_scene.
   void begin_pass(bool clear) noexcept;
   void rasterise() noexcept;
+  // Reads region r back from GL and packs it into out (RGB, top row first).
+  void read_back(const PixelRect& r, hal::FrameBuffer& out) noexcept;
   void draw_graspers(const PixelRect* region) noexcept;
   void draw_idps(const RenderOptions& opt) noexcept;
 

@@ -101,6 +101,14 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   control::SafetyLimits safety_limits() const;
 
  private:
+  // The tracker's gate: each search window is read once the camera has drawn
+  // it (hal_sim::SimCamera::await_region); waited_s sums the waits of a frame.
+  struct Gate final : vision::RectGate {
+    hal_sim::SimCamera* camera = nullptr;
+    double waited_s = 0.0;
+    bool await_rect(int k) noexcept override;
+  };
+
   void prepare_next_frame() noexcept;
   void prepare_frame_at(const std::array<hal::Vec2, rt::kGraspers>& xy) noexcept;
 
@@ -112,6 +120,7 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
   hal_sim::SimArm arm_;
   hal_sim::SimCamera camera_;
   std::unique_ptr<vision::TtpTracker> tracker_;  // made once the TTPs are seen
+  Gate gate_;
   rt::LatestMailbox<rt::Observation> mailbox_;
   SceneGeometry geo_;
   std::vector<std::uint8_t> pixels_;

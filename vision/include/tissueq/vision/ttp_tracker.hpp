@@ -36,6 +36,17 @@ struct SearchRect {
   int height = 0;
 };
 
+// Where a frame's pixels come in one search rect at a time (a camera that
+// reads out its areas of interest in turn, hal_sim::SimCamera's render
+// thread): track() asks before it reads rect k (0-based, in plan_search()'s
+// order) and goes on once the answer is true. false: that rect will not come
+// (the grab failed); track() stops and refuses the frame (kIoError).
+class RectGate {
+ public:
+  virtual ~RectGate() = default;
+  virtual bool await_rect(int k) noexcept = 0;
+};
+
 class TtpTracker {
  public:
   // cfg must pass validate(); if not, every track() returns
@@ -66,6 +77,12 @@ class TtpTracker {
   // an empty Mat or a wrong size is error(kInvalidArgument) as above.
   rt::Status track(const cv::Mat& frame, ChannelOrder order, const hal::FrameInfo& info,
                    rt::Observation& out) noexcept;
+
+  // track() waits on `gate` (not owned; null: the frame is whole when
+  // track() is called, the default) before each search rect. A frame the
+  // gate refuses is error(kIoError): both TTPs kNoFrame, as for a missing
+  // frame. Not real-time safe; call between frames.
+  void set_rect_gate(RectGate* gate) noexcept;
 
   // Forgets the tracks and the fixed resolution (buffers are kept if the next
   // frame has the same size). Not real-time safe.

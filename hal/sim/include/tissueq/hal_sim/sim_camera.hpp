@@ -47,6 +47,24 @@ class SimCamera final : public hal::Camera {
                           const std::array<sim::PixelRect, sim::kMaxRenderRegions>& regions,
                           int count) noexcept;
 
+  // grab_regions() in three steps, so that the caller can read each region
+  // as soon as it is drawn: begin_grab_regions() starts the frame (same
+  // arguments and argument checks as grab_regions(); info is set now, the
+  // sequence counted only if end_grab() is ok), await_region(k) waits until
+  // regions[k] is in buf (for a whole frame, count 0: until it all is),
+  // end_grab() returns the frame's status as
+  // grab_regions() would (ok: the frame is whole and counted). Without the
+  // render thread the frame is drawn whole in begin_grab_regions(). buf must
+  // not be touched outside the regions awaited, and no other grab or prepare
+  // be made, until end_grab(). Not real-time (as grab()).
+  rt::Status begin_grab_regions(hal::FrameBuffer& buf, hal::FrameInfo& info,
+                                const std::array<sim::PixelRect, sim::kMaxRenderRegions>& regions,
+                                int count) noexcept;
+  // true: regions[k] is there; false: the frame failed before it (end_grab()
+  // says why) or no grab is begun.
+  bool await_region(int k) noexcept;
+  rt::Status end_grab() noexcept;
+
   // Renders on a thread of the camera's own ("tq-render") from now on:
   // grab() and grab_regions() hand their frame to it and wait, and
   // prepare_regions() lets it draw the instruments of the next region frame
@@ -80,6 +98,10 @@ class SimCamera final : public hal::Camera {
   sim::Renderer renderer_;
   std::unique_ptr<detail::RenderWorker> worker_;  // null: render on the caller's thread
   std::uint64_t sequence_ = 0;
+  // The grab begun and not yet ended: its status so far and region count.
+  bool grabbing_ = false;
+  rt::Status grab_status_ = rt::Status::ok();
+  int grab_count_ = 0;
 };
 
 }  // namespace tissueq::hal_sim
