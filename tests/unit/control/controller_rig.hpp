@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -70,12 +71,30 @@ struct LinearCamera final : control::EpisodeHooks, rt::SimulatedTime {
 
   rt::Status begin_episode(int, control::GrasperTargets& start) noexcept override {
     ++episodes_begun;
+    hinted = false;
     start = kStart;
     arm->last.position_m = kStart;
     arm->skip_next = true;
     return rt::Status::ok();
   }
-  void request_observation(std::int64_t) noexcept override { pending = true; }
+  // motion_target hints: how many, the last, and how many observations were
+  // asked for with the arm not (bit for bit) at the last hinted target.
+  // (The first frame of an episode follows no move of its own.)
+  int motion_targets = 0;
+  control::GrasperTargets last_target{};
+  bool hinted = false;  // a hint since the episode began
+  int off_target = 0;
+  void motion_target(const control::GrasperTargets& t) noexcept override {
+    ++motion_targets;
+    last_target = t;
+    hinted = true;
+  }
+  void request_observation(std::int64_t) noexcept override {
+    pending = true;
+    if (hinted &&
+        std::memcmp(arm->last.position_m.data(), last_target.data(), sizeof(last_target)) != 0)
+      ++off_target;
+  }
   std::array<double, 4> pixels() const {
     const double g[4] = {(arm->last.position_m[0].x - kStart[0].x) / kStep,
                          (arm->last.position_m[0].y - kStart[0].y) / kStep,

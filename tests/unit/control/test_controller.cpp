@@ -38,6 +38,16 @@ TEST(Controller, TrainingRunsEpisodesTimesActionsDecisions) {
   EXPECT_EQ(rig.arm.quick_stops, 0);
 }
 
+TEST(Controller, HintsEachMovesTargetWhereTheArmThenStands) {
+  // One hint per move (120 actions), each the very setpoint the arm holds
+  // when the next frame is asked for: a lockstep simulation draws that
+  // frame's instruments early at the hinted pose (system::SimSession).
+  Rig rig(1, true, 3, 40);
+  rig.run();
+  EXPECT_EQ(rig.cam.motion_targets, 120);
+  EXPECT_EQ(rig.cam.off_target, 0);
+}
+
 TEST(Controller, SetpointsNeverJumpMoreThanTheShaperAllows) {
   Rig rig(2, true, 2, 30);
   rig.run();

@@ -30,3 +30,7 @@ tissueq_test(test_tissue_planar
   SOURCES test_tissue_planar.cpp
   DEPS tissueq::system)
 target_compile_definitions(test_tissue_planar PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+tissueq_test(test_sim_render_thread
+  SOURCES test_render_thread.cpp
+  DEPS tissueq::hal_sim tissueq::system)
+target_compile_definitions(test_sim_render_thread PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -6,6 +6,8 @@
 #include <array>
 #include <cstdio>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "tissueq/vision/synthetic_frames.hpp"
 #include "tissueq/vision/ttp_tracker.hpp"
@@ -219,4 +221,52 @@ TEST(TtpTrackerSearch, DeterministicForTheSameFrames) {
       }
     }
   }
+}
+
+// The rect gate (a camera reading out its windows one at a time): asked once
+// per search rect, in plan order, before the rect is read; the observations
+// are those of a tracker given whole frames. A gate that refuses a rect
+// refuses the frame as a missing one.
+TEST(TtpTrackerSearch, RectGateIsAskedPerRectInOrderAndCanRefuse) {
+  struct Gate final : RectGate {
+    std::vector<int> asked;
+    int refuse = -1;  // the rect refused (-1: none)
+    bool await_rect(int k) noexcept override {
+      asked.push_back(k);
+      return k != refuse;
+    }
+  } gate;
+  TtpTracker gated, plain;
+  gated.set_rect_gate(&gate);
+  cv::Mat rgb;
+  int two_window_frames = 0;
+  for (int k = 0; k < 60; ++k) {
+    gate.asked.clear();
+    draw_synthetic(path_frame(k), rgb);
+    const rt::Observation og = track_mat(gated, rgb, static_cast<std::uint64_t>(k) + 1);
+    const rt::Observation op = track_mat(plain, rgb, static_cast<std::uint64_t>(k) + 1);
+    const int rects = gated.search_rect_count();  // the rects it searched
+    ASSERT_GE(rects, 1) << k;
+    two_window_frames += rects == 2 ? 1 : 0;
+    ASSERT_EQ(static_cast<int>(gate.asked.size()), rects) << k;
+    for (int r = 0; r < rects; ++r) EXPECT_EQ(gate.asked[static_cast<std::size_t>(r)], r);
+    for (unsigned i = 0; i < 2; ++i) {
+      EXPECT_EQ(og.ttp[i].valid, op.ttp[i].valid) << k;
+      EXPECT_EQ(og.ttp[i].u, op.ttp[i].u) << k;
+      EXPECT_EQ(og.ttp[i].v, op.ttp[i].v) << k;
+    }
+  }
+  EXPECT_GT(two_window_frames, 30) << "two windows once both TTPs are tracked";
+  std::array<SearchRect, 2> plan{};
+  gate.refuse = gated.plan_search(plan) - 1;  // the last window of the next frame
+  draw_synthetic(path_frame(60), rgb);
+  hal::FrameBuffer fb{rgb.ptr<std::uint8_t>(), rgb.cols, rgb.rows, rgb.total() * rgb.elemSize()};
+  hal::FrameInfo info;
+  info.sequence = 61;
+  rt::Observation o;
+  EXPECT_EQ(gated.track(fb, info, o), rt::Status::error(rt::Reason::kIoError));
+  EXPECT_EQ(o.frame_error, rt::Reason::kIoError);
+  EXPECT_FALSE(o.ttp[0].valid);
+  EXPECT_FALSE(o.ttp[1].valid);
+  EXPECT_NE(std::string(gated.last_error()).find("did not come"), std::string::npos);
 }
