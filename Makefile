@@ -54,8 +54,8 @@ build: deps $(BUILD)/build.ninja
 demo: build
 	@bash scripts/demo.sh $(BUILD)
 
-# The lock-free primitives under ThreadSanitizer first (tsan), the unit and
-# integration labels under ASan+UBSan (asan, which also builds the fuzz
+# The lock-free primitives and the render thread under ThreadSanitizer first
+# (tsan), the unit and integration labels under ASan+UBSan (asan, which also builds the fuzz
 # targets), then every ctest label of the main build: unit, integration, hil
 # (qemu VM), fuzz. No test is run twice: the HIL cases are sized for the VM's
 # measured stalls and bound their stops in SYNCs (docs/hal_can_faults.md "No
@@ -65,8 +65,8 @@ test: build tsan asan
 
 tsan: deps
 	cmake --preset tsan >/dev/null
-	cmake --build --preset tsan -j $(JOBS) --target test_rt_primitives
-	ctest --preset tsan -R test_rt_primitives
+	cmake --build --preset tsan -j $(JOBS) --target test_rt_primitives test_sim_render_thread
+	ctest --preset tsan -R 'test_rt_primitives|test_sim_render_thread'
 
 # make test runs asan after tsan: ASan + UBSan (clang, preset asan,
 # build-asan/), the whole tree, then its unit and integration labels, with

@@ -154,17 +154,29 @@ namespace {
 
 using Real = Tissue::Real;
 
+// The link kernels in an AVX2 and a baseline version, picked at load time
+// (an ifunc). Not under ThreadSanitizer: its instrumented ifunc resolver runs
+// before the runtime is up and crashes the program at load (seen with GCC
+// 12), so a TSan build has the baseline kernels only (the same results: the
+// loops are element-wise, no reassociation).
+#if defined(__SANITIZE_THREAD__)
+#define TISSUEQ_SIMD_CLONES
+#else
+#define TISSUEQ_SIMD_CLONES [[gnu::target_clones("avx2", "default")]]
+#endif
+
 // The kernels take plain restrict pointers so that GCC vectorises them (it does
 // not through the vectors' members).
 //
 // Link force of every pair (m, m + o) with rest vector d and rest length L,
 // masked by k[m]: k*(l - L) along e/l, e = d + u[m + o] - u[m]. l > 0 unless the
 // link collapses completely; the max() only guards the divide.
-[[gnu::target_clones("avx2", "default")]] void link_forces(
-    int len, int o, const Real* __restrict ux, const Real* __restrict uy, const Real* __restrict uz,
-    const Real* __restrict k, Real dx, Real dy, Real dz, Real rest, Real* __restrict tx,
-    Real* __restrict ty, Real* __restrict tz, Real* __restrict fx, Real* __restrict fy,
-    Real* __restrict fz) noexcept {
+TISSUEQ_SIMD_CLONES void link_forces(int len, int o, const Real* __restrict ux,
+                                     const Real* __restrict uy, const Real* __restrict uz,
+                                     const Real* __restrict k, Real dx, Real dy, Real dz, Real rest,
+                                     Real* __restrict tx, Real* __restrict ty, Real* __restrict tz,
+                                     Real* __restrict fx, Real* __restrict fy,
+                                     Real* __restrict fz) noexcept {
   for (int m = 0; m < len; ++m) {
     const Real ex = dx + (ux[m + o] - ux[m]);
     const Real ey = dy + (uy[m + o] - uy[m]);
@@ -183,11 +195,9 @@ using Real = Tissue::Real;
 // The reaction on the other end: f[m + o] -= t[m]. A pass of its own (the
 // action f[m] += t[m] is added in link_forces) so that neither loop has a
 // loop-carried dependence (o may be 1).
-[[gnu::target_clones("avx2", "default")]] void react(int len, int o, const Real* __restrict tx,
-                                                     const Real* __restrict ty,
-                                                     const Real* __restrict tz, Real* __restrict fx,
-                                                     Real* __restrict fy,
-                                                     Real* __restrict fz) noexcept {
+TISSUEQ_SIMD_CLONES void react(int len, int o, const Real* __restrict tx, const Real* __restrict ty,
+                               const Real* __restrict tz, Real* __restrict fx, Real* __restrict fy,
+                               Real* __restrict fz) noexcept {
   Real* __restrict gx = fx + o;
   Real* __restrict gy = fy + o;
   Real* __restrict gz = fz + o;
@@ -200,10 +210,11 @@ using Real = Tissue::Real;
 
 // link_forces without the z components, for a planar sheet (see substep):
 // the same x and y sums, with ez*ez left out of l^2 (it is +0 there).
-[[gnu::target_clones("avx2", "default")]] void link_forces_xy(
-    int len, int o, const Real* __restrict ux, const Real* __restrict uy, const Real* __restrict k,
-    Real dx, Real dy, Real rest, Real* __restrict tx, Real* __restrict ty, Real* __restrict fx,
-    Real* __restrict fy) noexcept {
+TISSUEQ_SIMD_CLONES void link_forces_xy(int len, int o, const Real* __restrict ux,
+                                        const Real* __restrict uy, const Real* __restrict k,
+                                        Real dx, Real dy, Real rest, Real* __restrict tx,
+                                        Real* __restrict ty, Real* __restrict fx,
+                                        Real* __restrict fy) noexcept {
   for (int m = 0; m < len; ++m) {
     const Real ex = dx + (ux[m + o] - ux[m]);
     const Real ey = dy + (uy[m + o] - uy[m]);
@@ -216,10 +227,9 @@ using Real = Tissue::Real;
   }
 }
 
-[[gnu::target_clones("avx2", "default")]] void react_xy(int len, int o, const Real* __restrict tx,
-                                                        const Real* __restrict ty,
-                                                        Real* __restrict fx,
-                                                        Real* __restrict fy) noexcept {
+TISSUEQ_SIMD_CLONES void react_xy(int len, int o, const Real* __restrict tx,
+                                  const Real* __restrict ty, Real* __restrict fx,
+                                  Real* __restrict fy) noexcept {
   Real* __restrict gx = fx + o;
   Real* __restrict gy = fy + o;
   for (int m = 0; m < len; ++m) {
@@ -230,11 +240,9 @@ using Real = Tissue::Real;
 
 // Symplectic Euler with GEL's damping -k_dpos*m*v: a = f/m - k_dpos*v;
 // v += h*a (0 on fixed nodes); u += h*v.
-[[gnu::target_clones("avx2", "default")]] void integrate(int n, Real h, Real inv_m, Real c,
-                                                         const Real* __restrict fr,
-                                                         const Real* __restrict f,
-                                                         Real* __restrict v,
-                                                         Real* __restrict u) noexcept {
+TISSUEQ_SIMD_CLONES void integrate(int n, Real h, Real inv_m, Real c, const Real* __restrict fr,
+                                   const Real* __restrict f, Real* __restrict v,
+                                   Real* __restrict u) noexcept {
   for (int m = 0; m < n; ++m) {
     v[m] = fr[m] * (v[m] + h * (f[m] * inv_m - c * v[m]));
     u[m] += h * v[m];

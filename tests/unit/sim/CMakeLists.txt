@@ -34,3 +34,8 @@ tissueq_test(test_sim_render_thread
   SOURCES test_render_thread.cpp
   DEPS tissueq::hal_sim tissueq::system)
 target_compile_definitions(test_sim_render_thread PRIVATE TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+# llvmpipe rasterising on the calling thread, as training runs it
+# (sim::prefer_inline_rasteriser). Under ThreadSanitizer this also keeps
+# llvmpipe's own threads out: they hand fences over in ways TSan cannot see
+# (uninstrumented libOSMesa), which it reports as a race inside Mesa.
+set_tests_properties(test_sim_render_thread PROPERTIES ENVIRONMENT LP_NUM_THREADS=0)

@@ -40,10 +40,11 @@ namespace tissueq::system {
 // plant step: a clock read costs ~0.7 us on this VM, 200 of them per action
 // cost 10 % of the run. For `tissueq train`'s summary.json and
 // docs/simulation.md ("Training speed"); it shapes nothing.
+// Wall time of a run's loop by phase (steady_clock, three reads a frame).
 struct PhaseTimes {
-  double grab_s = 0.0;
-  double track_s = 0.0;
-  double between_s = 0.0;
+  double grab_s = 0.0;     // waiting for the frame's pixels (the render thread draws them)
+  double track_s = 0.0;    // the tracker's own time, those waits left out
+  double between_s = 0.0;  // from one tracked frame to the next one wanted: plant and controller
 };
 
 // A frame the tracker saw, for people: called after each tracked frame.
