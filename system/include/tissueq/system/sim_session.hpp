@@ -63,6 +63,8 @@ class SimSession final : public control::EpisodeHooks, public rt::SimulatedTime 
 
   rt::Status begin_episode(int episode, control::GrasperTargets& start) noexcept override;
   void request_observation(std::int64_t not_before_ns) noexcept override;
+  // Hands the move's target to the camera's render thread (a lock, no wait):
+  // fine under the lockstep executor this session is for, not in an RT cycle.
   void motion_target(const control::GrasperTargets& target) noexcept override;
   rt::Status advance(std::int64_t dt_ns) noexcept override;
 

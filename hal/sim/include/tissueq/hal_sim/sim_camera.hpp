@@ -82,7 +82,8 @@ class SimCamera final : public hal::Camera {
   // caller goes on. count outside [1, sim::kMaxRenderRegions], or no render
   // thread: nothing happens. The next frame is the same either way; a stale
   // hint (the graspers moved after all) costs only the time it took.
-  // Real-time safe: does not block on the render thread's work (a short lock).
+  // Not real-time: takes the render thread's job lock (held there only to
+  // copy a job), but returns without waiting for the drawing.
   void prepare_regions(const std::array<sim::PixelRect, sim::kMaxRenderRegions>& regions,
                        int count) noexcept;
   // The same hint for graspers that will stand at `xy` (a move's target).
