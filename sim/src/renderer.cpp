@@ -136,13 +136,15 @@ void Renderer::release_thread() noexcept {
   if (ok() && OSMesaGetCurrentContext() == gl_->ctx) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
 }
 
-int Renderer::clip_regions(const RenderOptions& opt,
-                           std::array<PixelRect, kMaxRenderRegions>& out) const noexcept {
+int Renderer::clip_regions(const RenderOptions& opt, std::array<PixelRect, kMaxRenderRegions>& out,
+                           std::array<int, kMaxRenderRegions>* index) const noexcept {
   int n = 0;
   for (int k = 0; k < opt.region_count; ++k) {
-    if (clip_to_image(opt.regions[static_cast<std::size_t>(k)], camera_.width(), camera_.height(),
-                      out[static_cast<std::size_t>(n)]))
-      ++n;
+    if (!clip_to_image(opt.regions[static_cast<std::size_t>(k)], camera_.width(), camera_.height(),
+                       out[static_cast<std::size_t>(n)]))
+      continue;
+    if (index != nullptr) (*index)[static_cast<std::size_t>(n)] = k;
+    ++n;
   }
   return n;
 }
@@ -223,12 +225,7 @@ rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
   // Regions left empty by clipping are "ready" at once, in their turn.
   std::array<PixelRect, kMaxRenderRegions> regions{};
   std::array<int, kMaxRenderRegions> index{};  // regions[k] is opt.regions[index[k]]
-  int n = 0;
-  for (int k = 0; k < opt.region_count; ++k) {
-    if (clip_to_image(opt.regions[static_cast<std::size_t>(k)], w, h,
-                      regions[static_cast<std::size_t>(n)]))
-      index[static_cast<std::size_t>(n++)] = k;
-  }
+  const int n = clip_regions(opt, regions, &index);
   int announced = 0;  // regions of opt reported to opt.region_ready so far
   auto ready_up_to = [&](int k) {
     for (; announced <= k; ++announced)

@@ -34,7 +34,6 @@ class RenderWorker {
   // ok: running (also when it already was). error(kIoError): the thread could
   // not be created (pthread_create's error; nothing changed). Not real-time.
   rt::Status start() noexcept;
-  bool running() const noexcept { return started_; }
   // Queues Renderer::prepare_regions(pose, opt) and returns at once; its
   // status is not reported (a failed prepare only means render() draws it all).
   void prepare(const sim::InstrumentPose& pose, const sim::RenderOptions& opt) noexcept;

@@ -195,8 +195,9 @@ class Renderer {
   void load_graspers(const InstrumentPose& pose) noexcept;  // instruments_, once per frame
   rt::Status make_current() noexcept;
   // Clips opt's regions to the image into out; returns how many are left.
-  int clip_regions(const RenderOptions& opt,
-                   std::array<PixelRect, kMaxRenderRegions>& out) const noexcept;
+  // index (if not null): out[k] is opt.regions[(*index)[k]].
+  int clip_regions(const RenderOptions& opt, std::array<PixelRect, kMaxRenderRegions>& out,
+                   std::array<int, kMaxRenderRegions>* index = nullptr) const noexcept;
   // The scissored instrument passes of a region frame (clear, graspers).
   void draw_instrument_passes(const std::array<PixelRect, kMaxRenderRegions>& regions, int n,
                               const RenderOptions& opt) noexcept;
