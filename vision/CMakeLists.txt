@@ -5,6 +5,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 tissueq_library(vision
   SOURCES
     src/bare_pipeline.cpp
+    src/hsv_threshold.cpp
     src/synthetic_frames.cpp
     src/ttp_assignment.cpp
     src/ttp_tracker.cpp

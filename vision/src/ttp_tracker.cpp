@@ -11,6 +11,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "tissueq/vision/hsv_threshold.hpp"
+
 namespace tissueq::vision {
 
 struct TtpTracker::Impl {
@@ -19,7 +21,8 @@ struct TtpTracker::Impl {
   TtpAssigner assigner;
   int width = 0;  // fixed resolution (0: not yet)
   int height = 0;
-  cv::Mat blurred, hsv, mask, occluder;  // full size, allocated once per resolution
+  HsvThreshold threshold;           // cfg.hsv, then cfg.occluder
+  cv::Mat blurred, mask, occluder;  // full size, allocated once per resolution
   std::vector<std::vector<cv::Point>> contours;
   std::array<Blob, kMaxBlobs> blobs{};
   int nblobs = 0;
@@ -29,6 +32,7 @@ struct TtpTracker::Impl {
   char error[256] = "";
 
   explicit Impl(const TrackerConfig& c) : cfg(c), config_error(validate(c)), assigner(c.assign) {
+    threshold.set({c.hsv.low, c.hsv.high}, {c.occluder.low, c.occluder.high});
     if (config_error == nullptr && c.width > 0) allocate(c.width, c.height);
     contours.reserve(kMaxBlobs * 4);
   }
@@ -37,7 +41,6 @@ struct TtpTracker::Impl {
     width = w;
     height = h;
     blurred.create(h, w, CV_8UC3);
-    hsv.create(h, w, CV_8UC3);
     mask.create(h, w, CV_8UC1);
     mask.setTo(0);
     occluder.create(h, w, CV_8UC1);
@@ -138,28 +141,22 @@ struct TtpTracker::Impl {
   }
 
   // false: the gate refused a rect (nothing assigned).
-  bool process(const cv::Mat& frame, int code, rt::Observation& out) {
+  // The masks of cv::cvtColor(blurred, hsv, RGB2HSV or BGR2HSV) + inRange
+  // (cfg.hsv; cfg.occluder when detect_occluders), from HsvThreshold in one
+  // pass: the same bytes, less than half the time (docs/vision.md).
+  bool process(const cv::Mat& frame, bool rgb, rt::Observation& out) {
     plan_search();
     nblobs = 0;
-    const cv::Scalar lo(cfg.hsv.low[0], cfg.hsv.low[1], cfg.hsv.low[2]);
-    const cv::Scalar hi(cfg.hsv.high[0], cfg.hsv.high[1], cfg.hsv.high[2]);
-    const cv::Scalar olo(cfg.occluder.low[0], cfg.occluder.low[1], cfg.occluder.low[2]);
-    const cv::Scalar ohi(cfg.occluder.high[0], cfg.occluder.high[1], cfg.occluder.high[2]);
     for (int k = 0; k < nrects; ++k) {
       if (gate != nullptr && !gate->await_rect(k)) return false;
       const SearchRect& s = rects[static_cast<unsigned>(k)];
       const cv::Rect r(s.x, s.y, s.width, s.height);
       cv::Mat blur_roi = blurred(r);
-      cv::Mat hsv_roi = hsv(r);
       cv::Mat mask_roi = mask(r);
+      cv::Mat occ_roi = occluder(r);
       cv::GaussianBlur(frame(r), blur_roi, cv::Size(cfg.blur_kernel, cfg.blur_kernel),
                        cfg.blur_sigma, cfg.blur_sigma, cv::BORDER_REPLICATE);
-      cv::cvtColor(blur_roi, hsv_roi, code);
-      cv::inRange(hsv_roi, lo, hi, mask_roi);
-      if (cfg.detect_occluders) {
-        cv::Mat occ_roi = occluder(r);
-        cv::inRange(hsv_roi, olo, ohi, occ_roi);
-      }
+      threshold.apply(blur_roi, rgb, mask_roi, cfg.detect_occluders ? &occ_roi : nullptr);
       cv::findContours(mask_roi, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE,
                        cv::Point(r.x, r.y));
       collect(r);
@@ -174,7 +171,7 @@ struct TtpTracker::Impl {
     return rt::Status::error(why);
   }
 
-  rt::Status run(const cv::Mat& frame, int code, const hal::FrameInfo& info, rt::Observation& out) {
+  rt::Status run(const cv::Mat& frame, bool rgb, const hal::FrameInfo& info, rt::Observation& out) {
     out.frame_stamp_ns = info.stamp_ns;
     out.sequence = info.sequence;
     out.frame_error = rt::Reason::kNone;
@@ -190,7 +187,7 @@ struct TtpTracker::Impl {
                       height);
         return refuse(rt::Reason::kInvalidArgument, out);
       }
-      if (!process(frame, code, out)) {
+      if (!process(frame, rgb, out)) {
         std::snprintf(error, sizeof error, "frame %llu: its pixels did not come",
                       static_cast<unsigned long long>(info.sequence));
         return refuse(rt::Reason::kIoError, out);
@@ -258,7 +255,7 @@ rt::Status TtpTracker::track(const hal::FrameBuffer& frame, const hal::FrameInfo
   }
   // A header over the caller's bytes: no copy, no allocation.
   const cv::Mat view(frame.height, frame.width, CV_8UC3, frame.data);
-  return m.run(view, cv::COLOR_RGB2HSV, info, out);
+  return m.run(view, true, info, out);
 }
 
 rt::Status TtpTracker::track(const cv::Mat& frame, ChannelOrder order, const hal::FrameInfo& info,
@@ -272,8 +269,7 @@ rt::Status TtpTracker::track(const cv::Mat& frame, ChannelOrder order, const hal
                   frame.empty() ? "empty frame" : "frame is not 8-bit 3-channel (CV_8UC3)");
     return m.refuse(rt::Reason::kInvalidArgument, out);
   }
-  return m.run(frame, order == ChannelOrder::kRgb ? cv::COLOR_RGB2HSV : cv::COLOR_BGR2HSV, info,
-               out);
+  return m.run(frame, order == ChannelOrder::kRgb, info, out);
 }
 
 void TtpTracker::reset() noexcept {

@@ -1,3 +1,5 @@
+tissueq_test(test_vision_hsv_threshold SOURCES test_hsv_threshold.cpp
+  DEPS tissueq::vision opencv_core opencv_imgproc)
 tissueq_test(test_vision_assignment SOURCES test_ttp_assignment.cpp DEPS tissueq::vision)
 tissueq_test(test_vision_tracker
   SOURCES test_ttp_tracker.cpp test_tracker_bad_input.cpp

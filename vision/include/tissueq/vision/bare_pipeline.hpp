@@ -1,8 +1,9 @@
 #pragma once
 // The bare OpenCV calls the tracker is made of, in the same order on the same
 // rectangles, with nothing around them: GaussianBlur, cvtColor(->HSV), inRange
-// (TTP colour, and occluder colour when enabled),
-// findContours, then per contour moments and minEnclosingCircle. It is the
+// (TTP colour, and occluder colour when enabled; the tracker now has the same
+// masks from HsvThreshold), findContours, then per contour moments and
+// minEnclosingCircle. It is the
 // baseline of `tissueq bench vision` (ours / bare) and of the allocation test
 // (the tracker may allocate only what these calls allocate themselves).
 // Throws cv::Exception like the calls it makes (tools and tests only).
