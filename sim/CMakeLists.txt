@@ -11,6 +11,7 @@ tissueq_library(sim CORE
     src/default_scene.cpp
     src/pinhole.cpp
     src/renderer.cpp
+    src/rgba_pack.cpp
     src/region_cull.cpp
     src/cylinder_mesh.cpp
     src/desired.cpp

@@ -33,20 +33,6 @@ PinholeCamera::PinholeCamera(const CameraSpec& c) noexcept
   up_ = cross(right_, forward_);
 }
 
-double PinholeCamera::depth(const Vec3& w) const noexcept {
-  return dot(sub(w, eye_), forward_);
-}
-
-Pixel PinholeCamera::project(const Vec3& w) const noexcept {
-  const Vec3 d = sub(w, eye_);
-  double z = dot(d, forward_);
-  if (z <= 1e-9) z = 1e-9;  // behind the camera: lands far outside
-  // Window coordinates from the top-left corner, minus half a pixel for
-  // integer pixel centres.
-  return {0.5 * width_ + focal_px_ * dot(d, right_) / z - 0.5,
-          0.5 * height_ - focal_px_ * dot(d, up_) / z - 0.5};
-}
-
 std::array<double, 16> PinholeCamera::gl_view() const noexcept {
   const Vec3 r = right_, u = up_, f = forward_;
   // Rows: right, up, -forward; translation -R*eye. Column-major.

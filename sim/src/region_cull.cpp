@@ -95,4 +95,43 @@ void cull_to_region(const std::vector<std::uint32_t>& indices, int per,
   }
 }
 
+void cell_boxes(const std::vector<ScreenPoint>& points, int nx, int ny,
+                std::vector<CellBox>& boxes) noexcept {
+  for (int j = 0; j + 1 < ny; ++j)
+    for (int i = 0; i + 1 < nx; ++i) {
+      const ScreenPoint* q[4] = {&points[static_cast<std::size_t>(i + nx * j)],
+                                 &points[static_cast<std::size_t>(i + 1 + nx * j)],
+                                 &points[static_cast<std::size_t>(i + nx * (j + 1))],
+                                 &points[static_cast<std::size_t>(i + 1 + nx * (j + 1))]};
+      CellBox b{q[0]->u, q[0]->v, q[0]->u, q[0]->v, true};
+      for (const ScreenPoint* p : q) {
+        b.sure = b.sure && !p->unsure && p->u == p->u && p->v == p->v;  // NaN: not sure
+        b.u0 = std::min(b.u0, p->u);
+        b.u1 = std::max(b.u1, p->u);
+        b.v0 = std::min(b.v0, p->v);
+        b.v1 = std::max(b.v1, p->v);
+      }
+      boxes[static_cast<std::size_t>(i + (nx - 1) * j)] = b;
+    }
+}
+
+void cull_cells_to_region(const std::vector<std::uint32_t>& triangles,
+                          const std::vector<CellBox>& boxes, const std::vector<ScreenPoint>& points,
+                          const PixelRect& r, std::vector<std::uint32_t>& out) noexcept {
+  out.clear();
+  const RegionTest test(r);
+  const std::size_t cells = std::min(boxes.size(), triangles.size() / 6);
+  for (std::size_t c = 0; c < cells; ++c) {
+    if (boxes[c].sure && !test.box_meets(boxes[c])) continue;
+    for (std::size_t k = 6 * c; k < 6 * c + 6; k += 3) {
+      const std::uint32_t a = triangles[k], b = triangles[k + 1], d = triangles[k + 2];
+      if (test.may_reach({&points[a], &points[b], &points[d]})) {
+        out.push_back(a);
+        out.push_back(b);
+        out.push_back(d);
+      }
+    }
+  }
+}
+
 }  // namespace tissueq::sim::detail

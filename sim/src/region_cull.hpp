@@ -40,6 +40,14 @@ ScreenPoint project_point(const PinholeCamera& camera, double near_m, const Vec3
 void project_points(const PinholeCamera& camera, double near_m, const float* xyz, int n,
                     ScreenPoint* out) noexcept;
 
+// The screen box of the four corner points of each quad cell of an nx x ny
+// grid of points (cell (i, j) at i + (nx - 1) j), and whether all four are
+// sure (and not NaN: a cell that is not is never passed over).
+struct CellBox {
+  float u0 = 0.0F, v0 = 0.0F, u1 = 0.0F, v1 = 0.0F;
+  bool sure = false;
+};
+
 // The test against one region (clipped to the image), grown by kCullMarginPx.
 class RegionTest {
  public:
@@ -50,6 +58,10 @@ class RegionTest {
   // False only when all n points are sure and the region lies outside their
   // screen box (a convex primitive drawn from them: the markers' fans).
   bool box_may_reach(const ScreenPoint* points, int n) const noexcept;
+  // False when the sure box [u0, u1] x [v0, v1] misses the region.
+  bool box_meets(const CellBox& b) const noexcept {
+    return !(b.u1 < u0_ || b.u0 > u1_ || b.v1 < v0_ || b.v0 > v1_);
+  }
 
  private:
   float u0_, v0_, u1_, v1_;
@@ -61,5 +73,17 @@ class RegionTest {
 void cull_to_region(const std::vector<std::uint32_t>& indices, int per,
                     const std::vector<ScreenPoint>& points, const PixelRect& r,
                     std::vector<std::uint32_t>& out) noexcept;
+
+// boxes must hold (nx - 1) (ny - 1). Real-time safe: yes.
+void cell_boxes(const std::vector<ScreenPoint>& points, int nx, int ny,
+                std::vector<CellBox>& boxes) noexcept;
+
+// cull_to_region() of a grid's triangles laid out two per cell, cell by cell
+// (6 indices each, boxes[c] their cell's box): the same triangles, in the
+// same order, but a cell whose sure box misses r is passed over whole (a
+// triangle's box lies in its cell's, so may_reach() would refuse both).
+void cull_cells_to_region(const std::vector<std::uint32_t>& triangles,
+                          const std::vector<CellBox>& boxes, const std::vector<ScreenPoint>& points,
+                          const PixelRect& r, std::vector<std::uint32_t>& out) noexcept;
 
 }  // namespace tissueq::sim::detail

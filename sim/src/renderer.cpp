@@ -11,6 +11,7 @@
 
 #include "cylinder_mesh.hpp"
 #include "region_cull.hpp"
+#include "rgba_pack.hpp"
 #include "tissueq/sim/camera.hpp"
 
 namespace tissueq::sim {
@@ -71,6 +72,9 @@ Renderer::Renderer(const Scene& scene)
                0);
   const int nx = scene.tissue.nodes[0], ny = scene.tissue.nodes[1];
   vertex_.assign(static_cast<std::size_t>(3 * nx * ny), 0.0F);
+  pos_x_.assign(static_cast<std::size_t>(nx * ny), 0.0);
+  pos_y_.assign(static_cast<std::size_t>(nx * ny), 0.0);
+  pos_z_.assign(static_cast<std::size_t>(nx * ny), 0.0);
   normal_.assign(static_cast<std::size_t>(3 * nx * ny), 0.0F);
   auto idx = [nx](int i, int j) { return static_cast<std::uint32_t>(i + nx * j); };
   for (int j = 0; j + 1 < ny; ++j)
@@ -86,6 +90,7 @@ Renderer::Renderer(const Scene& scene)
     for (int j = 0; j + 1 < ny; ++j)
       grid_lines_.insert(grid_lines_.end(), {idx(i, j), idx(i, j + 1)});
   screen_.resize(static_cast<std::size_t>(nx * ny));
+  cells_.resize(static_cast<std::size_t>(std::max(nx - 1, 0) * std::max(ny - 1, 0)));
   pass_triangles_.reserve(triangles_.size());
   pass_lines_.reserve(grid_lines_.size());
   instruments_.resize(2 * rt::kGraspers);
@@ -251,6 +256,7 @@ rt::Status Renderer::render(const Tissue& tissue, hal::FrameBuffer& out,
     if (!reuse) draw_instrument_passes(regions, n, opt);
     detail::project_points(camera_, kNear_m, vertex_.data(), tissue.nx() * tissue.ny(),
                            screen_.data());
+    detail::cell_boxes(screen_, tissue.nx(), tissue.ny(), cells_);
   }
   for (int k = 0; k < n; ++k) {
     const PixelRect& r = regions[static_cast<std::size_t>(k)];
@@ -287,12 +293,7 @@ void Renderer::read_back(const PixelRect& r, hal::FrameBuffer& out) noexcept {
     const std::uint8_t* __restrict src =
         rgba_.data() + 4 * (static_cast<std::size_t>(h - 1 - y) * uw + x);
     std::uint8_t* __restrict dst = out.data + 3 * (static_cast<std::size_t>(y) * uw + x);
-    // Four bytes per pixel, the next pixel's copy overwriting the fourth;
-    // the last pixel of a row copies its three (the byte after it belongs
-    // to the next row or lies past the buffer).
-    const int last = r.width - 1;
-    for (int i = 0; i < last; ++i) std::memcpy(dst + 3 * i, src + 4 * i, 4);
-    std::memcpy(dst + 3 * last, src + 4 * last, 3);
+    detail::pack_rgba_row(src, dst, r.width);
   }
 }
 
@@ -337,28 +338,47 @@ void Renderer::begin_pass(bool clear) noexcept {
 }
 
 // The deformed mesh's vertices and normals, once per frame (a frame drawn in
-// two regions draws the same arrays twice).
+// two regions draws the same arrays twice). The normals are surface_normal()'s
+// (the same expressions on the same doubles), over arrays of positions so
+// that the compiler vectorises the rows.
 void Renderer::load_tissue(const Tissue& t) noexcept {
   const int nx = t.nx(), ny = t.ny();
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const auto m = static_cast<std::size_t>(3 * (i + nx * j));
-      const Vec3 p = t.position(t.node_index(i, j));
-      const Vec3 n = surface_normal(t, i, j);
-      vertex_[m] = static_cast<float>(p.x);
-      vertex_[m + 1] = static_cast<float>(p.y);
-      vertex_[m + 2] = static_cast<float>(p.z);
-      normal_[m] = static_cast<float>(n.x);
-      normal_[m + 1] = static_cast<float>(n.y);
-      normal_[m + 2] = static_cast<float>(n.z);
-    }
+  double* __restrict px = pos_x_.data();
+  double* __restrict py = pos_y_.data();
+  double* __restrict pz = pos_z_.data();
+  t.positions(nx * ny, px, py, pz);
+  float* __restrict vertex = vertex_.data();
+  float* __restrict normal = normal_.data();
+  // Node m's normal from its neighbours a, b (along i) and c, d (along j).
+  const auto one = [&](int m, int a, int b, int c, int d) {
+    const double dxx = px[b] - px[a], dxy = py[b] - py[a], dxz = pz[b] - pz[a];
+    const double dyx = px[d] - px[c], dyy = py[d] - py[c], dyz = pz[d] - pz[c];
+    const double nx_ = dxy * dyz - dxz * dyy, ny_ = dxz * dyx - dxx * dyz,
+                 nz_ = dxx * dyy - dxy * dyx;
+    const double l = std::sqrt(nx_ * nx_ + ny_ * ny_ + nz_ * nz_);
+    const bool flat = l < 1e-30;
+    const auto k = static_cast<std::size_t>(3 * m);
+    vertex[k] = static_cast<float>(px[m]);
+    vertex[k + 1] = static_cast<float>(py[m]);
+    vertex[k + 2] = static_cast<float>(pz[m]);
+    normal[k] = static_cast<float>(flat ? 0.0 : nx_ / l);
+    normal[k + 1] = static_cast<float>(flat ? 0.0 : ny_ / l);
+    normal[k + 2] = static_cast<float>(flat ? 1.0 : nz_ / l);
+  };
+  for (int j = 0; j < ny; ++j) {
+    const int row = nx * j;
+    const int up = nx * (j > 0 ? j - 1 : j), down = nx * (j < ny - 1 ? j + 1 : j);
+    one(row, row, row + (nx > 1 ? 1 : 0), up, down);
+    for (int i = 1; i < nx - 1; ++i) one(row + i, row + i - 1, row + i + 1, up + i, down + i);
+    if (nx > 1) one(row + nx - 1, row + nx - 2, row + nx - 1, up + nx - 1, down + nx - 1);
+  }
 }
 
 void Renderer::draw_tissue(const RenderOptions& opt, const PixelRect* region) noexcept {
   const std::vector<std::uint32_t>* tris = &triangles_;
   const std::vector<std::uint32_t>* lines = &grid_lines_;
   if (region != nullptr) {
-    detail::cull_to_region(triangles_, 3, screen_, *region, pass_triangles_);
+    detail::cull_cells_to_region(triangles_, cells_, screen_, *region, pass_triangles_);
     tris = &pass_triangles_;
     if (opt.draw_grid) detail::cull_to_region(grid_lines_, 2, screen_, *region, pass_lines_);
     lines = &pass_lines_;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "simd_clones.hpp"
+
 namespace tissueq::sim {
 
 namespace {
@@ -154,16 +156,7 @@ namespace {
 
 using Real = Tissue::Real;
 
-// The link kernels in an AVX2 and a baseline version, picked at load time
-// (an ifunc). Not under ThreadSanitizer: its instrumented ifunc resolver runs
-// before the runtime is up and crashes the program at load (seen with GCC
-// 12), so a TSan build has the baseline kernels only (the same results: the
-// loops are element-wise, no reassociation).
-#if defined(__SANITIZE_THREAD__)
-#define TISSUEQ_SIMD_CLONES
-#else
-#define TISSUEQ_SIMD_CLONES [[gnu::target_clones("avx2", "default")]]
-#endif
+// The link kernels come in an AVX2 and a baseline version (simd_clones.hpp).
 
 // The kernels take plain restrict pointers so that GCC vectorises them (it does
 // not through the vectors' members).
@@ -307,6 +300,16 @@ Vec3 Tissue::rest_position(int n) const noexcept {
 Vec3 Tissue::position(int n) const noexcept {
   const auto m = static_cast<std::size_t>(n);
   return {x0_[m] + ux_[m], y0_[m] + uy_[m], z0_[m] + uz_[m]};
+}
+
+void Tissue::positions(int count, double* x, double* y, double* z) const noexcept {
+  const int n = std::clamp(count, 0, n_);
+  for (int m = 0; m < n; ++m) {
+    const auto k = static_cast<std::size_t>(m);
+    x[m] = x0_[k] + ux_[k];
+    y[m] = y0_[k] + uy_[k];
+    z[m] = z0_[k] + uz_[k];
+  }
 }
 
 Vec3 Tissue::velocity(int n) const noexcept {

@@ -39,3 +39,11 @@ target_compile_definitions(test_sim_render_thread PRIVATE TISSUEQ_SCENES_DIR="${
 # llvmpipe's own threads out: they hand fences over in ways TSan cannot see
 # (uninstrumented libOSMesa), which it reports as a race inside Mesa.
 set_tests_properties(test_sim_render_thread PROPERTIES ENVIRONMENT LP_NUM_THREADS=0)
+# The renderer's kernels (sim/src: row pack, cell culling) and Tissue::positions
+# against their plain versions.
+tissueq_test(test_sim_render_kernels
+  SOURCES test_render_kernels.cpp
+  DEPS tissueq::system)
+target_include_directories(test_sim_render_kernels PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)
+target_compile_definitions(test_sim_render_kernels PRIVATE
+  TISSUEQ_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")

@@ -19,6 +19,7 @@ namespace tissueq::sim {
 
 namespace detail {
 struct ScreenPoint;   // sim/src/region_cull.hpp
+struct CellBox;       // sim/src/region_cull.hpp
 struct CylinderMesh;  // sim/src/cylinder_mesh.hpp
 }  // namespace detail
 
@@ -34,10 +35,21 @@ class PinholeCamera {
   double focal_px() const noexcept { return focal_px_; }
 
   // World point -> pixel. Real-time safe: yes. A point behind the camera gives
-  // a pixel far outside the image (check in_image()).
-  Pixel project(const Vec3& world) const noexcept;
+  // a pixel far outside the image (check in_image()). Inline: the renderer
+  // projects every node of the mesh each frame.
+  Pixel project(const Vec3& world) const noexcept {
+    const Vec3 d{world.x - eye_.x, world.y - eye_.y, world.z - eye_.z};
+    double z = dot(d, forward_);
+    if (z <= 1e-9) z = 1e-9;  // behind the camera: lands far outside
+    // Window coordinates from the top-left corner, minus half a pixel for
+    // integer pixel centres.
+    return {0.5 * width_ + focal_px_ * dot(d, right_) / z - 0.5,
+            0.5 * height_ - focal_px_ * dot(d, up_) / z - 0.5};
+  }
   // Distance of a world point along the viewing axis (m); <= 0 behind the camera.
-  double depth(const Vec3& world) const noexcept;
+  double depth(const Vec3& world) const noexcept {
+    return dot({world.x - eye_.x, world.y - eye_.y, world.z - eye_.z}, forward_);
+  }
   bool in_image(const Pixel& p) const noexcept {
     return p.u >= -0.5 && p.v >= -0.5 && p.u < width_ - 0.5 && p.v < height_ - 0.5;
   }
@@ -47,6 +59,9 @@ class PinholeCamera {
   std::array<double, 16> gl_projection(double near_m, double far_m) const noexcept;
 
  private:
+  static double dot(const Vec3& a, const Vec3& b) noexcept {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+  }
   int width_, height_;
   double focal_px_;
   Vec3 eye_, right_, up_, forward_;
@@ -213,15 +228,16 @@ class Renderer {
   PinholeCamera camera_;
   std::unique_ptr<Gl> gl_;
   std::vector<float> vertex_, normal_;
+  std::vector<double> pos_x_, pos_y_, pos_z_;  // load_tissue()'s node positions
   std::vector<std::uint32_t> triangles_, grid_lines_;
   // A region pass's share of them, and the vertices' pixels it is chosen by.
   std::vector<std::uint32_t> pass_triangles_, pass_lines_;
   std::vector<detail::ScreenPoint> screen_;
+  std::vector<detail::CellBox> cells_;  // screen boxes of the mesh's cells (region culling)
   std::vector<detail::CylinderMesh> instruments_;  // jaw and shaft per grasper
   // OSMesa's colour buffer (its copy of the frame when glFinish is called),
   // and where render() reads the regions back to, in GL's row order.
   std::vector<std::uint8_t> rgba_;
-  std::vector<std::uint8_t> staging_;
   // What prepare_regions() drew, valid until the next render or prepare.
   struct Prepared {
     bool valid = false;

@@ -109,6 +109,9 @@ class Tissue {
 
   Vec3 rest_position(int n) const noexcept;
   Vec3 position(int n) const noexcept;  // rest + displacement, robot base frame
+  // position(n) of nodes [0, count) into x, y, z (count clamped to
+  // node_count(); the first nx * ny are the top layer). Real-time safe: yes.
+  void positions(int count, double* x, double* y, double* z) const noexcept;
   Vec3 velocity(int n) const noexcept;
   bool is_fixed(int n) const noexcept { return free_[static_cast<std::size_t>(n)] == 0.0F; }
 
