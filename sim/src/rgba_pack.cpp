@@ -16,12 +16,18 @@ namespace tissueq::sim::detail {
 using Bytes16 = std::uint8_t __attribute__((vector_size(16)));
 TISSUEQ_SIMD_CLONES void pack_rgba_row(const std::uint8_t* __restrict src,
                                        std::uint8_t* __restrict dst, int n) noexcept {
+#if !defined(__clang__)
   const Bytes16 pick = {0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 15, 15, 15, 15};
+#endif
   int i = 0;
   for (; i + 6 <= n; i += 4) {
     Bytes16 v;
     std::memcpy(&v, src + 4 * i, sizeof v);
+#if defined(__clang__)
+    v = __builtin_shufflevector(v, v, 0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 15, 15, 15, 15);
+#else
     v = __builtin_shuffle(v, pick);
+#endif
     std::memcpy(dst + 3 * i, &v, sizeof v);
   }
   for (; i < n - 1; ++i) std::memcpy(dst + 3 * i, src + 4 * i, 4);
