@@ -54,13 +54,14 @@ std::uint8_t hue_case(int lo, int hi, int a, int b, int a2 = 1, int b2 = 0) noex
 
 }  // namespace
 
-void HsvThreshold::build(const HsvBounds& bounds, Range& out) noexcept {
+void HsvThreshold::build(const std::array<int, 3>& low, const std::array<int, 3>& high,
+                         Range& out) noexcept {
   std::array<int, 3> lo{}, hi{};
   bool empty = false;
   for (std::size_t c = 0; c < 3; ++c) {
-    lo[c] = std::clamp(bounds.low[c], 0, 255);
-    hi[c] = std::clamp(bounds.high[c], 0, 255);
-    empty = empty || bounds.low[c] > bounds.high[c] || bounds.high[c] < 0 || bounds.low[c] > 255;
+    lo[c] = std::clamp(low[c], 0, 255);
+    hi[c] = std::clamp(high[c], 0, 255);
+    empty = empty || low[c] > high[c] || high[c] < 0 || low[c] > 255;
   }
   for (int v = 0; v < 256; ++v) {
     int first = 1, last = 0;  // the diffs (0..v) whose S is in range
@@ -81,9 +82,9 @@ void HsvThreshold::build(const HsvBounds& bounds, Range& out) noexcept {
                   hue_case(lo[0], hi[0], 90, 150)};
 }
 
-void HsvThreshold::set(const HsvBounds& first, const HsvBounds& second) noexcept {
-  build(first, first_);
-  build(second, second_);
+void HsvThreshold::set(const HsvRange& first, const OccluderRange& second) noexcept {
+  build(first.low, first.high, first_);
+  build(second.low, second.high, second_);
 }
 
 inline bool HsvThreshold::in_range(const Range& k, int r, int g, int b, int v, int diff) noexcept {

@@ -32,7 +32,7 @@ struct TtpTracker::Impl {
   char error[256] = "";
 
   explicit Impl(const TrackerConfig& c) : cfg(c), config_error(validate(c)), assigner(c.assign) {
-    threshold.set({c.hsv.low, c.hsv.high}, {c.occluder.low, c.occluder.high});
+    threshold.set(c.hsv, c.occluder);
     if (config_error == nullptr && c.width > 0) allocate(c.width, c.height);
     contours.reserve(kMaxBlobs * 4);
   }

@@ -13,8 +13,9 @@
 #include "tissueq/vision/hsv_threshold.hpp"
 #include "tissueq/vision/tracker_config.hpp"
 
-using tissueq::vision::HsvBounds;
 using tissueq::vision::HsvThreshold;
+// Any bounds (each test sets both low and high), in either of the class's tables.
+using HsvBounds = tissueq::vision::HsvRange;
 
 namespace {
 
@@ -68,7 +69,7 @@ void expect_same(const std::vector<HsvBounds>& ranges) {
       const HsvBounds& a = ranges[i];
       const HsvBounds& b = ranges[(i + 1) % ranges.size()];
       HsvThreshold t;
-      t.set(a, b);
+      t.set({a.low, a.high}, {b.low, b.high});
       ASSERT_TRUE(t.apply(src, rgb, ma, &mb));
       EXPECT_EQ(differing(ma, opencv_mask(hsv, a)), 0)
           << name(a) << (rgb ? " RGB" : " BGR") << " (first)";
@@ -156,7 +157,7 @@ TEST(HsvThreshold, WorksOnRoisAndWithoutTheSecondMaskAndRefusesWrongTypes) {
   marker.low = cfg.hsv.low;
   marker.high = cfg.hsv.high;
   HsvThreshold t;
-  t.set(marker, hue(0, 179));
+  t.set({marker.low, marker.high}, {{0, 0, 0}, {179, 255, 255}});
   cv::Mat big(all.size(), CV_8UC1, cv::Scalar(7));
   cv::Mat m = big(roi);
   ASSERT_TRUE(t.apply(src, true, m, nullptr));

@@ -11,19 +11,17 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 
-namespace tissueq::vision {
+#include "tissueq/vision/tracker_config.hpp"
 
-// Inclusive bounds in OpenCV's 8-bit HSV: H in [0, 179], S and V in [0, 255].
-struct HsvBounds {
-  std::array<int, 3> low{0, 0, 0};
-  std::array<int, 3> high{179, 255, 255};
-};
+namespace tissueq::vision {
 
 class HsvThreshold {
  public:
-  // As inRange: bounds are clamped to [0, 255] and a channel with low > high
-  // selects no pixel. Builds 1 KB of tables: not real-time, once per config.
-  void set(const HsvBounds& first, const HsvBounds& second) noexcept;
+  // The two ranges (any bounds, not only the defaults: the first need not be
+  // green, nor the second grey). As inRange: bounds are clamped to [0, 255]
+  // and a channel with low > high selects no pixel. Builds 1 KB of tables:
+  // not real-time, once per config.
+  void set(const HsvRange& first, const OccluderRange& second) noexcept;
 
   // mask_first(y, x) = 255 when pixel (y, x) of src lies in the first range,
   // else 0; mask_second likewise for the second (nullptr: not computed).
@@ -44,7 +42,8 @@ class HsvThreshold {
     // 1 all are, 2 H must be worked out.
     std::array<std::uint8_t, 3> hue_case{};
   };
-  static void build(const HsvBounds& b, Range& out) noexcept;
+  static void build(const std::array<int, 3>& low, const std::array<int, 3>& high,
+                    Range& out) noexcept;
   static bool in_range(const Range& k, int r, int g, int b, int v, int diff) noexcept;
 
   Range first_{};
