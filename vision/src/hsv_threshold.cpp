@@ -87,13 +87,17 @@ void HsvThreshold::set(const HsvRange& first, const OccluderRange& second) noexc
   build(second.low, second.high, second_);
 }
 
-inline bool HsvThreshold::in_range(const Range& k, int r, int g, int b, int v, int diff) noexcept {
+// The hue case first: it needs no table, and decides most pixels of a
+// range whose hues exclude the largest channel's (the tissue for the marker
+// range); then S and V; H itself last, only where the case is split.
+inline bool HsvThreshold::in_range(const Range& k, int largest, int r, int g, int b, int v,
+                                   int diff) noexcept {
+  const std::uint8_t c = k.hue_case[static_cast<std::size_t>(largest)];
+  if (c == 0) return false;
   if (diff < k.lo_diff[static_cast<std::size_t>(v)] ||
       diff > k.hi_diff[static_cast<std::size_t>(v)])
     return false;
-  const int largest = v == r ? 0 : v == g ? 1 : 2;
-  const std::uint8_t c = k.hue_case[static_cast<std::size_t>(largest)];
-  if (c != 2) return c == 1;
+  if (c == 1) return true;
   const int num = largest == 0 ? g - b : largest == 1 ? b - r + 2 * diff : r - g + 4 * diff;
   int h = (num * kHueDiv.d[static_cast<std::size_t>(diff)] + (1 << (kShift - 1))) >> kShift;
   if (h < 0) h += 180;
@@ -117,8 +121,9 @@ bool HsvThreshold::apply(const cv::Mat& src, bool rgb, cv::Mat& mask_first,
       const int r = p[ri], g = p[1], b = p[bi];
       const int v = std::max(r, std::max(g, b));
       const int diff = v - std::min(r, std::min(g, b));
-      m1[x] = in_range(first_, r, g, b, v, diff) ? 255 : 0;
-      if (m2 != nullptr) m2[x] = in_range(second_, r, g, b, v, diff) ? 255 : 0;
+      const int largest = v == r ? 0 : v == g ? 1 : 2;  // OpenCV's order: R, then G
+      m1[x] = in_range(first_, largest, r, g, b, v, diff) ? 255 : 0;
+      if (m2 != nullptr) m2[x] = in_range(second_, largest, r, g, b, v, diff) ? 255 : 0;
     }
   }
   return true;

@@ -143,7 +143,9 @@ struct TtpTracker::Impl {
   // false: the gate refused a rect (nothing assigned).
   // The masks of cv::cvtColor(blurred, hsv, RGB2HSV or BGR2HSV) + inRange
   // (cfg.hsv; cfg.occluder when detect_occluders), from HsvThreshold in one
-  // pass: the same bytes, less than half the time (docs/vision.md).
+  // pass: the same bytes in about two thirds of the time (docs/vision.md).
+  // apply() refuses only other types or sizes; these buffers have the
+  // frame's size and types by construction.
   bool process(const cv::Mat& frame, bool rgb, rt::Observation& out) {
     plan_search();
     nblobs = 0;
@@ -156,7 +158,7 @@ struct TtpTracker::Impl {
       cv::Mat occ_roi = occluder(r);
       cv::GaussianBlur(frame(r), blur_roi, cv::Size(cfg.blur_kernel, cfg.blur_kernel),
                        cfg.blur_sigma, cfg.blur_sigma, cv::BORDER_REPLICATE);
-      threshold.apply(blur_roi, rgb, mask_roi, cfg.detect_occluders ? &occ_roi : nullptr);
+      (void)threshold.apply(blur_roi, rgb, mask_roi, cfg.detect_occluders ? &occ_roi : nullptr);
       cv::findContours(mask_roi, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE,
                        cv::Point(r.x, r.y));
       collect(r);

@@ -44,7 +44,7 @@ class HsvThreshold {
   };
   static void build(const std::array<int, 3>& low, const std::array<int, 3>& high,
                     Range& out) noexcept;
-  static bool in_range(const Range& k, int r, int g, int b, int v, int diff) noexcept;
+  static bool in_range(const Range& k, int largest, int r, int g, int b, int v, int diff) noexcept;
 
   Range first_{};
   Range second_{};
