@@ -28,18 +28,23 @@ constexpr double kJawBottom_m = 3e-4;   // jaw head's lowest point above the sur
 constexpr double kShaftLength_m = 0.12;
 constexpr double kNear_m = 0.01, kFar_m = 2.0;  // the GL depth range
 
+// Unit normal from the differences b - a (along i) and d - c (along j); up
+// where they are degenerate.
+inline Vec3 normal_from(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) noexcept {
+  const Vec3 dx{b.x - a.x, b.y - a.y, b.z - a.z}, dy{d.x - c.x, d.y - c.y, d.z - c.z};
+  const Vec3 n{dx.y * dy.z - dx.z * dy.y, dx.z * dy.x - dx.x * dy.z, dx.x * dy.y - dx.y * dy.x};
+  const double l = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+  if (l < 1e-30) return {0, 0, 1};
+  return {n.x / l, n.y / l, n.z / l};
+}
+
 // Unit top-surface normal at node (i, j) from central differences of the
 // deformed mesh (one-sided at the border).
 Vec3 surface_normal(const Tissue& t, int i, int j) {
   const int i0 = i > 0 ? i - 1 : i, i1 = i < t.nx() - 1 ? i + 1 : i;
   const int j0 = j > 0 ? j - 1 : j, j1 = j < t.ny() - 1 ? j + 1 : j;
-  const Vec3 a = t.position(t.node_index(i0, j)), b = t.position(t.node_index(i1, j));
-  const Vec3 c = t.position(t.node_index(i, j0)), d = t.position(t.node_index(i, j1));
-  const Vec3 dx{b.x - a.x, b.y - a.y, b.z - a.z}, dy{d.x - c.x, d.y - c.y, d.z - c.z};
-  Vec3 n{dx.y * dy.z - dx.z * dy.y, dx.z * dy.x - dx.x * dy.z, dx.x * dy.y - dx.y * dy.x};
-  const double l = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
-  if (l < 1e-30) return {0, 0, 1};
-  return {n.x / l, n.y / l, n.z / l};
+  return normal_from(t.position(t.node_index(i0, j)), t.position(t.node_index(i1, j)),
+                     t.position(t.node_index(i, j0)), t.position(t.node_index(i, j1)));
 }
 
 // Clips r to the w x h image; false when nothing is left. 64-bit sums: a
@@ -339,8 +344,8 @@ void Renderer::begin_pass(bool clear) noexcept {
 
 // The deformed mesh's vertices and normals, once per frame (a frame drawn in
 // two regions draws the same arrays twice). The normals are surface_normal()'s
-// (the same expressions on the same doubles), over arrays of positions so
-// that the compiler vectorises the rows.
+// (normal_from() on the same doubles), over arrays of positions rather than
+// four Tissue::position() calls per node.
 void Renderer::load_tissue(const Tissue& t) noexcept {
   const int nx = t.nx(), ny = t.ny();
   double* __restrict px = pos_x_.data();
@@ -351,19 +356,15 @@ void Renderer::load_tissue(const Tissue& t) noexcept {
   float* __restrict normal = normal_.data();
   // Node m's normal from its neighbours a, b (along i) and c, d (along j).
   const auto one = [&](int m, int a, int b, int c, int d) {
-    const double dxx = px[b] - px[a], dxy = py[b] - py[a], dxz = pz[b] - pz[a];
-    const double dyx = px[d] - px[c], dyy = py[d] - py[c], dyz = pz[d] - pz[c];
-    const double nx_ = dxy * dyz - dxz * dyy, ny_ = dxz * dyx - dxx * dyz,
-                 nz_ = dxx * dyy - dxy * dyx;
-    const double l = std::sqrt(nx_ * nx_ + ny_ * ny_ + nz_ * nz_);
-    const bool flat = l < 1e-30;
+    const Vec3 n = normal_from({px[a], py[a], pz[a]}, {px[b], py[b], pz[b]}, {px[c], py[c], pz[c]},
+                               {px[d], py[d], pz[d]});
     const auto k = static_cast<std::size_t>(3 * m);
     vertex[k] = static_cast<float>(px[m]);
     vertex[k + 1] = static_cast<float>(py[m]);
     vertex[k + 2] = static_cast<float>(pz[m]);
-    normal[k] = static_cast<float>(flat ? 0.0 : nx_ / l);
-    normal[k + 1] = static_cast<float>(flat ? 0.0 : ny_ / l);
-    normal[k + 2] = static_cast<float>(flat ? 1.0 : nz_ / l);
+    normal[k] = static_cast<float>(n.x);
+    normal[k + 1] = static_cast<float>(n.y);
+    normal[k + 2] = static_cast<float>(n.z);
   };
   for (int j = 0; j < ny; ++j) {
     const int row = nx * j;

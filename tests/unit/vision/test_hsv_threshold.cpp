@@ -101,33 +101,16 @@ TEST(HsvThreshold, TrackerDefaultsAndHueEdgesMatchOpenCvOnEveryColour) {
 }
 
 TEST(HsvThreshold, NarrowEmptyAndClampedBoundsMatchOpenCv) {
-  std::vector<HsvBounds> r;
-  HsvBounds b;
-  b.low = {0, 80, 40};
-  b.high = {179, 80, 255};  // one S value
-  r.push_back(b);
-  b.low = {0, 0, 0};
-  b.high = {179, 0, 255};  // grey only
-  r.push_back(b);
-  b.low = {0, 255, 0};
-  b.high = {179, 255, 255};
-  r.push_back(b);
-  b.low = {0, 0, 0};
-  b.high = {179, 255, 0};  // black only
-  r.push_back(b);
-  b.low = {0, 0, 255};
-  b.high = {179, 255, 255};
-  r.push_back(b);
-  b.low = {40, 100, 100};
-  b.high = {30, 255, 255};  // low > high: nothing
-  r.push_back(b);
-  b.low = {-5, -10, -20};
-  b.high = {300, 400, 500};  // clamped: everything
-  r.push_back(b);
-  b.low = {10, 300, 0};
-  b.high = {20, 400, 255};  // S above 255: nothing
-  r.push_back(b);
-  expect_same(r);
+  expect_same({
+      HsvBounds{{0, 80, 40}, {179, 80, 255}},      // one S value
+      HsvBounds{{0, 0, 0}, {179, 0, 255}},         // grey only
+      HsvBounds{{0, 255, 0}, {179, 255, 255}},     // full saturation only
+      HsvBounds{{0, 0, 0}, {179, 255, 0}},         // black only
+      HsvBounds{{0, 0, 255}, {179, 255, 255}},     // V 255 only
+      HsvBounds{{40, 100, 100}, {30, 255, 255}},   // low > high: nothing
+      HsvBounds{{-5, -10, -20}, {300, 400, 500}},  // clamped: everything
+      HsvBounds{{10, 300, 0}, {20, 400, 255}},     // S above 255: nothing
+  });
 }
 
 TEST(HsvThreshold, SeededRandomRangesMatchOpenCv) {
